@@ -1,0 +1,111 @@
+# SPDX-License-Identifier: BSD-3-Clause
+cmake_minimum_required(VERSION 3.22)
+project(KernelFeedback VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Kernel surrogates of value-function gradients for real-time optimal feedback control")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND PROJECT_IS_TOP_LEVEL)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(KFB_BUILD_TESTS "Unit, integration, CLI and package tests" ${PROJECT_IS_TOP_LEVEL})
+option(KFB_BUILD_EXAMPLES "Examples and the kfb CLI" ${PROJECT_IS_TOP_LEVEL})
+option(KFB_BUILD_BENCHMARKS "Google Benchmark programs (not tests)" OFF)
+option(KFB_INSTALL "Install rules" ${PROJECT_IS_TOP_LEVEL})
+option(KFB_WITH_UMFPACK "UMFPACK sparse LU backend (GPL-2+ licensed dependency)" OFF)
+option(KFB_CHECK_RUNTIME_MALLOC "Define EIGEN_RUNTIME_NO_MALLOC for allocation checks" OFF)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+list(PREPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake/modules")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixsparse sunlinsolklu)
+set(KFB_SUITESPARSE_COMPONENTS KLU)
+if(KFB_WITH_UMFPACK)
+  list(APPEND KFB_SUITESPARSE_COMPONENTS UMFPACK)
+endif()
+find_package(SuiteSparse REQUIRED COMPONENTS ${KFB_SUITESPARSE_COMPONENTS})
+
+configure_file(include/kfb/config.hpp.in "${PROJECT_BINARY_DIR}/include/kfb/config.hpp" @ONLY)
+
+# --- KernelFeedback::headers: the templated library, Eigen only --------------------------------
+add_library(kfb_headers INTERFACE)
+add_library(KernelFeedback::headers ALIAS kfb_headers)
+set_target_properties(kfb_headers PROPERTIES EXPORT_NAME headers)
+target_include_directories(kfb_headers INTERFACE
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(kfb_headers INTERFACE cxx_std_17)
+target_link_libraries(kfb_headers INTERFACE Eigen3::Eigen)
+if(KFB_CHECK_RUNTIME_MALLOC)
+  target_compile_definitions(kfb_headers INTERFACE EIGEN_RUNTIME_NO_MALLOC)
+endif()
+
+# --- KernelFeedback::kfb: explicit instantiations for double + SUNDIALS/SuiteSparse glue -------
+add_library(kfb
+  src/fem/structured-mesh.cpp
+  src/fem/q1-element.cpp
+  src/fem/assembler.cpp
+  src/fem/gripper-coupling.cpp
+  src/fem/gst-parameters.cpp
+  src/fem/gst-model.cpp
+  src/fem/ball-obstacle.cpp
+  src/fem/exponential-penalty.cpp
+  src/fem/eigenfrequencies.cpp
+  src/ocp/lyapunov.cpp
+  src/ocp/riccati.cpp
+  src/ocp/lqr.cpp
+  src/linalg/klu-solver.cpp
+  src/version.cpp)
+add_library(KernelFeedback::kfb ALIAS kfb)
+set_target_properties(kfb PROPERTIES EXPORT_NAME kfb
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
+  POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(kfb
+  PUBLIC kfb_headers
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu
+          SuiteSparse::KLU)
+if(KFB_WITH_UMFPACK)
+  target_link_libraries(kfb PRIVATE SuiteSparse::UMFPACK)
+endif()
+target_compile_definitions(kfb PUBLIC KFB_EXPLICIT_INSTANTIATION)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(kfb PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
+if(KFB_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+if(KFB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(KFB_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()
+
+# --- Install and package export ----------------------------------------------------------------
+if(KFB_INSTALL)
+  set(KFB_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/KernelFeedback")
+  install(TARGETS kfb_headers kfb EXPORT KernelFeedbackTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+  install(DIRECTORY include/kfb DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+          FILES_MATCHING PATTERN "*.hpp" PATTERN "*.hxx")
+  install(FILES "${PROJECT_BINARY_DIR}/include/kfb/config.hpp"
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kfb)
+  install(EXPORT KernelFeedbackTargets NAMESPACE KernelFeedback:: DESTINATION ${KFB_CMAKE_DIR})
+  configure_package_config_file(cmake/KernelFeedbackConfig.cmake.in
+    "${PROJECT_BINARY_DIR}/KernelFeedbackConfig.cmake" INSTALL_DESTINATION ${KFB_CMAKE_DIR})
+  # 0.x: a minor bump may break the API, so only the same minor version is compatible.
+  write_basic_package_version_file("${PROJECT_BINARY_DIR}/KernelFeedbackConfigVersion.cmake"
+    COMPATIBILITY SameMinorVersion)
+  install(FILES "${PROJECT_BINARY_DIR}/KernelFeedbackConfig.cmake"
+                "${PROJECT_BINARY_DIR}/KernelFeedbackConfigVersion.cmake"
+                cmake/modules/FindSuiteSparse.cmake
+          DESTINATION ${KFB_CMAKE_DIR})
+  install(DIRECTORY examples/custom-controller examples/header-only-consumer
+          DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples)
+endif()

@@ -1,0 +1,26 @@
+# SPDX-License-Identifier: BSD-3-Clause
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+
+# The CLI's config and argument parsing, in a library of its own so tests and fuzzers link it.
+add_library(kfb_cli_core STATIC kfb/config.cpp kfb/commands.cpp kfb/start-state.cpp)
+target_include_directories(kfb_cli_core PUBLIC kfb)
+target_link_libraries(kfb_cli_core PUBLIC KernelFeedback::kfb nlohmann_json::nlohmann_json)
+
+add_executable(kfb_cli kfb/main.cpp)
+set_target_properties(kfb_cli PROPERTIES OUTPUT_NAME kfb RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+target_link_libraries(kfb_cli PRIVATE kfb_cli_core CLI11::CLI11)
+if(KFB_INSTALL)
+  install(TARGETS kfb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
+
+# Teaching examples: one task each, run as tests (example.<name>).
+function(kfb_add_example name)
+  add_executable(kfb-example-${name} ${name}.cpp)
+  target_link_libraries(kfb-example-${name} PRIVATE KernelFeedback::kfb)
+  set_target_properties(kfb-example-${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+  if(KFB_BUILD_TESTS)
+    add_test(NAME example.${name} COMMAND kfb-example-${name})
+    set_tests_properties(example.${name} PROPERTIES LABELS example)
+  endif()
+endfunction()

@@ -1,0 +1,103 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "commands.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <system_error>
+
+#include <unsupported/Eigen/SparseExtra>
+
+#include "config.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/fem/eigenfrequencies.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/lqr.hpp"
+#include "start-state.hpp"
+
+namespace kfb::cli {
+namespace {
+
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+Config configFrom(const Options& options) {
+  return options.config_path.empty() ? Config{} : loadConfig(options.config_path);
+}
+
+// Writes one matrix in Matrix Market format, through a temporary file renamed into place, so a
+// failed export never leaves a truncated file under the final name.
+template <typename Sparse>
+void exportMatrix(const std::filesystem::path& dir, const std::string& name, const Sparse& m) {
+  const std::filesystem::path target = dir / (name + ".mtx");
+  const std::filesystem::path temporary = dir / ("." + name + ".mtx.tmp");
+  if (!Eigen::saveMarket(m, temporary.string()))
+    throw FileError("cannot write '" + temporary.string() + "'");
+  std::error_code ec;
+  std::filesystem::rename(temporary, target, ec);
+  if (ec) throw FileError("cannot rename into '" + target.string() + "': " + ec.message());
+}
+
+}  // namespace
+
+json runConfig() { return toJson(Config{}); }
+
+json runModel(const Options& options) {
+  const auto start = Clock::now();
+  const Config config = configFrom(options);
+  const GstModelTpl<double> model(config.gst);
+  json out = {{"N", model.stateDim()},
+              {"n_q", model.numReducedDofs()},
+              {"n_nodes", model.mesh().numNodes()},
+              {"n_free_nodes", model.numFreeNodes()},
+              {"n_constraints", model.obstacle().numConstraints()},
+              {"total_mass", model.totalMass()},
+              {"nnz", {{"E", model.E().nonZeros()}, {"A", model.A().nonZeros()}}}};
+  if (model.numReducedDofs() <= ModalSpectrumTpl<double>::kMaxDenseSize) {
+    const auto spectrum = ModalSpectrumTpl<double>::compute(model.stiffnessGS(), model.massGS());
+    out["omega_min"] = spectrum.omega_min;
+    out["omega_max"] = spectrum.omega_max;
+    out["rigid_modes"] = spectrum.num_rigid_modes;
+  } else {
+    out["omega_min"] = nullptr;
+    out["omega_max"] = nullptr;
+    out["rigid_modes"] = nullptr;
+    out["modal_analysis"] = "skipped: n_q exceeds the dense limit " +
+                            std::to_string(ModalSpectrumTpl<double>::kMaxDenseSize);
+  }
+  if (!options.export_dir.empty()) {
+    const std::filesystem::path dir(options.export_dir);
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw FileError("cannot create export directory '" + dir.string() + "': " + ec.message());
+    exportMatrix(dir, "E", model.E());
+    exportMatrix(dir, "A", model.A());
+    exportMatrix(dir, "D", model.D());
+    exportMatrix(dir, "Q", model.Q());
+    exportMatrix(dir, "R", Eigen::SparseMatrix<double>(model.R().sparseView()));
+    out["exported"] = dir.string();
+  }
+  out["seconds"] = secondsSince(start);
+  return out;
+}
+
+json runLqr(const Options& options) {
+  const auto start = Clock::now();
+  const Config config = configFrom(options);
+  const GstModelTpl<double> model(config.gst);
+  const Eigen::VectorXd x0 = parseStartState(options.x0, model);
+  const LqrTpl<double> lqr(model);
+  const auto& sol = lqr.solution();
+  return {{"N", model.stateDim()},
+          {"value", lqr.value(x0)},
+          {"riccati_residual", sol.relative_residual},
+          {"closed_loop_spectral_abscissa", sol.spectral_abscissa},
+          {"sign_iterations", sol.sign_iterations},
+          {"newton_iterations", sol.newton_iterations},
+          {"seconds", secondsSince(start)}};
+}
+
+}  // namespace kfb::cli

@@ -1,0 +1,24 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The kfb subcommands; each returns its JSON summary.
+#ifndef KFB_CLI_COMMANDS_HPP_
+#define KFB_CLI_COMMANDS_HPP_
+
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace kfb::cli {
+
+struct Options {
+  std::string config_path;  ///< empty: the default config
+  std::string export_dir;   ///< empty: no export
+  std::string x0;           ///< "dx,dy,vx,vy" or N comma-separated numbers
+};
+
+nlohmann::json runConfig();
+nlohmann::json runModel(const Options& options);
+nlohmann::json runLqr(const Options& options);
+
+}  // namespace kfb::cli
+
+#endif  // KFB_CLI_COMMANDS_HPP_

@@ -1,0 +1,155 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "config.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "kfb/errors.hpp"
+
+namespace kfb::cli {
+namespace {
+
+using nlohmann::json;
+
+std::string typeName(const json& value) {
+  if (value.is_boolean()) return "a boolean";
+  if (value.is_number()) return "a number";
+  if (value.is_string()) return "a string";
+  if (value.is_array()) return "an array";
+  if (value.is_object()) return "an object";
+  return "null";
+}
+
+[[noreturn]] void wrongType(const std::string& key, const json& value, const std::string& want) {
+  throw InvalidArgument("config key '" + key + "' must be " + want + ", got " + typeName(value));
+}
+
+double readNumber(const json& value, const std::string& key) {
+  if (!value.is_number() || value.is_boolean()) wrongType(key, value, "a number");
+  return value.get<double>();
+}
+
+int readInteger(const json& value, const std::string& key) {
+  if (!value.is_number() || value.is_boolean()) wrongType(key, value, "an integer");
+  const double v = value.get<double>();
+  if (std::floor(v) != v) wrongType(key, value, "an integer");
+  if (v < std::numeric_limits<int>::min() || v > std::numeric_limits<int>::max())
+    throw InvalidArgument("config key '" + key + "' = " + value.dump() +
+                          " is out of range: expected an integer that fits in 32 bits");
+  return static_cast<int>(v);
+}
+
+// A table of setters per object: unknown keys are detected by lookup, so a misspelt key never
+// goes unnoticed.
+using Setter = std::function<void(const json&, const std::string&)>;
+
+void readObject(const json& object, const std::string& path,
+                const std::map<std::string, Setter>& setters) {
+  const std::string where = path.empty() ? "the top level" : "'" + path + "'";
+  if (!object.is_object())
+    throw InvalidArgument("config " + (path.empty() ? std::string("document") : where) +
+                          " must be an object, got " + typeName(object));
+  for (const auto& [key, value] : object.items()) {
+    const std::string full = path.empty() ? key : path + "." + key;
+    const auto it = setters.find(key);
+    if (it == setters.end()) {
+      std::string known;
+      for (const auto& entry : setters) known += (known.empty() ? "" : ", ") + entry.first;
+      throw InvalidArgument("unknown config key '" + full + "' (known keys at " + where + ": " +
+                            known + ")");
+    }
+    it->second(value, full);
+  }
+}
+
+Setter number(double& target) {
+  return [&target](const json& v, const std::string& key) { target = readNumber(v, key); };
+}
+Setter integer(int& target) {
+  return [&target](const json& v, const std::string& key) { target = readInteger(v, key); };
+}
+template <typename Vector2>
+Setter point(Vector2& target) {
+  return [&target](const json& v, const std::string& key) {
+    if (!v.is_array() || v.size() != 2) wrongType(key, v, "an array of 2 numbers");
+    target << readNumber(v[0], key + "[0]"), readNumber(v[1], key + "[1]");
+  };
+}
+Setter object(const std::map<std::string, Setter>& setters) {
+  return [setters](const json& v, const std::string& key) { readObject(v, key, setters); };
+}
+
+}  // namespace
+
+Config parseConfig(const std::string& text, const std::string& source) {
+  json document;
+  try {
+    document = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InvalidArgument("config " + source + " is not valid JSON: " + e.what());
+  }
+  Config config;
+  auto& g = config.gst;
+  readObject(document, "",
+             {{"mesh", object({{"Lx", number(g.mesh.Lx)},
+                               {"Ly", number(g.mesh.Ly)},
+                               {"nx", integer(g.mesh.nx)},
+                               {"ny", integer(g.mesh.ny)},
+                               {"thickness", number(g.mesh.thickness)}})},
+              {"material", object({{"young", number(g.material.young)},
+                                   {"poisson", number(g.material.poisson)},
+                                   {"density", number(g.material.density)}})},
+              {"gripper", object({{"mass", number(g.gripper.mass)}})},
+              {"damping", object({{"alpha", number(g.damping.alpha)},
+                                  {"beta", number(g.damping.beta)}})},
+              {"cost", object({{"q_pos", number(g.cost.q_pos)},
+                               {"q_vel", number(g.cost.q_vel)},
+                               {"r_u", number(g.cost.r_u)}})},
+              {"obstacle", object({{"center", point(g.obstacle.center)},
+                                   {"radius", number(g.obstacle.radius)},
+                                   {"beta", number(g.obstacle.beta)}})},
+              {"horizon", number(g.horizon)}});
+  try {
+    g.validate();
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument("config " + source + ": " + e.what());
+  }
+  return config;
+}
+
+Config loadConfig(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FileError("cannot open config file '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw FileError("cannot read config file '" + path + "'");
+  return parseConfig(text.str(), "'" + path + "'");
+}
+
+json toJson(const Config& config) {
+  const auto& g = config.gst;
+  return {{"mesh",
+           {{"Lx", g.mesh.Lx},
+            {"Ly", g.mesh.Ly},
+            {"nx", g.mesh.nx},
+            {"ny", g.mesh.ny},
+            {"thickness", g.mesh.thickness}}},
+          {"material",
+           {{"young", g.material.young},
+            {"poisson", g.material.poisson},
+            {"density", g.material.density}}},
+          {"gripper", {{"mass", g.gripper.mass}}},
+          {"damping", {{"alpha", g.damping.alpha}, {"beta", g.damping.beta}}},
+          {"cost", {{"q_pos", g.cost.q_pos}, {"q_vel", g.cost.q_vel}, {"r_u", g.cost.r_u}}},
+          {"obstacle",
+           {{"center", {g.obstacle.center(0), g.obstacle.center(1)}},
+            {"radius", g.obstacle.radius},
+            {"beta", g.obstacle.beta}}},
+          {"horizon", g.horizon}};
+}
+
+}  // namespace kfb::cli

@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// kfb — the KernelFeedback command line: drives the gripper–soft-tissue (GST) benchmark from a
+// JSON config and prints machine-readable JSON summaries on stdout.
+//
+//   kfb config                          the full default config
+//   kfb model [--config F] [--export DIR]
+//   kfb lqr   [--config F] --x0 dx,dy,vx,vy
+//
+// Exit codes: 0 success, 2 bad input (one-line message on stderr), 3 numerical failure.
+#include <iostream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+#include "config.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/version.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"kfb — kernel surrogates for optimal feedback control of the GST benchmark"};
+  app.set_version_flag("--version", std::string(KFB_VERSION_STRING));
+  app.require_subcommand(1);
+
+  kfb::cli::Options options;
+  auto add_config = [&](CLI::App* sub) {
+    sub->add_option("--config", options.config_path, "JSON config file (default: gst-model.md)")
+        ->check(CLI::ExistingFile);
+  };
+
+  CLI::App* config_cmd = app.add_subcommand("config", "Print the full default config as JSON");
+  CLI::App* model_cmd = app.add_subcommand("model", "Assemble the GST model and summarise it");
+  add_config(model_cmd);
+  model_cmd->add_option("--export", options.export_dir,
+                        "Write E, A, D, Q, R as Matrix Market files into this directory");
+  CLI::App* lqr_cmd = app.add_subcommand("lqr", "LQR value x0ᵀPx0 of the obstacle-free problem");
+  add_config(lqr_cmd);
+  lqr_cmd->add_option("--x0", options.x0, "Start state dx,dy,vx,vy (or all N entries)")
+      ->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "kfb: " << e.what() << " (see kfb --help)\n";
+    return 2;
+  }
+
+  try {
+    nlohmann::json out;
+    if (config_cmd->parsed()) out = kfb::cli::runConfig();
+    if (model_cmd->parsed()) out = kfb::cli::runModel(options);
+    if (lqr_cmd->parsed()) out = kfb::cli::runLqr(options);
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  } catch (const kfb::InvalidArgument& e) {
+    std::cerr << "kfb: " << e.what() << "\n";
+    return 2;
+  } catch (const kfb::FileError& e) {
+    std::cerr << "kfb: " << e.what() << "\n";
+    return 2;
+  } catch (const kfb::NumericalError& e) {
+    std::cerr << "kfb: numerical failure: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "kfb: internal error: " << e.what() << "\n";
+    return 1;
+  }
+}

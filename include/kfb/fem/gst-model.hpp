@@ -1,0 +1,100 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_FEM_GST_MODEL_HPP_
+#define KFB_FEM_GST_MODEL_HPP_
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "kfb/fem/ball-obstacle.hpp"
+#include "kfb/fem/exponential-penalty.hpp"
+#include "kfb/fem/gripper-coupling.hpp"
+#include "kfb/fem/gst-parameters.hpp"
+#include "kfb/fem/q1-element.hpp"
+#include "kfb/fem/structured-mesh.hpp"
+#include "kfb/macros.hpp"
+
+namespace kfb {
+
+/// \brief The gripper–soft-tissue benchmark as a first-order linear descriptor system
+/// \f[ E\dot x = A x + D u, \quad E = \mathrm{diag}(I, M_{GS}),\quad
+///     A = \begin{bmatrix} 0 & I \\ -K_{GS} & -C_{GS} \end{bmatrix},\quad
+///     D = \begin{bmatrix} 0 \\ B \end{bmatrix}, \f]
+/// with x = [q; q̇] ∈ R^N, N = 2·n_q, quadratic cost xᵀQx + uᵀRu and the ball obstacle
+/// (gst-model.md §1–4, docs/math/gst-model.md). All matrices are sparse except R (2 × 2).
+/// The model is immutable after construction.
+template <typename Scalar_>
+class GstModelTpl {
+ public:
+  using Scalar = Scalar_;
+  using Parameters = GstParametersTpl<Scalar>;
+  using Mesh = StructuredMeshTpl<Scalar>;
+  using Coupling = GripperCouplingTpl<Scalar>;
+  using Obstacle = BallObstacleTpl<Scalar>;
+  using Penalty = ExponentialPenaltyTpl<Scalar>;
+  using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using Matrix2s = Eigen::Matrix<Scalar, 2, 2>;
+  using Matrix2Xs = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
+  using SparseMatrixXs = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
+
+  /// \brief Assembles the model. \throws InvalidArgument naming the config key out of range.
+  explicit GstModelTpl(const Parameters& parameters = Parameters());
+
+  const Parameters& parameters() const { return parameters_; }
+  const Mesh& mesh() const { return mesh_; }
+  const Coupling& coupling() const { return coupling_; }
+
+  /// State dimension N = 2·n_q.
+  int stateDim() const { return 2 * coupling_.numReducedDofs(); }
+  /// Number of generalised coordinates n_q = 2·n_free + 2.
+  int numReducedDofs() const { return coupling_.numReducedDofs(); }
+  int numFreeNodes() const { return coupling_.numFreeNodes(); }
+  static constexpr int controlDim() { return 2; }
+
+  /// E (N × N), A (N × N), D (N × 2), Q (N × N), R (2 × 2).
+  const SparseMatrixXs& E() const { return e_; }
+  const SparseMatrixXs& A() const { return a_; }
+  const SparseMatrixXs& D() const { return d_; }
+  const SparseMatrixXs& Q() const { return q_; }
+  const Matrix2s& R() const { return r_; }
+
+  /// Reduced mass M_GS = TᵀMT + m_s·I₂ (gripper block), stiffness K_GS = TᵀKT, damping
+  /// C_GS = α_R M_GS + β_R K_GS (all n_q × n_q).
+  const SparseMatrixXs& massGS() const { return m_gs_; }
+  const SparseMatrixXs& stiffnessGS() const { return k_gs_; }
+  const SparseMatrixXs& dampingGS() const { return c_gs_; }
+  /// Uncoupled full-mesh stiffness and mass (2·numNodes square), before elimination.
+  const SparseMatrixXs& stiffnessFull() const { return k_full_; }
+  const SparseMatrixXs& massFull() const { return m_full_; }
+
+  /// \brief Body plus gripper mass, measured as r_xᵀ M_GS r_x for the rigid x-translation r_x.
+  Scalar totalMass() const;
+
+  /// \brief Start state [dx dy vx vy] (gst-model.md §5): every displacement entry of q equal to
+  /// (dx, dy), every velocity entry (vx, vy) — a rigid translation. \return x0 (size N)
+  VectorXs startState(Scalar dx, Scalar dy, Scalar vx, Scalar vy) const;
+
+  /// \brief The obstacle constraints of the OCP: one per node not on Γ_N.
+  Obstacle obstacle() const;
+  /// \brief The same ball watching every node of the body, clamped ones included (they move
+  /// with the gripper): used to reject start states that touch the ball.
+  Obstacle bodyObstacle() const;
+  /// \brief The exponential penalty of obstacle() with β = `obstacle.beta`.
+  Penalty penalty() const;
+
+ private:
+  Obstacle makeObstacle(bool with_clamped) const;
+
+  Parameters parameters_;
+  Mesh mesh_;
+  Coupling coupling_;
+  SparseMatrixXs k_full_, m_full_, m_gs_, k_gs_, c_gs_;
+  SparseMatrixXs e_, a_, d_, q_;
+  Matrix2s r_;
+};
+
+}  // namespace kfb
+
+#include "kfb/fem/gst-model.hxx"
+KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::GstModelTpl)
+
+#endif  // KFB_FEM_GST_MODEL_HPP_

@@ -1,0 +1,43 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_FWD_HPP_
+#define KFB_FWD_HPP_
+
+/// \file
+/// \brief Forward declarations of the class templates and their `double` aliases.
+
+namespace kfb {
+
+template <typename Scalar> class StructuredMeshTpl;
+template <typename Scalar> struct PlaneStressMaterialTpl;
+template <typename Scalar> class Q1ElementTpl;
+template <typename Scalar> class FemAssemblerTpl;
+template <typename Scalar> class GripperCouplingTpl;
+template <typename Scalar> struct GstParametersTpl;
+template <typename Scalar> class GstModelTpl;
+template <typename Scalar> class BallObstacleTpl;
+template <typename Scalar> class ExponentialPenaltyTpl;
+template <typename Scalar> struct ModalSpectrumTpl;
+template <typename Scalar> class LyapunovSolverTpl;
+template <typename Scalar> struct CareSolutionTpl;
+template <typename Scalar> class CareSolverTpl;
+template <typename Scalar> class LqrTpl;
+class KluSolver;
+
+using StructuredMesh = StructuredMeshTpl<double>;
+using PlaneStressMaterial = PlaneStressMaterialTpl<double>;
+using Q1Element = Q1ElementTpl<double>;
+using FemAssembler = FemAssemblerTpl<double>;
+using GripperCoupling = GripperCouplingTpl<double>;
+using GstParameters = GstParametersTpl<double>;
+using GstModel = GstModelTpl<double>;
+using BallObstacle = BallObstacleTpl<double>;
+using ExponentialPenalty = ExponentialPenaltyTpl<double>;
+using ModalSpectrum = ModalSpectrumTpl<double>;
+using LyapunovSolver = LyapunovSolverTpl<double>;
+using CareSolution = CareSolutionTpl<double>;
+using CareSolver = CareSolverTpl<double>;
+using Lqr = LqrTpl<double>;
+
+}  // namespace kfb
+
+#endif  // KFB_FWD_HPP_

@@ -1,0 +1,26 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_KFB_HPP_
+#define KFB_KFB_HPP_
+
+/// \file
+/// \brief Umbrella header: the whole templated library (Eigen only).
+
+#include "kfb/config.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/fwd.hpp"
+
+#include "kfb/fem/assembler.hpp"
+#include "kfb/fem/ball-obstacle.hpp"
+#include "kfb/fem/eigenfrequencies.hpp"
+#include "kfb/fem/exponential-penalty.hpp"
+#include "kfb/fem/gripper-coupling.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/fem/gst-parameters.hpp"
+#include "kfb/fem/q1-element.hpp"
+#include "kfb/fem/structured-mesh.hpp"
+
+#include "kfb/ocp/lqr.hpp"
+#include "kfb/ocp/lyapunov.hpp"
+#include "kfb/ocp/riccati.hpp"
+
+#endif  // KFB_KFB_HPP_

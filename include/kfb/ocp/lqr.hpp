@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_OCP_LQR_HPP_
+#define KFB_OCP_LQR_HPP_
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/macros.hpp"
+#include "kfb/ocp/riccati.hpp"
+
+namespace kfb {
+
+/// \brief Infinite-horizon LQR of the descriptor system E ẋ = A x + D u with cost
+/// ∫₀^∞ xᵀQx + uᵀRu dt.
+///
+/// With Ã = E⁻¹A and B̃ = E⁻¹D (E factorised sparse, never inverted), P solves the CARE
+/// ÃᵀP + PÃ − P B̃R⁻¹B̃ᵀ P + Q = 0. Then v(x) = xᵀPx, ∇v(x) = 2Px, and the optimal feedback
+/// u = −R⁻¹B̃ᵀP x = −½ R⁻¹ Dᵀ E⁻ᵀ ∇v(x) — the paper's feedback law for the exact ∇v.
+template <typename Scalar_>
+class LqrTpl {
+ public:
+  using Scalar = Scalar_;
+  using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using SparseMatrixXs = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
+  using Solution = CareSolutionTpl<Scalar>;
+
+  /// \param[in] e E (N × N, nonsingular)  \param[in] a A (N × N)  \param[in] d D (N × m)
+  /// \param[in] q Q (N × N, symmetric PSD)  \param[in] r R (m × m, SPD)
+  /// \throws InvalidArgument for bad input, NumericalError for singular E or a failed CARE.
+  LqrTpl(const SparseMatrixXs& e, const SparseMatrixXs& a, const SparseMatrixXs& d,
+         const SparseMatrixXs& q, const MatrixXs& r);
+  /// \brief The LQR of the GST model (its E, A, D, Q, R).
+  explicit LqrTpl(const GstModelTpl<Scalar>& model);
+
+  int stateDim() const { return static_cast<int>(p().rows()); }
+  /// Riccati solution P (N × N) with its diagnostics.
+  const MatrixXs& p() const { return solution_.P; }
+  const Solution& solution() const { return solution_; }
+  /// Ã = E⁻¹A (N × N) and B̃ = E⁻¹D (N × m).
+  const MatrixXs& aTilde() const { return a_tilde_; }
+  const MatrixXs& bTilde() const { return b_tilde_; }
+  /// Optimal gain K = R⁻¹B̃ᵀP (m × N); u = −K x.
+  const MatrixXs& gain() const { return gain_; }
+
+  /// \brief v(x) = xᵀPx. \param[in] x state (size N)
+  Scalar value(const Eigen::Ref<const VectorXs>& x) const;
+  /// \brief ∇v(x) = 2Px (size N).
+  VectorXs valueGradient(const Eigen::Ref<const VectorXs>& x) const;
+  /// \brief u = −K x (size m).
+  VectorXs control(const Eigen::Ref<const VectorXs>& x) const;
+
+ private:
+  MatrixXs a_tilde_, b_tilde_, gain_;
+  Solution solution_;
+};
+
+}  // namespace kfb
+
+#include "kfb/ocp/lqr.hxx"
+KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::LqrTpl)
+
+#endif  // KFB_OCP_LQR_HPP_

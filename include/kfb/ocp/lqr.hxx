@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_OCP_LQR_HXX_
+#define KFB_OCP_LQR_HXX_
+
+#include <string>
+
+#include <Eigen/SparseLU>
+
+#include "kfb/errors.hpp"
+#include "kfb/validation.hpp"
+
+/// \cond INTERNAL
+namespace kfb {
+
+template <typename Scalar>
+LqrTpl<Scalar>::LqrTpl(const SparseMatrixXs& e, const SparseMatrixXs& a, const SparseMatrixXs& d,
+                       const SparseMatrixXs& q, const MatrixXs& r) {
+  const Eigen::Index n = e.rows();
+  if (n < 1 || e.cols() != n || a.rows() != n || a.cols() != n || d.rows() != n)
+    throw InvalidArgument("LQR: E and A must be N × N and D must have N rows (N = " +
+                          std::to_string(n) + ")");
+  Eigen::SparseLU<SparseMatrixXs, Eigen::COLAMDOrdering<int>> lu;
+  lu.compute(e);
+  if (lu.info() != Eigen::Success)
+    throw NumericalError("LQR: E is singular (sparse LU failed: " + lu.lastErrorMessage() + ")");
+  a_tilde_ = lu.solve(MatrixXs(a));
+  b_tilde_ = lu.solve(MatrixXs(d));
+  if (!a_tilde_.allFinite() || !b_tilde_.allFinite())
+    throw NumericalError("LQR: E is numerically singular (E⁻¹A has non-finite entries)");
+  solution_ = CareSolverTpl<Scalar>::solve(a_tilde_, b_tilde_, MatrixXs(q), r);
+  gain_ = r.llt().solve(b_tilde_.transpose() * solution_.P);
+}
+
+template <typename Scalar>
+LqrTpl<Scalar>::LqrTpl(const GstModelTpl<Scalar>& model)
+    : LqrTpl(model.E(), model.A(), model.D(), model.Q(), MatrixXs(model.R())) {}
+
+template <typename Scalar>
+Scalar LqrTpl<Scalar>::value(const Eigen::Ref<const VectorXs>& x) const {
+  requireSize("LQR: state x", x, stateDim());
+  return x.dot(solution_.P * x);
+}
+
+template <typename Scalar>
+typename LqrTpl<Scalar>::VectorXs LqrTpl<Scalar>::valueGradient(
+    const Eigen::Ref<const VectorXs>& x) const {
+  requireSize("LQR: state x", x, stateDim());
+  return Scalar(2) * (solution_.P * x);
+}
+
+template <typename Scalar>
+typename LqrTpl<Scalar>::VectorXs LqrTpl<Scalar>::control(
+    const Eigen::Ref<const VectorXs>& x) const {
+  requireSize("LQR: state x", x, stateDim());
+  return -(gain_ * x);
+}
+
+}  // namespace kfb
+/// \endcond
+
+#endif  // KFB_OCP_LQR_HXX_

@@ -1,0 +1,76 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_VALIDATION_HPP_
+#define KFB_VALIDATION_HPP_
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "kfb/errors.hpp"
+
+/// \file
+/// \brief Range checks that throw `kfb::InvalidArgument` with a message naming the parameter.
+
+namespace kfb {
+namespace internal {
+
+template <typename T>
+std::string formatValue(const T& value) {
+  std::ostringstream os;
+  os.precision(17);
+  os << value;
+  return os.str();
+}
+
+/// Throws "<name> = <value> is out of range: expected <expected>".
+template <typename T>
+[[noreturn]] void throwOutOfRange(const std::string& name, const T& value,
+                                  const std::string& expected) {
+  throw InvalidArgument(name + " = " + formatValue(value) + " is out of range: expected " +
+                        expected);
+}
+
+}  // namespace internal
+
+/// \brief Requires a finite value.
+template <typename Scalar>
+void requireFinite(const std::string& name, Scalar value) {
+  using std::isfinite;
+  if (!isfinite(value)) internal::throwOutOfRange(name, value, "a finite number");
+}
+
+/// \brief Requires a finite value > 0.
+template <typename Scalar>
+void requirePositive(const std::string& name, Scalar value) {
+  using std::isfinite;
+  if (!isfinite(value) || !(value > Scalar(0)))
+    internal::throwOutOfRange(name, value, "a finite number > 0");
+}
+
+/// \brief Requires a finite value >= 0.
+template <typename Scalar>
+void requireNonNegative(const std::string& name, Scalar value) {
+  using std::isfinite;
+  if (!isfinite(value) || !(value >= Scalar(0)))
+    internal::throwOutOfRange(name, value, "a finite number >= 0");
+}
+
+/// \brief Requires every entry of a vector or matrix to be finite.
+template <typename Derived>
+void requireAllFinite(const std::string& name, const Eigen::DenseBase<Derived>& m) {
+  if (!m.allFinite()) throw InvalidArgument(name + " contains NaN or Inf entries");
+}
+
+/// \brief Requires a vector of the given length.
+template <typename Derived>
+void requireSize(const std::string& name, const Eigen::EigenBase<Derived>& v, Eigen::Index size) {
+  if (v.size() != size)
+    throw InvalidArgument(name + " has length " + std::to_string(v.size()) + ", expected " +
+                          std::to_string(size));
+}
+
+}  // namespace kfb
+
+#endif  // KFB_VALIDATION_HPP_
