@@ -74,11 +74,16 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(kfb PRIVATE -Wall -Wextra -Wpedantic)
 endif()
 
+if(KFB_BUILD_TESTS)
+  enable_testing()  # before examples/, whose programs run as tests too
+endif()
 if(KFB_BUILD_EXAMPLES)
+  # The CLI's dependencies; found here so that the tests of the CLI see the same targets.
+  find_package(CLI11 REQUIRED)
+  find_package(nlohmann_json 3.10 REQUIRED)
   add_subdirectory(examples)
 endif()
 if(KFB_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(KFB_BUILD_BENCHMARKS)

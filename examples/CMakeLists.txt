@@ -1,7 +1,4 @@
 # SPDX-License-Identifier: BSD-3-Clause
-find_package(CLI11 REQUIRED)
-find_package(nlohmann_json 3.10 REQUIRED)
-
 # The CLI's config and argument parsing, in a library of its own so tests and fuzzers link it.
 add_library(kfb_cli_core STATIC kfb/config.cpp kfb/commands.cpp kfb/start-state.cpp)
 target_include_directories(kfb_cli_core PUBLIC kfb)
@@ -24,3 +21,6 @@ function(kfb_add_example name)
     set_tests_properties(example.${name} PROPERTIES LABELS example)
   endif()
 endfunction()
+
+kfb_add_example(gst-model-summary)
+kfb_add_example(lqr-value-function)

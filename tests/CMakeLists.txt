@@ -1,1 +1,58 @@
+# SPDX-License-Identifier: BSD-3-Clause
+find_package(GTest 1.10 REQUIRED)
+include(GoogleTest)
 
+add_library(kfb_test_support INTERFACE)
+target_include_directories(kfb_test_support INTERFACE support)
+target_link_libraries(kfb_test_support INTERFACE GTest::gtest GTest::gtest_main)
+
+# One executable per module keeps link times low; ctest names are unit.<Suite>.<Test>.
+function(kfb_add_unit_tests module)
+  add_executable(kfb-unit-${module} ${ARGN})
+  target_link_libraries(kfb-unit-${module} PRIVATE KernelFeedback::kfb kfb_test_support)
+  gtest_discover_tests(kfb-unit-${module} TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST
+                       PROPERTIES LABELS unit)
+endfunction()
+
+kfb_add_unit_tests(fem
+  unit/fem/structured-mesh_test.cpp
+  unit/fem/q1-element_test.cpp
+  unit/fem/assembler_test.cpp
+  unit/fem/gst-model_test.cpp
+  unit/fem/eigenfrequencies_test.cpp
+  unit/fem/ball-obstacle_test.cpp
+  unit/fem/exponential-penalty_test.cpp)
+kfb_add_unit_tests(ocp
+  unit/ocp/lyapunov_test.cpp
+  unit/ocp/riccati_test.cpp
+  unit/ocp/lqr_test.cpp)
+kfb_add_unit_tests(linalg unit/linalg/klu-solver_test.cpp)
+
+# Header-only use of the templates (no explicit instantiation, another scalar type).
+add_executable(kfb-unit-header-only unit/header-only_test.cpp)
+target_link_libraries(kfb-unit-header-only PRIVATE KernelFeedback::headers kfb_test_support)
+gtest_discover_tests(kfb-unit-header-only TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST
+                     PROPERTIES LABELS unit)
+
+if(KFB_BUILD_EXAMPLES)
+  add_executable(kfb-unit-cli unit/cli/config_test.cpp unit/cli/start-state_test.cpp)
+  target_link_libraries(kfb-unit-cli PRIVATE kfb_cli_core kfb_test_support)
+  gtest_discover_tests(kfb-unit-cli TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST
+                       PROPERTIES LABELS unit)
+  add_subdirectory(cli)
+endif()
+
+add_subdirectory(package)
+
+# The sources must be formatted with the repository's .clang-format.
+find_program(KFB_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(KFB_CLANG_FORMAT)
+  file(GLOB_RECURSE _kfb_format_sources CONFIGURE_DEPENDS
+       "${PROJECT_SOURCE_DIR}/include/*.hpp" "${PROJECT_SOURCE_DIR}/include/*.hxx"
+       "${PROJECT_SOURCE_DIR}/src/*.cpp" "${PROJECT_SOURCE_DIR}/tests/*.cpp"
+       "${PROJECT_SOURCE_DIR}/tests/*.hpp" "${PROJECT_SOURCE_DIR}/examples/*.cpp"
+       "${PROJECT_SOURCE_DIR}/examples/*.hpp")
+  add_test(NAME format.clang-format
+           COMMAND ${KFB_CLANG_FORMAT} --dry-run -Werror ${_kfb_format_sources})
+  set_tests_properties(format.clang-format PROPERTIES LABELS format)
+endif()

@@ -72,7 +72,8 @@ json runModel(const Options& options) {
     const std::filesystem::path dir(options.export_dir);
     std::error_code ec;
     std::filesystem::create_directories(dir, ec);
-    if (ec) throw FileError("cannot create export directory '" + dir.string() + "': " + ec.message());
+    if (ec)
+      throw FileError("cannot create export directory '" + dir.string() + "': " + ec.message());
     exportMatrix(dir, "E", model.E());
     exportMatrix(dir, "A", model.A());
     exportMatrix(dir, "D", model.D());

@@ -47,7 +47,8 @@ int readInteger(const json& value, const std::string& key) {
 // goes unnoticed.
 using Setter = std::function<void(const json&, const std::string&)>;
 
-void readObject(const json& object, const std::string& path,
+void readObject(const json& object,
+                const std::string& path,
                 const std::map<std::string, Setter>& setters) {
   const std::string where = path.empty() ? "the top level" : "'" + path + "'";
   if (!object.is_object())
@@ -94,25 +95,25 @@ Config parseConfig(const std::string& text, const std::string& source) {
   }
   Config config;
   auto& g = config.gst;
-  readObject(document, "",
-             {{"mesh", object({{"Lx", number(g.mesh.Lx)},
-                               {"Ly", number(g.mesh.Ly)},
-                               {"nx", integer(g.mesh.nx)},
-                               {"ny", integer(g.mesh.ny)},
-                               {"thickness", number(g.mesh.thickness)}})},
-              {"material", object({{"young", number(g.material.young)},
-                                   {"poisson", number(g.material.poisson)},
-                                   {"density", number(g.material.density)}})},
-              {"gripper", object({{"mass", number(g.gripper.mass)}})},
-              {"damping", object({{"alpha", number(g.damping.alpha)},
-                                  {"beta", number(g.damping.beta)}})},
-              {"cost", object({{"q_pos", number(g.cost.q_pos)},
-                               {"q_vel", number(g.cost.q_vel)},
-                               {"r_u", number(g.cost.r_u)}})},
-              {"obstacle", object({{"center", point(g.obstacle.center)},
-                                   {"radius", number(g.obstacle.radius)},
-                                   {"beta", number(g.obstacle.beta)}})},
-              {"horizon", number(g.horizon)}});
+  readObject(
+      document, "",
+      {{"mesh", object({{"Lx", number(g.mesh.Lx)},
+                        {"Ly", number(g.mesh.Ly)},
+                        {"nx", integer(g.mesh.nx)},
+                        {"ny", integer(g.mesh.ny)},
+                        {"thickness", number(g.mesh.thickness)}})},
+       {"material", object({{"young", number(g.material.young)},
+                            {"poisson", number(g.material.poisson)},
+                            {"density", number(g.material.density)}})},
+       {"gripper", object({{"mass", number(g.gripper.mass)}})},
+       {"damping", object({{"alpha", number(g.damping.alpha)}, {"beta", number(g.damping.beta)}})},
+       {"cost", object({{"q_pos", number(g.cost.q_pos)},
+                        {"q_vel", number(g.cost.q_vel)},
+                        {"r_u", number(g.cost.r_u)}})},
+       {"obstacle", object({{"center", point(g.obstacle.center)},
+                            {"radius", number(g.obstacle.radius)},
+                            {"beta", number(g.obstacle.beta)}})},
+       {"horizon", number(g.horizon)}});
   try {
     g.validate();
   } catch (const InvalidArgument& e) {

@@ -36,9 +36,16 @@ int main(int argc, char** argv) {
                         "Write E, A, D, Q, R as Matrix Market files into this directory");
   CLI::App* lqr_cmd = app.add_subcommand("lqr", "LQR value x0ᵀPx0 of the obstacle-free problem");
   add_config(lqr_cmd);
-  lqr_cmd->add_option("--x0", options.x0, "Start state dx,dy,vx,vy (or all N entries)")
-      ->required();
+  lqr_cmd->add_option("--x0", options.x0, "Start state dx,dy,vx,vy (or all N entries)")->required();
 
+  // CLI11 reports an unknown command only as a missing subcommand; name it instead.
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string command = argv[1];
+    if (command != "config" && command != "model" && command != "lqr") {
+      std::cerr << "kfb: unknown command '" << command << "' (expected config, model or lqr)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

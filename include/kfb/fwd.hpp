@@ -7,20 +7,34 @@
 
 namespace kfb {
 
-template <typename Scalar> class StructuredMeshTpl;
-template <typename Scalar> struct PlaneStressMaterialTpl;
-template <typename Scalar> class Q1ElementTpl;
-template <typename Scalar> class FemAssemblerTpl;
-template <typename Scalar> class GripperCouplingTpl;
-template <typename Scalar> struct GstParametersTpl;
-template <typename Scalar> class GstModelTpl;
-template <typename Scalar> class BallObstacleTpl;
-template <typename Scalar> class ExponentialPenaltyTpl;
-template <typename Scalar> struct ModalSpectrumTpl;
-template <typename Scalar> class LyapunovSolverTpl;
-template <typename Scalar> struct CareSolutionTpl;
-template <typename Scalar> class CareSolverTpl;
-template <typename Scalar> class LqrTpl;
+template <typename Scalar>
+class StructuredMeshTpl;
+template <typename Scalar>
+struct PlaneStressMaterialTpl;
+template <typename Scalar>
+class Q1ElementTpl;
+template <typename Scalar>
+class FemAssemblerTpl;
+template <typename Scalar>
+class GripperCouplingTpl;
+template <typename Scalar>
+struct GstParametersTpl;
+template <typename Scalar>
+class GstModelTpl;
+template <typename Scalar>
+class BallObstacleTpl;
+template <typename Scalar>
+class ExponentialPenaltyTpl;
+template <typename Scalar>
+struct ModalSpectrumTpl;
+template <typename Scalar>
+class LyapunovSolverTpl;
+template <typename Scalar>
+struct CareSolutionTpl;
+template <typename Scalar>
+class CareSolverTpl;
+template <typename Scalar>
+class LqrTpl;
 class KluSolver;
 
 using StructuredMesh = StructuredMeshTpl<double>;

@@ -26,7 +26,8 @@ std::string formatValue(const T& value) {
 
 /// Throws "<name> = <value> is out of range: expected <expected>".
 template <typename T>
-[[noreturn]] void throwOutOfRange(const std::string& name, const T& value,
+[[noreturn]] void throwOutOfRange(const std::string& name,
+                                  const T& value,
                                   const std::string& expected) {
   throw InvalidArgument(name + " = " + formatValue(value) + " is out of range: expected " +
                         expected);

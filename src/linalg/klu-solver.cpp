@@ -28,8 +28,7 @@ struct KluSolver::Impl {
     if (symbolic) klu_free_symbolic(&symbolic, &common);
   }
   bool samePattern(const SparseMatrix& a) const {
-    return symbolic && a.rows() == n &&
-           std::equal(outer.begin(), outer.end(), a.outerIndexPtr()) &&
+    return symbolic && a.rows() == n && std::equal(outer.begin(), outer.end(), a.outerIndexPtr()) &&
            static_cast<std::size_t>(a.nonZeros()) == inner.size() &&
            std::equal(inner.begin(), inner.end(), a.innerIndexPtr());
   }
@@ -76,9 +75,9 @@ void KluSolver::factorize(const SparseMatrix& a_in) {
   else
     ++impl_->reused;
   impl_->releaseNumeric();
-  impl_->numeric = klu_factor(const_cast<int*>(a.outerIndexPtr()),
-                              const_cast<int*>(a.innerIndexPtr()),
-                              const_cast<double*>(a.valuePtr()), impl_->symbolic, &impl_->common);
+  impl_->numeric =
+      klu_factor(const_cast<int*>(a.outerIndexPtr()), const_cast<int*>(a.innerIndexPtr()),
+                 const_cast<double*>(a.valuePtr()), impl_->symbolic, &impl_->common);
   if (!impl_->numeric || impl_->common.status == KLU_SINGULAR) {
     const long column = impl_->common.singular_col;
     impl_->releaseNumeric();

@@ -7,6 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {
@@ -34,8 +35,11 @@ class BallObstacleTpl {
   /// \param[in] position_dofs dof_i for each node (size m; 0 ≤ dof_i, dof_i + 1 < state_dim)
   /// \param[in] state_dim length N of the state x
   /// \throws InvalidArgument on any inconsistency, naming `obstacle.center`/`obstacle.radius`.
-  BallObstacleTpl(const Vector2s& center, Scalar radius, const Matrix2Xs& reference_positions,
-                  std::vector<int> position_dofs, int state_dim);
+  BallObstacleTpl(const Vector2s& center,
+                  Scalar radius,
+                  const Matrix2Xs& reference_positions,
+                  std::vector<int> position_dofs,
+                  int state_dim);
 
   int numConstraints() const { return static_cast<int>(dofs_.size()); }
   int stateDim() const { return state_dim_; }

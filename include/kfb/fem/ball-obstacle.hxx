@@ -11,9 +11,11 @@
 namespace kfb {
 
 template <typename Scalar>
-BallObstacleTpl<Scalar>::BallObstacleTpl(const Vector2s& center, Scalar radius,
+BallObstacleTpl<Scalar>::BallObstacleTpl(const Vector2s& center,
+                                         Scalar radius,
                                          const Matrix2Xs& reference_positions,
-                                         std::vector<int> position_dofs, int state_dim)
+                                         std::vector<int> position_dofs,
+                                         int state_dim)
     : center_(center),
       radius_(radius),
       reference_(reference_positions),

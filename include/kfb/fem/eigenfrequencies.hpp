@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {
@@ -14,10 +15,10 @@ template <typename Scalar_>
 struct ModalSpectrumTpl {
   using Scalar = Scalar_;
   using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
-  VectorXs omega;         ///< all ω = √max(λ, 0), ascending (rigid modes first)
-  int num_rigid_modes;    ///< modes with λ ≤ rigid_tolerance·λ_max
-  Scalar omega_min;       ///< smallest elastic ω (rigid modes excluded)
-  Scalar omega_max;       ///< largest ω
+  VectorXs omega;       ///< all ω = √max(λ, 0), ascending (rigid modes first)
+  int num_rigid_modes;  ///< modes with λ ≤ rigid_tolerance·λ_max
+  Scalar omega_min;     ///< smallest elastic ω (rigid modes excluded)
+  Scalar omega_max;     ///< largest ω
 
   /// Largest problem the dense solver accepts (n × n with n ≤ kMaxDenseSize): the modal
   /// analysis is a diagnostic, O(n³), and the only dense n × n step of the model.
@@ -28,9 +29,10 @@ struct ModalSpectrumTpl {
   /// \param[in] rigid_tolerance relative threshold on λ for a rigid-body mode (in (0, 1))
   /// \throws InvalidArgument for mismatched sizes or n > kMaxDenseSize;
   ///         NumericalError if M is not positive definite.
-  static ModalSpectrumTpl compute(const Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& stiffness,
-                                  const Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& mass,
-                                  Scalar rigid_tolerance = Scalar(1e-8));
+  static ModalSpectrumTpl compute(
+      const Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& stiffness,
+      const Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& mass,
+      Scalar rigid_tolerance = Scalar(1e-8));
 };
 
 }  // namespace kfb

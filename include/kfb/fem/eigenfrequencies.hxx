@@ -16,7 +16,8 @@ namespace kfb {
 template <typename Scalar>
 ModalSpectrumTpl<Scalar> ModalSpectrumTpl<Scalar>::compute(
     const Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& stiffness,
-    const Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& mass, Scalar rigid_tolerance) {
+    const Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& mass,
+    Scalar rigid_tolerance) {
   const Eigen::Index n = stiffness.rows();
   if (stiffness.cols() != n || mass.rows() != n || mass.cols() != n)
     throw InvalidArgument("ModalSpectrum: K and M must be square of equal size");
@@ -25,13 +26,15 @@ ModalSpectrumTpl<Scalar> ModalSpectrumTpl<Scalar>::compute(
     internal::throwOutOfRange("ModalSpectrum: matrix size", n,
                               "at most " + std::to_string(kMaxDenseSize) + " (dense solver)");
   if (!(rigid_tolerance > Scalar(0) && rigid_tolerance < Scalar(1)))
-    internal::throwOutOfRange("ModalSpectrum: rigid_tolerance", rigid_tolerance, "a number in (0, 1)");
+    internal::throwOutOfRange("ModalSpectrum: rigid_tolerance", rigid_tolerance,
+                              "a number in (0, 1)");
   using Dense = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   const Dense k = Dense(stiffness);
   const Dense m = Dense(mass);
   Eigen::GeneralizedSelfAdjointEigenSolver<Dense> solver(k, m, Eigen::EigenvaluesOnly);
   if (solver.info() != Eigen::Success)
-    throw NumericalError("ModalSpectrum: generalised eigenproblem failed (is M positive definite?)");
+    throw NumericalError(
+        "ModalSpectrum: generalised eigenproblem failed (is M positive definite?)");
   const VectorXs lambda = solver.eigenvalues();  // ascending
   ModalSpectrumTpl spectrum;
   spectrum.omega = lambda.cwiseMax(Scalar(0)).cwiseSqrt();

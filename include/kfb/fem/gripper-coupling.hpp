@@ -7,6 +7,7 @@
 #include <Eigen/SparseCore>
 
 #include "kfb/fem/structured-mesh.hpp"
+#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

@@ -11,6 +11,7 @@
 #include "kfb/fem/gst-parameters.hpp"
 #include "kfb/fem/q1-element.hpp"
 #include "kfb/fem/structured-mesh.hpp"
+#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

@@ -13,8 +13,11 @@ namespace internal {
 
 // Appends the entries of `block`, shifted by (row0, col0) and scaled, to a triplet list.
 template <typename Scalar, typename Sparse>
-void appendBlock(std::vector<Eigen::Triplet<Scalar, int>>& triplets, const Sparse& block,
-                 int row0, int col0, Scalar scale) {
+void appendBlock(std::vector<Eigen::Triplet<Scalar, int>>& triplets,
+                 const Sparse& block,
+                 int row0,
+                 int col0,
+                 Scalar scale) {
   for (int k = 0; k < block.outerSize(); ++k)
     for (typename Sparse::InnerIterator it(block, k); it; ++it)
       triplets.emplace_back(row0 + it.row(), col0 + it.col(), scale * it.value());
@@ -82,9 +85,10 @@ Scalar GstModelTpl<Scalar>::totalMass() const {
 }
 
 template <typename Scalar>
-typename GstModelTpl<Scalar>::VectorXs GstModelTpl<Scalar>::startState(Scalar dx, Scalar dy,
-                                                                      Scalar vx,
-                                                                      Scalar vy) const {
+typename GstModelTpl<Scalar>::VectorXs GstModelTpl<Scalar>::startState(Scalar dx,
+                                                                       Scalar dy,
+                                                                       Scalar vx,
+                                                                       Scalar vy) const {
   requireFinite("start state dx", dx);
   requireFinite("start state dy", dy);
   requireFinite("start state vx", vx);
@@ -101,8 +105,7 @@ typename GstModelTpl<Scalar>::VectorXs GstModelTpl<Scalar>::startState(Scalar dx
 }
 
 template <typename Scalar>
-typename GstModelTpl<Scalar>::Obstacle GstModelTpl<Scalar>::makeObstacle(
-    bool with_clamped) const {
+typename GstModelTpl<Scalar>::Obstacle GstModelTpl<Scalar>::makeObstacle(bool with_clamped) const {
   const auto& free = coupling_.freeNodes();
   const auto& clamped = coupling_.clampedNodes();
   const int count = static_cast<int>(free.size() + (with_clamped ? clamped.size() : 0));

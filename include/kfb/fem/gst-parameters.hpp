@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "kfb/fem/q1-element.hpp"
+#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {
@@ -43,7 +44,7 @@ struct GstParametersTpl {
   struct Obstacle {
     Vector2s center = Vector2s(Scalar(5), Scalar(-1.5));  ///< ball centre c_ob (finite)
     Scalar radius = Scalar(2);                            ///< ball radius r_ob (> 0)
-    Scalar beta = Scalar(10);  ///< penalty β (> 0, β·r_ob² ≤ 300)
+    Scalar beta = Scalar(10);                             ///< penalty β (> 0, β·r_ob² ≤ 300)
   } obstacle;
   Scalar horizon = Scalar(22);  ///< optimal-control horizon T (> 0)
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {
@@ -12,10 +13,10 @@ namespace kfb {
 template <typename Scalar_>
 struct PlaneStressMaterialTpl {
   using Scalar = Scalar_;
-  Scalar young = Scalar(100);   ///< Young's modulus Y (> 0); config key `material.young`
-  Scalar poisson = Scalar(0.3); ///< Poisson ratio ν ∈ (−1, 0.5); config key `material.poisson`
-  Scalar density = Scalar(1);   ///< mass density ρ (> 0); config key `material.density`
-  Scalar thickness = Scalar(1); ///< out-of-plane thickness t (> 0); config key `mesh.thickness`
+  Scalar young = Scalar(100);    ///< Young's modulus Y (> 0); config key `material.young`
+  Scalar poisson = Scalar(0.3);  ///< Poisson ratio ν ∈ (−1, 0.5); config key `material.poisson`
+  Scalar density = Scalar(1);    ///< mass density ρ (> 0); config key `material.density`
+  Scalar thickness = Scalar(1);  ///< out-of-plane thickness t (> 0); config key `mesh.thickness`
 
   /// \throws InvalidArgument naming the offending config key.
   void validate() const;
@@ -56,7 +57,9 @@ class Q1ElementTpl {
   static Vector4s shapeFunctions(Scalar xi, Scalar eta);
 
   /// \brief Strain-displacement matrix B (3 × 8) at reference point (ξ, η); optionally det J.
-  static StrainDisplacement strainDisplacement(const Corners& corners, Scalar xi, Scalar eta,
+  static StrainDisplacement strainDisplacement(const Corners& corners,
+                                               Scalar xi,
+                                               Scalar eta,
                                                Scalar* det_jacobian = nullptr);
 
   const Material& material() const { return material_; }

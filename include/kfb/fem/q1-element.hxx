@@ -71,9 +71,10 @@ typename Q1ElementTpl<Scalar>::StrainDisplacement Q1ElementTpl<Scalar>::strainDi
   const Eigen::Matrix<Scalar, 2, 2> jacobian = corners * d_ref;  // ∂(x, y)/∂(ξ, η)
   const Scalar det = jacobian.determinant();
   if (!(det > Scalar(0)))
-    throw NumericalError("Q1 element is degenerate or inverted: det J = " +
-                         internal::formatValue(det) + " (expected > 0; corners must be "
-                         "counter-clockwise)");
+    throw NumericalError(
+        "Q1 element is degenerate or inverted: det J = " + internal::formatValue(det) +
+        " (expected > 0; corners must be "
+        "counter-clockwise)");
   if (det_jacobian) *det_jacobian = det;
   const Eigen::Matrix<Scalar, 4, 2> d_phys = d_ref * jacobian.inverse();  // ∇_x N = J⁻ᵀ ∇_ξ N
   StrainDisplacement b = StrainDisplacement::Zero();
@@ -112,8 +113,8 @@ typename Q1ElementTpl<Scalar>::Matrix8s Q1ElementTpl<Scalar>::mass(const Corners
       Scalar det = 0;
       strainDisplacement(corners, xi, eta, &det);  // for det J and the orientation check
       const Vector4s n = shapeFunctions(xi, eta);
-      const Eigen::Matrix<Scalar, 4, 4> nn = (material_.density * material_.thickness * det) *
-                                             n * n.transpose();
+      const Eigen::Matrix<Scalar, 4, 4> nn =
+          (material_.density * material_.thickness * det) * n * n.transpose();
       for (int a = 0; a < 4; ++a)
         for (int b = 0; b < 4; ++b) {
           m(2 * a, 2 * b) += nn(a, b);

@@ -18,14 +18,12 @@ StructuredMeshTpl<Scalar>::StructuredMeshTpl(Scalar lx, Scalar ly, int nx, int n
   if (ny < 1) internal::throwOutOfRange("mesh.ny", ny, "an integer >= 1");
   // Checked in 64 bit: (nx+1)(ny+1) could overflow int before the comparison.
   if (static_cast<long long>(nx + 1LL) * (ny + 1LL) > kMaxNodes)
-    throw InvalidArgument("mesh.nx × mesh.ny = " + std::to_string(nx) + " × " +
-                          std::to_string(ny) + " is too fine: expected at most " +
-                          std::to_string(kMaxNodes) + " nodes");
+    throw InvalidArgument("mesh.nx × mesh.ny = " + std::to_string(nx) + " × " + std::to_string(ny) +
+                          " is too fine: expected at most " + std::to_string(kMaxNodes) + " nodes");
 }
 
 template <typename Scalar>
-typename StructuredMeshTpl<Scalar>::Vector2s StructuredMeshTpl<Scalar>::nodePosition(
-    int id) const {
+typename StructuredMeshTpl<Scalar>::Vector2s StructuredMeshTpl<Scalar>::nodePosition(int id) const {
   const int i = id % (nx_ + 1);
   const int j = id / (nx_ + 1);
   return Vector2s(Scalar(i) * lx_ / Scalar(nx_), Scalar(j) * ly_ / Scalar(ny_));
@@ -46,8 +44,7 @@ std::array<int, 4> StructuredMeshTpl<Scalar>::elementNodes(int e) const {
 }
 
 template <typename Scalar>
-typename StructuredMeshTpl<Scalar>::Corners StructuredMeshTpl<Scalar>::elementCorners(
-    int e) const {
+typename StructuredMeshTpl<Scalar>::Corners StructuredMeshTpl<Scalar>::elementCorners(int e) const {
   Corners corners;
   const auto nodes = elementNodes(e);
   for (int a = 0; a < 4; ++a) corners.col(a) = nodePosition(nodes[a]);

@@ -6,6 +6,7 @@
 #include <Eigen/SparseCore>
 
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
 #include "kfb/ocp/riccati.hpp"
 
@@ -29,8 +30,11 @@ class LqrTpl {
   /// \param[in] e E (N × N, nonsingular)  \param[in] a A (N × N)  \param[in] d D (N × m)
   /// \param[in] q Q (N × N, symmetric PSD)  \param[in] r R (m × m, SPD)
   /// \throws InvalidArgument for bad input, NumericalError for singular E or a failed CARE.
-  LqrTpl(const SparseMatrixXs& e, const SparseMatrixXs& a, const SparseMatrixXs& d,
-         const SparseMatrixXs& q, const MatrixXs& r);
+  LqrTpl(const SparseMatrixXs& e,
+         const SparseMatrixXs& a,
+         const SparseMatrixXs& d,
+         const SparseMatrixXs& q,
+         const MatrixXs& r);
   /// \brief The LQR of the GST model (its E, A, D, Q, R).
   explicit LqrTpl(const GstModelTpl<Scalar>& model);
 

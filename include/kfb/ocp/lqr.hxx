@@ -13,12 +13,15 @@
 namespace kfb {
 
 template <typename Scalar>
-LqrTpl<Scalar>::LqrTpl(const SparseMatrixXs& e, const SparseMatrixXs& a, const SparseMatrixXs& d,
-                       const SparseMatrixXs& q, const MatrixXs& r) {
+LqrTpl<Scalar>::LqrTpl(const SparseMatrixXs& e,
+                       const SparseMatrixXs& a,
+                       const SparseMatrixXs& d,
+                       const SparseMatrixXs& q,
+                       const MatrixXs& r) {
   const Eigen::Index n = e.rows();
   if (n < 1 || e.cols() != n || a.rows() != n || a.cols() != n || d.rows() != n)
-    throw InvalidArgument("LQR: E and A must be N × N and D must have N rows (N = " +
-                          std::to_string(n) + ")");
+    throw InvalidArgument(
+        "LQR: E and A must be N × N and D must have N rows (N = " + std::to_string(n) + ")");
   Eigen::SparseLU<SparseMatrixXs, Eigen::COLAMDOrdering<int>> lu;
   lu.compute(e);
   if (lu.info() != Eigen::Success)

@@ -16,7 +16,7 @@ namespace kfb {
 
 template <typename Scalar>
 typename LyapunovSolverTpl<Scalar>::MatrixXs LyapunovSolverTpl<Scalar>::solve(const MatrixXs& f,
-                                                                             const MatrixXs& w) {
+                                                                              const MatrixXs& w) {
   const Eigen::Index n = f.rows();
   if (f.cols() != n || w.rows() != n || w.cols() != n)
     throw InvalidArgument("Lyapunov: F and W must be square of equal size");

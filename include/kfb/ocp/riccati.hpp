@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 
+#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {
@@ -14,11 +15,11 @@ template <typename Scalar_>
 struct CareSolutionTpl {
   using Scalar = Scalar_;
   using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  MatrixXs P;                  ///< symmetric stabilising solution (n × n)
-  Scalar relative_residual;    ///< ‖𝓡(P)‖_F / (‖Q‖_F + 2‖AᵀP‖_F + ‖P G P‖_F), G = B R⁻¹ Bᵀ
-  Scalar spectral_abscissa;    ///< max Re λ(A − G P) (< 0: closed loop Hurwitz)
-  int sign_iterations = 0;     ///< matrix-sign iterations
-  int newton_iterations = 0;   ///< Newton (defect-correction) refinement steps
+  MatrixXs P;  ///< symmetric stabilising solution (n × n)
+  Scalar relative_residual;  ///< ‖𝓡(P)‖_F / (‖Q‖_F + 2‖AᵀP‖_F + ‖P G P‖_F), G = B R⁻¹ Bᵀ
+  Scalar spectral_abscissa;   ///< max Re λ(A − G P) (< 0: closed loop Hurwitz)
+  int sign_iterations = 0;    ///< matrix-sign iterations
+  int newton_iterations = 0;  ///< Newton (defect-correction) refinement steps
 };
 
 /// \brief Dense CARE solver: matrix-sign iteration on the Hamiltonian, refined by Newton.
@@ -47,18 +48,27 @@ class CareSolverTpl {
   /// \param[in] r R (m × m, symmetric positive definite)
   /// \throws InvalidArgument for bad sizes, non-finite or non-symmetric/definite Q, R;
   ///         NumericalError if no stabilising solution was found (with diagnostics).
-  static Solution solve(const MatrixXs& a, const MatrixXs& b, const MatrixXs& q,
-                        const MatrixXs& r, const Options& options);
-  static Solution solve(const MatrixXs& a, const MatrixXs& b, const MatrixXs& q,
+  static Solution solve(const MatrixXs& a,
+                        const MatrixXs& b,
+                        const MatrixXs& q,
+                        const MatrixXs& r,
+                        const Options& options);
+  static Solution solve(const MatrixXs& a,
+                        const MatrixXs& b,
+                        const MatrixXs& q,
                         const MatrixXs& r) {
     return solve(a, b, q, r, Options());
   }
 
   /// \brief 𝓡(P) for G = B R⁻¹ Bᵀ given directly.
-  static MatrixXs residual(const MatrixXs& a, const MatrixXs& g, const MatrixXs& q,
+  static MatrixXs residual(const MatrixXs& a,
+                           const MatrixXs& g,
+                           const MatrixXs& q,
                            const MatrixXs& p);
   /// \brief The relative residual defined in CareSolutionTpl.
-  static Scalar relativeResidual(const MatrixXs& a, const MatrixXs& g, const MatrixXs& q,
+  static Scalar relativeResidual(const MatrixXs& a,
+                                 const MatrixXs& g,
+                                 const MatrixXs& q,
                                  const MatrixXs& p);
 };
 

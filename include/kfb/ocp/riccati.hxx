@@ -39,16 +39,18 @@ typename Matrix::Scalar spectralAbscissa(const Matrix& m) {
 
 template <typename Scalar>
 typename CareSolverTpl<Scalar>::MatrixXs CareSolverTpl<Scalar>::residual(const MatrixXs& a,
-                                                                        const MatrixXs& g,
-                                                                        const MatrixXs& q,
-                                                                        const MatrixXs& p) {
+                                                                         const MatrixXs& g,
+                                                                         const MatrixXs& q,
+                                                                         const MatrixXs& p) {
   const MatrixXs atp = a.transpose() * p;
   return atp + atp.transpose() - p * g * p + q;
 }
 
 template <typename Scalar>
-Scalar CareSolverTpl<Scalar>::relativeResidual(const MatrixXs& a, const MatrixXs& g,
-                                               const MatrixXs& q, const MatrixXs& p) {
+Scalar CareSolverTpl<Scalar>::relativeResidual(const MatrixXs& a,
+                                               const MatrixXs& g,
+                                               const MatrixXs& q,
+                                               const MatrixXs& p) {
   const MatrixXs atp = a.transpose() * p;
   const MatrixXs pgp = p * g * p;
   const Scalar scale = q.norm() + Scalar(2) * atp.norm() + pgp.norm();
@@ -58,10 +60,10 @@ Scalar CareSolverTpl<Scalar>::relativeResidual(const MatrixXs& a, const MatrixXs
 
 template <typename Scalar>
 typename CareSolverTpl<Scalar>::Solution CareSolverTpl<Scalar>::solve(const MatrixXs& a,
-                                                                     const MatrixXs& b,
-                                                                     const MatrixXs& q,
-                                                                     const MatrixXs& r,
-                                                                     const Options& options) {
+                                                                      const MatrixXs& b,
+                                                                      const MatrixXs& q,
+                                                                      const MatrixXs& r,
+                                                                      const Options& options) {
   using std::abs;
   using std::exp;
   using std::log;
@@ -155,12 +157,12 @@ typename CareSolverTpl<Scalar>::Solution CareSolverTpl<Scalar>::solve(const Matr
   sol.relative_residual = best;
   sol.spectral_abscissa = internal::spectralAbscissa(MatrixXs(a - g * p));
   if (!(sol.spectral_abscissa < Scalar(0)))
-    throw NumericalError(
-        "CARE: solution is not stabilising: max Re λ(A − GP) = " +
-        internal::formatValue(sol.spectral_abscissa) + " after " +
-        std::to_string(sol.sign_iterations) + " sign iterations (" +
-        (converged ? "converged" : "not converged") + "), relative residual " +
-        internal::formatValue(best) + ". Is (A, B) stabilisable and (A, Q) detectable?");
+    throw NumericalError("CARE: solution is not stabilising: max Re λ(A − GP) = " +
+                         internal::formatValue(sol.spectral_abscissa) + " after " +
+                         std::to_string(sol.sign_iterations) + " sign iterations (" +
+                         (converged ? "converged" : "not converged") + "), relative residual " +
+                         internal::formatValue(best) +
+                         ". Is (A, B) stabilisable and (A, Q) detectable?");
   return sol;
 }
 

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "config.hpp"
+
+#include <gtest/gtest.h>
+
+#include "kfb/errors.hpp"
+
+namespace {
+
+using kfb::cli::parseConfig;
+
+std::string errorOf(const std::string& text) {
+  try {
+    parseConfig(text, "<test>");
+  } catch (const kfb::InvalidArgument& e) {
+    return e.what();
+  }
+  return "no exception";
+}
+
+TEST(CliConfig, EmptyObjectGivesTheSpecDefaults) {
+  const auto c = parseConfig("{}", "<test>").gst;
+  const kfb::GstParameters d;
+  EXPECT_EQ(c.mesh.nx, 3);
+  EXPECT_EQ(c.mesh.ny, 2);
+  EXPECT_EQ(c.material.young, 100);
+  EXPECT_EQ(c.obstacle.center(0), 5);
+  EXPECT_EQ(c.obstacle.center(1), -1.5);
+  EXPECT_EQ(c.obstacle.beta, d.obstacle.beta);
+  EXPECT_EQ(c.horizon, 22);
+}
+
+TEST(CliConfig, DefaultJsonRoundTrips) {
+  // What `kfb config` prints parses back to the same values, key for key.
+  const auto printed = kfb::cli::toJson(kfb::cli::Config{});
+  const auto reparsed = kfb::cli::toJson(parseConfig(printed.dump(), "<test>"));
+  EXPECT_EQ(printed, reparsed);
+  EXPECT_EQ(printed["obstacle"]["radius"], 2.0);
+  EXPECT_EQ(printed["cost"]["r_u"], 0.1);
+}
+
+TEST(CliConfig, ValuesAreRead) {
+  const auto c = parseConfig(
+                     R"({"mesh": {"nx": 6, "ny": 4.0, "Lx": 2.5}, "obstacle": {"center": [1, 2]},
+          "damping": {"alpha": 0}, "horizon": 30})",
+                     "<test>")
+                     .gst;
+  EXPECT_EQ(c.mesh.nx, 6);
+  EXPECT_EQ(c.mesh.ny, 4);
+  EXPECT_EQ(c.mesh.Lx, 2.5);
+  EXPECT_EQ(c.obstacle.center(1), 2);
+  EXPECT_EQ(c.damping.alpha, 0);
+  EXPECT_EQ(c.horizon, 30);
+}
+
+TEST(CliConfig, ErrorsNameTheKey) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"{", "not valid JSON"},
+      {"[1, 2]", "must be an object"},
+      {R"({"mesh": {"nz": 3}})", "unknown config key 'mesh.nz'"},
+      {R"({"meshes": {}})", "unknown config key 'meshes'"},
+      {R"({"mesh": 3})", "'mesh' must be an object"},
+      {R"({"mesh": {"nx": 3.5}})", "'mesh.nx' must be an integer"},
+      {R"({"mesh": {"nx": "3"}})", "'mesh.nx' must be an integer, got a string"},
+      {R"({"mesh": {"nx": 1e12}})", "'mesh.nx'"},
+      {R"({"mesh": {"nx": 0}})", "mesh.nx = 0 is out of range"},
+      {R"({"material": {"young": -1}})", "material.young = -1 is out of range"},
+      {R"({"material": {"young": true}})", "'material.young' must be a number, got a boolean"},
+      {R"({"material": {"poisson": 0.5}})",
+       "material.poisson = 0.5 is out of range: expected a number in (-1, 0.5)"},
+      {R"({"material": {"poisson": -1}})", "material.poisson"},
+      {R"({"obstacle": {"center": [1, 2, 3]}})", "'obstacle.center' must be an array of 2 numbers"},
+      {R"({"obstacle": {"center": [1, null]}})", "'obstacle.center[1]' must be a number"},
+      {R"({"horizon": null})", "'horizon' must be a number, got null"},
+      {R"({"horizon": -22})", "horizon = -22 is out of range"},
+  };
+  for (const auto& [text, expected] : cases)
+    EXPECT_NE(errorOf(text).find(expected), std::string::npos)
+        << "config " << text << " gave: " << errorOf(text);
+}
+
+TEST(CliConfig, MissingFileIsAFileError) {
+  EXPECT_THROW(kfb::cli::loadConfig("no/such/config.json"), kfb::FileError);
+}
+
+}  // namespace
