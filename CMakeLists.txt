@@ -53,7 +53,12 @@ add_library(kfb
   src/fem/ball-obstacle.cpp
   src/fem/exponential-penalty.cpp
   src/fem/eigenfrequencies.cpp
+  src/bvp/almost-block-diagonal.cpp
+  src/bvp/boundary-conditions.cpp
+  src/bvp/bvp-solution.cpp
   src/ocp/lyapunov.cpp
+  src/ocp/penalized-pmp.cpp
+  src/ocp/open-loop-solver.cpp
   src/ocp/riccati.cpp
   src/ocp/lqr.cpp
   src/linalg/klu-solver.cpp

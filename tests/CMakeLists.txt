@@ -25,7 +25,9 @@ kfb_add_unit_tests(fem
 kfb_add_unit_tests(ocp
   unit/ocp/lyapunov_test.cpp
   unit/ocp/riccati_test.cpp
-  unit/ocp/lqr_test.cpp)
+  unit/ocp/lqr_test.cpp
+  unit/ocp/penalized-pmp_test.cpp
+  unit/ocp/open-loop-solver_test.cpp)
 kfb_add_unit_tests(linalg unit/linalg/klu-solver_test.cpp)
 
 # Header-only use of the templates (no explicit instantiation, another scalar type).
@@ -56,3 +58,5 @@ if(KFB_CLANG_FORMAT)
            COMMAND ${KFB_CLANG_FORMAT} --dry-run -Werror ${_kfb_format_sources})
   set_tests_properties(format.clang-format PROPERTIES LABELS format)
 endif()
+
+kfb_add_unit_tests(bvp unit/bvp/collocation-solver_test.cpp)

@@ -12,7 +12,9 @@
 #include "kfb/fem/eigenfrequencies.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/ocp/lqr.hpp"
+#include "kfb/ocp/open-loop-solver.hpp"
 #include "start-state.hpp"
+#include "trajectory-csv.hpp"
 
 namespace kfb::cli {
 namespace {
@@ -99,6 +101,33 @@ json runLqr(const Options& options) {
           {"sign_iterations", sol.sign_iterations},
           {"newton_iterations", sol.newton_iterations},
           {"seconds", secondsSince(start)}};
+}
+
+json runOpenLoop(const Options& options) {
+  const Config config = configFrom(options);
+  const GstModelTpl<double> model(config.gst);
+  const Eigen::VectorXd x0 = parseStartState(options.x0, model);
+  OpenLoopOptionsTpl<double> settings;
+  settings.rel_tol = options.tol;
+  settings.with_obstacle = !options.no_obstacle;
+  const OpenLoopSolverTpl<double> solver(model, settings);
+  const auto result = solver.solve(x0);
+  if (!options.out_csv.empty())
+    writeTrajectoryCsv(options.out_csv, result.t, result.x, result.p, result.u);
+  json out = {{"converged", result.converged()},
+              {"status", toString(result.status)},
+              {"cost", result.cost},
+              {"max_penetration", result.max_penetration},
+              {"mesh_nodes", result.bvp.numNodes()},
+              {"max_error_estimate", result.bvp.max_error_estimate},
+              {"newton_iterations", result.newton_iterations},
+              {"factorizations", result.factorizations},
+              {"continuation_betas", result.betas},
+              {"rejected_steps", result.rejected_steps},
+              {"tol", options.tol},
+              {"seconds", result.seconds}};
+  if (!result.converged()) out["message"] = result.message;
+  return out;
 }
 
 }  // namespace kfb::cli

@@ -10,14 +10,18 @@
 namespace kfb::cli {
 
 struct Options {
-  std::string config_path;  ///< empty: the default config
-  std::string export_dir;   ///< empty: no export
-  std::string x0;           ///< "dx,dy,vx,vy" or N comma-separated numbers
+  std::string config_path;   ///< empty: the default config
+  std::string export_dir;    ///< empty: no export
+  std::string x0;            ///< "dx,dy,vx,vy" or N comma-separated numbers
+  bool no_obstacle = false;  ///< open-loop: the LQ problem without penalty
+  double tol = 1e-6;         ///< open-loop: collocation relative tolerance
+  std::string out_csv;       ///< open-loop: trajectory CSV (empty: none)
 };
 
 nlohmann::json runConfig();
 nlohmann::json runModel(const Options& options);
 nlohmann::json runLqr(const Options& options);
+nlohmann::json runOpenLoop(const Options& options);
 
 }  // namespace kfb::cli
 

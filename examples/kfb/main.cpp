@@ -5,6 +5,7 @@
 //   kfb config                          the full default config
 //   kfb model [--config F] [--export DIR]
 //   kfb lqr   [--config F] --x0 dx,dy,vx,vy
+//   kfb open-loop [--config F] --x0 dx,dy,vx,vy [--no-obstacle] [--tol 1e-6] [--out traj.csv]
 //
 // Exit codes: 0 success, 2 bad input (one-line message on stderr), 3 numerical failure.
 #include <iostream>
@@ -37,12 +38,22 @@ int main(int argc, char** argv) {
   CLI::App* lqr_cmd = app.add_subcommand("lqr", "LQR value x0ᵀPx0 of the obstacle-free problem");
   add_config(lqr_cmd);
   lqr_cmd->add_option("--x0", options.x0, "Start state dx,dy,vx,vy (or all N entries)")->required();
+  CLI::App* ol_cmd = app.add_subcommand("open-loop", "Optimal open-loop trajectory (PMP BVP)");
+  add_config(ol_cmd);
+  ol_cmd->add_option("--x0", options.x0, "Start state dx,dy,vx,vy (or all N entries)")->required();
+  ol_cmd->add_flag("--no-obstacle", options.no_obstacle, "Solve the LQ problem without penalty");
+  ol_cmd
+      ->add_option("--tol", options.tol,
+                   "Collocation relative tolerance (docs/math/bvp-collocation.md)")
+      ->check(CLI::Range(1e-12, 0.1));
+  ol_cmd->add_option("--out", options.out_csv, "Write t, x, p, u on the 0.01 grid as CSV");
 
   // CLI11 reports an unknown command only as a missing subcommand; name it instead.
   if (argc > 1 && argv[1][0] != '-') {
     const std::string command = argv[1];
-    if (command != "config" && command != "model" && command != "lqr") {
-      std::cerr << "kfb: unknown command '" << command << "' (expected config, model or lqr)\n";
+    if (command != "config" && command != "model" && command != "lqr" && command != "open-loop") {
+      std::cerr << "kfb: unknown command '" << command
+                << "' (expected config, model, lqr or open-loop)\n";
       return 2;
     }
   }
@@ -62,6 +73,7 @@ int main(int argc, char** argv) {
     if (config_cmd->parsed()) out = kfb::cli::runConfig();
     if (model_cmd->parsed()) out = kfb::cli::runModel(options);
     if (lqr_cmd->parsed()) out = kfb::cli::runLqr(options);
+    if (ol_cmd->parsed()) out = kfb::cli::runOpenLoop(options);
     std::cout << out.dump(2) << "\n";
     return 0;
   } catch (const kfb::InvalidArgument& e) {

@@ -35,6 +35,24 @@ template <typename Scalar>
 class CareSolverTpl;
 template <typename Scalar>
 class LqrTpl;
+template <typename Scalar>
+struct SeparatedBoundaryConditionsTpl;
+template <typename Scalar>
+struct BvpSolutionTpl;
+template <typename Scalar>
+struct CollocationOptionsTpl;
+template <typename Scalar>
+class PenalizedPmpProblemTpl;
+template <typename Scalar>
+struct OpenLoopOptionsTpl;
+template <typename Scalar>
+struct OpenLoopResultTpl;
+template <typename Scalar>
+class OpenLoopSolverTpl;
+template <typename Scalar>
+class SparseLuAbstractTpl;
+template <typename Scalar>
+class EigenSparseLuTpl;
 class KluSolver;
 
 using StructuredMesh = StructuredMeshTpl<double>;
@@ -51,6 +69,13 @@ using LyapunovSolver = LyapunovSolverTpl<double>;
 using CareSolution = CareSolutionTpl<double>;
 using CareSolver = CareSolverTpl<double>;
 using Lqr = LqrTpl<double>;
+using SeparatedBoundaryConditions = SeparatedBoundaryConditionsTpl<double>;
+using BvpSolution = BvpSolutionTpl<double>;
+using CollocationOptions = CollocationOptionsTpl<double>;
+using PenalizedPmpProblem = PenalizedPmpProblemTpl<double>;
+using OpenLoopOptions = OpenLoopOptionsTpl<double>;
+using OpenLoopResult = OpenLoopResultTpl<double>;
+using OpenLoopSolver = OpenLoopSolverTpl<double>;
 
 }  // namespace kfb
 

@@ -44,8 +44,13 @@ class ExponentialPenaltyTpl {
   SparseMatrixXs hessian(const Eigen::Ref<const VectorXs>& x) const;
   /// \brief Contribution of constraint i alone to ∇²Π, on dofs (dof_i, dof_i + 1).
   Matrix2s hessianBlock(const Eigen::Ref<const VectorXs>& x, int i) const;
+  /// \brief Contribution of constraint i alone to ∇Π, on dofs (dof_i, dof_i + 1).
+  typename Obstacle::Vector2s gradientBlock(const Eigen::Ref<const VectorXs>& x, int i) const;
 
  private:
+  /// √β e^{βC_i(x)}: the factor shared by term i's gradient and Hessian.
+  Scalar termWeight(const typename Obstacle::Vector2s& offset) const;
+
   Obstacle obstacle_;
   Scalar beta_;
 };

@@ -31,31 +31,36 @@ Scalar ExponentialPenaltyTpl<Scalar>::value(const Eigen::Ref<const VectorXs>& x)
 }
 
 template <typename Scalar>
-void ExponentialPenaltyTpl<Scalar>::gradient(const Eigen::Ref<const VectorXs>& x,
-                                             Eigen::Ref<VectorXs> g) const {
+Scalar ExponentialPenaltyTpl<Scalar>::termWeight(const typename Obstacle::Vector2s& offset) const {
   using std::exp;
   using std::sqrt;
+  const Scalar r2 = obstacle_.radius() * obstacle_.radius();
+  return sqrt(beta_) * exp(beta_ * (r2 - offset.squaredNorm()));
+}
+
+template <typename Scalar>
+typename ExponentialPenaltyTpl<Scalar>::Obstacle::Vector2s
+ExponentialPenaltyTpl<Scalar>::gradientBlock(const Eigen::Ref<const VectorXs>& x, int i) const {
+  const auto w = obstacle_.offset(x, i);
+  return termWeight(w) * Scalar(2) * w;  // √β e^{βC} ∇C, ∇C = 2w
+}
+
+template <typename Scalar>
+void ExponentialPenaltyTpl<Scalar>::gradient(const Eigen::Ref<const VectorXs>& x,
+                                             Eigen::Ref<VectorXs> g) const {
   requireSize("ExponentialPenalty: state x", x, obstacle_.stateDim());
   requireSize("ExponentialPenalty: output g", g, obstacle_.stateDim());
   g.setZero();
-  const Scalar r2 = obstacle_.radius() * obstacle_.radius();
-  for (int i = 0; i < obstacle_.numConstraints(); ++i) {
-    const auto w = obstacle_.offset(x, i);
-    const Scalar weight = sqrt(beta_) * exp(beta_ * (r2 - w.squaredNorm()));
-    g.template segment<2>(obstacle_.positionDof(i)) += weight * Scalar(2) * w;
-  }
+  for (int i = 0; i < obstacle_.numConstraints(); ++i)
+    g.template segment<2>(obstacle_.positionDof(i)) += gradientBlock(x, i);
 }
 
 template <typename Scalar>
 typename ExponentialPenaltyTpl<Scalar>::Matrix2s ExponentialPenaltyTpl<Scalar>::hessianBlock(
     const Eigen::Ref<const VectorXs>& x, int i) const {
-  using std::exp;
-  using std::sqrt;
   const auto w = obstacle_.offset(x, i);
-  const Scalar r2 = obstacle_.radius() * obstacle_.radius();
-  const Scalar weight = sqrt(beta_) * exp(beta_ * (r2 - w.squaredNorm()));
   const typename Obstacle::Vector2s grad_c = Scalar(2) * w;
-  return weight * (beta_ * grad_c * grad_c.transpose() + Obstacle::constraintHessian());
+  return termWeight(w) * (beta_ * grad_c * grad_c.transpose() + Obstacle::constraintHessian());
 }
 
 template <typename Scalar>

@@ -1,0 +1,66 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_BVP_BVP_SOLUTION_HPP_
+#define KFB_BVP_BVP_SOLUTION_HPP_
+
+#include <string>
+
+#include <Eigen/Core>
+
+#include "kfb/fwd.hpp"
+#include "kfb/macros.hpp"
+
+namespace kfb {
+
+/// \brief Outcome of a BVP solve.
+enum class BvpStatus {
+  kConverged,     ///< Newton converged and the error estimate meets the tolerance
+  kMaxNodes,      ///< the tolerance needs more mesh nodes than allowed
+  kSingular,      ///< the Newton matrix is singular (ill-posed BVP or bad guess)
+  kNotConverged,  ///< Newton did not converge on the current mesh (take a smaller continuation
+                  ///< step)
+};
+
+/// \brief Human-readable name: "converged", "max_nodes", "singular", "not_converged".
+const char* toString(BvpStatus status);
+
+/// \brief Solution of a BVP on a mesh, with its diagnostics and a C¹ piecewise-cubic interpolant
+/// (the Lobatto IIIA collocation polynomial: Hermite cubic through y_i, y_{i+1} with slopes
+/// z'(t_i), z'(t_{i+1})).
+template <typename Scalar_>
+struct BvpSolutionTpl {
+  using Scalar = Scalar_;
+  using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+
+  BvpStatus status = BvpStatus::kNotConverged;
+  std::string message;      ///< diagnostics of a failure
+  VectorXs t;               ///< mesh t_0 = 0 < … < t_M = T (size M+1)
+  MatrixXs y;               ///< z(t_i), column i (n × (M+1))
+  MatrixXs dy;              ///< z'(t_i) = 𝓜⁻¹G(t_i, z(t_i)) (n × (M+1))
+  VectorXs error_estimate;  ///< per interval (size M), in units of the relative tolerance
+  Scalar max_error_estimate = 0;
+  int newton_iterations = 0;  ///< over all meshes
+  int factorizations = 0;     ///< numeric LU factorisations of the Newton matrix
+  int mesh_iterations = 0;    ///< meshes tried
+
+  bool converged() const { return status == BvpStatus::kConverged; }
+  int numNodes() const { return static_cast<int>(t.size()); }
+  int dim() const { return static_cast<int>(y.rows()); }
+
+  /// \brief z(τ) from the interpolant; τ is clamped into [t_0, t_M]. \return (size n)
+  VectorXs evaluate(Scalar tau) const;
+  /// \brief z at many times (each column one time). \param[in] times (size k) \return n × k
+  MatrixXs evaluate(const VectorXs& times) const;
+  /// \brief z'(τ) from the interpolant.
+  VectorXs evaluateDerivative(Scalar tau) const;
+
+ private:
+  Eigen::Index intervalOf(Scalar tau) const;
+};
+
+}  // namespace kfb
+
+#include "kfb/bvp/bvp-solution.hxx"
+KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::BvpSolutionTpl)
+
+#endif  // KFB_BVP_BVP_SOLUTION_HPP_

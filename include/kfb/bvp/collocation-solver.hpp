@@ -1,0 +1,120 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_BVP_COLLOCATION_SOLVER_HPP_
+#define KFB_BVP_COLLOCATION_SOLVER_HPP_
+
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "kfb/bvp/almost-block-diagonal.hpp"
+#include "kfb/bvp/boundary-conditions.hpp"
+#include "kfb/bvp/bvp-solution.hpp"
+#include "kfb/fwd.hpp"
+
+namespace kfb {
+
+/// \brief Options of the collocation BVP solver (docs/math/bvp-collocation.md).
+template <typename Scalar_>
+struct CollocationOptionsTpl {
+  using Scalar = Scalar_;
+  /// Relative tolerance: the solve is accepted when on every interval the estimated error
+  /// h_i·max_τ |r_k(τ)| / w_k ≤ rel_tol for every component k, r = S' − 𝓜⁻¹G(S) the residual of
+  /// the collocation polynomial at the two interior Lobatto points and w_k = max_i |z_k(t_i)| +
+  /// abs_floor the component's magnitude over the trajectory.
+  Scalar rel_tol = Scalar(1e-6);
+  Scalar abs_floor = Scalar(1e-6);  ///< floor of the component scale w_k (> 0)
+  int max_nodes = 5000;             ///< mesh node cap; exceeding it returns kMaxNodes
+  int max_mesh_iterations = 40;
+  int max_newton_iterations = 25;  ///< per mesh
+  bool adapt_mesh = true;          ///< false: solve on the given mesh only (order studies)
+  bool remove_nodes = true;        ///< merge over-resolved interval pairs
+  /// Newton stops when the scaled correction max_k |Δ_k| / w_k ≤ newton_tol_factor·rel_tol.
+  Scalar newton_tol_factor = Scalar(1e-2);
+  Scalar min_damping = Scalar(1e-4);  ///< smallest Newton damping factor λ before giving up
+  /// Called after each mesh iteration with (nodes, max error estimate); for progress lines.
+  std::function<void(int, Scalar)> progress;
+
+  /// \throws InvalidArgument naming the option.
+  void validate() const;
+};
+
+/// \brief Global collocation solver for two-point BVPs with a constant mass matrix,
+/// \f[ \mathcal M z'(t) = G(t, z), \quad t \in [0, T], \qquad B_a z(0) = g_a,\; B_b z(T) = g_b, \f]
+/// by the 3-stage Lobatto IIIA formula (Hermite–Simpson, order 4 at the mesh points).
+///
+/// f = 𝓜⁻¹G and its Jacobian 𝓜⁻¹∂G/∂z are applied through a sparse LU of 𝓜 (never an inverse).
+/// The midpoint stage is condensed as in bvp4c: per interval [t_i, t_{i+1}], h = t_{i+1} − t_i,
+///
+///     y_{i+½} = (y_i + y_{i+1})/2 − (h/8)(f_{i+1} − f_i)
+///     Φ_i = y_{i+1} − y_i − (h/6)(f_i + 4 f_{i+½} + f_{i+1}) = 0,
+///
+/// so the Newton matrix is almost block diagonal with dense n × n blocks, solved by the
+/// structured block-QR elimination of AlmostBlockDiagonalSolverTpl. Newton with an
+/// affine-invariant damped step (natural monotonicity test on the simplified correction) and
+/// Jacobian reuse while it contracts fast. Mesh control: error estimate per interval, 1–3 nodes
+/// inserted where it is too large, over-resolved pairs merged, a node cap. A Newton failure is
+/// returned as kNotConverged — it is the caller's continuation that must take a smaller step,
+/// never blind refinement.
+///
+/// \tparam Problem provides `Scalar`, `int dim() const`, `const SparseMatrix& massMatrix() const`
+/// (constant, nonsingular, n × n), `void rhs(Scalar t, const Eigen::Ref<const VectorXs>& z,
+/// Eigen::Ref<VectorXs> g) const` and `void jacobian(Scalar t, const Eigen::Ref<const VectorXs>& z,
+/// SparseMatrix& j) const` (∂G/∂z; its sparsity pattern must not depend on t or z), with
+/// `SparseMatrix = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>`.
+template <typename Problem>
+class CollocationSolver {
+ public:
+  using Scalar = typename Problem::Scalar;
+  using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using SparseMatrixXs = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
+  using Options = CollocationOptionsTpl<Scalar>;
+  using Solution = BvpSolutionTpl<Scalar>;
+  using Conditions = SeparatedBoundaryConditionsTpl<Scalar>;
+
+  /// \param[in] problem the ODE (kept by reference: it must outlive the solver)
+  /// \param[in] conditions separated boundary conditions
+  /// \param[in] options tolerances and limits
+  CollocationSolver(const Problem& problem, Conditions conditions, Options options = Options());
+
+  /// \brief Solves from an initial mesh and guess.
+  /// \param[in] mesh t_0 = 0 < … < t_M = T (size M+1 ≥ 2), strictly increasing
+  /// \param[in] guess z at the mesh nodes (n × (M+1))
+  Solution solve(const VectorXs& mesh, const MatrixXs& guess) const;
+  /// \brief Warm start from a previous solution (its mesh and values), e.g. of a neighbouring
+  /// problem in a continuation.
+  Solution solve(const Solution& previous) const { return solve(previous.t, previous.y); }
+
+  const Options& options() const { return options_; }
+
+ private:
+  struct Workspace;
+  bool newton(Workspace& w, VectorXs& z, Solution& out) const;
+  void residual(Workspace& w, const VectorXs& z, VectorXs& r) const;
+  void factorizeJacobian(Workspace& w, const VectorXs& z) const;
+  MatrixXs denseJacobian(Workspace& w, Scalar t, const Eigen::Ref<const VectorXs>& y) const;
+  void estimateError(Workspace& w, const VectorXs& z, Solution& out) const;
+  void fillSolution(Workspace& w, const VectorXs& z, Solution& out) const;
+  VectorXs adaptMesh(const Solution& current, bool allow_removal) const;
+  VectorXs scales(const VectorXs& z, int n) const;
+
+  const Problem& problem_;
+  Conditions conditions_;
+  Options options_;
+};
+
+/// \brief A mesh on [0, T] with `nodes` points, graded towards both ends (where the boundary
+/// layers of Hamiltonian BVPs sit): t(s) = T·((1 − g)s + g(1 − cos πs)/2), g ∈ [0, 1).
+template <typename Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, 1> gradedMesh(Scalar horizon,
+                                                    int nodes,
+                                                    Scalar grading = Scalar(0.5));
+
+}  // namespace kfb
+
+#include "kfb/bvp/collocation-solver.hxx"
+
+#endif  // KFB_BVP_COLLOCATION_SOLVER_HPP_

@@ -1,0 +1,376 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_BVP_COLLOCATION_SOLVER_HXX_
+#define KFB_BVP_COLLOCATION_SOLVER_HXX_
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <Eigen/SparseLU>
+
+#include "kfb/errors.hpp"
+#include "kfb/validation.hpp"
+
+/// \cond INTERNAL
+namespace kfb {
+
+template <typename Scalar>
+void CollocationOptionsTpl<Scalar>::validate() const {
+  using std::isfinite;
+  if (!isfinite(rel_tol) || !(rel_tol >= Scalar(1e-13)) || !(rel_tol < Scalar(1)))
+    internal::throwOutOfRange("tol (relative tolerance)", rel_tol, "a number in [1e-13, 1)");
+  requirePositive("abs_floor", abs_floor);
+  if (max_nodes < 3) internal::throwOutOfRange("max_nodes", max_nodes, "an integer >= 3");
+  if (max_mesh_iterations < 1)
+    internal::throwOutOfRange("max_mesh_iterations", max_mesh_iterations, "an integer >= 1");
+  if (max_newton_iterations < 1)
+    internal::throwOutOfRange("max_newton_iterations", max_newton_iterations, "an integer >= 1");
+  requirePositive("newton_tol_factor", newton_tol_factor);
+  requirePositive("min_damping", min_damping);
+}
+
+template <typename Scalar>
+Eigen::Matrix<Scalar, Eigen::Dynamic, 1> gradedMesh(Scalar horizon, int nodes, Scalar grading) {
+  requirePositive("horizon", horizon);
+  if (nodes < 2) internal::throwOutOfRange("mesh nodes", nodes, "an integer >= 2");
+  if (!(grading >= Scalar(0) && grading < Scalar(1)))
+    internal::throwOutOfRange("mesh grading", grading, "a number in [0, 1)");
+  const Scalar pi = Scalar(3.14159265358979323846264338327950288L);
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> t(nodes);
+  for (int k = 0; k < nodes; ++k) {
+    const Scalar s = Scalar(k) / Scalar(nodes - 1);
+    t(k) = horizon *
+           ((Scalar(1) - grading) * s + grading * (Scalar(1) - std::cos(pi * s)) / Scalar(2));
+  }
+  t(0) = Scalar(0);
+  t(nodes - 1) = horizon;
+  return t;
+}
+
+template <typename Problem>
+struct CollocationSolver<Problem>::Workspace {
+  int n = 0, na = 0, m = 0;  // state dim, left BC rows, intervals
+  VectorXs t;
+  MatrixXs f;          // f = 𝓜⁻¹G at the nodes (n × (M+1))
+  MatrixXs mid;        // condensed midpoint values (n × M)
+  MatrixXs f_mid;      // f at the midpoints (n × M)
+  VectorXs scale;      // w_k (size n)
+  SparseMatrixXs jac;  // scratch: ∂G/∂z at one point
+  std::vector<MatrixXs> s, r;
+  AlmostBlockDiagonalSolverTpl<Scalar> abd;
+  Eigen::SparseLU<SparseMatrixXs, Eigen::COLAMDOrdering<int>> mass_lu;
+};
+
+template <typename Problem>
+CollocationSolver<Problem>::CollocationSolver(const Problem& problem,
+                                              Conditions conditions,
+                                              Options options)
+    : problem_(problem), conditions_(std::move(conditions)), options_(std::move(options)) {
+  options_.validate();
+  conditions_.validate(problem_.dim());
+  const auto& mass = problem_.massMatrix();
+  if (mass.rows() != problem_.dim() || mass.cols() != problem_.dim())
+    throw InvalidArgument("collocation: mass matrix must be n × n with n = " +
+                          std::to_string(problem_.dim()));
+}
+
+template <typename Problem>
+typename CollocationSolver<Problem>::VectorXs CollocationSolver<Problem>::scales(const VectorXs& z,
+                                                                                 int n) const {
+  const Eigen::Map<const MatrixXs> points(z.data(), n, z.size() / n);
+  return points.cwiseAbs().rowwise().maxCoeff().array() + options_.abs_floor;
+}
+
+template <typename Problem>
+typename CollocationSolver<Problem>::MatrixXs CollocationSolver<Problem>::denseJacobian(
+    Workspace& w, Scalar t, const Eigen::Ref<const VectorXs>& y) const {
+  problem_.jacobian(t, y, w.jac);
+  return w.mass_lu.solve(MatrixXs(w.jac));
+}
+
+template <typename Problem>
+void CollocationSolver<Problem>::residual(Workspace& w, const VectorXs& z, VectorXs& r) const {
+  const int n = w.n;
+  MatrixXs g(n, w.m + 1);
+  for (int i = 0; i <= w.m; ++i) problem_.rhs(w.t(i), z.segment(i * n, n), g.col(i));
+  w.f = w.mass_lu.solve(g);
+  w.mid.resize(n, w.m);
+  MatrixXs g_mid(n, w.m);
+  for (int i = 0; i < w.m; ++i) {
+    const Scalar h = w.t(i + 1) - w.t(i);
+    w.mid.col(i) = Scalar(0.5) * (z.segment(i * n, n) + z.segment((i + 1) * n, n)) -
+                   (h / Scalar(8)) * (w.f.col(i + 1) - w.f.col(i));
+    problem_.rhs(w.t(i) + h / Scalar(2), w.mid.col(i), g_mid.col(i));
+  }
+  w.f_mid = w.mass_lu.solve(g_mid);
+  r.resize(z.size());
+  r.head(w.na) = conditions_.left * z.head(n) - conditions_.left_value;
+  for (int i = 0; i < w.m; ++i) {
+    const Scalar h = w.t(i + 1) - w.t(i);
+    r.segment(w.na + i * n, n) =
+        z.segment((i + 1) * n, n) - z.segment(i * n, n) -
+        (h / Scalar(6)) * (w.f.col(i) + Scalar(4) * w.f_mid.col(i) + w.f.col(i + 1));
+  }
+  r.tail(n - w.na) = conditions_.right * z.tail(n) - conditions_.right_value;
+}
+
+template <typename Problem>
+void CollocationSolver<Problem>::factorizeJacobian(Workspace& w, const VectorXs& z) const {
+  // Needs w.f and w.mid of z (the last residual() call).
+  const int n = w.n;
+  const MatrixXs eye = MatrixXs::Identity(n, n);
+  w.s.resize(w.m);
+  w.r.resize(w.m);
+  MatrixXs j_left = denseJacobian(w, w.t(0), z.head(n));
+  for (int i = 0; i < w.m; ++i) {
+    const Scalar h = w.t(i + 1) - w.t(i);
+    const MatrixXs j_right = denseJacobian(w, w.t(i + 1), z.segment((i + 1) * n, n));
+    const MatrixXs j_mid = denseJacobian(w, w.t(i) + h / Scalar(2), w.mid.col(i));
+    // ∂Φ_i/∂y_i and ∂Φ_i/∂y_{i+1}, with ∂y_{i+½}/∂y_i = I/2 + (h/8)J_i, ∂y_{i+½}/∂y_{i+1} = I/2 −
+    // (h/8)J_{i+1}.
+    w.s[i] = -eye - (h / Scalar(6)) * (j_left + Scalar(2) * j_mid);
+    w.s[i].noalias() -= (h * h / Scalar(12)) * (j_mid * j_left);
+    w.r[i] = eye - (h / Scalar(6)) * (j_right + Scalar(2) * j_mid);
+    w.r[i].noalias() += (h * h / Scalar(12)) * (j_mid * j_right);
+    j_left = j_right;
+  }
+  w.abd.factorize(MatrixXs(conditions_.left), w.s, w.r, MatrixXs(conditions_.right));
+}
+
+template <typename Problem>
+bool CollocationSolver<Problem>::newton(Workspace& w, VectorXs& z, Solution& out) const {
+  const int n = w.n;
+  w.scale = scales(z, n);
+  const Scalar tol = options_.newton_tol_factor * options_.rel_tol;
+  auto scaled_norm = [&](const VectorXs& v) {
+    const Eigen::Map<const MatrixXs> points(v.data(), n, v.size() / n);
+    return (points.cwiseAbs().array().colwise() / w.scale.array()).maxCoeff();
+  };
+  VectorXs r, r_trial, delta, delta_bar, z_trial;
+  residual(w, z, r);
+  if (!r.allFinite()) {
+    out.status = BvpStatus::kNotConverged;
+    out.message = "the initial guess gives a non-finite residual";
+    return false;
+  }
+  bool need_jacobian = true;
+  Scalar lambda = Scalar(1);
+  for (int iter = 0; iter < options_.max_newton_iterations; ++iter) {
+    ++out.newton_iterations;
+    if (need_jacobian) {
+      try {
+        factorizeJacobian(w, z);
+      } catch (const NumericalError& e) {
+        out.status = BvpStatus::kSingular;
+        out.message = std::string("Newton matrix singular on a mesh of ") +
+                      std::to_string(w.m + 1) + " nodes: " + e.what();
+        return false;
+      }
+      ++out.factorizations;
+      delta = -r;
+      w.abd.solveInPlace(delta);
+    }  // else: delta holds the simplified correction of the previous step (chord step)
+    const Scalar norm_delta = scaled_norm(delta);
+    if (!std::isfinite(norm_delta)) break;
+    if (norm_delta <= tol) {
+      z += delta;
+      return true;
+    }
+    // Damped step with the natural monotonicity test ‖J⁻¹R(z + λΔ)‖ ≤ (1 − λ/4)‖Δ‖ (Deuflhard).
+    Scalar theta = 0;
+    bool accepted = false;
+    while (lambda >= options_.min_damping) {
+      z_trial = z + lambda * delta;
+      residual(w, z_trial, r_trial);
+      if (r_trial.allFinite()) {
+        delta_bar = -r_trial;
+        w.abd.solveInPlace(delta_bar);
+        theta = scaled_norm(delta_bar) / norm_delta;
+        if (std::isfinite(theta) && theta <= Scalar(1) - lambda / Scalar(4)) {
+          accepted = true;
+          break;
+        }
+      }
+      // Roundoff floor: a full step that no longer contracts although the correction is already
+      // within 10× the Newton tolerance cannot be improved by damping — accept it.
+      if (lambda == Scalar(1) && norm_delta <= Scalar(10) * tol) {
+        z += delta;
+        return true;
+      }
+      lambda *= Scalar(0.5);
+    }
+    if (!accepted) {
+      out.status = BvpStatus::kNotConverged;
+      out.message = "Newton damping fell below " + internal::formatValue(options_.min_damping) +
+                    " on a mesh of " + std::to_string(w.m + 1) + " nodes (scaled correction " +
+                    internal::formatValue(norm_delta) + ")";
+      return false;
+    }
+    z.swap(z_trial);
+    r.swap(r_trial);  // w.f, w.mid now belong to z (the last residual() evaluated z_trial)
+    // The scales follow the iterate: a guess with λ = 0 must not make λ's corrections look huge.
+    w.scale = scales(z, n);
+    const bool full_step = lambda == Scalar(1);
+    if (full_step && scaled_norm(delta_bar) <= tol) {
+      z += delta_bar;
+      return true;
+    }
+    // Fast contraction after a full step: keep the factorisation (chord step with Δ̄).
+    need_jacobian = !(full_step && theta <= Scalar(0.25));
+    if (!need_jacobian) delta.swap(delta_bar);
+    lambda = full_step ? Scalar(1) : std::min(Scalar(1), Scalar(2) * lambda);
+  }
+  out.status = BvpStatus::kNotConverged;
+  out.message = "Newton did not converge in " + std::to_string(options_.max_newton_iterations) +
+                " iterations on a mesh of " + std::to_string(w.m + 1) + " nodes";
+  return false;
+}
+
+template <typename Problem>
+void CollocationSolver<Problem>::fillSolution(Workspace& w,
+                                              const VectorXs& z,
+                                              Solution& out) const {
+  const int n = w.n;
+  VectorXs r;
+  residual(w, z, r);  // refreshes w.f for z
+  out.t = w.t;
+  out.y = Eigen::Map<const MatrixXs>(z.data(), n, w.m + 1);
+  out.dy = w.f;
+}
+
+template <typename Problem>
+void CollocationSolver<Problem>::estimateError(Workspace& w,
+                                               const VectorXs& z,
+                                               Solution& out) const {
+  fillSolution(w, z, out);
+  const int n = w.n;
+  // Residual r = S' − 𝓜⁻¹G(S) at the interior 5-point Lobatto nodes ½ ± √(3/7)/2 of each interval
+  // (r vanishes at the ends and the midpoint by collocation).
+  const Scalar offset = std::sqrt(Scalar(3) / Scalar(7)) / Scalar(2);  // Lobatto-5 nodes
+  MatrixXs s(n, 2 * w.m), ds(n, 2 * w.m), g(n, 2 * w.m);
+  for (int i = 0; i < w.m; ++i)
+    for (int side = 0; side < 2; ++side) {
+      const Scalar tau = w.t(i) + (Scalar(0.5) + (side ? offset : -offset)) * (w.t(i + 1) - w.t(i));
+      s.col(2 * i + side) = out.evaluate(tau);
+      ds.col(2 * i + side) = out.evaluateDerivative(tau);
+      problem_.rhs(tau, s.col(2 * i + side), g.col(2 * i + side));
+    }
+  const MatrixXs residual = ds - MatrixXs(w.mass_lu.solve(g));
+  w.scale = scales(z, n);
+  out.error_estimate.resize(w.m);
+  for (int i = 0; i < w.m; ++i) {
+    const Scalar h = w.t(i + 1) - w.t(i);
+    const Scalar worst =
+        (residual.middleCols(2 * i, 2).cwiseAbs().array().colwise() / w.scale.array()).maxCoeff();
+    out.error_estimate(i) =
+        std::isfinite(worst) ? h * worst : std::numeric_limits<Scalar>::infinity();
+  }
+  out.max_error_estimate = out.error_estimate.maxCoeff();
+}
+
+template <typename Problem>
+typename CollocationSolver<Problem>::VectorXs CollocationSolver<Problem>::adaptMesh(
+    const Solution& current, bool allow_removal) const {
+  const Scalar tol = options_.rel_tol;
+  const auto& t = current.t;
+  const auto& est = current.error_estimate;
+  const Eigen::Index m = est.size();
+  std::vector<Scalar> mesh{t(0)};
+  for (Eigen::Index i = 0; i < m;) {
+    const Scalar e = est(i);
+    if (e > tol) {
+      // est ∝ h⁴: k pieces reduce it by k⁴; aim at half the tolerance, 2 to 4 pieces.
+      const Scalar wanted = std::ceil(std::pow(e / (Scalar(0.5) * tol), Scalar(0.25)));
+      const int pieces = std::isfinite(wanted) ? std::clamp(static_cast<int>(wanted), 2, 4) : 4;
+      for (int k = 1; k < pieces; ++k)
+        mesh.push_back(t(i) + (t(i + 1) - t(i)) * Scalar(k) / Scalar(pieces));
+      mesh.push_back(t(i + 1));
+      ++i;
+    } else if (allow_removal && i + 1 < m && std::max(e, est(i + 1)) < tol / Scalar(64) &&
+               (t(i + 2) - t(i)) < Scalar(3) * std::min(t(i + 1) - t(i), t(i + 2) - t(i + 1))) {
+      mesh.push_back(t(i + 2));  // merging doubles h: predicted estimate ≤ 16·max < tol/4
+      i += 2;
+    } else {
+      mesh.push_back(t(i + 1));
+      ++i;
+    }
+  }
+  return Eigen::Map<const VectorXs>(mesh.data(), static_cast<Eigen::Index>(mesh.size()));
+}
+
+template <typename Problem>
+typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solve(
+    const VectorXs& mesh, const MatrixXs& guess) const {
+  const int n = problem_.dim();
+  const Eigen::Index nodes = mesh.size();
+  if (nodes < 2) throw InvalidArgument("collocation: the initial mesh needs at least 2 nodes");
+  if (nodes > options_.max_nodes)
+    throw InvalidArgument("collocation: the initial mesh has " + std::to_string(nodes) +
+                          " nodes, more than max_nodes = " + std::to_string(options_.max_nodes));
+  requireAllFinite("collocation: mesh", mesh);
+  for (Eigen::Index i = 0; i + 1 < nodes; ++i)
+    if (!(mesh(i + 1) > mesh(i)))
+      throw InvalidArgument("collocation: mesh must be strictly increasing (t[" +
+                            std::to_string(i + 1) + "] <= t[" + std::to_string(i) + "])");
+  if (guess.rows() != n || guess.cols() != nodes)
+    throw InvalidArgument("collocation: guess is " + std::to_string(guess.rows()) + " × " +
+                          std::to_string(guess.cols()) + ", expected n × nodes = " +
+                          std::to_string(n) + " × " + std::to_string(nodes));
+  requireAllFinite("collocation: guess", guess);
+
+  Workspace w;
+  w.n = n;
+  w.na = static_cast<int>(conditions_.left.rows());
+  w.mass_lu.compute(problem_.massMatrix());
+  if (w.mass_lu.info() != Eigen::Success)
+    throw NumericalError("collocation: the mass matrix is singular");
+  VectorXs z = Eigen::Map<const VectorXs>(guess.data(), guess.size());
+  Solution out;
+  VectorXs current_mesh = mesh;
+  std::vector<Eigen::Index> sizes_seen;
+  bool allow_removal = options_.remove_nodes;
+  for (int iteration = 0; iteration < options_.max_mesh_iterations; ++iteration) {
+    w.t = current_mesh;
+    w.m = static_cast<int>(current_mesh.size()) - 1;
+    ++out.mesh_iterations;
+    if (!newton(w, z, out)) {
+      fillSolution(w, z, out);
+      return out;
+    }
+    estimateError(w, z, out);
+    if (options_.progress) options_.progress(w.m + 1, out.max_error_estimate);
+    if (!options_.adapt_mesh || out.max_error_estimate <= options_.rel_tol) {
+      out.status = BvpStatus::kConverged;
+      out.message.clear();
+      return out;
+    }
+    const VectorXs next = adaptMesh(out, allow_removal);
+    if (next.size() > options_.max_nodes) {
+      out.status = BvpStatus::kMaxNodes;
+      out.message = "meeting rel_tol = " + internal::formatValue(options_.rel_tol) + " needs " +
+                    std::to_string(next.size()) +
+                    " nodes, more than max_nodes = " + std::to_string(options_.max_nodes) +
+                    " (max error estimate " + internal::formatValue(out.max_error_estimate) + ")";
+      return out;
+    }
+    // A mesh size seen before means insertion and removal are cycling: stop removing.
+    if (std::find(sizes_seen.begin(), sizes_seen.end(), next.size()) != sizes_seen.end())
+      allow_removal = false;
+    sizes_seen.push_back(next.size());
+    VectorXs next_z(n * next.size());
+    for (Eigen::Index i = 0; i < next.size(); ++i) next_z.segment(i * n, n) = out.evaluate(next(i));
+    z.swap(next_z);
+    current_mesh = next;
+  }
+  out.status = BvpStatus::kNotConverged;
+  out.message = "mesh adaptation did not meet the tolerance in " +
+                std::to_string(options_.max_mesh_iterations) + " iterations (max error estimate " +
+                internal::formatValue(out.max_error_estimate) + ")";
+  return out;
+}
+
+}  // namespace kfb
+/// \endcond
+
+#endif  // KFB_BVP_COLLOCATION_SOLVER_HXX_

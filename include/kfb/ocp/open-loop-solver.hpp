@@ -1,0 +1,111 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_OCP_OPEN_LOOP_SOLVER_HPP_
+#define KFB_OCP_OPEN_LOOP_SOLVER_HPP_
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "kfb/bvp/bvp-solution.hpp"
+#include "kfb/bvp/collocation-solver.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/fwd.hpp"
+#include "kfb/macros.hpp"
+#include "kfb/ocp/penalized-pmp.hpp"
+
+namespace kfb {
+
+/// \brief Options of the open-loop (PMP) solve. See docs/math/bvp-collocation.md.
+template <typename Scalar_>
+struct OpenLoopOptionsTpl {
+  using Scalar = Scalar_;
+  Scalar rel_tol = Scalar(1e-6);           ///< collocation relative tolerance (final β)
+  Scalar continuation_tol = Scalar(1e-3);  ///< looser tolerance for the intermediate β steps
+  bool with_obstacle = true;               ///< false: the LQ problem without penalty
+  int initial_nodes = 61;                  ///< graded initial mesh
+  int max_nodes = 5000;
+  Scalar beta_start = Scalar(1);   ///< first β of the continuation (then × growth)
+  Scalar beta_growth = Scalar(4);  ///< initial ratio β_{k+1}/β_k; adapted on the way
+  int max_continuation_steps = 60;
+  Scalar output_step = Scalar(0.01);  ///< equidistant output grid (gst-model.md §6)
+
+  void validate() const;
+};
+
+/// \brief An optimal open-loop trajectory with its costate and diagnostics.
+template <typename Scalar_>
+struct OpenLoopResultTpl {
+  using Scalar = Scalar_;
+  using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+
+  BvpStatus status = BvpStatus::kNotConverged;
+  std::string message;
+  BvpSolutionTpl<Scalar> bvp;  ///< w = [x; λ] on the adapted mesh, with its interpolant
+  VectorXs t;                  ///< equidistant grid 0, step, …, T
+  MatrixXs x, p, u;            ///< on the grid: N × K, N × K (p = ∇ₓv), 2 × K
+  Scalar cost = 0;             ///< ∫₀ᵀ r_pen dt (Simpson on the collocation mesh)
+  Scalar max_penetration = 0;  ///< max over grid, mesh and nodes of C_i (≤ 0: never inside)
+  std::vector<Scalar> betas;   ///< continuation steps taken (accepted β values)
+  int rejected_steps = 0;      ///< continuation steps that failed and were retried smaller
+  int newton_iterations = 0, factorizations = 0;
+  double seconds = 0;
+
+  bool converged() const { return status == BvpStatus::kConverged; }
+};
+
+/// \brief Solves the penalised open-loop OCP of the GST model from a start state by collocation
+/// and continuation in β: β = 0 is the LQ problem (linear, solved by one Newton step on the
+/// initial mesh), then β_k grows geometrically to the configured β with an adaptive ratio: a
+/// Newton failure retries from the last accepted solution with the square root of the ratio,
+/// fast convergence squares it. Intermediate steps use `continuation_tol`, the final one
+/// `rel_tol`. Not thread-safe per instance (it owns one problem); use one solver per thread.
+template <typename Scalar_>
+class OpenLoopSolverTpl {
+ public:
+  using Scalar = Scalar_;
+  using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Options = OpenLoopOptionsTpl<Scalar>;
+  using Result = OpenLoopResultTpl<Scalar>;
+  using Problem = PenalizedPmpProblemTpl<Scalar>;
+
+  OpenLoopSolverTpl(const GstModelTpl<Scalar>& model, Options options = Options());
+
+  /// \brief Solves from x0 (size N). \throws InvalidArgument for a bad x0.
+  Result solve(const VectorXs& x0) const;
+  /// \brief Solves from x0 warm-started by a neighbouring solution (its mesh and trajectory; the
+  /// continuation starts at the neighbour's β if it had the obstacle).
+  Result solve(const VectorXs& x0, const Result& neighbour) const;
+
+  const Options& options() const { return options_; }
+
+ private:
+  Result finish(const Problem& problem, BvpSolutionTpl<Scalar> bvp, Result result) const;
+  BvpSolutionTpl<Scalar> collocate(const Problem& problem,
+                                   const VectorXs& x0,
+                                   Scalar tol,
+                                   const VectorXs& mesh,
+                                   const MatrixXs& guess) const;
+  Result continuation(const VectorXs& x0,
+                      BvpSolutionTpl<Scalar> start,
+                      Scalar beta_start,
+                      Result result) const;
+
+  const GstModelTpl<Scalar>& model_;
+  Options options_;
+  mutable Problem obstacle_problem_;
+  Problem free_problem_;
+};
+
+}  // namespace kfb
+
+#include "kfb/ocp/open-loop-solver.hxx"
+KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::OpenLoopOptionsTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::OpenLoopResultTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::OpenLoopSolverTpl)
+
+#endif  // KFB_OCP_OPEN_LOOP_SOLVER_HPP_

@@ -1,0 +1,201 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_OCP_OPEN_LOOP_SOLVER_HXX_
+#define KFB_OCP_OPEN_LOOP_SOLVER_HXX_
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "kfb/validation.hpp"
+
+/// \cond INTERNAL
+namespace kfb {
+
+template <typename Scalar>
+void OpenLoopOptionsTpl<Scalar>::validate() const {
+  CollocationOptionsTpl<Scalar> c;
+  c.rel_tol = rel_tol;
+  c.max_nodes = max_nodes;
+  c.validate();
+  c.rel_tol = continuation_tol;
+  c.validate();
+  if (initial_nodes < 2 || initial_nodes > max_nodes)
+    internal::throwOutOfRange("initial_nodes", initial_nodes, "an integer in [2, max_nodes]");
+  requirePositive("beta_start", beta_start);
+  if (!(beta_growth > Scalar(1)) || !std::isfinite(beta_growth))
+    internal::throwOutOfRange("beta_growth", beta_growth, "a finite number > 1");
+  if (max_continuation_steps < 1)
+    internal::throwOutOfRange("max_continuation_steps", max_continuation_steps, "an integer >= 1");
+  requirePositive("output_step", output_step);
+}
+
+template <typename Scalar>
+OpenLoopSolverTpl<Scalar>::OpenLoopSolverTpl(const GstModelTpl<Scalar>& model, Options options)
+    : model_(model),
+      options_(std::move(options)),
+      obstacle_problem_(model, true),
+      free_problem_(model, false) {
+  options_.validate();
+}
+
+template <typename Scalar>
+BvpSolutionTpl<Scalar> OpenLoopSolverTpl<Scalar>::collocate(const Problem& problem,
+                                                            const VectorXs& x0,
+                                                            Scalar tol,
+                                                            const VectorXs& mesh,
+                                                            const MatrixXs& guess) const {
+  CollocationOptionsTpl<Scalar> c;
+  c.rel_tol = tol;
+  c.max_nodes = options_.max_nodes;
+  const CollocationSolver<Problem> solver(problem, problem.boundaryConditions(x0), c);
+  return solver.solve(mesh, guess);
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::finish(
+    const Problem& problem, BvpSolutionTpl<Scalar> bvp, Result result) const {
+  const int n = problem.stateDim();
+  result.status = bvp.status;
+  result.message = bvp.message;
+  result.newton_iterations += bvp.newton_iterations;
+  result.factorizations += bvp.factorizations;
+  const Scalar horizon = bvp.t(bvp.t.size() - 1);
+  const auto steps = static_cast<Eigen::Index>(std::llround(horizon / options_.output_step));
+  result.t = VectorXs::LinSpaced(steps + 1, Scalar(0), horizon);
+  const MatrixXs w = bvp.evaluate(result.t);
+  result.x = w.topRows(n);
+  result.p.resize(n, w.cols());
+  result.u.resize(2, w.cols());
+  for (Eigen::Index k = 0; k < w.cols(); ++k) {
+    result.p.col(k) = problem.costate(w.col(k));
+    result.u.col(k) = problem.control(w.col(k));
+  }
+  // Cost by Simpson's rule on each collocation interval (4th order, like the collocation).
+  auto r_pen = [&](const VectorXs& wk) {
+    return problem.runningCost(wk.head(n), problem.control(wk));
+  };
+  Scalar cost = 0;
+  const auto obstacle = model_.obstacle();
+  Scalar penetration = -std::numeric_limits<Scalar>::infinity();
+  for (Eigen::Index i = 0; i + 1 < bvp.t.size(); ++i) {
+    const Scalar h = bvp.t(i + 1) - bvp.t(i);
+    const VectorXs mid = bvp.evaluate(bvp.t(i) + h / Scalar(2));
+    cost +=
+        h / Scalar(6) * (r_pen(bvp.y.col(i)) + Scalar(4) * r_pen(mid) + r_pen(bvp.y.col(i + 1)));
+    penetration = std::max(penetration, obstacle.maxConstraint(bvp.y.col(i).head(n)));
+    penetration = std::max(penetration, obstacle.maxConstraint(mid.head(n)));
+  }
+  for (Eigen::Index k = 0; k < result.x.cols(); ++k)
+    penetration = std::max(penetration, obstacle.maxConstraint(result.x.col(k)));
+  result.cost = cost;
+  result.max_penetration = penetration;
+  result.bvp = std::move(bvp);
+  return result;
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuation(
+    const VectorXs& x0, BvpSolutionTpl<Scalar> accepted, Scalar beta_start, Result result) const {
+  const Scalar target = model_.parameters().obstacle.beta;
+  Scalar beta_ok = 0;
+  Scalar beta_try = std::min(beta_start, target);
+  Scalar growth = options_.beta_growth;
+  for (int step = 0; step < options_.max_continuation_steps; ++step) {
+    const bool final_step = beta_try >= target;
+    obstacle_problem_.setPenaltyBeta(beta_try);
+    BvpSolutionTpl<Scalar> trial =
+        collocate(obstacle_problem_, x0, final_step ? options_.rel_tol : options_.continuation_tol,
+                  accepted.t, accepted.y);
+    result.newton_iterations += trial.newton_iterations;
+    result.factorizations += trial.factorizations;
+    if (trial.status == BvpStatus::kMaxNodes) {
+      trial.newton_iterations = trial.factorizations = 0;  // already counted
+      return finish(obstacle_problem_, std::move(trial), std::move(result));
+    }
+    if (trial.converged()) {
+      result.betas.push_back(beta_try);
+      if (final_step) {
+        trial.newton_iterations = trial.factorizations = 0;
+        return finish(obstacle_problem_, std::move(trial), std::move(result));
+      }
+      // Few Newton iterations: the step was easy, take a bigger one next.
+      if (trial.newton_iterations <= 4) growth = std::min(growth * growth, Scalar(1e4));
+      beta_ok = beta_try;
+      accepted = std::move(trial);
+      beta_try = std::min(target, beta_ok * growth);
+    } else {
+      ++result.rejected_steps;
+      growth = std::sqrt(growth);
+      if (growth < Scalar(1.01)) {
+        result.message = "continuation stalled at beta = " + internal::formatValue(beta_ok) + ": " +
+                         trial.message;
+        trial.newton_iterations = trial.factorizations = 0;
+        Result failed = finish(obstacle_problem_, std::move(trial), std::move(result));
+        failed.status = BvpStatus::kNotConverged;
+        return failed;
+      }
+      beta_try = beta_ok > 0 ? beta_ok * growth : beta_try / growth;
+    }
+  }
+  result.message =
+      "continuation needed more than " + std::to_string(options_.max_continuation_steps) + " steps";
+  Result failed = finish(obstacle_problem_, std::move(accepted), std::move(result));
+  failed.status = BvpStatus::kNotConverged;
+  return failed;
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
+    const VectorXs& x0) const {
+  const auto start = std::chrono::steady_clock::now();
+  requireSize("x0", x0, model_.stateDim());
+  requireAllFinite("x0", x0);
+  const VectorXs mesh = gradedMesh(model_.parameters().horizon, options_.initial_nodes);
+  // β = 0: the LQ problem is linear, so one Newton step from any guess solves it on a mesh.
+  MatrixXs guess = MatrixXs::Zero(2 * model_.stateDim(), mesh.size());
+  guess.topRows(model_.stateDim()).colwise() = x0;
+  Result result;
+  BvpSolutionTpl<Scalar> lq =
+      collocate(free_problem_, x0,
+                options_.with_obstacle ? options_.continuation_tol : options_.rel_tol, mesh, guess);
+  if (!options_.with_obstacle || !lq.converged()) {
+    result = finish(free_problem_, std::move(lq), std::move(result));
+  } else {
+    result.newton_iterations += lq.newton_iterations;
+    result.factorizations += lq.factorizations;
+    result = continuation(x0, std::move(lq), options_.beta_start, std::move(result));
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
+    const VectorXs& x0, const Result& neighbour) const {
+  const auto start = std::chrono::steady_clock::now();
+  requireSize("x0", x0, model_.stateDim());
+  requireAllFinite("x0", x0);
+  if (!neighbour.converged() || neighbour.bvp.y.rows() != 2 * model_.stateDim()) return solve(x0);
+  Result result;
+  if (!options_.with_obstacle) {
+    result =
+        finish(free_problem_,
+               collocate(free_problem_, x0, options_.rel_tol, neighbour.bvp.t, neighbour.bvp.y),
+               std::move(result));
+  } else {
+    const Scalar beta = neighbour.betas.empty() ? options_.beta_start : neighbour.betas.back();
+    result = continuation(x0, neighbour.bvp, beta, std::move(result));
+    if (!result.converged()) {
+      Result cold = solve(x0);
+      cold.rejected_steps += result.rejected_steps;
+      result = std::move(cold);
+    }
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace kfb
+/// \endcond
+
+#endif  // KFB_OCP_OPEN_LOOP_SOLVER_HXX_

@@ -1,0 +1,86 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_OCP_PENALIZED_PMP_HPP_
+#define KFB_OCP_PENALIZED_PMP_HPP_
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "kfb/bvp/boundary-conditions.hpp"
+#include "kfb/fem/exponential-penalty.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/fwd.hpp"
+#include "kfb/macros.hpp"
+
+namespace kfb {
+
+/// \brief The Pontryagin two-point BVP of the penalised OCP (paper eqs. 8–12, gst-model.md §4),
+/// written with a mass matrix so that E⁻¹ is never formed.
+///
+/// H = pᵀE⁻¹(Ax + Du) + xᵀQx + uᵀRu + Π(x). With the scaled costate λ = E⁻ᵀp:
+///
+///     E x' = A x + D u*,          u* = −½ R⁻¹ Dᵀ λ  (= −½ R⁻¹ Dᵀ E⁻ᵀ p)
+///     Eᵀλ' = −Aᵀλ − 2Qx − ∇Π(x)   (= p' = −∇ₓH)
+///     x(0) = x0,  λ(T) = 0 (⇔ p(T) = 0)
+///
+/// so w = [x; λ] solves 𝓜 w' = G(w) with 𝓜 = blkdiag(E, Eᵀ) and the sparse Jacobian
+/// ∂G/∂w = [[A, −½DR⁻¹Dᵀ], [−2Q − ∇²Π(x), −Aᵀ]]. The costate p = Eᵀλ is ∇ₓv along the optimal
+/// trajectory. Satisfies the Problem concept of CollocationSolver.
+template <typename Scalar_>
+class PenalizedPmpProblemTpl {
+ public:
+  using Scalar = Scalar_;
+  using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using SparseMatrixXs = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
+  using Penalty = ExponentialPenaltyTpl<Scalar>;
+  using Conditions = SeparatedBoundaryConditionsTpl<Scalar>;
+
+  /// \param[in] model the GST model (E, A, D, Q, R and the obstacle)
+  /// \param[in] with_obstacle false: the LQ problem without penalty
+  explicit PenalizedPmpProblemTpl(const GstModelTpl<Scalar>& model, bool with_obstacle = true);
+
+  /// n = 2N
+  int dim() const { return 2 * n_; }
+  int stateDim() const { return n_; }
+  const SparseMatrixXs& massMatrix() const { return mass_; }
+  bool withObstacle() const { return with_obstacle_; }
+  /// \brief The penalty's β (continuation parameter); ignored without obstacle.
+  /// \throws InvalidArgument for β ≤ 0 or β·r² too large.
+  void setPenaltyBeta(Scalar beta);
+  Scalar penaltyBeta() const { return penalty_.beta(); }
+  const Penalty& penalty() const { return penalty_; }
+
+  /// \brief G(t, w) (size 2N).
+  void rhs(Scalar t, const Eigen::Ref<const VectorXs>& w, Eigen::Ref<VectorXs> g) const;
+  /// \brief ∂G/∂w (2N × 2N sparse); the pattern is fixed (penalty blocks always present).
+  void jacobian(Scalar t, const Eigen::Ref<const VectorXs>& w, SparseMatrixXs& j) const;
+
+  /// \brief x(0) = x0 on the first N components, λ(T) = 0 on the last N.
+  Conditions boundaryConditions(const VectorXs& x0) const;
+  /// \brief u* = −½ R⁻¹ Dᵀ λ (size 2) from w = [x; λ].
+  VectorXs control(const Eigen::Ref<const VectorXs>& w) const;
+  /// \brief p = Eᵀλ (size N).
+  VectorXs costate(const Eigen::Ref<const VectorXs>& w) const;
+  /// \brief r_pen(x, u) = xᵀQx + uᵀRu (+ Π(x) with obstacle).
+  Scalar runningCost(const Eigen::Ref<const VectorXs>& x,
+                     const Eigen::Ref<const VectorXs>& u) const;
+
+ private:
+  int n_;
+  bool with_obstacle_;
+  SparseMatrixXs e_, a_, at_, q_, d_, mass_;
+  MatrixXs r_inv_, half_gain_;  // R⁻¹, ½ R⁻¹ Dᵀ (2 × N, dense: two rows)
+  MatrixXs r_;
+  Penalty penalty_;
+  SparseMatrixXs jac_template_;  // constant part, explicit zeros at the penalty blocks
+  std::vector<std::array<int, 4>> penalty_slots_;
+};
+
+}  // namespace kfb
+
+#include "kfb/ocp/penalized-pmp.hxx"
+KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::PenalizedPmpProblemTpl)
+
+#endif  // KFB_OCP_PENALIZED_PMP_HPP_

@@ -1,0 +1,161 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_OCP_PENALIZED_PMP_HXX_
+#define KFB_OCP_PENALIZED_PMP_HXX_
+
+#include <algorithm>
+#include <numeric>
+
+#include <Eigen/Cholesky>
+
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/validation.hpp"
+
+/// \cond INTERNAL
+namespace kfb {
+
+template <typename Scalar>
+PenalizedPmpProblemTpl<Scalar>::PenalizedPmpProblemTpl(const GstModelTpl<Scalar>& model,
+                                                       bool with_obstacle)
+    : n_(model.stateDim()),
+      with_obstacle_(with_obstacle),
+      e_(model.E()),
+      a_(model.A()),
+      at_(model.A().transpose()),
+      q_(model.Q()),
+      d_(model.D()),
+      r_(model.R()),
+      penalty_(model.penalty()) {
+  r_inv_ = r_.llt().solve(MatrixXs::Identity(r_.rows(), r_.cols()));
+  half_gain_ = Scalar(0.5) * r_inv_ * MatrixXs(d_.transpose());
+  const int n = n_;
+  std::vector<Eigen::Triplet<Scalar, int>> t;
+  for (int c = 0; c < n; ++c) {
+    for (typename SparseMatrixXs::InnerIterator it(e_, c); it; ++it)
+      t.emplace_back(static_cast<int>(it.row()), c, it.value());
+  }
+  for (int c = 0; c < n; ++c)
+    for (typename SparseMatrixXs::InnerIterator it(e_, c); it; ++it)
+      t.emplace_back(n + c, n + static_cast<int>(it.row()), it.value());  // Eᵀ
+  mass_.resize(2 * n, 2 * n);
+  mass_.setFromTriplets(t.begin(), t.end());
+  mass_.makeCompressed();
+
+  // Constant Jacobian part: [[A, −½DR⁻¹Dᵀ], [−2Q, −Aᵀ]], plus zero slots for the penalty blocks.
+  t.clear();
+  for (int c = 0; c < n; ++c) {
+    for (typename SparseMatrixXs::InnerIterator it(a_, c); it; ++it)
+      t.emplace_back(static_cast<int>(it.row()), c, it.value());
+    for (typename SparseMatrixXs::InnerIterator it(at_, c); it; ++it)
+      t.emplace_back(n + static_cast<int>(it.row()), n + c, -it.value());
+    for (typename SparseMatrixXs::InnerIterator it(q_, c); it; ++it)
+      t.emplace_back(n + static_cast<int>(it.row()), c, Scalar(-2) * it.value());
+  }
+  const MatrixXs s = MatrixXs(d_) * half_gain_;  // ½ D R⁻¹ Dᵀ: nonzero only on the D rows
+  for (int c = 0; c < n; ++c)
+    for (int r = 0; r < n; ++r)
+      if (s(r, c) != Scalar(0)) t.emplace_back(r, n + c, -s(r, c));
+  const auto& obstacle = penalty_.obstacle();
+  for (int i = 0; i < obstacle.numConstraints(); ++i)
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        t.emplace_back(n + obstacle.positionDof(i) + a, obstacle.positionDof(i) + b, Scalar(0));
+  jac_template_.resize(2 * n, 2 * n);
+  jac_template_.setFromTriplets(t.begin(), t.end());
+  jac_template_.makeCompressed();
+  penalty_slots_.resize(obstacle.numConstraints());
+  for (int i = 0; i < obstacle.numConstraints(); ++i)
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) {
+        const int col = obstacle.positionDof(i) + b;
+        const int row = n + obstacle.positionDof(i) + a;
+        const int* begin = jac_template_.innerIndexPtr() + jac_template_.outerIndexPtr()[col];
+        const int* end = jac_template_.innerIndexPtr() + jac_template_.outerIndexPtr()[col + 1];
+        penalty_slots_[i][2 * a + b] =
+            static_cast<int>(std::lower_bound(begin, end, row) - jac_template_.innerIndexPtr());
+      }
+}
+
+template <typename Scalar>
+void PenalizedPmpProblemTpl<Scalar>::setPenaltyBeta(Scalar beta) {
+  penalty_ = Penalty(penalty_.obstacle(), beta);
+}
+
+template <typename Scalar>
+void PenalizedPmpProblemTpl<Scalar>::rhs(Scalar,
+                                         const Eigen::Ref<const VectorXs>& w,
+                                         Eigen::Ref<VectorXs> g) const {
+  const int n = n_;
+  const auto x = w.head(n);
+  const auto lambda = w.tail(n);
+  const Eigen::Matrix<Scalar, 2, 1> half_u = half_gain_ * lambda;  // = −u*
+  g.head(n).noalias() = a_ * x;
+  g.head(n).noalias() -= d_ * half_u;
+  auto tail = g.tail(n);
+  if (with_obstacle_) {
+    penalty_.gradient(x, tail);
+    tail = -tail;
+  } else {
+    tail.setZero();
+  }
+  tail.noalias() -= Scalar(2) * (q_ * x);
+  tail.noalias() -= at_ * lambda;
+}
+
+template <typename Scalar>
+void PenalizedPmpProblemTpl<Scalar>::jacobian(Scalar,
+                                              const Eigen::Ref<const VectorXs>& w,
+                                              SparseMatrixXs& j) const {
+  const bool same = j.rows() == jac_template_.rows() && j.isCompressed() &&
+                    j.nonZeros() == jac_template_.nonZeros() &&
+                    std::equal(j.outerIndexPtr(), j.outerIndexPtr() + j.cols() + 1,
+                               jac_template_.outerIndexPtr());
+  if (same)
+    std::copy(jac_template_.valuePtr(), jac_template_.valuePtr() + jac_template_.nonZeros(),
+              j.valuePtr());
+  else
+    j = jac_template_;
+  if (!with_obstacle_) return;
+  const auto x = w.head(n_);
+  Scalar* values = j.valuePtr();
+  for (int i = 0; i < penalty_.obstacle().numConstraints(); ++i) {
+    const auto h = penalty_.hessianBlock(x, i);
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b) values[penalty_slots_[i][2 * a + b]] -= h(a, b);
+  }
+}
+
+template <typename Scalar>
+typename PenalizedPmpProblemTpl<Scalar>::Conditions
+PenalizedPmpProblemTpl<Scalar>::boundaryConditions(const VectorXs& x0) const {
+  requireSize("x0", x0, n_);
+  requireAllFinite("x0", x0);
+  std::vector<int> left(n_), right(n_);
+  std::iota(left.begin(), left.end(), 0);
+  std::iota(right.begin(), right.end(), n_);
+  return Conditions::fixComponents(2 * n_, left, x0, right, VectorXs::Zero(n_));
+}
+
+template <typename Scalar>
+typename PenalizedPmpProblemTpl<Scalar>::VectorXs PenalizedPmpProblemTpl<Scalar>::control(
+    const Eigen::Ref<const VectorXs>& w) const {
+  return -(half_gain_ * w.tail(n_));
+}
+
+template <typename Scalar>
+typename PenalizedPmpProblemTpl<Scalar>::VectorXs PenalizedPmpProblemTpl<Scalar>::costate(
+    const Eigen::Ref<const VectorXs>& w) const {
+  return e_.transpose() * w.tail(n_);
+}
+
+template <typename Scalar>
+Scalar PenalizedPmpProblemTpl<Scalar>::runningCost(const Eigen::Ref<const VectorXs>& x,
+                                                   const Eigen::Ref<const VectorXs>& u) const {
+  Scalar cost = x.dot(q_ * x) + u.dot(r_ * u);
+  if (with_obstacle_) cost += penalty_.value(x);
+  return cost;
+}
+
+}  // namespace kfb
+/// \endcond
+
+#endif  // KFB_OCP_PENALIZED_PMP_HXX_

@@ -1,0 +1,9 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Explicit instantiations for double (declared extern in the header).
+#include "kfb/ocp/open-loop-solver.hpp"
+
+namespace kfb {
+template class OpenLoopOptionsTpl<double>;
+template class OpenLoopResultTpl<double>;
+template class OpenLoopSolverTpl<double>;
+}  // namespace kfb

@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "kfb/bvp/collocation-solver.hpp"
+
+#include <cmath>
+#include <functional>
+
+#include <gtest/gtest.h>
+
+#include "kfb/errors.hpp"
+#include "kfb_test/eigen-matchers.hpp"
+
+namespace {
+
+using Vector = Eigen::VectorXd;
+using Matrix = Eigen::MatrixXd;
+using Sparse = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+using Conditions = kfb::SeparatedBoundaryConditions;
+
+// A second-order scalar ODE y'' = a(t, y) as z = [y, y'], with mass matrix 𝓜 (G = 𝓜 f so the
+// solution does not depend on 𝓜) and an analytic Jacobian.
+struct SecondOrder {
+  using Scalar = double;
+  std::function<double(double, double)> accel, d_accel;
+  Sparse mass = identity();
+  static Sparse identity() {
+    Sparse m(2, 2);
+    m.setIdentity();
+    return m;
+  }
+  int dim() const { return 2; }
+  const Sparse& massMatrix() const { return mass; }
+  void rhs(double t, const Eigen::Ref<const Vector>& z, Eigen::Ref<Vector> g) const {
+    const Eigen::Vector2d f(z(1), accel(t, z(0)));
+    g = mass * f;
+  }
+  void jacobian(double t, const Eigen::Ref<const Vector>& z, Sparse& j) const {
+    Eigen::Matrix2d df;
+    df << 0, 1, d_accel(t, z(0)), 0;
+    // A fixed pattern: every entry structurally present.
+    Sparse full(2, 2);
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c) full.insert(r, c) = (Matrix(mass) * df)(r, c);
+    j = full;
+  }
+};
+
+Conditions dirichlet(double left, double right) {
+  return Conditions::fixComponents(2, {0}, Vector::Constant(1, left), {0},
+                                   Vector::Constant(1, right));
+}
+
+Matrix guessOf(const Vector& mesh, const std::function<double(double)>& y) {
+  Matrix g(2, mesh.size());
+  for (Eigen::Index i = 0; i < mesh.size(); ++i) g.col(i) << y(mesh(i)), 0;
+  return g;
+}
+
+TEST(Collocation, LinearProblemMatchesClosedFormSolution) {
+  // y'' = y, y(0) = 0, y(1) = sinh 1: y = sinh t, y' = cosh t.
+  SecondOrder p{[](double, double y) { return y; }, [](double, double) { return 1.0; }};
+  kfb::CollocationOptions o;
+  o.rel_tol = 1e-9;
+  const kfb::CollocationSolver<SecondOrder> solver(p, dirichlet(0, std::sinh(1.0)), o);
+  const Vector mesh = Vector::LinSpaced(5, 0, 1);
+  const auto sol = solver.solve(mesh, Matrix::Zero(2, 5));
+  ASSERT_TRUE(sol.converged()) << sol.message;
+  EXPECT_LE(sol.max_error_estimate, 1e-9);
+  for (const double t : {0.0, 0.123, 0.5, 0.77, 1.0}) {
+    const Vector z = sol.evaluate(t);
+    EXPECT_NEAR(z(0), std::sinh(t), 1e-9);
+    EXPECT_NEAR(z(1), std::cosh(t), 1e-9);
+  }
+  // Linear: one factorisation suffices on each mesh.
+  EXPECT_EQ(sol.factorizations, sol.mesh_iterations);
+}
+
+TEST(Collocation, ObservedOrderIsFourAtTheMeshPoints) {
+  // Manufactured nonlinear problem y'' = y³ + q(t) with exact y = sin t + t²/4 on [0, 2]
+  // (y'' − y³ is monotone, so the solution is unique).
+  auto exact = [](double t) { return std::sin(t) + t * t / 4; };
+  auto q = [&](double t) { return -std::sin(t) + 0.5 - std::pow(exact(t), 3); };
+  SecondOrder p{[&](double t, double y) { return y * y * y + q(t); },
+                [](double, double y) { return 3 * y * y; }};
+  kfb::CollocationOptions o;
+  o.adapt_mesh = false;
+  o.rel_tol = 1e-12;
+  const kfb::CollocationSolver<SecondOrder> solver(p, dirichlet(exact(0), exact(2)), o);
+  std::vector<double> errors;
+  for (const int m : {8, 16, 32, 64}) {
+    const Vector mesh = Vector::LinSpaced(m + 1, 0, 2);
+    const auto sol = solver.solve(mesh, guessOf(mesh, [](double) { return 0.0; }));
+    ASSERT_TRUE(sol.converged()) << sol.message;
+    double err = 0;
+    for (Eigen::Index i = 0; i <= m; ++i)
+      err = std::max(err, std::abs(sol.y(0, i) - exact(mesh(i))));
+    errors.push_back(err);
+  }
+  for (std::size_t k = 0; k + 1 < errors.size(); ++k) {
+    const double order = std::log2(errors[k] / errors[k + 1]);
+    EXPECT_GT(order, 3.7) << "h = 2/" << (8 << k);
+    EXPECT_LT(order, 4.3) << "h = 2/" << (8 << k);
+  }
+}
+
+TEST(Collocation, MassMatrixFormGivesTheSameSolution) {
+  SecondOrder plain{[](double, double y) { return -4 * y; }, [](double, double) { return -4.0; }};
+  SecondOrder massed = plain;
+  massed.mass.coeffRef(0, 1) = 0.5;  // 𝓜 = [[1, 0.5], [0, 1]]
+  massed.mass.coeffRef(1, 1) = 3.0;
+  const Vector mesh = Vector::LinSpaced(11, 0, 1);
+  const auto a =
+      kfb::CollocationSolver<SecondOrder>(plain, dirichlet(1, 0)).solve(mesh, Matrix::Zero(2, 11));
+  const auto b =
+      kfb::CollocationSolver<SecondOrder>(massed, dirichlet(1, 0)).solve(mesh, Matrix::Zero(2, 11));
+  ASSERT_TRUE(a.converged() && b.converged());
+  // y = cos 2t − cot 2 sin 2t
+  for (const double t : {0.1, 0.5, 0.9}) {
+    EXPECT_NEAR(b.evaluate(t)(0), std::cos(2 * t) - std::sin(2 * t) / std::tan(2.0), 1e-6);
+    EXPECT_NEAR(a.evaluate(t)(0), b.evaluate(t)(0), 1e-9);
+  }
+}
+
+TEST(Collocation, NodeCapIsReportedNotCrashed) {
+  // Boundary layer ε y'' = y, ε = 1e-4, at a tolerance the cap cannot meet.
+  SecondOrder p{[](double, double y) { return 1e4 * y; }, [](double, double) { return 1e4; }};
+  kfb::CollocationOptions o;
+  o.rel_tol = 1e-10;
+  o.max_nodes = 40;
+  const kfb::CollocationSolver<SecondOrder> solver(p, dirichlet(1, 0), o);
+  const auto sol = solver.solve(Vector::LinSpaced(11, 0, 1), Matrix::Zero(2, 11));
+  EXPECT_EQ(sol.status, kfb::BvpStatus::kMaxNodes);
+  EXPECT_NE(sol.message.find("max_nodes = 40"), std::string::npos) << sol.message;
+  EXPECT_LE(sol.numNodes(), 40);
+}
+
+TEST(Collocation, UnderdeterminedProblemIsSingular) {
+  // z' = 0 with y(0) = 0 and y(1) = 0: y' is undetermined, so the Newton matrix is singular.
+  struct Zero {
+    using Scalar = double;
+    Sparse mass = SecondOrder::identity();
+    int dim() const { return 2; }
+    const Sparse& massMatrix() const { return mass; }
+    void rhs(double, const Eigen::Ref<const Vector>&, Eigen::Ref<Vector> g) const { g.setZero(); }
+    void jacobian(double, const Eigen::Ref<const Vector>&, Sparse& j) const {
+      j.resize(2, 2);
+      j.setZero();
+    }
+  } zero;
+  const kfb::CollocationSolver<Zero> solver(zero, dirichlet(0, 0));
+  const auto sol = solver.solve(Vector::LinSpaced(5, 0, 1), Matrix::Zero(2, 5));
+  EXPECT_EQ(sol.status, kfb::BvpStatus::kSingular) << sol.message;
+  EXPECT_NE(sol.message.find("singular"), std::string::npos);
+}
+
+TEST(Collocation, BadInputIsRejected) {
+  SecondOrder p{[](double, double y) { return y; }, [](double, double) { return 1.0; }};
+  const kfb::CollocationSolver<SecondOrder> solver(p, dirichlet(0, 1));
+  Vector mesh(3);
+  mesh << 0, 0.5, 0.5;
+  EXPECT_THROW(solver.solve(mesh, Matrix::Zero(2, 3)), kfb::InvalidArgument);
+  EXPECT_THROW(solver.solve(Vector::LinSpaced(3, 0, 1), Matrix::Zero(2, 4)), kfb::InvalidArgument);
+  EXPECT_THROW(solver.solve(Vector::LinSpaced(3, 0, 1), Matrix::Constant(2, 3, NAN)),
+               kfb::InvalidArgument);
+  kfb::CollocationOptions o;
+  o.rel_tol = 0;
+  EXPECT_THROW(kfb::CollocationSolver<SecondOrder>(p, dirichlet(0, 1), o), kfb::InvalidArgument);
+  EXPECT_THROW(kfb::CollocationSolver<SecondOrder>(
+                   p, Conditions::fixComponents(2, {0, 1}, Vector::Zero(2), {0}, Vector::Zero(1))),
+               kfb::InvalidArgument);
+}
+
+TEST(AlmostBlockDiagonal, MatchesADenseSolve) {
+  std::srand(11);
+  const int n = 5, na = 2, m = 6;
+  const Matrix left = Matrix::Random(na, n), right = Matrix::Random(n - na, n);
+  std::vector<Matrix> s(m), r(m);
+  for (int i = 0; i < m; ++i) {
+    s[i] = Matrix::Random(n, n) - 2 * Matrix::Identity(n, n);
+    r[i] = Matrix::Random(n, n) + 2 * Matrix::Identity(n, n);
+  }
+  Matrix dense = Matrix::Zero(n * (m + 1), n * (m + 1));
+  dense.topLeftCorner(na, n) = left;
+  for (int i = 0; i < m; ++i) {
+    dense.block(na + i * n, i * n, n, n) = s[i];
+    dense.block(na + i * n, (i + 1) * n, n, n) = r[i];
+  }
+  dense.bottomRightCorner(n - na, n) = right;
+  const Vector b = Vector::Random(n * (m + 1));
+  kfb::AlmostBlockDiagonalSolverTpl<double> abd;
+  abd.factorize(left, s, r, right);
+  Vector x = b;
+  abd.solveInPlace(x);
+  EXPECT_EIGEN_NEAR(x, Vector(dense.fullPivLu().solve(b)), 1e-10);
+  EXPECT_LT((dense * x - b).norm(), 1e-11 * b.norm());
+}
+
+}  // namespace

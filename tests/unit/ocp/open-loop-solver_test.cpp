@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "kfb/ocp/open-loop-solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include "kfb/ocp/lqr.hpp"
+#include "kfb_test/eigen-matchers.hpp"
+
+namespace {
+
+using kfb::OpenLoopOptions;
+using kfb::OpenLoopSolver;
+
+TEST(OpenLoop, ObstacleFreeProblemReproducesTheLqr) {
+  const kfb::GstModel model;
+  const kfb::Lqr lqr(model);
+  OpenLoopOptions o;
+  o.with_obstacle = false;
+  o.rel_tol = 1e-8;
+  const OpenLoopSolver solver(model, o);
+  for (const auto& s : {std::array<double, 4>{8, 4, 0, 0}, {8, 4, 0, -10}}) {
+    const Eigen::VectorXd x0 = model.startState(s[0], s[1], s[2], s[3]);
+    const auto r = solver.solve(x0);
+    ASSERT_TRUE(r.converged()) << r.message;
+    const double v = lqr.value(x0);
+    // Horizon truncation: 0 ≤ v_∞(x0) − v_T(x0) ≤ v_∞(x(T)) = x(T)ᵀPx(T).
+    const Eigen::VectorXd xt = r.x.col(r.x.cols() - 1);
+    const double truncation = lqr.value(xt);
+    EXPECT_LT(truncation, 1e-12 * v) << "T = 22 is long: the tail is negligible";
+    EXPECT_NEAR(r.cost, v, truncation + 1e-7 * v);
+    // p(0) = ∇v_T(x0) → 2P x0.
+    const Eigen::VectorXd p0 = r.p.col(0);
+    EXPECT_LT((p0 - lqr.valueGradient(x0)).norm(), 1e-6 * p0.norm());
+    EXPECT_EQ(r.t.size(), 2201);
+    EXPECT_NEAR(r.t(2200), 22.0, 1e-12);
+  }
+}
+
+TEST(OpenLoop, TestStartsConvergeWithTheObstacleAndTheCostIsTolStable) {
+  const kfb::GstModel model;
+  OpenLoopOptions coarse, fine;
+  coarse.rel_tol = 1e-6;
+  fine.rel_tol = 1e-7;
+  const OpenLoopSolver a(model, coarse), b(model, fine);
+  for (const auto& s : {std::array<double, 4>{8, 4, 0, 0}, {9, 0, 0, 0}, {8, 4, 0, -10}}) {
+    const Eigen::VectorXd x0 = model.startState(s[0], s[1], s[2], s[3]);
+    const auto ra = a.solve(x0);
+    const auto rb = b.solve(x0);
+    ASSERT_TRUE(ra.converged()) << ra.message;
+    ASSERT_TRUE(rb.converged()) << rb.message;
+    EXPECT_LT(std::abs(ra.cost - rb.cost), 1e-6 * rb.cost) << s[0] << "," << s[1];
+    EXPECT_LE(ra.bvp.max_error_estimate, 1e-6);
+    EXPECT_EQ(ra.betas.back(), model.parameters().obstacle.beta);
+    // The optimal control keeps u* = −½R⁻¹Dᵀλ: check the boundary conditions on the grid.
+    EXPECT_EIGEN_NEAR(ra.x.col(0), x0, 1e-12);
+    EXPECT_LT(ra.p.col(ra.p.cols() - 1).norm(), 1e-9);
+  }
+}
+
+TEST(OpenLoop, AgreesWithTheIndependentImplementationAtX02) {
+  // shared/spec/reference-values.md: scipy solve_bvp at tol 1e-5, cost 1195.2147, max C ≈ 0.197.
+  const kfb::GstModel model;
+  const auto r = OpenLoopSolver(model).solve(model.startState(9, 0, 0, 0));
+  ASSERT_TRUE(r.converged()) << r.message;
+  EXPECT_NEAR(r.cost, 1195.2147, 1e-5 * 1195.2147);
+  EXPECT_NEAR(r.max_penetration, 0.197, 0.005);
+}
+
+TEST(OpenLoop, WarmStartFromANeighbourConverges) {
+  const kfb::GstModel model;
+  const OpenLoopSolver solver(model);
+  const auto first = solver.solve(model.startState(9, 0, 0, 0));
+  ASSERT_TRUE(first.converged());
+  const auto second = solver.solve(model.startState(9.5, 0, 0, 0), first);
+  ASSERT_TRUE(second.converged()) << second.message;
+  const auto cold = solver.solve(model.startState(9.5, 0, 0, 0));
+  EXPECT_NEAR(second.cost, cold.cost, 1e-6 * cold.cost);
+}
+
+TEST(OpenLoop, BadStartIsRejected) {
+  const kfb::GstModel model;
+  const OpenLoopSolver solver(model);
+  EXPECT_THROW(solver.solve(Eigen::VectorXd::Zero(5)), kfb::InvalidArgument);
+  EXPECT_THROW(solver.solve(Eigen::VectorXd::Constant(model.stateDim(), NAN)),
+               kfb::InvalidArgument);
+  OpenLoopOptions o;
+  o.rel_tol = -1;
+  EXPECT_THROW(OpenLoopSolver(model, o), kfb::InvalidArgument);
+}
+
+}  // namespace
