@@ -50,9 +50,7 @@ struct OpenLoopResultTpl;
 template <typename Scalar>
 class OpenLoopSolverTpl;
 template <typename Scalar>
-class SparseLuAbstractTpl;
-template <typename Scalar>
-class EigenSparseLuTpl;
+class AlmostBlockDiagonalSolverTpl;
 class KluSolver;
 
 using StructuredMesh = StructuredMeshTpl<double>;
@@ -72,6 +70,7 @@ using Lqr = LqrTpl<double>;
 using SeparatedBoundaryConditions = SeparatedBoundaryConditionsTpl<double>;
 using BvpSolution = BvpSolutionTpl<double>;
 using CollocationOptions = CollocationOptionsTpl<double>;
+using AlmostBlockDiagonalSolver = AlmostBlockDiagonalSolverTpl<double>;
 using PenalizedPmpProblem = PenalizedPmpProblemTpl<double>;
 using OpenLoopOptions = OpenLoopOptionsTpl<double>;
 using OpenLoopResult = OpenLoopResultTpl<double>;

@@ -19,8 +19,15 @@
 #include "kfb/fem/q1-element.hpp"
 #include "kfb/fem/structured-mesh.hpp"
 
+#include "kfb/bvp/almost-block-diagonal.hpp"
+#include "kfb/bvp/boundary-conditions.hpp"
+#include "kfb/bvp/bvp-solution.hpp"
+#include "kfb/bvp/collocation-solver.hpp"
+
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/ocp/lyapunov.hpp"
+#include "kfb/ocp/open-loop-solver.hpp"
+#include "kfb/ocp/penalized-pmp.hpp"
 #include "kfb/ocp/riccati.hpp"
 
 #endif  // KFB_KFB_HPP_

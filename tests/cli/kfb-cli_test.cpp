@@ -115,6 +115,27 @@ TEST_F(KfbCli, LqrPrintsValueAndResidual) {
   EXPECT_LE(fine.json()["riccati_residual"].get<double>(), 1e-10);
 }
 
+TEST_F(KfbCli, OpenLoopPrintsSummaryAndWritesTheTrajectoryCsv) {
+  const fs::path csv = dir_ / "traj.csv";
+  const CliResult r = run("open-loop --x0 8,4,0,0 --no-obstacle --out '" + csv.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_NEAR(j["cost"].get<double>(), 1163.784577, 1e-5 * 1163.8);  // the LQR value
+  for (const char* key : {"max_penetration", "mesh_nodes", "newton_iterations", "seconds"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  std::istringstream text(slurp(csv));
+  std::string header, line;
+  std::getline(text, header);
+  EXPECT_EQ(header.rfind("t,x0,x1,", 0), 0u);
+  EXPECT_NE(header.find(",p35,u0,u1"), std::string::npos);
+  int rows = 0;
+  while (std::getline(text, line)) ++rows;
+  EXPECT_EQ(rows, 2201);  // 0, 0.01, …, 22
+  expectBadInput("open-loop --x0 8,4,0,0 --tol 0", "--tol");
+  expectBadInput("open-loop --x0 8,4", "--x0 has 2 entries");
+}
+
 TEST_F(KfbCli, ConfigPrintsTheDefaultsThatModelAccepts) {
   const CliResult r = run("config");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -7,8 +7,6 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#include "kfb/linalg/sparse-lu.hpp"
-
 namespace kfb {
 
 /// \brief Sparse LU factorisation by SuiteSparse KLU (double, 32-bit indices), compiled into
@@ -18,12 +16,12 @@ namespace kfb {
 /// factorize() of a matrix with the same sparsity pattern — the Newton iterations of a BVP solve
 /// refactorise many times on one mesh. KLU suits the circuit-like, block-structured matrices of
 /// collocation; it is LGPL-2.1+ (see docs/using-from-cmake.md).
-class KluSolver final : public SparseLuAbstractTpl<double> {
+class KluSolver {
  public:
   using SparseMatrix = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
 
   KluSolver();
-  ~KluSolver() override;
+  ~KluSolver();
   KluSolver(KluSolver&&) noexcept;
   KluSolver& operator=(KluSolver&&) noexcept;
   KluSolver(const KluSolver&) = delete;
@@ -33,15 +31,14 @@ class KluSolver final : public SparseLuAbstractTpl<double> {
   void analyzePattern(const SparseMatrix& a);
   /// \brief Numeric factorisation; reuses the analysis if the pattern is the same as last time
   /// (else analyses again). \throws NumericalError naming the singular column.
-  void factorize(const SparseMatrix& a) override;
+  void factorize(const SparseMatrix& a);
   /// \brief analyzePattern() then factorize().
   void compute(const SparseMatrix& a) {
     analyzePattern(a);
     factorize(a);
   }
   /// \brief Solves A X = B in place. \param[in,out] b right-hand sides (n × k)
-  void solveInPlace(Eigen::Ref<Eigen::MatrixXd> b) const override;
-  std::string name() const override { return "klu"; }
+  void solveInPlace(Eigen::Ref<Eigen::MatrixXd> b) const;
   /// \brief x = A⁻¹ b. \param[in] b (size n)
   Eigen::VectorXd solve(const Eigen::Ref<const Eigen::VectorXd>& b) const;
   /// \brief KLU's cheap reciprocal pivot-growth condition estimate (min|u_ii| / max|u_ii|).
