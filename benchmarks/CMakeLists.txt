@@ -1,0 +1,7 @@
+# SPDX-License-Identifier: BSD-3-Clause
+# Google Benchmark programs. Not tests: build with -DKFB_BUILD_BENCHMARKS=ON and run by hand, e.g.
+#   build/bin/kfb-bench-open-loop --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+find_package(benchmark REQUIRED)
+add_executable(kfb-bench-open-loop open-loop_benchmark.cpp)
+target_link_libraries(kfb-bench-open-loop PRIVATE KernelFeedback::kfb benchmark::benchmark)
+set_target_properties(kfb-bench-open-loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")

@@ -1,0 +1,41 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Wall time of one open-loop (PMP BVP) solve at tol 1e-6 from the paper's test starts, with and
+// without the obstacle, on the default GST model (N = 36). Counters: mesh nodes, factorisations.
+#include <benchmark/benchmark.h>
+
+#include <array>
+
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/open-loop-solver.hpp"
+
+namespace {
+
+constexpr std::array<std::array<double, 4>, 3> kStarts = {
+    {{8, 4, 0, 0}, {9, 0, 0, 0}, {8, 4, 0, -10}}};
+
+void openLoop(benchmark::State& state) {
+  const kfb::GstModel model;
+  kfb::OpenLoopOptions options;
+  options.with_obstacle = state.range(1) != 0;
+  const kfb::OpenLoopSolver solver(model, options);
+  const auto& s = kStarts[static_cast<std::size_t>(state.range(0))];
+  const Eigen::VectorXd x0 = model.startState(s[0], s[1], s[2], s[3]);
+  kfb::OpenLoopResult result;
+  for (auto _ : state) {
+    result = solver.solve(x0);
+    benchmark::DoNotOptimize(result.cost);
+  }
+  if (!result.converged()) state.SkipWithError(result.message.c_str());
+  state.counters["nodes"] = result.bvp.numNodes();
+  state.counters["factorizations"] = result.factorizations;
+}
+
+BENCHMARK(openLoop)
+    ->ArgNames({"start", "obstacle"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
+}  // namespace
+
+BENCHMARK_MAIN();
