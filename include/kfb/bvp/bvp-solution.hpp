@@ -37,7 +37,7 @@ struct BvpSolutionTpl {
   VectorXs t;               ///< mesh t_0 = 0 < … < t_M = T (size M+1)
   MatrixXs y;               ///< z(t_i), column i (n × (M+1))
   MatrixXs dy;              ///< z'(t_i) = 𝓜⁻¹G(t_i, z(t_i)) (n × (M+1))
-  VectorXs error_estimate;  ///< per interval (size M), in units of the relative tolerance
+  VectorXs error_estimate;  ///< per interval (size M), compared against rel_tol
   Scalar max_error_estimate = 0;
   int newton_iterations = 0;  ///< over all meshes
   int factorizations = 0;     ///< numeric LU factorisations of the Newton matrix

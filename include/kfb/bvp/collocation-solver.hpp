@@ -3,7 +3,6 @@
 #define KFB_BVP_COLLOCATION_SOLVER_HPP_
 
 #include <functional>
-#include <memory>
 #include <vector>
 
 #include <Eigen/Core>

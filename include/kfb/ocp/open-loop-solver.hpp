@@ -2,8 +2,6 @@
 #ifndef KFB_OCP_OPEN_LOOP_SOLVER_HPP_
 #define KFB_OCP_OPEN_LOOP_SOLVER_HPP_
 
-#include <functional>
-#include <memory>
 #include <string>
 #include <vector>
 
