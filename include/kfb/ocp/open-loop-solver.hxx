@@ -57,8 +57,6 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::finish(
   const int n = problem.stateDim();
   result.status = bvp.status;
   result.message = bvp.message;
-  result.newton_iterations += bvp.newton_iterations;
-  result.factorizations += bvp.factorizations;
   const Scalar horizon = bvp.t(bvp.t.size() - 1);
   const auto steps = static_cast<Eigen::Index>(std::llround(horizon / options_.output_step));
   result.t = VectorXs::LinSpaced(steps + 1, Scalar(0), horizon);
@@ -109,13 +107,11 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
     result.newton_iterations += trial.newton_iterations;
     result.factorizations += trial.factorizations;
     if (trial.status == BvpStatus::kMaxNodes) {
-      trial.newton_iterations = trial.factorizations = 0;  // already counted
       return finish(obstacle_problem_, std::move(trial), std::move(result));
     }
     if (trial.converged()) {
       result.betas.push_back(beta_try);
       if (final_step) {
-        trial.newton_iterations = trial.factorizations = 0;
         return finish(obstacle_problem_, std::move(trial), std::move(result));
       }
       // Few Newton iterations: the step was easy, take a bigger one next.
@@ -129,7 +125,6 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
       if (growth < Scalar(1.01)) {
         result.message = "continuation stalled at beta = " + internal::formatValue(beta_ok) + ": " +
                          trial.message;
-        trial.newton_iterations = trial.factorizations = 0;
         Result failed = finish(obstacle_problem_, std::move(trial), std::move(result));
         failed.status = BvpStatus::kNotConverged;
         return failed;
@@ -158,11 +153,11 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   BvpSolutionTpl<Scalar> lq =
       collocate(free_problem_, x0,
                 options_.with_obstacle ? options_.continuation_tol : options_.rel_tol, mesh, guess);
+  result.newton_iterations += lq.newton_iterations;
+  result.factorizations += lq.factorizations;
   if (!options_.with_obstacle || !lq.converged()) {
     result = finish(free_problem_, std::move(lq), std::move(result));
   } else {
-    result.newton_iterations += lq.newton_iterations;
-    result.factorizations += lq.factorizations;
     result = continuation(x0, std::move(lq), options_.beta_start, std::move(result));
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -178,10 +173,11 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   if (!neighbour.converged() || neighbour.bvp.y.rows() != 2 * model_.stateDim()) return solve(x0);
   Result result;
   if (!options_.with_obstacle) {
-    result =
-        finish(free_problem_,
-               collocate(free_problem_, x0, options_.rel_tol, neighbour.bvp.t, neighbour.bvp.y),
-               std::move(result));
+    BvpSolutionTpl<Scalar> bvp =
+        collocate(free_problem_, x0, options_.rel_tol, neighbour.bvp.t, neighbour.bvp.y);
+    result.newton_iterations += bvp.newton_iterations;
+    result.factorizations += bvp.factorizations;
+    result = finish(free_problem_, std::move(bvp), std::move(result));
   } else {
     const Scalar beta = neighbour.betas.empty() ? options_.beta_start : neighbour.betas.back();
     result = continuation(x0, neighbour.bvp, beta, std::move(result));
