@@ -13,6 +13,9 @@ option(KFB_BUILD_BENCHMARKS "Google Benchmark programs (not tests)" OFF)
 option(KFB_INSTALL "Install rules" ${PROJECT_IS_TOP_LEVEL})
 option(KFB_WITH_UMFPACK "UMFPACK sparse LU backend (GPL-2+ licensed dependency)" OFF)
 option(KFB_CHECK_RUNTIME_MALLOC "Define EIGEN_RUNTIME_NO_MALLOC for allocation checks" OFF)
+option(KFB_NATIVE_ARCH "Compile for this machine's CPU (-march=native); the build is then not portable" OFF)
+option(KFB_WITH_OPENMP "Use both/all cores in VKOGA (OpenMP)" ON)
+
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -41,6 +44,13 @@ target_link_libraries(kfb_headers INTERFACE Eigen3::Eigen)
 if(KFB_CHECK_RUNTIME_MALLOC)
   target_compile_definitions(kfb_headers INTERFACE EIGEN_RUNTIME_NO_MALLOC)
 endif()
+if(KFB_NATIVE_ARCH)
+  # Exported on purpose: Eigen's inline code (GEMM blocking, packet sizes, alignment) differs
+  # between instruction sets, and libkfb and its consumers must compile it identically — a
+  # consumer built without the flag would share symbols with different layouts (heap
+  # corruption). So a native build is for this machine and its consumers on it.
+  target_compile_options(kfb_headers INTERFACE $<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+endif()
 
 # --- KernelFeedback::kfb: explicit instantiations for double + SUNDIALS/SuiteSparse glue -------
 add_library(kfb
@@ -62,6 +72,16 @@ add_library(kfb
   src/ocp/riccati.cpp
   src/ocp/lqr.cpp
   src/linalg/klu-solver.cpp
+  src/kernels/kernel.cpp
+  src/kernels/kernel-expansion.cpp
+  src/kernels/vkoga.cpp
+  src/kernels/multi-stage-surrogate.cpp
+  src/kernels/gamma-cross-validation.cpp
+  src/kernels/surrogate-file.cpp
+  src/data/sample-set.cpp
+  src/data/sample-set-file.cpp
+  src/io/atomic-file.cpp
+  src/io/binary-format.cpp
   src/version.cpp)
 add_library(KernelFeedback::kfb ALIAS kfb)
 set_target_properties(kfb PROPERTIES EXPORT_NAME kfb
@@ -74,9 +94,17 @@ target_link_libraries(kfb
 if(KFB_WITH_UMFPACK)
   target_link_libraries(kfb PRIVATE SuiteSparse::UMFPACK)
 endif()
+if(KFB_WITH_OPENMP)
+  find_package(OpenMP REQUIRED COMPONENTS CXX)
+  target_link_libraries(kfb PRIVATE OpenMP::OpenMP_CXX)
+endif()
 target_compile_definitions(kfb PUBLIC KFB_EXPLICIT_INSTANTIATION)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(kfb PRIVATE -Wall -Wextra -Wpedantic)
+  if(KFB_NATIVE_ARCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 reports its own AVX-512 intrinsics (avx512fintrin.h) as maybe-uninitialized.
+    target_compile_options(kfb PRIVATE -Wno-maybe-uninitialized)
+  endif()
 endif()
 
 if(KFB_BUILD_TESTS)

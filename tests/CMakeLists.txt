@@ -29,6 +29,12 @@ kfb_add_unit_tests(ocp
   unit/ocp/penalized-pmp_test.cpp
   unit/ocp/open-loop-solver_test.cpp)
 kfb_add_unit_tests(linalg unit/linalg/klu-solver_test.cpp)
+kfb_add_unit_tests(kernels
+  unit/kernels/kernel_test.cpp
+  unit/kernels/vkoga_test.cpp
+  unit/kernels/surrogate_test.cpp
+  unit/kernels/surrogate-file_test.cpp)
+kfb_add_unit_tests(data unit/data/sample-set_test.cpp)
 
 # Header-only use of the templates (no explicit instantiation, another scalar type).
 add_executable(kfb-unit-header-only unit/header-only_test.cpp)

@@ -52,6 +52,22 @@ class OpenLoopSolverTpl;
 template <typename Scalar>
 class AlmostBlockDiagonalSolverTpl;
 class KluSolver;
+template <typename Scalar>
+class KernelTpl;
+template <typename Scalar>
+class KernelExpansionTpl;
+template <typename Scalar>
+struct VkogaOptionsTpl;
+template <typename Scalar>
+struct VkogaResultTpl;
+template <typename Scalar>
+class VkogaTpl;
+template <typename Scalar>
+class MultiStageSurrogateTpl;
+template <typename Scalar>
+class GammaCrossValidationTpl;
+template <typename Scalar>
+struct SampleSetTpl;
 
 using StructuredMesh = StructuredMeshTpl<double>;
 using PlaneStressMaterial = PlaneStressMaterialTpl<double>;
@@ -75,6 +91,14 @@ using PenalizedPmpProblem = PenalizedPmpProblemTpl<double>;
 using OpenLoopOptions = OpenLoopOptionsTpl<double>;
 using OpenLoopResult = OpenLoopResultTpl<double>;
 using OpenLoopSolver = OpenLoopSolverTpl<double>;
+using Kernel = KernelTpl<double>;
+using KernelExpansion = KernelExpansionTpl<double>;
+using VkogaOptions = VkogaOptionsTpl<double>;
+using VkogaResult = VkogaResultTpl<double>;
+using Vkoga = VkogaTpl<double>;
+using MultiStageSurrogate = MultiStageSurrogateTpl<double>;
+using GammaCrossValidation = GammaCrossValidationTpl<double>;
+using SampleSet = SampleSetTpl<double>;
 
 }  // namespace kfb
 

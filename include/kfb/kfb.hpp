@@ -30,4 +30,12 @@
 #include "kfb/ocp/penalized-pmp.hpp"
 #include "kfb/ocp/riccati.hpp"
 
+#include "kfb/kernels/gamma-cross-validation.hpp"
+#include "kfb/kernels/kernel-expansion.hpp"
+#include "kfb/kernels/kernel.hpp"
+#include "kfb/kernels/multi-stage-surrogate.hpp"
+#include "kfb/kernels/vkoga.hpp"
+
+#include "kfb/data/sample-set.hpp"
+
 #endif  // KFB_KFB_HPP_

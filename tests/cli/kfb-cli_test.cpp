@@ -11,6 +11,9 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <unsupported/Eigen/SparseExtra>
+
+#include "kfb/fem/gst-model.hpp"
 
 namespace {
 
@@ -88,17 +91,25 @@ TEST_F(KfbCli, ModelExportWritesMatrixMarketFiles) {
   const fs::path out = dir_ / "matrices";
   const CliResult r = run("model --export '" + out.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  // The size line of each file (after the %% banner) against the model's dimensions.
-  const std::map<std::string, std::string> sizes = {
-      {"E", "36 36 116"}, {"A", "36 36 398"}, {"D", "36 2 2"}, {"Q", "36 36 36"}, {"R", "2 2 2"}};
-  for (const auto& [name, size] : sizes) {
-    std::istringstream text(slurp(out / (name + ".mtx")));
-    std::string banner, line;
-    std::getline(text, banner);
-    EXPECT_EQ(banner.rfind("%%MatrixMarket matrix coordinate", 0), 0u) << name << ": " << banner;
-    do std::getline(text, line);
-    while (!line.empty() && line[0] == '%');
-    EXPECT_EQ(line, size) << name;
+  // Each file, read back, is the matrix the library builds for the default configuration.
+  const kfb::GstModel model;
+  const std::map<std::string, Eigen::SparseMatrix<double>> expected = {
+      {"E", model.E()},
+      {"A", model.A()},
+      {"D", model.D()},
+      {"Q", model.Q()},
+      {"R", model.R().sparseView()}};
+  for (const auto& [name, matrix] : expected) {
+    const std::string text = slurp(out / (name + ".mtx"));
+    EXPECT_EQ(text.rfind("%%MatrixMarket matrix coordinate", 0), 0u) << name;
+    Eigen::SparseMatrix<double> loaded;
+    ASSERT_TRUE(Eigen::loadMarket(loaded, (out / (name + ".mtx")).string())) << name;
+    ASSERT_EQ(loaded.rows(), matrix.rows()) << name;
+    ASSERT_EQ(loaded.cols(), matrix.cols()) << name;
+    EXPECT_EQ(loaded.nonZeros(), matrix.nonZeros()) << name;
+    EXPECT_LE((Eigen::MatrixXd(loaded) - Eigen::MatrixXd(matrix)).cwiseAbs().maxCoeff(),
+              1e-12 * Eigen::MatrixXd(matrix).cwiseAbs().maxCoeff())
+        << name;
   }
 }
 

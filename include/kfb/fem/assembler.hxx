@@ -2,6 +2,8 @@
 #ifndef KFB_FEM_ASSEMBLER_HXX_
 #define KFB_FEM_ASSEMBLER_HXX_
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 /// \cond INTERNAL
@@ -25,6 +27,16 @@ typename FemAssemblerTpl<Scalar>::SparseMatrixXs FemAssemblerTpl<Scalar>::assemb
   }
   SparseMatrixXs global(ndof, ndof);
   global.setFromTriplets(triplets.begin(), triplets.end());  // sums duplicates
+  // Couplings that cancel analytically between neighbouring elements sum to round-off
+  // (~1e-17 relative) whose value, and so whether it is exactly 0, depends on the CPU's use of
+  // FMA. Dropping them makes the sparsity pattern — and every matrix built from it — the same
+  // on every machine; no genuine entry is within 10 orders of magnitude of this threshold.
+  using std::abs;
+  Scalar largest(0);
+  for (Eigen::Index k = 0; k < global.outerSize(); ++k)
+    for (typename SparseMatrixXs::InnerIterator it(global, k); it; ++it)
+      largest = std::max(largest, Scalar(abs(it.value())));
+  global.prune(largest, Scalar(1e-13));
   return global;
 }
 

@@ -1,0 +1,52 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_KERNELS_SURROGATE_FILE_HPP_
+#define KFB_KERNELS_SURROGATE_FILE_HPP_
+
+#include <cstdint>
+#include <istream>
+#include <ostream>
+#include <string>
+
+#include "kfb/kernels/multi-stage-surrogate.hpp"
+
+namespace kfb {
+
+/// \file
+/// \brief The surrogate file format (`.kfbs`), version 1. All integers little-endian, floats
+/// IEEE-754 binary64 little-endian, matrices row-major:
+///
+/// | bytes | field |
+/// |---|---|
+/// | 8 | magic `89 4B 46 42 53 0D 0A 1A` ("\x89KFBS\r\n\x1a": catches text-mode mangling) |
+/// | 4 | format version (uint32, = 1) |
+/// | 4 | reserved (uint32, = 0) |
+/// | 8 | input dimension d (uint64, 1 … 2²⁰) |
+/// | 8 | output dimension q (uint64, 1 … 2²⁰) |
+/// | 8 | number of stages S (uint64, 0 … 1024) |
+/// | per stage: 4 | kernel type (uint32: 0 linear, 1 gauss, 2 lingauss) |
+/// | 4 | reserved (uint32, = 0) |
+/// | 8 | γ (float64; 0 for linear, finite > 0 otherwise) |
+/// | 8 | number of centres n (uint64) |
+/// | 8·n·d | centres |
+/// | 8·n·q | coefficients α |
+/// | 8 | FNV-1a-64 checksum of every preceding byte (uint64) |
+///
+/// The loader checks every field (and every size against the bytes left before allocating) and
+/// every value for finiteness; any violation is a FileError naming the file and the field.
+/// Save → load reproduces the doubles bit for bit.
+
+/// The version this library writes (and the only one it reads).
+inline constexpr std::uint32_t kSurrogateFormatVersion = 1;
+
+/// \throws FileError if the file cannot be written (the target is then left untouched).
+void saveSurrogate(const MultiStageSurrogateTpl<double>& surrogate, const std::string& path);
+/// \throws FileError for a missing, truncated, corrupt or invalid file.
+MultiStageSurrogateTpl<double> loadSurrogate(const std::string& path);
+
+/// \brief The same on streams (`source` names the stream in messages; `in` must be seekable).
+void writeSurrogate(const MultiStageSurrogateTpl<double>& surrogate, std::ostream& out);
+MultiStageSurrogateTpl<double> readSurrogate(std::istream& in, const std::string& source);
+
+}  // namespace kfb
+
+#endif  // KFB_KERNELS_SURROGATE_FILE_HPP_

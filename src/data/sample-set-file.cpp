@@ -1,0 +1,205 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "kfb/data/sample-set-file.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "../io/binary-format.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/io/atomic-file.hpp"
+
+namespace kfb {
+namespace {
+
+constexpr unsigned char kMagic[8] = {0x89, 'K', 'F', 'B', 'D', '\r', '\n', 0x1a};
+constexpr std::uint64_t kMaxDim = std::uint64_t(1) << 20;
+using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+bool endsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+std::vector<std::string> splitCsvLine(const std::string& line) {
+  std::vector<std::string> fields;
+  std::string::size_type begin = 0;
+  for (;;) {
+    const auto comma = line.find(',', begin);
+    fields.push_back(
+        line.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin));
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  if (!fields.empty() && !fields.back().empty() && fields.back().back() == '\r')
+    fields.back().pop_back();
+  return fields;
+}
+
+}  // namespace
+
+void writeSampleSet(const SampleSetTpl<double>& samples, std::ostream& out) {
+  samples.validate();
+  io::BinaryWriter w(out);
+  w.bytes(kMagic, sizeof kMagic);
+  w.u32(kSampleSetFormatVersion);
+  w.u32(0);
+  w.u64(static_cast<std::uint64_t>(samples.size()));
+  w.u64(static_cast<std::uint64_t>(samples.inputDim()));
+  w.u64(static_cast<std::uint64_t>(samples.outputDim()));
+  for (long long id : samples.trajectory) w.i64(id);
+  w.f64s(samples.time.data(), static_cast<std::size_t>(samples.time.size()));
+  const RowMajor x = samples.x, y = samples.y;
+  w.f64s(x.data(), static_cast<std::size_t>(x.size()));
+  w.f64s(y.data(), static_cast<std::size_t>(y.size()));
+  w.finish();
+}
+
+SampleSetTpl<double> readSampleSet(std::istream& in, const std::string& source) {
+  io::BinaryReader r(in, source, io::streamSize(in, source));
+  unsigned char magic[8];
+  r.bytes(magic, sizeof magic, "magic");
+  if (std::memcmp(magic, kMagic, sizeof kMagic) != 0)
+    r.fail("is not a KernelFeedback sample-set file (bad magic)");
+  const std::uint32_t version = r.u32("format version");
+  if (version != kSampleSetFormatVersion)
+    r.fail("has sample-set format version " + std::to_string(version) + "; this library reads " +
+           std::to_string(kSampleSetFormatVersion));
+  if (r.u32("reserved") != 0) r.fail("is invalid: reserved header field is not 0");
+  const std::uint64_t n = r.u64("sample count"), d = r.u64("input dimension"),
+                      q = r.u64("output dimension");
+  if (d < 1 || d > kMaxDim || q < 1 || q > kMaxDim)
+    r.fail("is invalid: dimensions " + std::to_string(d) + " -> " + std::to_string(q) +
+           " outside [1, " + std::to_string(kMaxDim) + "]");
+  if (n > r.payloadLeft() / (8 * (2 + d + q)))
+    r.fail("is truncated or corrupt: it claims " + std::to_string(n) + " samples, more than the " +
+           std::to_string(r.payloadLeft()) + " bytes left hold");
+  auto samples =
+      SampleSetTpl<double>::empty(static_cast<Eigen::Index>(d), static_cast<Eigen::Index>(q));
+  samples.trajectory.resize(static_cast<std::size_t>(n));
+  for (auto& id : samples.trajectory) id = r.i64("trajectory id");
+  samples.time.resize(static_cast<Eigen::Index>(n));
+  r.f64s(samples.time.data(), static_cast<std::size_t>(n), "times");
+  RowMajor x(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(d));
+  RowMajor y(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(q));
+  r.f64s(x.data(), static_cast<std::size_t>(x.size()), "x");
+  r.f64s(y.data(), static_cast<std::size_t>(y.size()), "y");
+  r.finish();
+  samples.x = x;
+  samples.y = y;
+  if (!samples.time.allFinite() || !samples.x.allFinite() || !samples.y.allFinite())
+    r.fail("is invalid: it contains NaN or Inf values");
+  return samples;
+}
+
+void saveSampleSet(const SampleSetTpl<double>& samples, const std::string& path) {
+  samples.validate();
+  writeFileAtomically(path, [&](std::ostream& out) { writeSampleSet(samples, out); });
+}
+
+SampleSetTpl<double> loadSampleSet(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FileError("cannot open sample-set file '" + path + "'");
+  return readSampleSet(in, path);
+}
+
+void writeSampleSetCsv(const SampleSetTpl<double>& samples, std::ostream& out) {
+  samples.validate();
+  out.precision(17);
+  out << "trajectory,t";
+  for (Eigen::Index j = 0; j < samples.inputDim(); ++j) out << ",x" << j;
+  for (Eigen::Index j = 0; j < samples.outputDim(); ++j) out << ",y" << j;
+  out << "\n";
+  for (Eigen::Index i = 0; i < samples.size(); ++i) {
+    out << samples.trajectory[static_cast<std::size_t>(i)] << "," << samples.time(i);
+    for (Eigen::Index j = 0; j < samples.inputDim(); ++j) out << "," << samples.x(i, j);
+    for (Eigen::Index j = 0; j < samples.outputDim(); ++j) out << "," << samples.y(i, j);
+    out << "\n";
+  }
+}
+
+SampleSetTpl<double> readSampleSetCsv(std::istream& in, const std::string& source) {
+  auto fail = [&](std::size_t line, const std::string& message) -> void {
+    throw FileError("'" + source + "' line " + std::to_string(line) + ": " + message);
+  };
+  std::string line;
+  if (!std::getline(in, line)) throw FileError("'" + source + "' is empty (no CSV header)");
+  const std::vector<std::string> header = splitCsvLine(line);
+  if (header.size() < 4 || header[0] != "trajectory" || header[1] != "t")
+    fail(1, "the header must start with trajectory,t and name columns x0… and y0…");
+  Eigen::Index d = 0, q = 0;
+  for (std::size_t c = 2; c < header.size(); ++c) {
+    const std::string expected_x = "x" + std::to_string(d), expected_y = "y" + std::to_string(q);
+    if (q == 0 && header[c] == expected_x)
+      ++d;
+    else if (header[c] == expected_y)
+      ++q;
+    else
+      fail(1, "column " + std::to_string(c + 1) + " is '" + header[c] + "', expected '" +
+                  (q == 0 ? expected_x + "' or '" : std::string()) + expected_y + "'");
+  }
+  if (d < 1 || q < 1) fail(1, "the header names no x or no y columns");
+
+  std::vector<long long> ids;
+  std::vector<double> values;  // t, x, y per sample
+  std::size_t number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line == "\r") continue;
+    const std::vector<std::string> fields = splitCsvLine(line);
+    if (fields.size() != header.size())
+      fail(number, std::to_string(fields.size()) + " fields, the header has " +
+                       std::to_string(header.size()));
+    errno = 0;
+    char* end = nullptr;
+    const long long id = std::strtoll(fields[0].c_str(), &end, 10);
+    if (fields[0].empty() || *end != '\0' || errno != 0)
+      fail(number, "trajectory id '" + fields[0] + "' is not an integer");
+    ids.push_back(id);
+    for (std::size_t c = 1; c < fields.size(); ++c) {
+      errno = 0;
+      const double v = std::strtod(fields[c].c_str(), &end);
+      if (fields[c].empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
+        fail(number, "column " + header[c] + " = '" + fields[c] + "' is not a finite number");
+      values.push_back(v);
+    }
+  }
+  if (in.bad()) throw FileError("'" + source + "' could not be read");
+  const Eigen::Index n = static_cast<Eigen::Index>(ids.size());
+  auto samples = SampleSetTpl<double>::empty(d, q);
+  const Eigen::Map<const RowMajor> table(values.data(), n, 1 + d + q);
+  samples.trajectory = std::move(ids);
+  samples.time = table.col(0);
+  samples.x = table.middleCols(1, d);
+  samples.y = table.rightCols(q);
+  return samples;
+}
+
+void saveSampleSetCsv(const SampleSetTpl<double>& samples, const std::string& path) {
+  samples.validate();
+  writeFileAtomically(
+      path, [&](std::ostream& out) { writeSampleSetCsv(samples, out); }, false);
+}
+
+SampleSetTpl<double> loadSampleSetCsv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw FileError("cannot open sample-set file '" + path + "'");
+  return readSampleSetCsv(in, path);
+}
+
+SampleSetTpl<double> loadSampleSetAuto(const std::string& path) {
+  return endsWith(path, ".csv") ? loadSampleSetCsv(path) : loadSampleSet(path);
+}
+
+void saveSampleSetAuto(const SampleSetTpl<double>& samples, const std::string& path) {
+  if (endsWith(path, ".csv"))
+    saveSampleSetCsv(samples, path);
+  else
+    saveSampleSet(samples, path);
+}
+
+}  // namespace kfb

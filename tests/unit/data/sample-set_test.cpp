@@ -1,0 +1,125 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "kfb/data/sample-set.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "kfb/data/sample-set-file.hpp"
+#include "kfb/errors.hpp"
+
+namespace {
+
+using kfb::SampleSet;
+
+SampleSet threeTrajectories() {
+  auto s = SampleSet::empty(3, 2);
+  for (long long id : {4, 11, 2}) {
+    const int n = 5 + static_cast<int>(id);
+    const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(n, 0.0, 22.0);
+    s.appendTrajectory(id, t, Eigen::MatrixXd::Random(n, 3), Eigen::MatrixXd::Random(n, 2));
+  }
+  return s;
+}
+
+void expectIdentical(const SampleSet& a, const SampleSet& b) {
+  EXPECT_TRUE(a.x == b.x);
+  EXPECT_TRUE(a.y == b.y);
+  EXPECT_TRUE(a.time == b.time);
+  EXPECT_EQ(a.trajectory, b.trajectory);
+}
+
+TEST(SampleSet, TrajectoriesAreCountedAndAppended) {
+  const SampleSet s = threeTrajectories();
+  EXPECT_EQ(s.size(), 9 + 16 + 7);
+  EXPECT_EQ(s.numTrajectories(), 3);
+  EXPECT_EQ(s.numTrajectoriesAmong({0, 1, 2, 31}), 2);  // rows of trajectories 4 and 2
+  SampleSet twice = s;
+  twice.append(s);
+  EXPECT_EQ(twice.size(), 2 * s.size());
+  EXPECT_EQ(twice.numTrajectories(), 3);
+  auto other = SampleSet::empty(2, 2);
+  EXPECT_THROW(twice.append(other), kfb::InvalidArgument);
+  EXPECT_THROW(s.numTrajectoriesAmong({s.size()}), kfb::InvalidArgument);
+  auto bad = SampleSet::empty(3, 2);
+  Eigen::MatrixXd x = Eigen::MatrixXd::Ones(2, 3);
+  x(1, 2) = std::nan("");
+  EXPECT_THROW(bad.appendTrajectory(1, Eigen::Vector2d(0, 1), x, Eigen::MatrixXd::Ones(2, 2)),
+               kfb::InvalidArgument);
+  EXPECT_THROW(bad.appendTrajectory(1, Eigen::Vector2d(0, 1), Eigen::MatrixXd::Ones(3, 3),
+                                    Eigen::MatrixXd::Ones(2, 2)),
+               kfb::InvalidArgument);
+}
+
+TEST(SampleSetFile, BinaryAndCsvRoundTripsAreExact) {
+  const SampleSet s = threeTrajectories();
+  const auto dir = std::filesystem::temp_directory_path();
+  const std::string bin = (dir / "kfb-samples.kfbd").string(),
+                    csv = (dir / "kfb-samples.csv").string();
+  kfb::saveSampleSetAuto(s, bin);
+  kfb::saveSampleSetAuto(s, csv);
+  expectIdentical(kfb::loadSampleSetAuto(bin), s);
+  expectIdentical(kfb::loadSampleSetAuto(csv), s);  // 17 significant digits round-trip
+  std::filesystem::remove(bin);
+  std::filesystem::remove(csv);
+}
+
+std::string binaryBytes(const SampleSet& s) {
+  std::ostringstream out(std::ios::binary);
+  kfb::writeSampleSet(s, out);
+  return out.str();
+}
+
+std::string binaryError(const std::string& bytes) {
+  std::istringstream in(bytes, std::ios::binary);
+  try {
+    kfb::readSampleSet(in, "d.kfbd");
+  } catch (const kfb::FileError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(SampleSetFile, TruncatedOrCorruptBinaryFilesAreRejected) {
+  const std::string bytes = binaryBytes(threeTrajectories());
+  for (std::size_t size = 0; size < bytes.size(); size += 13)
+    EXPECT_NE(binaryError(bytes.substr(0, size)), "accepted") << size;
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 1;
+  EXPECT_NE(binaryError(flipped).find("checksum"), std::string::npos);
+  std::string huge = bytes;  // the sample count at offset 16
+  huge[23] = 0x40;
+  EXPECT_NE(binaryError(huge).find("claims"), std::string::npos);
+  EXPECT_NE(binaryError("not a sample file at all").find("magic"), std::string::npos);
+}
+
+std::string csvError(const std::string& text) {
+  std::istringstream in(text);
+  try {
+    kfb::readSampleSetCsv(in, "d.csv");
+  } catch (const kfb::FileError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(SampleSetFile, MalformedCsvIsRejectedWithLineAndColumn) {
+  const std::string header = "trajectory,t,x0,x1,y0\n";
+  EXPECT_EQ(csvError(header + "1,0.0,1,2,3\n2,0.5,1e-3,-2,4\n"), "accepted");
+  EXPECT_NE(csvError("").find("empty"), std::string::npos);
+  EXPECT_NE(csvError("t,x0,y0\n").find("line 1"), std::string::npos);
+  EXPECT_NE(csvError("trajectory,t,x0,x2,y0\n").find("'x2'"), std::string::npos);
+  EXPECT_NE(csvError("trajectory,t,x0,x1\n").find("no x or no y"), std::string::npos);
+  EXPECT_NE(csvError(header + "1,0,1,2\n").find("line 2: 4 fields"), std::string::npos);
+  EXPECT_NE(csvError(header + "1,0,1,2,3\n1,0,1,abc,3\n").find("line 3: column x1"),
+            std::string::npos);
+  EXPECT_NE(csvError(header + "1,0,1,nan,3\n").find("finite"), std::string::npos);
+  EXPECT_NE(csvError(header + "1,0,1,1e999,3\n").find("finite"), std::string::npos);
+  EXPECT_NE(csvError(header + "x,0,1,2,3\n").find("trajectory id"), std::string::npos);
+  // Windows line ends are accepted.
+  EXPECT_EQ(csvError("trajectory,t,x0,y0\r\n1,0,1,2\r\n"), "accepted");
+}
+
+}  // namespace

@@ -1,0 +1,141 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "kfb/kernels/surrogate-file.hpp"
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "kfb/errors.hpp"
+#include "kfb/io/atomic-file.hpp"
+
+namespace {
+
+using kfb::Kernel;
+using kfb::KernelExpansion;
+using kfb::MultiStageSurrogate;
+
+MultiStageSurrogate twoStages() {
+  MultiStageSurrogate s(5, 3);
+  s.addStage(KernelExpansion(Kernel::linear(), Eigen::MatrixXd::Random(4, 5),
+                             Eigen::MatrixXd::Random(4, 3)));
+  s.addStage(KernelExpansion(Kernel::linearGaussian(0.03), Eigen::MatrixXd::Random(11, 5),
+                             Eigen::MatrixXd::Random(11, 3)));
+  s.addStage(KernelExpansion(Kernel::gaussian(2.5), 5, 3));  // an empty stage is kept
+  return s;
+}
+
+std::string bytesOf(const MultiStageSurrogate& s) {
+  std::ostringstream out(std::ios::binary);
+  kfb::writeSurrogate(s, out);
+  return out.str();
+}
+
+MultiStageSurrogate parse(const std::string& bytes) {
+  std::istringstream in(bytes, std::ios::binary);
+  return kfb::readSurrogate(in, "test.kfbs");
+}
+
+// FNV-1a 64, written out here independently of the library, to forge valid checksums.
+std::string withChecksum(std::string bytes) {
+  bytes.resize(bytes.size() - 8);
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
+  for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<char>(h >> (8 * i)));
+  return bytes;
+}
+
+std::string errorOf(const std::string& bytes) {
+  try {
+    parse(bytes);
+  } catch (const kfb::FileError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(SurrogateFile, SaveLoadReproducesPredictionsBitForBit) {
+  const MultiStageSurrogate s = twoStages();
+  const auto path = std::filesystem::temp_directory_path() / "kfb-surrogate-roundtrip.kfbs";
+  kfb::saveSurrogate(s, path.string());
+  const MultiStageSurrogate loaded = kfb::loadSurrogate(path.string());
+  std::filesystem::remove(path);
+  ASSERT_EQ(loaded.numStages(), 3);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(loaded.stages()[k].kernel().type(), s.stages()[k].kernel().type());
+    EXPECT_EQ(loaded.stages()[k].kernel().gamma(), s.stages()[k].kernel().gamma());
+    EXPECT_TRUE(loaded.stages()[k].centers() == s.stages()[k].centers());
+    EXPECT_TRUE(loaded.stages()[k].coefficients() == s.stages()[k].coefficients());
+  }
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(20, 5);
+  EXPECT_TRUE(loaded.evaluateRows(x) == s.evaluateRows(x));
+  // The layout is the documented one: 40 bytes of header, then the first stage's kernel type.
+  const std::string bytes = bytesOf(s);
+  EXPECT_EQ(bytes.substr(0, 8), std::string("\x89KFBS\r\n\x1a", 8));
+  EXPECT_EQ(bytes.size(), 40 + 3 * 24 + 8 * (4 + 11) * (5 + 3) + 8u);
+}
+
+TEST(SurrogateFile, EveryTruncationIsRejected) {
+  const std::string bytes = bytesOf(twoStages());
+  for (std::size_t size = 0; size < bytes.size(); size += 7)
+    EXPECT_NE(errorOf(bytes.substr(0, size)), "accepted") << "truncated to " << size;
+  EXPECT_NE(errorOf(bytes + "x"), "accepted");
+}
+
+TEST(SurrogateFile, CorruptFilesAreRejectedWithTheReason) {
+  const std::string good = bytesOf(twoStages());
+  std::string flipped = good;
+  flipped[200] ^= 0x10;
+  EXPECT_NE(errorOf(flipped).find("checksum"), std::string::npos);
+  std::string magic = good;
+  magic[1] = 'X';
+  EXPECT_NE(errorOf(magic).find("magic"), std::string::npos);
+  std::string version = good;
+  version[8] = 2;
+  EXPECT_NE(errorOf(withChecksum(version)).find("version 2"), std::string::npos);
+  std::string kernel = good;
+  kernel[40] = 7;  // the first stage's kernel type
+  EXPECT_NE(errorOf(withChecksum(kernel)).find("kernel type 7"), std::string::npos);
+  std::string gamma = good;  // stage 2's γ: after stage 1 (24 + 8·4·8 bytes)
+  const std::size_t gamma_at = 40 + 24 + 8 * 4 * 8 + 8;
+  const double bad_gamma = -1.0;
+  std::memcpy(&gamma[gamma_at], &bad_gamma, 8);
+  EXPECT_NE(errorOf(withChecksum(gamma)).find("gamma"), std::string::npos);
+  std::string huge = good;  // a centre count far beyond the file
+  for (int i = 0; i < 8; ++i) huge[40 + 16 + i] = static_cast<char>(0x7f);
+  EXPECT_NE(errorOf(withChecksum(huge)).find("claims"), std::string::npos);
+  std::string nan = good;  // the first centre coordinate
+  const double not_a_number = std::nan("");
+  std::memcpy(&nan[40 + 24], &not_a_number, 8);
+  EXPECT_NE(errorOf(withChecksum(nan)).find("NaN"), std::string::npos);
+  std::string dims = good;
+  std::memset(&dims[16], 0, 8);  // d = 0
+  EXPECT_NE(errorOf(withChecksum(dims)).find("dimensions"), std::string::npos);
+  EXPECT_THROW(kfb::loadSurrogate("/nonexistent/dir/s.kfbs"), kfb::FileError);
+}
+
+TEST(SurrogateFile, AFailedSaveLeavesTheOldFileIntact) {
+  const auto dir = std::filesystem::temp_directory_path() / "kfb-surrogate-atomic";
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "s.kfbs";
+  kfb::saveSurrogate(twoStages(), path.string());
+  const auto before = std::filesystem::file_size(path);
+  EXPECT_THROW(kfb::writeFileAtomically(path.string(),
+                                        [](std::ostream& out) {
+                                          out << "partial";
+                                          throw kfb::FileError("simulated failure");
+                                        }),
+               kfb::FileError);
+  EXPECT_EQ(std::filesystem::file_size(path), before);
+  EXPECT_NO_THROW(kfb::loadSurrogate(path.string()));
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1u) << "a temporary file was left behind";
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace

@@ -1,0 +1,319 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "kfb/kernels/vkoga.hpp"
+
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <Eigen/Cholesky>
+
+#include "kfb/errors.hpp"
+#include "kfb_test/eigen-matchers.hpp"
+
+namespace {
+
+using kfb::Kernel;
+using kfb::Vkoga;
+using kfb::VkogaOptions;
+using kfb::VkogaStop;
+
+// A smooth vector-valued test function R³ → R².
+Eigen::MatrixXd smoothValues(const Eigen::MatrixXd& x) {
+  Eigen::MatrixXd y(x.rows(), 2);
+  y.col(0) = (x.col(0).array() * 2).sin() + x.col(1).array() * x.col(2).array();
+  y.col(1) = (-x.rowwise().squaredNorm().array()).exp();
+  return y;
+}
+
+Eigen::MatrixXd rows(const Eigen::MatrixXd& m, const std::vector<Eigen::Index>& index) {
+  return m(index, Eigen::all);
+}
+
+TEST(Vkoga, InterpolatesAtTheCentresAndMatchesADirectSolve) {
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(300, 3), y = smoothValues(x);
+  VkogaOptions options;
+  options.max_centers = 40;
+  const Kernel kernel = Kernel::gaussian(1.5);
+  const auto fit = Vkoga(options).fit(kernel, x, y);
+  ASSERT_EQ(fit.expansion.numCenters(), 40);
+  EXPECT_EQ(fit.stop, VkogaStop::kMaxCenters);
+  const Eigen::MatrixXd xc = rows(x, fit.centers), yc = rows(y, fit.centers);
+  EXPECT_EIGEN_NEAR(fit.expansion.evaluateRows(xc), yc, 1e-9);
+  // The same coefficients from K α = Y on the selected centres (Cholesky, a second method).
+  const Eigen::MatrixXd k = kernel.matrix(xc, xc);
+  const Eigen::MatrixXd alpha = k.llt().solve(yc);
+  EXPECT_EIGEN_NEAR(fit.expansion.coefficients(), alpha, 1e-8 * alpha.cwiseAbs().maxCoeff());
+  // The reported final residual is the true one.
+  const double max_residual = (y - fit.expansion.evaluateRows(x)).rowwise().norm().maxCoeff();
+  EXPECT_NEAR(fit.max_residual, max_residual, 1e-10);
+}
+
+TEST(Vkoga, NewtonBasisIsOrthonormalInTheNativeSpace) {
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(200, 3), y = smoothValues(x);
+  VkogaOptions options;
+  options.max_centers = 30;
+  const Kernel kernel = Kernel::linearGaussian(0.5);
+  const auto fit = Vkoga(options).fit(kernel, x, y);
+  const Eigen::MatrixXd& l = fit.basis_at_centers;  // V(X_n)
+  ASSERT_EQ(l.rows(), 30);
+  // vⱼ vanishes at the earlier centres: V(X_n) is lower triangular.
+  EXPECT_LT(l.triangularView<Eigen::StrictlyUpper>().toDenseMatrix().cwiseAbs().maxCoeff(), 1e-12);
+  // ⟨vᵢ, vⱼ⟩_H = (L⁻¹ K L⁻ᵀ)ᵢⱼ = δᵢⱼ.
+  const Eigen::MatrixXd xc = rows(x, fit.centers);
+  const Eigen::MatrixXd k = kernel.matrix(xc, xc);
+  const Eigen::MatrixXd lower = l.triangularView<Eigen::Lower>();
+  const Eigen::MatrixXd gram = lower.triangularView<Eigen::Lower>().solve(
+      lower.triangularView<Eigen::Lower>().solve(k).transpose());
+  EXPECT_EIGEN_NEAR(gram, Eigen::MatrixXd::Identity(30, 30), 1e-10);
+}
+
+TEST(Vkoga, RegularisedFitSolvesTheShiftedSystem) {
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(150, 2),
+                        y = smoothValues(
+                            (Eigen::MatrixXd(150, 3) << x, Eigen::VectorXd::Zero(150)).finished());
+  VkogaOptions options;
+  options.max_centers = 25;
+  options.regularization = 1e-2;
+  const Kernel kernel = Kernel::gaussian(3.0);
+  const auto fit = Vkoga(options).fit(kernel, x, y);
+  const Eigen::MatrixXd xc = rows(x, fit.centers), yc = rows(y, fit.centers);
+  const Eigen::MatrixXd k = kernel.matrix(xc, xc) + 1e-2 * Eigen::MatrixXd::Identity(25, 25);
+  EXPECT_EIGEN_NEAR(fit.expansion.coefficients(), Eigen::MatrixXd(k.llt().solve(yc)), 1e-9);
+}
+
+// f-greedy, step by step, against brute force: at each step the interpolant on the chosen
+// centres is solved directly and the next centre is the point of largest residual.
+TEST(Vkoga, FGreedySequenceMatchesBruteForceInterpolation) {
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(80, 2);
+  const Eigen::MatrixXd y = (3 * x.col(0).array()).sin().matrix();
+  VkogaOptions options;
+  options.max_centers = 12;
+  const Kernel kernel = Kernel::gaussian(2.0);
+  const auto fit = Vkoga(options).fit(kernel, x, y);
+  std::vector<Eigen::Index> chosen;
+  for (int step = 0; step < 12; ++step) {
+    Eigen::VectorXd residual = y;
+    if (!chosen.empty()) {
+      const Eigen::MatrixXd xc = rows(x, chosen);
+      const Eigen::VectorXd alpha = kernel.matrix(xc, xc).llt().solve(rows(y, chosen));
+      residual -= kernel.matrix(x, xc) * alpha;
+    }
+    for (Eigen::Index c : chosen) residual(c) = 0;
+    Eigen::Index best;
+    residual.cwiseAbs().maxCoeff(&best);
+    EXPECT_EQ(fit.centers[step], best) << "step " << step;
+    EXPECT_NEAR(fit.history[step].max_residual, residual.cwiseAbs().maxCoeff(), 1e-9);
+    chosen.push_back(fit.centers[step]);
+  }
+}
+
+// P-greedy on seven points of a line, against the power function computed directly:
+// P²(x) = k(x, x) − k(x, X_n) K⁻¹ k(X_n, x).
+TEST(Vkoga, PGreedySequenceMatchesTheDirectPowerFunction) {
+  Eigen::MatrixXd x(7, 1);
+  x << 0.0, 0.3, 1.1, 1.7, 2.6, 3.0, 4.2;
+  const Eigen::MatrixXd y = Eigen::MatrixXd::Ones(7, 1);
+  VkogaOptions options;
+  options.rule = kfb::SelectionRule::kP;
+  options.max_centers = 5;
+  const Kernel kernel = Kernel::gaussian(0.5);
+  const auto fit = Vkoga(options).fit(kernel, x, y);
+  // Step 1: P₀² ≡ 1, a tie, so the first point; step 2: the farthest point 4.2.
+  ASSERT_EQ(fit.centers.size(), 5u);
+  EXPECT_EQ(fit.centers[0], 0);
+  EXPECT_EQ(fit.centers[1], 6);
+  std::vector<Eigen::Index> chosen;
+  for (int step = 0; step < 5; ++step) {
+    Eigen::VectorXd p2 = Eigen::VectorXd::Ones(7);
+    if (!chosen.empty()) {
+      const Eigen::MatrixXd xc = rows(x, chosen), kxc = kernel.matrix(x, xc);
+      const Eigen::MatrixXd sol = kernel.matrix(xc, xc).llt().solve(kxc.transpose());
+      p2 -= (kxc.array() * sol.transpose().array()).rowwise().sum().matrix();
+    }
+    for (Eigen::Index c : chosen) p2(c) = -1;
+    Eigen::Index best;
+    p2.maxCoeff(&best);
+    EXPECT_EQ(fit.centers[step], best) << "step " << step;
+    EXPECT_NEAR(fit.history[step].selected_power, std::sqrt(p2(best)), 1e-10);
+    chosen.push_back(best);
+  }
+}
+
+// The analytic 1-D case of KerMor's VKOGA demo, with the values an independent implementation
+// (the Python VKOGA package, f-greedy, tol_f = tol_p = 1e-10 on squared maxima) produced.
+struct KermorCase {
+  double g;
+  std::size_t centers;
+  VkogaStop stop;
+  std::vector<Eigen::Index> first_ten;
+  double r5, r10, r20, last;
+};
+
+TEST(Vkoga, ReproducesTheReferenceImplementationOnKermorsDemo) {
+  Eigen::MatrixXd x(101, 1), y(101, 4);
+  for (int i = 0; i < 101; ++i) {
+    const double t = i * 0.1 + -5.0;  // numpy.linspace(-5, 5, 101)
+    x(i, 0) = t;
+    y.row(i) << std::sin(t) + 0.2 * t, std::cos(t) - 0.1 * t, std::exp(-t * t) * std::sin(t),
+        std::cos(2 * t) * std::sin(t);
+  }
+  const std::vector<KermorCase> cases = {{0.5,
+                                          50,
+                                          VkogaStop::kMaxCenters,
+                                          {67, 34, 78, 86, 24, 44, 1, 96, 56, 16},
+                                          1.192e0,
+                                          7.058e-1,
+                                          1.707e-1,
+                                          1.431e-4},
+                                         {1.25,
+                                          32,
+                                          VkogaStop::kResidualTol,
+                                          {67, 34, 78, 1, 45, 55, 24, 14, 86, 96},
+                                          1.281e0,
+                                          5.941e-1,
+                                          4.025e-3,
+                                          1.838e-6},
+                                         {2.0,
+                                          21,
+                                          VkogaStop::kPowerTol,
+                                          {67, 35, 78, 23, 0, 14, 45, 55, 89, 100},
+                                          1.265e0,
+                                          1.632e0,
+                                          6.905e-3,
+                                          8.476e-3}};
+  for (const auto& c : cases) {
+    SCOPED_TRACE("G = " + std::to_string(c.g));
+    VkogaOptions options;
+    options.max_centers = 50;
+    options.residual_tol = 1e-5;  // max ‖r‖² ≤ 1e-10
+    options.power_tol = 1e-10;    // max P² ≤ 1e-10 (k(x, x) = 1)
+    options.pivot_tol = 0;
+    const auto fit = Vkoga(options).fit(Kernel::gaussian(1 / (c.g * c.g)), x, y);
+    ASSERT_EQ(fit.centers.size(), c.centers);
+    EXPECT_EQ(fit.stop, c.stop) << fit.message;
+    EXPECT_EQ(std::vector<Eigen::Index>(fit.centers.begin(), fit.centers.begin() + 10),
+              c.first_ten);
+    // Four printed digits: relative 1e-3.
+    EXPECT_NEAR(fit.history[5].max_residual / c.r5, 1, 1e-3);
+    EXPECT_NEAR(fit.history[10].max_residual / c.r10, 1, 1e-3);
+    EXPECT_NEAR(fit.history[20].max_residual / c.r20, 1, 1e-3);
+    const double last =
+        c.stop == VkogaStop::kMaxCenters ? fit.history[49].max_residual : fit.max_residual;
+    EXPECT_NEAR(last / c.last, 1, 1e-3);
+  }
+}
+
+// Data on a 3-dimensional subspace of R⁸: the linear kernel's power function vanishes once
+// three centres span it, so VKOGA stops there and the linear map is recovered exactly.
+TEST(Vkoga, LinearKernelRecoversALinearMapWithRankManyCentresAndStops) {
+  const Eigen::MatrixXd basis = Eigen::MatrixXd::Random(8, 3), w = Eigen::MatrixXd::Random(5, 8);
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(400, 3) * basis.transpose();
+  const Eigen::MatrixXd y = x * w.transpose();
+  VkogaOptions options;
+  options.max_centers = 20;
+  const auto fit = Vkoga(options).fit(Kernel::linear(), x, y);
+  EXPECT_LE(fit.expansion.numCenters(), 3);
+  EXPECT_TRUE(fit.stop == VkogaStop::kPowerTol || fit.stop == VkogaStop::kResidualTol)
+      << fit.message;
+  EXPECT_TRUE(fit.expansion.coefficients().allFinite());
+  const Eigen::MatrixXd fresh = Eigen::MatrixXd::Random(50, 3) * basis.transpose();
+  EXPECT_EIGEN_NEAR(fit.expansion.evaluateRows(fresh), fresh * w.transpose(), 1e-10);
+}
+
+// Full-rank data in R⁶ and the linear kernel: at most 6 centres exist; asking for more stops
+// at the rank without NaN (the unguarded reference implementation returns NaN here).
+TEST(Vkoga, LinearKernelStopsAtTheRankWithoutNaN) {
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(500, 6);
+  const Eigen::MatrixXd y = smoothValues(x.leftCols(3));
+  VkogaOptions options;
+  options.max_centers = 30;
+  options.power_tol = 0;  // only the pivot guard protects the sqrt
+  const auto fit = Vkoga(options).fit(Kernel::linear(), x, y);
+  EXPECT_EQ(fit.expansion.numCenters(), 6);
+  EXPECT_EQ(fit.stop, VkogaStop::kNoCandidates) << fit.message;
+  EXPECT_TRUE(fit.expansion.coefficients().allFinite());
+  // Six independent centres in R⁶: the interpolant is exact at them.
+  const Eigen::MatrixXd xc = rows(x, fit.centers);
+  EXPECT_EIGEN_NEAR(fit.expansion.evaluateRows(xc), rows(y, fit.centers), 1e-9);
+}
+
+TEST(Vkoga, DuplicatePointsWithConflictingValuesNeverBlowUp) {
+  Eigen::MatrixXd x = Eigen::MatrixXd::Random(60, 3);
+  Eigen::MatrixXd y = smoothValues(x);
+  for (double offset : {0.0, 1e-7}) {
+    SCOPED_TRACE("offset " + std::to_string(offset));
+    Eigen::MatrixXd xd(62, 3), yd(62, 2);
+    xd << x, x.row(7).array() + offset, x.row(30);
+    yd << y, y.row(7).array() + 0.5, y.row(30).array() - 0.5;
+    VkogaOptions options;
+    options.max_centers = 62;
+    const auto fit = Vkoga(options).fit(Kernel::gaussian(1.0), xd, yd);
+    EXPECT_TRUE(fit.expansion.coefficients().allFinite());
+    EXPECT_LT(fit.expansion.coefficients().cwiseAbs().maxCoeff(), 1e8);
+    const std::set<Eigen::Index> centers(fit.centers.begin(), fit.centers.end());
+    EXPECT_FALSE(centers.count(7) && centers.count(60)) << "both copies of point 7 chosen";
+    EXPECT_FALSE(centers.count(30) && centers.count(61)) << "both copies of point 30 chosen";
+    EXPECT_TRUE(fit.expansion.evaluateRows(xd).allFinite());
+  }
+}
+
+TEST(Vkoga, ResultIsBitIdenticalForAnyThreadCount) {
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(5000, 4);
+  const Eigen::MatrixXd y = smoothValues(x.leftCols(3));
+  VkogaOptions one, two;
+  one.max_centers = two.max_centers = 60;
+  one.threads = 1;
+  two.threads = 2;
+  const auto a = Vkoga(one).fit(Kernel::linearGaussian(0.5), x, y);
+  const auto b = Vkoga(two).fit(Kernel::linearGaussian(0.5), x, y);
+  EXPECT_EQ(a.centers, b.centers);
+  EXPECT_TRUE(a.expansion.coefficients() == b.expansion.coefficients());
+}
+
+TEST(Vkoga, HistoryReportsResidualAndPowerPerStep) {
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(400, 2),
+                        y = smoothValues((Eigen::MatrixXd(400, 3) << x, x.col(0)).finished());
+  VkogaOptions options;
+  options.max_centers = 30;
+  options.rule = kfb::SelectionRule::kFP;
+  const auto fit = Vkoga(options).fit(Kernel::gaussian(4.0), x, y);
+  ASSERT_EQ(fit.history.size(), 30u);
+  EXPECT_DOUBLE_EQ(fit.history[0].max_power, 1.0);  // P₀ ≡ 1 (Gaussian)
+  EXPECT_NEAR(fit.history[0].max_residual, y.rowwise().norm().maxCoeff(), 1e-14);
+  for (std::size_t k = 1; k < fit.history.size(); ++k)  // the power function only decreases
+    EXPECT_LE(fit.history[k].max_power, fit.history[k - 1].max_power + 1e-14);
+  EXPECT_GT(fit.memory_bytes, std::size_t(8 * 400 * 30));
+}
+
+TEST(Vkoga, BadInputIsRejectedWithTheParameterNamed) {
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(10, 2), y = Eigen::MatrixXd::Random(10, 1);
+  auto message = [](auto&& call) {
+    try {
+      call();
+    } catch (const kfb::InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  VkogaOptions bad;
+  bad.max_centers = 0;
+  EXPECT_NE(message([&] { Vkoga{bad}; }).find("max_centers"), std::string::npos);
+  bad = VkogaOptions();
+  bad.pivot_tol = 1.5;
+  EXPECT_NE(message([&] { Vkoga{bad}; }).find("pivot_tol"), std::string::npos);
+  bad = VkogaOptions();
+  bad.regularization = -1;
+  EXPECT_NE(message([&] { Vkoga{bad}; }).find("regularization"), std::string::npos);
+  const Vkoga vkoga;
+  EXPECT_NE(message([&] { vkoga.fit(Kernel::linear(), x.topRows(0), y.topRows(0)); }).find("empty"),
+            std::string::npos);
+  EXPECT_NE(message([&] { vkoga.fit(Kernel::linear(), x, y.topRows(9)); }).find("values"),
+            std::string::npos);
+  Eigen::MatrixXd nan = x;
+  nan(3, 1) = std::nan("");
+  EXPECT_NE(message([&] { vkoga.fit(Kernel::linear(), nan, y); }).find("NaN"), std::string::npos);
+  EXPECT_THROW(kfb::selectionRuleFromString("q"), kfb::InvalidArgument);
+}
+
+}  // namespace
