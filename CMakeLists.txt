@@ -82,6 +82,7 @@ add_library(kfb
   src/data/sample-set-file.cpp
   src/io/atomic-file.cpp
   src/io/binary-format.cpp
+  src/memory-advice.cpp
   src/version.cpp)
 add_library(KernelFeedback::kfb ALIAS kfb)
 set_target_properties(kfb PROPERTIES EXPORT_NAME kfb

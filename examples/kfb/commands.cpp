@@ -11,6 +11,7 @@
 #include "kfb/errors.hpp"
 #include "kfb/fem/eigenfrequencies.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/io/atomic-file.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
 #include "start-state.hpp"
@@ -30,17 +31,13 @@ Config configFrom(const Options& options) {
   return options.config_path.empty() ? Config{} : loadConfig(options.config_path);
 }
 
-// Writes one matrix in Matrix Market format, through a temporary file renamed into place, so a
-// failed export never leaves a truncated file under the final name.
+// Writes one matrix in Matrix Market format, atomically: a failed export never leaves a
+// truncated file under the final name.
 template <typename Sparse>
 void exportMatrix(const std::filesystem::path& dir, const std::string& name, const Sparse& m) {
-  const std::filesystem::path target = dir / (name + ".mtx");
-  const std::filesystem::path temporary = dir / ("." + name + ".mtx.tmp");
-  if (!Eigen::saveMarket(m, temporary.string()))
-    throw FileError("cannot write '" + temporary.string() + "'");
-  std::error_code ec;
-  std::filesystem::rename(temporary, target, ec);
-  if (ec) throw FileError("cannot rename into '" + target.string() + "': " + ec.message());
+  writeFileAtomicallyByName((dir / (name + ".mtx")).string(), [&](const std::string& temporary) {
+    if (!Eigen::saveMarket(m, temporary)) throw FileError("cannot write '" + temporary + "'");
+  });
 }
 
 }  // namespace

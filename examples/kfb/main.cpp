@@ -6,6 +6,8 @@
 //   kfb model [--config F] [--export DIR]
 //   kfb lqr   [--config F] --x0 dx,dy,vx,vy
 //   kfb open-loop [--config F] --x0 dx,dy,vx,vy [--no-obstacle] [--tol 1e-6] [--out traj.csv]
+//   kfb fit --data D --kernel linear|gauss|lingauss [--gamma g | --gamma-cv g1,g2,…]
+//           [--max-centers n] [--tol t] [--rule f|p|fp] [--base S] --out S2
 //
 // Exit codes: 0 success, 2 bad input (one-line message on stderr), 3 numerical failure.
 #include <iostream>
@@ -16,6 +18,7 @@
 
 #include "commands.hpp"
 #include "config.hpp"
+#include "fit-command.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/version.hpp"
 
@@ -48,12 +51,44 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1e-12, 0.1));
   ol_cmd->add_option("--out", options.out_csv, "Write t, x, p, u on the 0.01 grid as CSV");
 
+  kfb::cli::FitOptions fit;
+  CLI::App* fit_cmd = app.add_subcommand("fit", "Fit one VKOGA surrogate stage to a sample set");
+  fit_cmd->add_option("--data", fit.data, "Sample set: .kfbd (binary) or .csv")
+      ->required()
+      ->check(CLI::ExistingFile);
+  fit_cmd->add_option("--kernel", fit.kernel, "linear, gauss or lingauss")
+      ->check(CLI::IsMember({"linear", "gauss", "lingauss"}));
+  auto* gamma = fit_cmd->add_option("--gamma", fit.gamma, "Kernel width in exp(-gamma r^2)");
+  fit_cmd->add_option("--gamma-cv", fit.gamma_cv, "Choose gamma from this grid by k-fold CV")
+      ->delimiter(',')
+      ->excludes(gamma);
+  fit_cmd->add_option("--folds", fit.folds, "Cross-validation folds (by trajectory)")
+      ->check(CLI::Range(2, 1000));
+  fit_cmd->add_option("--max-centers", fit.max_centers, "Centre budget")
+      ->check(CLI::Range(1LL, 100000000LL));
+  fit_cmd->add_option("--tol", fit.tol, "Stop when max ||residual||_2 <= tol")
+      ->check(CLI::Range(0.0, 1e300));
+  fit_cmd->add_option("--power-tol", fit.power_tol, "Stop when max P^2 <= power_tol max k(x,x)")
+      ->check(CLI::Range(0.0, 1.0));
+  fit_cmd->add_option("--reg", fit.regularization, "Regularisation lambda >= 0")
+      ->check(CLI::Range(0.0, 1e300));
+  fit_cmd->add_option("--rule", fit.rule, "Greedy rule: f, p or fp")
+      ->check(CLI::IsMember({"f", "p", "fp"}));
+  fit_cmd
+      ->add_option("--base", fit.base, "Fit the residual of this surrogate (its stages are kept)")
+      ->check(CLI::ExistingFile);
+  fit_cmd->add_option("--out", fit.out, "Surrogate file to write")->required();
+  fit_cmd->add_option("--history", fit.history_csv, "Write per-step residual and power as CSV");
+  fit_cmd->add_option("--threads", fit.threads, "Threads (0: all cores)")
+      ->check(CLI::Range(0, 1024));
+
   // CLI11 reports an unknown command only as a missing subcommand; name it instead.
   if (argc > 1 && argv[1][0] != '-') {
     const std::string command = argv[1];
-    if (command != "config" && command != "model" && command != "lqr" && command != "open-loop") {
+    if (command != "config" && command != "model" && command != "lqr" && command != "open-loop" &&
+        command != "fit") {
       std::cerr << "kfb: unknown command '" << command
-                << "' (expected config, model, lqr or open-loop)\n";
+                << "' (expected config, model, lqr, open-loop or fit)\n";
       return 2;
     }
   }
@@ -74,6 +109,7 @@ int main(int argc, char** argv) {
     if (model_cmd->parsed()) out = kfb::cli::runModel(options);
     if (lqr_cmd->parsed()) out = kfb::cli::runLqr(options);
     if (ol_cmd->parsed()) out = kfb::cli::runOpenLoop(options);
+    if (fit_cmd->parsed()) out = kfb::cli::runFit(fit);
     std::cout << out.dump(2) << "\n";
     return 0;
   } catch (const kfb::InvalidArgument& e) {

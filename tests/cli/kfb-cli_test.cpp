@@ -2,6 +2,8 @@
 // Runs the real kfb binary and checks what a user sees: exit code, stdout JSON, stderr message.
 #include <sys/wait.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -13,7 +15,9 @@
 #include <nlohmann/json.hpp>
 #include <unsupported/Eigen/SparseExtra>
 
+#include "kfb/data/sample-set-file.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/kernels/surrogate-file.hpp"
 
 namespace {
 
@@ -176,3 +180,81 @@ TEST_F(KfbCli, BadInputExitsTwoWithAClearMessage) {
 }
 
 }  // namespace
+
+namespace {
+
+// Trajectory-like samples R³ → R² with a linear part and a smooth nonlinear residual.
+kfb::SampleSet syntheticSamples() {
+  auto samples = kfb::SampleSet::empty(3, 2);
+  for (int id = 0; id < 12; ++id) {
+    const Eigen::Vector3d start = Eigen::Vector3d::Random();
+    Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(25, 0.0, 2.4);
+    Eigen::MatrixXd x(25, 3), y(25, 2);
+    for (int k = 0; k < 25; ++k) {
+      x.row(k) = (start.array() * Eigen::Array3d(std::exp(-t(k)), std::cos(t(k)), 1.0)).matrix();
+      y(k, 0) = 2 * x(k, 0) + x(k, 1) + 0.3 * std::sin(3 * x(k, 2));
+      y(k, 1) = x(k, 1) - x(k, 2) + 0.2 * std::exp(-x(k, 0) * x(k, 0));
+    }
+    samples.appendTrajectory(id, t, x, y);
+  }
+  return samples;
+}
+
+}  // namespace
+
+TEST_F(KfbCli, FitTwoStagesFromCsvWithCrossValidatedGamma) {
+  const kfb::SampleSet samples = syntheticSamples();
+  const fs::path data = dir_ / "samples.csv", s1 = dir_ / "s1.kfbs", s2 = dir_ / "s2.kfbs",
+                 history = dir_ / "history.csv";
+  kfb::saveSampleSetCsv(samples, data.string());
+  CliResult r = run("fit --data '" + data.string() + "' --kernel linear --max-centers 3 --out '" +
+                    s1.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = r.json();
+  EXPECT_EQ(j["centers"], 3);
+  EXPECT_EQ(j["stages"], 1);
+  r = run("fit --data '" + data.string() + "' --kernel lingauss --gamma-cv 0.1,1,10 --folds 3 " +
+          "--max-centers 40 --base '" + s1.string() + "' --out '" + s2.string() + "' --history '" +
+          history.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = r.json();
+  EXPECT_EQ(j["stages"], 2);
+  EXPECT_EQ(j["centers"], 40);
+  EXPECT_GE(j["trajectories"].get<int>(), 2);
+  EXPECT_EQ(j["cross_validation"]["gammas"].size(), 3u);
+  const auto& rms = j["cross_validation"]["rms_error"];
+  const double best = j["gamma"].get<double>();
+  const std::vector<double> grid = {0.1, 1, 10};
+  for (std::size_t k = 0; k < 3; ++k)  // the chosen γ has the smallest CV error
+    EXPECT_LE(rms[std::find(grid.begin(), grid.end(), best) - grid.begin()].get<double>(),
+              rms[k].get<double>());
+  // The saved surrogate's residual on the data is the reported one.
+  const kfb::MultiStageSurrogate loaded = kfb::loadSurrogate(s2.string());
+  ASSERT_EQ(loaded.numStages(), 2);
+  const double max_residual = loaded.residual(samples.x, samples.y).rowwise().norm().maxCoeff();
+  EXPECT_NEAR(j["max_residual"].get<double>(), max_residual, 1e-9 * (1 + max_residual));
+  EXPECT_LT(max_residual, j["max_residual_before"].get<double>());
+  // One history line per centre, after the header.
+  const std::string text = slurp(history);
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 41);
+}
+
+TEST_F(KfbCli, FitRejectsBadInput) {
+  const fs::path data = dir_ / "samples.kfbd", out = dir_ / "s.kfbs";
+  kfb::saveSampleSet(syntheticSamples(), data.string());
+  const std::string base = "fit --data '" + data.string() + "' --out '" + out.string() + "' ";
+  expectBadInput(base + "--kernel rbf", "rbf");
+  expectBadInput(base + "--gamma 0", "gamma = 0 is out of range");
+  expectBadInput(base + "--kernel linear --gamma-cv 1,2", "linear kernel has no gamma");
+  expectBadInput(base + "--gamma-cv 1,-2", "gamma = -2 is out of range");
+  expectBadInput(base + "--folds 20 --gamma-cv 1", "distinct groups");
+  // A truncated data file, and a base surrogate of other dimensions.
+  const std::string bytes = slurp(data);
+  std::ofstream(dir_ / "cut.kfbd", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  expectBadInput("fit --data '" + (dir_ / "cut.kfbd").string() + "' --out '" + out.string() + "'",
+                 "truncated");
+  kfb::MultiStageSurrogate other(4, 2);
+  kfb::saveSurrogate(other, (dir_ / "other.kfbs").string());
+  expectBadInput(base + "--base '" + (dir_ / "other.kfbs").string() + "'", "--base surrogate");
+  EXPECT_FALSE(fs::exists(out)) << "a failed fit wrote its output";
+}

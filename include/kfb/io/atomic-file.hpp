@@ -17,6 +17,11 @@ void writeFileAtomically(const std::string& path,
                          const std::function<void(std::ostream&)>& body,
                          bool binary = true);
 
+/// \brief The same for writers that take a file name (e.g. Eigen::saveMarket): `body` writes
+/// the file it is given (a temporary beside `path`), which then replaces `path`.
+void writeFileAtomicallyByName(const std::string& path,
+                               const std::function<void(const std::string& temporary)>& body);
+
 }  // namespace kfb
 
 #endif  // KFB_IO_ATOMIC_FILE_HPP_

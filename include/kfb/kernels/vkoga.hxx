@@ -17,6 +17,7 @@
 #endif
 
 #include "kfb/errors.hpp"
+#include "kfb/memory-advice.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -146,6 +147,9 @@ typename VkogaTpl<Scalar>::Result VkogaTpl<Scalar>::fit(const Kernel& kernel,
         " points and max_centers = " + std::to_string(n_max) + " (about " +
         internal::formatValue(gb) + " GB); lower max_centers or the number of points");
   }
+#ifdef KFB_EXPLICIT_INSTANTIATION
+  internal::adviseHugePages(ws.basis.data(), sizeof(Scalar) * std::size_t(ws.basis.size()));
+#endif
   ws.squared_norms = x.rowwise().squaredNorm();
   ws.diagonal = kernel.diagonal(x);
   ws.power2 = ws.diagonal.array() + lambda;

@@ -1,0 +1,33 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// A progress line on stderr for long work, only when stderr is a terminal (so logs and JSON
+// consumers never see it): "label  k/n  12%  3.4 s, ~25 s left", redrawn in place.
+#ifndef KFB_CLI_PROGRESS_LINE_HPP_
+#define KFB_CLI_PROGRESS_LINE_HPP_
+
+#include <chrono>
+#include <string>
+
+namespace kfb::cli {
+
+class ProgressLine {
+ public:
+  explicit ProgressLine(std::string label);
+  ~ProgressLine();  ///< ends the line (if one was drawn)
+  ProgressLine(const ProgressLine&) = delete;
+  ProgressLine& operator=(const ProgressLine&) = delete;
+
+  /// Redraws at most ten times a second (and always at done == total).
+  void update(long long done, long long total);
+  /// Starts a new label (e.g. the next stage) on a fresh line.
+  void relabel(std::string label);
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  std::string label_;
+  bool enabled_, drawn_ = false;
+  Clock::time_point start_, last_draw_;
+};
+
+}  // namespace kfb::cli
+
+#endif  // KFB_CLI_PROGRESS_LINE_HPP_
