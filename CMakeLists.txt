@@ -22,7 +22,8 @@ include(CMakePackageConfigHelpers)
 list(PREPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake/modules")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixsparse sunlinsolklu)
+find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
+             sunnonlinsolfixedpoint)
 set(KFB_SUITESPARSE_COMPONENTS KLU)
 if(KFB_WITH_UMFPACK)
   list(APPEND KFB_SUITESPARSE_COMPONENTS UMFPACK)
@@ -79,6 +80,11 @@ add_library(kfb
   src/kernels/gamma-cross-validation.cpp
   src/kernels/surrogate-file.cpp
   src/data/sample-set.cpp
+  src/feedback/feedback-law.cpp
+  src/feedback/lqr-feedback-law.cpp
+  src/feedback/surrogate-feedback-law.cpp
+  src/feedback/box-limited-feedback-law.cpp
+  src/feedback/closed-loop.cpp
   src/data/sample-set-file.cpp
   src/io/atomic-file.cpp
   src/io/binary-format.cpp
@@ -90,7 +96,8 @@ set_target_properties(kfb PROPERTIES EXPORT_NAME kfb
   POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(kfb
   PUBLIC kfb_headers
-  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixsparse SUNDIALS::sunlinsolklu
+  PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+          SUNDIALS::sunnonlinsolfixedpoint
           SuiteSparse::KLU)
 if(KFB_WITH_UMFPACK)
   target_link_libraries(kfb PRIVATE SuiteSparse::UMFPACK)

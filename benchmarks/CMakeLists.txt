@@ -8,3 +8,6 @@ set_target_properties(kfb-bench-open-loop PROPERTIES RUNTIME_OUTPUT_DIRECTORY "$
 add_executable(kfb-bench-vkoga vkoga_benchmark.cpp)
 target_link_libraries(kfb-bench-vkoga PRIVATE KernelFeedback::kfb benchmark::benchmark)
 set_target_properties(kfb-bench-vkoga PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+add_executable(kfb-bench-feedback feedback_benchmark.cpp)
+target_link_libraries(kfb-bench-feedback PRIVATE KernelFeedback::kfb benchmark::benchmark)
+set_target_properties(kfb-bench-feedback PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")

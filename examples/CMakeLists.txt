@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # The CLI's config and argument parsing, in a library of its own so tests and fuzzers link it.
 add_library(kfb_cli_core STATIC kfb/config.cpp kfb/commands.cpp kfb/start-state.cpp
-                                kfb/trajectory-csv.cpp kfb/progress-line.cpp kfb/fit-command.cpp)
+                                kfb/trajectory-csv.cpp kfb/progress-line.cpp kfb/fit-command.cpp
+                                kfb/closed-loop-command.cpp)
 target_include_directories(kfb_cli_core PUBLIC kfb)
 target_link_libraries(kfb_cli_core PUBLIC KernelFeedback::kfb nlohmann_json::nlohmann_json)
 
@@ -26,3 +27,4 @@ endfunction()
 kfb_add_example(gst-model-summary)
 kfb_add_example(lqr-value-function)
 kfb_add_example(fit-lqr-surrogate)
+kfb_add_example(closed-loop-surrogate)

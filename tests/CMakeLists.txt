@@ -35,6 +35,14 @@ kfb_add_unit_tests(kernels
   unit/kernels/surrogate_test.cpp
   unit/kernels/surrogate-file_test.cpp)
 kfb_add_unit_tests(data unit/data/sample-set_test.cpp)
+kfb_add_unit_tests(feedback unit/feedback/feedback-law_test.cpp unit/feedback/closed-loop_test.cpp)
+
+# Allocation-free feedback evaluation: header-only build with Eigen's runtime malloc check.
+add_executable(kfb-unit-feedback-malloc unit/feedback/allocation-free_test.cpp)
+target_link_libraries(kfb-unit-feedback-malloc PRIVATE KernelFeedback::headers kfb_test_support)
+target_compile_definitions(kfb-unit-feedback-malloc PRIVATE EIGEN_RUNTIME_NO_MALLOC)
+gtest_discover_tests(kfb-unit-feedback-malloc TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST
+                     PROPERTIES LABELS unit)
 
 # Header-only use of the templates (no explicit instantiation, another scalar type).
 add_executable(kfb-unit-header-only unit/header-only_test.cpp)

@@ -8,6 +8,8 @@
 //   kfb open-loop [--config F] --x0 dx,dy,vx,vy [--no-obstacle] [--tol 1e-6] [--out traj.csv]
 //   kfb fit --data D --kernel linear|gauss|lingauss [--gamma g | --gamma-cv g1,g2,…]
 //           [--max-centers n] [--tol t] [--rule f|p|fp] [--base S] --out S2
+//   kfb closed-loop [--config F] (--surrogate S | --law lqr) --x0 dx,dy,vx,vy
+//           [--reference traj.csv] [--out traj.csv] [--no-obstacle]
 //
 // Exit codes: 0 success, 2 bad input (one-line message on stderr), 3 numerical failure.
 #include <iostream>
@@ -16,6 +18,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "closed-loop-command.hpp"
 #include "commands.hpp"
 #include "config.hpp"
 #include "fit-command.hpp"
@@ -82,13 +85,34 @@ int main(int argc, char** argv) {
   fit_cmd->add_option("--threads", fit.threads, "Threads (0: all cores)")
       ->check(CLI::Range(0, 1024));
 
+  kfb::cli::ClosedLoopCommandOptions closed;
+  CLI::App* cl_cmd =
+      app.add_subcommand("closed-loop", "Simulate the GST model under a feedback law (CVODE)");
+  cl_cmd->add_option("--config", closed.config_path, "JSON config file")->check(CLI::ExistingFile);
+  auto* surrogate_opt =
+      cl_cmd->add_option("--surrogate", closed.surrogate, "Surrogate file (.kfbs)")
+          ->check(CLI::ExistingFile);
+  cl_cmd->add_option("--law", closed.law, "Built-in law instead of a surrogate: lqr")
+      ->excludes(surrogate_opt);
+  cl_cmd->add_option("--x0", closed.x0, "Start state dx,dy,vx,vy (or all N entries)")->required();
+  cl_cmd->add_option("--reference", closed.reference, "Trajectory CSV for the L2 error")
+      ->check(CLI::ExistingFile);
+  cl_cmd->add_option("--out", closed.out_csv, "Write t, x, u on the 0.01 grid as CSV");
+  cl_cmd->add_flag("--no-obstacle", closed.no_obstacle, "Cost without the obstacle penalty");
+  cl_cmd->add_option("--rtol", closed.rel_tol, "CVODE relative tolerance")
+      ->check(CLI::Range(1e-14, 1e-1));
+  cl_cmd->add_option("--atol", closed.abs_tol, "CVODE absolute tolerance")
+      ->check(CLI::Range(1e-16, 1.0));
+  cl_cmd->add_option("--method", closed.method, "bdf or adams")
+      ->check(CLI::IsMember({"bdf", "adams"}));
+
   // CLI11 reports an unknown command only as a missing subcommand; name it instead.
   if (argc > 1 && argv[1][0] != '-') {
     const std::string command = argv[1];
     if (command != "config" && command != "model" && command != "lqr" && command != "open-loop" &&
-        command != "fit") {
+        command != "fit" && command != "closed-loop") {
       std::cerr << "kfb: unknown command '" << command
-                << "' (expected config, model, lqr, open-loop or fit)\n";
+                << "' (expected config, model, lqr, open-loop, fit or closed-loop)\n";
       return 2;
     }
   }
@@ -110,6 +134,7 @@ int main(int argc, char** argv) {
     if (lqr_cmd->parsed()) out = kfb::cli::runLqr(options);
     if (ol_cmd->parsed()) out = kfb::cli::runOpenLoop(options);
     if (fit_cmd->parsed()) out = kfb::cli::runFit(fit);
+    if (cl_cmd->parsed()) out = kfb::cli::runClosedLoop(closed);
     std::cout << out.dump(2) << "\n";
     return 0;
   } catch (const kfb::InvalidArgument& e) {

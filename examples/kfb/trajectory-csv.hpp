@@ -4,6 +4,7 @@
 #define KFB_CLI_TRAJECTORY_CSV_HPP_
 
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -15,6 +16,14 @@ void writeTrajectoryCsv(const std::string& path,
                         const Eigen::MatrixXd& x,
                         const Eigen::MatrixXd& p,
                         const Eigen::MatrixXd& u);
+
+/// \brief A trajectory read back from such a CSV: t (K) and x (N × K), N from the header's
+/// x-columns (p- and u-columns are skipped). \throws kfb::FileError naming the line and column.
+struct TrajectoryCsv {
+  Eigen::VectorXd t;
+  Eigen::MatrixXd x;
+};
+TrajectoryCsv readTrajectoryCsv(const std::string& path);
 
 }  // namespace kfb::cli
 

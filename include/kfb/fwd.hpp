@@ -68,6 +68,17 @@ template <typename Scalar>
 class GammaCrossValidationTpl;
 template <typename Scalar>
 struct SampleSetTpl;
+template <typename Scalar>
+class FeedbackLawTpl;
+template <typename Scalar>
+class LqrFeedbackLawTpl;
+template <typename Scalar>
+class SurrogateFeedbackLawTpl;
+template <typename Scalar>
+class BoxLimitedFeedbackLawTpl;
+template <typename Scalar>
+class FunctionFeedbackLawTpl;
+class ClosedLoopSimulator;
 
 using StructuredMesh = StructuredMeshTpl<double>;
 using PlaneStressMaterial = PlaneStressMaterialTpl<double>;
@@ -99,6 +110,11 @@ using Vkoga = VkogaTpl<double>;
 using MultiStageSurrogate = MultiStageSurrogateTpl<double>;
 using GammaCrossValidation = GammaCrossValidationTpl<double>;
 using SampleSet = SampleSetTpl<double>;
+using FeedbackLaw = FeedbackLawTpl<double>;
+using LqrFeedbackLaw = LqrFeedbackLawTpl<double>;
+using SurrogateFeedbackLaw = SurrogateFeedbackLawTpl<double>;
+using BoxLimitedFeedbackLaw = BoxLimitedFeedbackLawTpl<double>;
+using FunctionFeedbackLaw = FunctionFeedbackLawTpl<double>;
 
 }  // namespace kfb
 

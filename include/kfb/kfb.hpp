@@ -38,4 +38,11 @@
 
 #include "kfb/data/sample-set.hpp"
 
+#include "kfb/feedback/box-limited-feedback-law.hpp"
+#include "kfb/feedback/feedback-law.hpp"
+#include "kfb/feedback/function-feedback-law.hpp"
+#include "kfb/feedback/lqr-feedback-law.hpp"
+#include "kfb/feedback/surrogate-feedback-law.hpp"
+#include "kfb/feedback/trajectory-error.hpp"
+
 #endif  // KFB_KFB_HPP_

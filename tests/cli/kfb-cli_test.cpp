@@ -18,6 +18,7 @@
 #include "kfb/data/sample-set-file.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
+#include "kfb/ocp/lqr.hpp"
 
 namespace {
 
@@ -257,4 +258,46 @@ TEST_F(KfbCli, FitRejectsBadInput) {
   kfb::saveSurrogate(other, (dir_ / "other.kfbs").string());
   expectBadInput(base + "--base '" + (dir_ / "other.kfbs").string() + "'", "--base surrogate");
   EXPECT_FALSE(fs::exists(out)) << "a failed fit wrote its output";
+}
+
+TEST_F(KfbCli, ClosedLoopWithTheLqrLawOrAnExactSurrogateMatchesTheOpenLoop) {
+  const kfb::GstModel model;
+  const kfb::Lqr lqr(model);
+  const fs::path reference = dir_ / "ol.csv", out = dir_ / "cl.csv", s = dir_ / "exact.kfbs";
+  ASSERT_EQ(
+      run("open-loop --x0 9,0,0,0 --no-obstacle --out '" + reference.string() + "'").exit_code, 0);
+  CliResult r = run("closed-loop --law lqr --x0 9,0,0,0 --no-obstacle --reference '" +
+                    reference.string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto j = r.json();
+  const double v = lqr.value(model.startState(9, 0, 0, 0));
+  EXPECT_NEAR(j["cost"].get<double>(), v, 1e-4 * v);
+  EXPECT_LT(j["l2_error"].get<double>(), 1e-4);  // LQR law vs finite-horizon optimum
+  EXPECT_GT(j["rhs_evaluations"].get<long>(), 0);
+  const std::string csv = slurp(out);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2202);  // header + 2201 grid points
+  // The exact ∇v = 2Px as a one-stage linear-kernel surrogate gives the same loop.
+  kfb::MultiStageSurrogate exact(36, 36);
+  exact.addStage(
+      kfb::KernelExpansion(kfb::Kernel::linear(), Eigen::MatrixXd::Identity(36, 36), 2 * lqr.p()));
+  kfb::saveSurrogate(exact, s.string());
+  r = run("closed-loop --surrogate '" + s.string() + "' --x0 9,0,0,0 --no-obstacle --reference '" +
+          reference.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NEAR(r.json()["cost"].get<double>(), j["cost"].get<double>(), 1e-6 * v);
+  EXPECT_NEAR(r.json()["l2_error"].get<double>(), j["l2_error"].get<double>(), 1e-6);
+}
+
+TEST_F(KfbCli, ClosedLoopRejectsBadInput) {
+  const fs::path s = dir_ / "small.kfbs";
+  kfb::saveSurrogate(kfb::MultiStageSurrogate(4, 4), s.string());
+  expectBadInput("closed-loop --x0 9,0,0,0", "exactly one of --surrogate");
+  expectBadInput("closed-loop --law pid --x0 9,0,0,0", "--law = \"pid\"");
+  expectBadInput("closed-loop --surrogate '" + s.string() + "' --x0 9,0,0,0",
+                 "the surrogate maps R^4");
+  expectBadInput("closed-loop --law lqr --x0 9,0,0", "x0");
+  std::ofstream(dir_ / "short.csv") << "t,x0\n0,1\n";
+  expectBadInput(
+      "closed-loop --law lqr --x0 9,0,0,0 --reference '" + (dir_ / "short.csv").string() + "'",
+      "not on the grid");
 }

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "closed-loop-command.hpp"
+
+#include <cmath>
+#include <memory>
+
+#include "config.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/feedback/closed-loop.hpp"
+#include "kfb/feedback/lqr-feedback-law.hpp"
+#include "kfb/feedback/surrogate-feedback-law.hpp"
+#include "kfb/feedback/trajectory-error.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/kernels/surrogate-file.hpp"
+#include "kfb/ocp/lqr.hpp"
+#include "start-state.hpp"
+#include "trajectory-csv.hpp"
+
+namespace kfb::cli {
+
+nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
+  if (options.surrogate.empty() == options.law.empty())
+    throw InvalidArgument("give exactly one of --surrogate FILE and --law lqr");
+  if (!options.law.empty() && options.law != "lqr")
+    throw InvalidArgument("--law = \"" + options.law + "\" is unknown: expected lqr");
+  const Config config = options.config_path.empty() ? Config{} : loadConfig(options.config_path);
+  const GstModelTpl<double> model(config.gst);
+  const Eigen::VectorXd x0 = parseStartState(options.x0, model);
+
+  std::unique_ptr<FeedbackLaw> law;
+  if (options.law == "lqr")
+    law = std::make_unique<LqrFeedbackLaw>(Lqr(model));
+  else
+    law = std::make_unique<SurrogateFeedbackLaw>(loadSurrogate(options.surrogate), model);
+
+  ClosedLoopOptions settings;
+  settings.rel_tol = options.rel_tol;
+  settings.abs_tol = options.abs_tol;
+  settings.with_obstacle = !options.no_obstacle;
+  if (options.method == "adams")
+    settings.method = ClosedLoopOptions::Method::kAdams;
+  else if (options.method != "bdf")
+    throw InvalidArgument("--method = \"" + options.method +
+                          "\" is unknown: expected bdf or adams");
+  const ClosedLoopSimulator simulator(model, settings);
+  const ClosedLoopResult result = simulator.simulate(*law, x0);
+
+  nlohmann::json out = {{"law", options.law.empty() ? "surrogate" : "lqr"},
+                        {"cost", result.cost},
+                        {"max_penetration", result.max_penetration},
+                        {"final_state_norm", result.x.col(result.x.cols() - 1).norm()},
+                        {"steps", result.steps},
+                        {"rhs_evaluations", result.rhs_evaluations},
+                        {"jacobian_evaluations", result.jacobian_evaluations},
+                        {"seconds", result.seconds},
+                        {"total_seconds", result.total_seconds}};
+  if (!options.surrogate.empty()) out["surrogate"] = options.surrogate;
+  if (!options.reference.empty()) {
+    const TrajectoryCsv reference = readTrajectoryCsv(options.reference);
+    if (reference.t.size() != result.t.size() ||
+        (reference.t - result.t).cwiseAbs().maxCoeff() > 1e-9 * (1 + result.t.maxCoeff()))
+      throw InvalidArgument("--reference '" + options.reference +
+                            "' is not on the grid 0:" + std::to_string(settings.output_step) +
+                            ":T of the simulation (" + std::to_string(reference.t.size()) + " vs " +
+                            std::to_string(result.t.size()) + " points)");
+    if (reference.x.rows() != result.x.rows())
+      throw InvalidArgument("--reference '" + options.reference + "' has states of dimension " +
+                            std::to_string(reference.x.rows()) + ", the model " +
+                            std::to_string(result.x.rows()));
+    out["l2_error"] = l2Error(reference.x, result.x);
+  }
+  if (!options.out_csv.empty())
+    writeTrajectoryCsv(options.out_csv, result.t, result.x, Eigen::MatrixXd(0, result.t.size()),
+                       result.u);
+  return out;
+}
+
+}  // namespace kfb::cli

@@ -1,0 +1,91 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_FEEDBACK_CLOSED_LOOP_HPP_
+#define KFB_FEEDBACK_CLOSED_LOOP_HPP_
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "kfb/feedback/feedback-law.hpp"
+#include "kfb/fwd.hpp"
+
+namespace kfb {
+
+/// \brief Options of the closed-loop simulation (defaults: the spec's grid, tight tolerances).
+struct ClosedLoopOptions {
+  enum class Method { kBdf, kAdams };
+  /// Final time T (> 0); `ClosedLoopSimulator(model)` uses the model's horizon when this is ≤ 0.
+  double horizon = 0;
+  /// Step of the equidistant output grid (> 0; the spec's 0.01). T must be a multiple of it.
+  double output_step = 0.01;
+  /// CVODE's relative and absolute tolerances (> 0). The defaults keep the integration error
+  /// (~1e-6) far below the surrogate errors the metrics measure (≥ 1e-4).
+  double rel_tol = 1e-6;
+  double abs_tol = 1e-8;
+  /// Step budget over [0, T] (≥ 1): more steps are a NumericalError.
+  long max_steps = 100000;
+  /// BDF with Newton iteration and a dense direct solver (the system is mildly stiff), or Adams
+  /// with fixed-point iteration.
+  Method method = Method::kBdf;
+  /// Cost with the obstacle penalty and report penetration (false: the LQ cost only).
+  bool with_obstacle = true;
+
+  /// \throws InvalidArgument naming the option.
+  void validate() const;
+};
+
+/// \brief The simulated trajectory on the output grid and its metrics (spec section 6).
+struct ClosedLoopResult {
+  Eigen::VectorXd t;       ///< the grid 0, h, …, T
+  Eigen::MatrixXd x;       ///< N × K states
+  Eigen::MatrixXd u;       ///< m × K applied controls
+  double cost = 0;         ///< ∫₀ᵀ r_pen(x, u) dt (integrated by CVODE as an extra state)
+  double max_penetration;  ///< max over the grid and the nodes of C_i (≤ 0: no contact)
+  long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0, linear_solver_setups = 0;
+  double seconds = 0;        ///< wall time of the ODE solve (the paper's ExTimeSR)
+  double total_seconds = 0;  ///< including setup and the post-processing on the grid
+};
+
+/// \brief An external disturbance d(t) ∈ R^N added to the right-hand side:
+/// E ẋ = A x + D u + d(t). A force w(t) on the gripper is d = D w(t). `d` arrives zeroed.
+using Disturbance = std::function<void(double t, Eigen::Ref<Eigen::VectorXd> d)>;
+/// \brief What the controller measures: `measured` (arrives as x) may be changed, e.g. by
+/// noise. For an adaptive integrator it must be a deterministic function of (t, x) — hold
+/// sampled noise piecewise constant in t rather than drawing anew on every call.
+using Measurement = std::function<void(
+    double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> measured)>;
+
+/// \brief Closed loop E ẋ = A x + D K(x̃) + d(t) of the GST model under a feedback law, with
+/// SUNDIALS CVODE; E is applied through a sparse LU (SuiteSparse KLU), never inverted.
+///
+/// SUNDIALS failures become NumericalError with the flag's name, the time and the step size;
+/// an exception thrown by the law or a hook stops the integration and is rethrown as is.
+class ClosedLoopSimulator {
+ public:
+  explicit ClosedLoopSimulator(const GstModelTpl<double>& model,
+                               ClosedLoopOptions options = ClosedLoopOptions());
+  ~ClosedLoopSimulator();
+  ClosedLoopSimulator(ClosedLoopSimulator&&) noexcept;
+  ClosedLoopSimulator& operator=(ClosedLoopSimulator&&) noexcept;
+
+  const ClosedLoopOptions& options() const;
+  int stateDim() const;
+
+  /// \throws InvalidArgument if the law's or x0's dimensions do not fit or x0 is not finite;
+  /// NumericalError when CVODE fails.
+  ClosedLoopResult simulate(const FeedbackLawTpl<double>& law,
+                            const Eigen::Ref<const Eigen::VectorXd>& x0,
+                            const Disturbance& disturbance = {},
+                            const Measurement& measurement = {}) const;
+
+  struct Impl;  ///< implementation (SUNDIALS, KLU): defined in the library only
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace kfb
+
+#endif  // KFB_FEEDBACK_CLOSED_LOOP_HPP_

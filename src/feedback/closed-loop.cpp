@@ -1,0 +1,376 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The closed loop over SUNDIALS CVODE (all SUNDIALS glue lives here, not in public headers).
+#include "kfb/feedback/closed-loop.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <sstream>
+#include <utility>
+
+#include "kfb/errors.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/linalg/klu-solver.hpp"
+#include "kfb/validation.hpp"
+
+namespace kfb {
+namespace {
+
+// Owners of the SUNDIALS objects, so that every exit path frees them.
+struct SundialsContext {
+  SUNContext ctx = nullptr;
+  SundialsContext() {
+    if (SUNContext_Create(nullptr, &ctx) != 0) throw NumericalError("SUNContext_Create failed");
+  }
+  ~SundialsContext() { SUNContext_Free(&ctx); }
+};
+struct Vector {
+  N_Vector v;
+  Vector(sunindextype n, SUNContext ctx) : v(N_VNew_Serial(n, ctx)) {
+    if (!v) throw NumericalError("N_VNew_Serial failed");
+  }
+  ~Vector() { N_VDestroy(v); }
+  Eigen::Map<Eigen::VectorXd> map() { return {N_VGetArrayPointer(v), N_VGetLength(v)}; }
+};
+struct CvodeMemory {
+  void* mem;
+  CvodeMemory(int method, SUNContext ctx) : mem(CVodeCreate(method, ctx)) {
+    if (!mem) throw NumericalError("CVodeCreate failed");
+  }
+  ~CvodeMemory() { CVodeFree(&mem); }
+};
+struct Matrix {
+  SUNMatrix m = nullptr;
+  ~Matrix() {
+    if (m) SUNMatDestroy(m);
+  }
+};
+struct LinearSolver {
+  SUNLinearSolver s = nullptr;
+  ~LinearSolver() {
+    if (s) SUNLinSolFree(s);
+  }
+};
+struct NonlinearSolver {
+  SUNNonlinearSolver s = nullptr;
+  ~NonlinearSolver() {
+    if (s) SUNNonlinSolFree(s);
+  }
+};
+
+// CVODE's own error text goes into the exception instead of stderr.
+void collectError(int, const char*, const char* function, char* message, void* sink) {
+  auto* text = static_cast<std::string*>(sink);
+  *text = std::string(function) + ": " + message;
+}
+
+[[noreturn]] void throwCvode(void* mem,
+                             const char* call,
+                             int flag,
+                             const std::string& detail = {}) {
+  std::ostringstream os;
+  os.precision(10);
+  os << "CVODE: " << call << " returned " << CVodeGetReturnFlagName(flag) << " (" << flag << ")";
+  if (mem) {
+    sunrealtype t = 0, h = 0;
+    long steps = 0;
+    CVodeGetCurrentTime(mem, &t);
+    CVodeGetLastStep(mem, &h);
+    CVodeGetNumSteps(mem, &steps);
+    os << " at t = " << t << ", last step " << h << ", after " << steps << " steps";
+  }
+  if (!detail.empty()) os << " [" << detail << "]";
+  throw NumericalError(os.str());
+}
+
+void check(void* mem, const char* call, int flag) {
+  if (flag < 0) throwCvode(mem, call, flag);
+}
+
+}  // namespace
+
+void ClosedLoopOptions::validate() const {
+  requireNonNegative("closed_loop.horizon", horizon);
+  requirePositive("closed_loop.output_step", output_step);
+  requirePositive("closed_loop.rel_tol", rel_tol);
+  requirePositive("closed_loop.abs_tol", abs_tol);
+  if (max_steps < 1)
+    internal::throwOutOfRange("closed_loop.max_steps", max_steps, "an integer >= 1");
+  if (horizon > 0) {
+    const double intervals = horizon / output_step;
+    if (std::abs(intervals - std::round(intervals)) > 1e-9 * intervals)
+      throw InvalidArgument(
+          "closed_loop.horizon = " + internal::formatValue(horizon) +
+          " is not a multiple of closed_loop.output_step = " + internal::formatValue(output_step));
+  }
+}
+
+struct ClosedLoopSimulator::Impl {
+  ClosedLoopOptions options;
+  GstModelTpl<double>::SparseMatrixXs a, d, q;
+  Eigen::MatrixXd r;
+  KluSolver e_lu;
+  ExponentialPenaltyTpl<double> penalty;
+  BallObstacleTpl<double> obstacle;
+  int n;
+  Eigen::MatrixXd a_tilde, b_tilde;  // E⁻¹A, E⁻¹D (dense, for the Newton Jacobian only)
+
+  explicit Impl(const GstModelTpl<double>& model, ClosedLoopOptions opts)
+      : options(std::move(opts)),
+        a(model.A()),
+        d(model.D()),
+        q(model.Q()),
+        r(model.R()),
+        penalty(model.penalty()),
+        obstacle(model.obstacle()),
+        n(model.stateDim()) {
+    if (options.horizon <= 0) options.horizon = model.parameters().horizon;
+    options.validate();
+    e_lu.compute(model.E());
+    a_tilde = Eigen::MatrixXd(a);
+    e_lu.solveInPlace(a_tilde);
+    b_tilde = Eigen::MatrixXd(d);
+    e_lu.solveInPlace(b_tilde);
+  }
+};
+
+namespace {
+
+// What the right-hand side needs during one simulate() call.
+struct RhsData {
+  const ClosedLoopSimulator::Impl* model;
+  const FeedbackLawTpl<double>* law;
+  FeedbackWorkspaceTpl<double> workspace;
+  const Disturbance* disturbance;
+  const Measurement* measurement;
+  Eigen::VectorXd measured, u, rhs, d;
+  std::exception_ptr error;
+
+  // ẋ = E⁻¹(A x + D u + d(t)) with u = K(measured x), and ċ = r_pen(x, u).
+  void evaluate(double t,
+                const Eigen::Ref<const Eigen::VectorXd>& y,
+                Eigen::Ref<Eigen::VectorXd> ydot) {
+    const int n = model->n;
+    const auto x = y.head(n);
+    control(t, x);
+    rhs.noalias() = model->a * x;
+    rhs.noalias() += model->d * u;
+    if (*disturbance) {
+      d.setZero();
+      (*disturbance)(t, d);
+      rhs += d;
+    }
+    model->e_lu.solveInPlace(rhs);
+    ydot.head(n) = rhs;
+    double cost = x.dot(model->q * x) + u.dot(model->r * u);
+    if (model->options.with_obstacle) cost += model->penalty.value(x);
+    ydot(n) = cost;
+  }
+
+  void control(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+    law->evaluate(measure(t, x), u, workspace);
+  }
+
+  const Eigen::Ref<const Eigen::VectorXd> measure(double t,
+                                                  const Eigen::Ref<const Eigen::VectorXd>& x) {
+    if (!*measurement) return x;
+    measured = x;
+    (*measurement)(t, x, measured);
+    return measured;
+  }
+
+  // J = [[Ã + B̃ ∂u/∂x, 0], [2xᵀQ + 2uᵀR ∂u/∂x + ∇Π(x)ᵀ, 0]]. With a measurement hook, ∂u/∂x
+  // is taken at the measured state (exact for additive noise; Newton tolerates the rest).
+  bool jacobian(double t,
+                const Eigen::Ref<const Eigen::VectorXd>& y,
+                Eigen::Ref<Eigen::MatrixXd> j) {
+    const int n = model->n;
+    const auto x = y.head(n);
+    const auto xm = measure(t, x);
+    if (!law->jacobian(xm, du_dx, workspace)) return false;
+    law->evaluate(xm, u, workspace);
+    j.setZero();
+    j.topLeftCorner(n, n) = model->a_tilde;
+    j.topLeftCorner(n, n).noalias() += model->b_tilde * du_dx;
+    Eigen::VectorXd cost_gradient = 2.0 * (model->q * x);
+    cost_gradient.noalias() += 2.0 * du_dx.transpose() * (model->r * u);
+    if (model->options.with_obstacle) {
+      Eigen::VectorXd penalty_gradient(n);
+      model->penalty.gradient(x, penalty_gradient);
+      cost_gradient += penalty_gradient;
+    }
+    j.block(n, 0, 1, n) = cost_gradient.transpose();
+    return true;
+  }
+
+  Eigen::MatrixXd du_dx;
+};
+
+int rhsCallback(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
+  auto* data = static_cast<RhsData*>(user_data);
+  const Eigen::Map<const Eigen::VectorXd> yv(N_VGetArrayPointer(y), N_VGetLength(y));
+  Eigen::Map<Eigen::VectorXd> ydotv(N_VGetArrayPointer(ydot), N_VGetLength(ydot));
+  try {
+    data->evaluate(t, yv, ydotv);
+  } catch (...) {
+    data->error = std::current_exception();
+    return -1;  // unrecoverable: CVODE stops, simulate() rethrows
+  }
+  // A non-finite derivative (e.g. a penalty overflow at a trial state) is recoverable: CVODE
+  // retries with a smaller step.
+  return ydotv.allFinite() ? 0 : 1;
+}
+
+int jacobianCallback(sunrealtype t,
+                     N_Vector y,
+                     N_Vector,
+                     SUNMatrix j,
+                     void* user_data,
+                     N_Vector,
+                     N_Vector,
+                     N_Vector) {
+  auto* data = static_cast<RhsData*>(user_data);
+  const Eigen::Map<const Eigen::VectorXd> yv(N_VGetArrayPointer(y), N_VGetLength(y));
+  Eigen::Map<Eigen::MatrixXd> jm(SUNDenseMatrix_Data(j), SUNDenseMatrix_Rows(j),
+                                 SUNDenseMatrix_Columns(j));
+  try {
+    data->jacobian(t, yv, jm);
+  } catch (...) {
+    data->error = std::current_exception();
+    return -1;
+  }
+  return jm.allFinite() ? 0 : 1;
+}
+
+}  // namespace
+
+ClosedLoopSimulator::ClosedLoopSimulator(const GstModelTpl<double>& model,
+                                         ClosedLoopOptions options)
+    : impl_(std::make_unique<Impl>(model, std::move(options))) {}
+ClosedLoopSimulator::~ClosedLoopSimulator() = default;
+ClosedLoopSimulator::ClosedLoopSimulator(ClosedLoopSimulator&&) noexcept = default;
+ClosedLoopSimulator& ClosedLoopSimulator::operator=(ClosedLoopSimulator&&) noexcept = default;
+const ClosedLoopOptions& ClosedLoopSimulator::options() const { return impl_->options; }
+int ClosedLoopSimulator::stateDim() const { return impl_->n; }
+
+ClosedLoopResult ClosedLoopSimulator::simulate(const FeedbackLawTpl<double>& law,
+                                               const Eigen::Ref<const Eigen::VectorXd>& x0,
+                                               const Disturbance& disturbance,
+                                               const Measurement& measurement) const {
+  const Impl& m = *impl_;
+  const int n = m.n;
+  requireSize("closed loop: x0", x0, n);
+  requireAllFinite("closed loop: x0", x0);
+  if (law.stateDim() != n || law.controlDim() != m.d.cols())
+    throw InvalidArgument("closed loop: the feedback law maps R^" + std::to_string(law.stateDim()) +
+                          " -> R^" + std::to_string(law.controlDim()) + ", the model needs R^" +
+                          std::to_string(n) + " -> R^" + std::to_string(m.d.cols()));
+  const ClosedLoopOptions& o = m.options;
+  const auto start = std::chrono::steady_clock::now();
+
+  RhsData data{&m,
+               &law,
+               law.makeWorkspace(),
+               &disturbance,
+               &measurement,
+               Eigen::VectorXd(n),
+               Eigen::VectorXd(m.d.cols()),
+               Eigen::VectorXd(n),
+               Eigen::VectorXd(n),
+               nullptr,
+               Eigen::MatrixXd()};
+
+  SundialsContext context;
+  Vector y(n + 1, context.ctx);
+  y.map().head(n) = x0;
+  y.map()(n) = 0;  // the accumulated cost
+  CvodeMemory cvode(o.method == ClosedLoopOptions::Method::kBdf ? CV_BDF : CV_ADAMS, context.ctx);
+  void* mem = cvode.mem;
+  std::string cvode_message;
+  check(mem, "CVodeSetErrHandlerFn", CVodeSetErrHandlerFn(mem, collectError, &cvode_message));
+  check(mem, "CVodeInit", CVodeInit(mem, rhsCallback, 0.0, y.v));
+  check(mem, "CVodeSStolerances", CVodeSStolerances(mem, o.rel_tol, o.abs_tol));
+  check(mem, "CVodeSetUserData", CVodeSetUserData(mem, &data));
+  Matrix jacobian;
+  LinearSolver linear;
+  NonlinearSolver fixed_point;
+  if (o.method == ClosedLoopOptions::Method::kBdf) {
+    // Newton with a dense difference-quotient Jacobian: N + 1 ≤ a few hundred unknowns.
+    jacobian.m = SUNDenseMatrix(n + 1, n + 1, context.ctx);
+    linear.s = SUNLinSol_Dense(y.v, jacobian.m, context.ctx);
+    if (!jacobian.m || !linear.s) throw NumericalError("CVODE: cannot create the dense solver");
+    check(mem, "CVodeSetLinearSolver", CVodeSetLinearSolver(mem, linear.s, jacobian.m));
+    // The law's analytic Jacobian if it has one; CVODE's difference quotients otherwise.
+    data.du_dx.resize(m.d.cols(), n);
+    Eigen::MatrixXd probe(n + 1, n + 1);
+    if (data.jacobian(0.0, y.map(), probe))
+      check(mem, "CVodeSetJacFn", CVodeSetJacFn(mem, jacobianCallback));
+  } else {
+    fixed_point.s = SUNNonlinSol_FixedPoint(y.v, 0, context.ctx);
+    if (!fixed_point.s) throw NumericalError("CVODE: cannot create the fixed-point solver");
+    check(mem, "CVodeSetNonlinearSolver", CVodeSetNonlinearSolver(mem, fixed_point.s));
+  }
+
+  const auto intervals = static_cast<Eigen::Index>(std::llround(o.horizon / o.output_step));
+  ClosedLoopResult result;
+  result.t = Eigen::VectorXd::LinSpaced(intervals + 1, 0.0, o.horizon);
+  result.x.resize(n, intervals + 1);
+  result.u.resize(m.d.cols(), intervals + 1);
+  result.x.col(0) = x0;
+  // One internal step at a time; the grid points it passes are interpolated by CVODE's own
+  // dense output (CVodeGetDky), which costs no right-hand side evaluations.
+  check(mem, "CVodeSetStopTime", CVodeSetStopTime(mem, o.horizon));
+  Vector grid_state(n + 1, context.ctx);
+  Eigen::Index next = 1;
+  sunrealtype reached = 0;
+  while (next <= intervals) {
+    const int flag = CVode(mem, o.horizon, y.v, &reached, CV_ONE_STEP);
+    if (data.error) std::rethrow_exception(data.error);
+    if (flag < 0) throwCvode(mem, "CVode", flag, cvode_message);
+    long steps = 0;
+    CVodeGetNumSteps(mem, &steps);
+    if (steps >= o.max_steps)
+      throw NumericalError("CVODE: closed_loop.max_steps = " + std::to_string(o.max_steps) +
+                           " steps taken before t = " + internal::formatValue(o.horizon) +
+                           " (reached t = " + internal::formatValue(double(reached)) +
+                           "); the closed loop is too stiff or unstable for these tolerances");
+    for (; next <= intervals &&
+           (result.t(next) <= reached || (next == intervals && flag == CV_TSTOP_RETURN));
+         ++next) {
+      check(mem, "CVodeGetDky",
+            CVodeGetDky(mem, std::min<double>(result.t(next), reached), 0, grid_state.v));
+      result.x.col(next) = grid_state.map().head(n);
+    }
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  // Post-processing on the grid (not part of the ODE solve time): applied controls, penetration.
+  result.max_penetration = -std::numeric_limits<double>::infinity();
+  for (Eigen::Index k = 0; k <= intervals; ++k) {
+    const auto x = result.x.col(k);
+    data.control(result.t(k), x);
+    result.u.col(k) = data.u;
+    result.max_penetration = std::max(result.max_penetration, m.obstacle.maxConstraint(x));
+  }
+  result.cost = y.map()(n);
+  CVodeGetNumSteps(mem, &result.steps);
+  CVodeGetNumRhsEvals(mem, &result.rhs_evaluations);
+  if (o.method == ClosedLoopOptions::Method::kBdf) {
+    long fd_rhs = 0;
+    CVodeGetNumJacEvals(mem, &result.jacobian_evaluations);
+    CVodeGetNumLinRhsEvals(mem, &fd_rhs);
+    result.rhs_evaluations += fd_rhs;  // the difference-quotient Jacobian's evaluations too
+    CVodeGetNumLinSolvSetups(mem, &result.linear_solver_setups);
+  }
+  result.total_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace kfb

@@ -1,0 +1,234 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "kfb/feedback/closed-loop.hpp"
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+
+#include <gtest/gtest.h>
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "kfb/errors.hpp"
+#include "kfb/feedback/function-feedback-law.hpp"
+#include "kfb/feedback/lqr-feedback-law.hpp"
+#include "kfb/feedback/surrogate-feedback-law.hpp"
+#include "kfb/feedback/trajectory-error.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/lqr.hpp"
+#include "kfb_test/eigen-matchers.hpp"
+
+namespace {
+
+using kfb::ClosedLoopOptions;
+using kfb::ClosedLoopSimulator;
+
+class ClosedLoop : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    model_ = std::make_unique<kfb::GstModel>();
+    lqr_ = std::make_unique<kfb::Lqr>(*model_);
+  }
+  static void TearDownTestSuite() {
+    lqr_.reset();
+    model_.reset();
+  }
+  // Tight tolerances: these tests compare against closed forms to 1e-6 and better.
+  static ClosedLoopOptions lqOptions() {
+    ClosedLoopOptions o;
+    o.with_obstacle = false;
+    o.rel_tol = 1e-9;
+    o.abs_tol = 1e-11;
+    return o;
+  }
+  // The closed-loop matrix Ã − B̃G of the LQR law.
+  static Eigen::MatrixXd closedLoopMatrix() {
+    return lqr_->aTilde() - lqr_->bTilde() * lqr_->gain();
+  }
+  static std::unique_ptr<kfb::GstModel> model_;
+  static std::unique_ptr<kfb::Lqr> lqr_;
+};
+std::unique_ptr<kfb::GstModel> ClosedLoop::model_;
+std::unique_ptr<kfb::Lqr> ClosedLoop::lqr_;
+
+TEST_F(ClosedLoop, LqrLawMatchesTheMatrixExponential) {
+  const ClosedLoopSimulator sim(*model_, lqOptions());
+  const kfb::LqrFeedbackLaw law(*lqr_);
+  const Eigen::VectorXd x0 = model_->startState(8, 4, 0, -10);
+  const auto r = sim.simulate(law, x0);
+  ASSERT_EQ(r.t.size(), 2201);
+  EXPECT_DOUBLE_EQ(r.t(2200), 22.0);
+  const Eigen::MatrixXd acl = closedLoopMatrix();
+  double worst = 0;
+  for (Eigen::Index k = 0; k < r.t.size(); k += 50) {
+    const Eigen::VectorXd exact = (acl * r.t(k)).exp() * x0;
+    worst = std::max(worst, (r.x.col(k) - exact).norm() / x0.norm());
+  }
+  EXPECT_LT(worst, 1e-6);
+  EXPECT_GT(r.rhs_evaluations, r.steps);
+}
+
+// Along the optimal closed loop d/dt(xᵀPx) = −(xᵀQx + uᵀRu), so the cost over [0, T] is exactly
+// x0ᵀPx0 − x(T)ᵀPx(T); the tail x(T)ᵀPx(T) is the horizon-truncation error.
+TEST_F(ClosedLoop, LqrCostIsTheValueFunctionUpToTheTruncationError) {
+  const ClosedLoopSimulator sim(*model_, lqOptions());
+  const kfb::LqrFeedbackLaw law(*lqr_);
+  for (const auto& s : {std::array<double, 4>{8, 4, 0, 0}, std::array<double, 4>{9, 0, 0, 0}}) {
+    const Eigen::VectorXd x0 = model_->startState(s[0], s[1], s[2], s[3]);
+    const auto r = sim.simulate(law, x0);
+    const Eigen::VectorXd xt = r.x.col(r.x.cols() - 1);
+    const double tail = lqr_->value(xt);
+    EXPECT_LT(tail, 1e-12 * lqr_->value(x0));  // e^{−2·1.05·22}: negligible
+    EXPECT_NEAR(r.cost, lqr_->value(x0) - tail, 1e-6 * lqr_->value(x0));
+  }
+}
+
+TEST_F(ClosedLoop, SurrogateReproducingTwoPxGivesTheLqrTrajectory) {
+  const int n = model_->stateDim();
+  // s(x) = Σⱼ αⱼ⟨x, eⱼ⟩ = αᵀx with α = 2P: the exact ∇v as a linear-kernel expansion.
+  kfb::MultiStageSurrogate s(n, n);
+  s.addStage(
+      kfb::KernelExpansion(kfb::Kernel::linear(), Eigen::MatrixXd::Identity(n, n), 2 * lqr_->p()));
+  const kfb::SurrogateFeedbackLaw law(s, *model_);
+  // The folded map M = −½R⁻¹Dᵀ E⁻ᵀ gives M·2P = −G, the LQR gain computed independently.
+  EXPECT_EIGEN_NEAR(law.controlMap() * 2 * lqr_->p(), -lqr_->gain(),
+                    1e-10 * lqr_->gain().cwiseAbs().maxCoeff());
+  const Eigen::VectorXd x0 = model_->startState(9, 0, 0, 0);
+  const ClosedLoopSimulator sim(*model_, lqOptions());
+  const auto with_surrogate = sim.simulate(law, x0);
+  const auto with_lqr = sim.simulate(kfb::LqrFeedbackLaw(*lqr_), x0);
+  EXPECT_LT(kfb::l2Error(with_lqr.x, with_surrogate.x), 1e-8);
+  EXPECT_NEAR(with_surrogate.cost, with_lqr.cost, 1e-8 * with_lqr.cost);
+}
+
+TEST_F(ClosedLoop, UserLambdaLawAndAdamsAgreeWithTheBuiltInLaw) {
+  const Eigen::MatrixXd g = lqr_->gain();
+  const kfb::FunctionFeedbackLaw lambda(model_->stateDim(), 2,
+                                        [&g](const Eigen::Ref<const Eigen::VectorXd>& x,
+                                             Eigen::Ref<Eigen::VectorXd> u) { u = -g * x; });
+  const Eigen::VectorXd x0 = model_->startState(8, 4, 0, 0);
+  const auto reference =
+      ClosedLoopSimulator(*model_, lqOptions()).simulate(kfb::LqrFeedbackLaw(*lqr_), x0);
+  // Same law; the lambda has no analytic Jacobian, so Newton differs: agreement to the tolerance.
+  EXPECT_LT(
+      kfb::l2Error(reference.x, ClosedLoopSimulator(*model_, lqOptions()).simulate(lambda, x0).x),
+      1e-7);
+  ClosedLoopOptions adams = lqOptions();
+  adams.method = ClosedLoopOptions::Method::kAdams;
+  const auto r = ClosedLoopSimulator(*model_, adams).simulate(lambda, x0);
+  EXPECT_LT(kfb::l2Error(reference.x, r.x), 1e-6);
+  EXPECT_EQ(r.jacobian_evaluations, 0);
+}
+
+// A constant force w on the gripper: E ẋ = A x + D(−G x + w) settles at x* = −(A − DG)⁻¹ D w.
+TEST_F(ClosedLoop, ConstantDisturbanceForceMovesTheEquilibriumAsPredicted) {
+  const Eigen::Vector2d w(3.0, -1.5);
+  const Eigen::MatrixXd a = Eigen::MatrixXd(model_->A()), d = Eigen::MatrixXd(model_->D());
+  const Eigen::VectorXd expected = -(a - d * lqr_->gain()).partialPivLu().solve(d * w);
+  ASSERT_GT(expected.norm(), 0.1);
+  const kfb::Disturbance force = [&](double, Eigen::Ref<Eigen::VectorXd> out) { out = d * w; };
+  const auto r = ClosedLoopSimulator(*model_, lqOptions())
+                     .simulate(kfb::LqrFeedbackLaw(*lqr_), model_->startState(2, 1, 0, 0), force);
+  EXPECT_LT((r.x.col(r.x.cols() - 1) - expected).norm(), 1e-6 * expected.norm());
+}
+
+// A constant measurement bias b: u = −G(x + b) settles at x* = (A − DG)⁻¹ D G b.
+TEST_F(ClosedLoop, MeasurementHookFeedsTheControllerWhatItMeasures) {
+  const Eigen::VectorXd b = model_->startState(0.5, 0.2, 0, 0);
+  const Eigen::MatrixXd a = Eigen::MatrixXd(model_->A()), d = Eigen::MatrixXd(model_->D());
+  const Eigen::VectorXd expected =
+      (a - d * lqr_->gain()).partialPivLu().solve(d * lqr_->gain() * b);
+  const kfb::Measurement biased = [&](double, const Eigen::Ref<const Eigen::VectorXd>& x,
+                                      Eigen::Ref<Eigen::VectorXd> measured) { measured = x + b; };
+  const auto r =
+      ClosedLoopSimulator(*model_, lqOptions())
+          .simulate(kfb::LqrFeedbackLaw(*lqr_), model_->startState(2, 1, 0, 0), {}, biased);
+  EXPECT_LT((r.x.col(r.x.cols() - 1) - expected).norm(), 1e-6 * expected.norm());
+  // The recorded control is the one applied, from the biased measurement.
+  EXPECT_EIGEN_NEAR(r.u.col(0), -lqr_->gain() * (r.x.col(0) + b), 1e-12);
+}
+
+TEST_F(ClosedLoop, ObstacleMetricsArePenetrationAndPenalisedCost) {
+  ClosedLoopOptions o = lqOptions();
+  o.with_obstacle = true;
+  const Eigen::VectorXd x0 = model_->startState(9, 0, 0, 0);
+  const auto with = ClosedLoopSimulator(*model_, o).simulate(kfb::LqrFeedbackLaw(*lqr_), x0);
+  const auto without =
+      ClosedLoopSimulator(*model_, lqOptions()).simulate(kfb::LqrFeedbackLaw(*lqr_), x0);
+  // The law ignores the obstacle; the trajectories differ only by the integrator's error control
+  // (the cost, an extra state, differs).
+  EXPECT_LT(kfb::l2Error(with.x, without.x), 1e-6);
+  // The LQR path from x0,2 cuts through the ball: positive penetration, and the penalty adds cost.
+  double penetration = -1e300;
+  const auto obstacle = model_->obstacle();
+  for (Eigen::Index k = 0; k < with.x.cols(); ++k)
+    penetration = std::max(penetration, obstacle.maxConstraint(with.x.col(k)));
+  EXPECT_DOUBLE_EQ(with.max_penetration, penetration);
+  EXPECT_GT(with.max_penetration, 0);
+  EXPECT_GT(with.cost, without.cost);
+}
+
+TEST_F(ClosedLoop, FailuresAreReportedWithTheirCause) {
+  const kfb::LqrFeedbackLaw law(*lqr_);
+  const Eigen::VectorXd x0 = model_->startState(8, 4, 0, 0);
+  ClosedLoopOptions few = lqOptions();
+  few.max_steps = 2;
+  try {
+    ClosedLoopSimulator(*model_, few).simulate(law, x0);
+    FAIL() << "max_steps = 2 did not fail";
+  } catch (const kfb::NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("closed_loop.max_steps = 2"), std::string::npos)
+        << e.what();
+  }
+  // An exception from the law is rethrown as it is.
+  struct LawFailure : std::runtime_error {
+    using std::runtime_error::runtime_error;
+  };
+  const kfb::FunctionFeedbackLaw throwing(
+      model_->stateDim(), 2,
+      [](const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd>) {
+        throw LawFailure("sensor offline");
+      });
+  EXPECT_THROW(ClosedLoopSimulator(*model_, lqOptions()).simulate(throwing, x0), LawFailure);
+  // A law that returns NaN: CVODE retries, then gives up with its flag's name and the time.
+  const kfb::FunctionFeedbackLaw nan_law(
+      model_->stateDim(), 2,
+      [](const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd> u) {
+        u.setConstant(std::nan(""));
+      });
+  try {
+    ClosedLoopSimulator(*model_, lqOptions()).simulate(nan_law, x0);
+    FAIL() << "a NaN control did not fail";
+  } catch (const kfb::NumericalError& e) {
+    EXPECT_NE(std::string(e.what()).find("CV_"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at t = "), std::string::npos) << e.what();
+  }
+  // Bad input.
+  EXPECT_THROW(ClosedLoopSimulator(*model_, lqOptions()).simulate(law, Eigen::VectorXd::Ones(3)),
+               kfb::InvalidArgument);
+  const kfb::FunctionFeedbackLaw wrong(
+      5, 2, [](const Eigen::Ref<const Eigen::VectorXd>&, Eigen::Ref<Eigen::VectorXd>) {});
+  EXPECT_THROW(ClosedLoopSimulator(*model_, lqOptions()).simulate(wrong, x0), kfb::InvalidArgument);
+  ClosedLoopOptions bad = lqOptions();
+  bad.rel_tol = 0;
+  try {
+    ClosedLoopSimulator(*model_, bad);
+    FAIL();
+  } catch (const kfb::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("closed_loop.rel_tol"), std::string::npos);
+  }
+  bad = lqOptions();
+  bad.horizon = 1.005;
+  bad.output_step = 0.01;
+  EXPECT_THROW(ClosedLoopSimulator(*model_, bad), kfb::InvalidArgument);
+}
+
+TEST(TrajectoryError, IsTheSpecsRelativeL2Error) {
+  Eigen::MatrixXd ref(2, 3), x(2, 3);
+  ref << 1, 2, 0, 0, 0, 2;  // Σ‖ref‖² = 9
+  x << 1, 2, 0, 0, 3, 2;    // Σ‖Δ‖² = 9
+  EXPECT_DOUBLE_EQ(kfb::l2Error(ref, x), 1.0);
+  EXPECT_THROW(kfb::l2Error(ref, Eigen::MatrixXd(2, 2)), kfb::InvalidArgument);
+  EXPECT_THROW(kfb::l2Error(Eigen::MatrixXd::Zero(2, 3), x), kfb::InvalidArgument);
+}
+
+}  // namespace
