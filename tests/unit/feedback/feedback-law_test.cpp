@@ -12,6 +12,7 @@
 #include "kfb/kernels/vkoga.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb_test/eigen-matchers.hpp"
+#include "kfb_test/finite-difference.hpp"
 
 namespace {
 
@@ -53,6 +54,30 @@ TEST(SurrogateFeedbackLaw, VkogaFitOfTheLqrGradientGivesTheLqrLaw) {
   const kfb::LqrFeedbackLaw exact(lqr);
   const Eigen::VectorXd x0 = model.startState(8, 4, 0, -10);
   EXPECT_EIGEN_NEAR(law.control(x0), exact.control(x0), 1e-8 * exact.control(x0).norm());
+}
+
+TEST(SurrogateFeedbackLaw, JacobianMatchesFiniteDifferences) {
+  const kfb::GstModel model;
+  const int n = model.stateDim();
+  kfb::MultiStageSurrogate s(n, n);
+  s.addStage(kfb::KernelExpansion(kfb::Kernel::linear(), Eigen::MatrixXd::Random(5, n),
+                                  Eigen::MatrixXd::Random(5, n)));
+  s.addStage(kfb::KernelExpansion(kfb::Kernel::linearGaussian(0.05),
+                                  3 * Eigen::MatrixXd::Random(30, n),
+                                  Eigen::MatrixXd::Random(30, n)));
+  s.addStage(kfb::KernelExpansion(kfb::Kernel::gaussian(0.02), 3 * Eigen::MatrixXd::Random(10, n),
+                                  Eigen::MatrixXd::Random(10, n)));
+  const kfb::SurrogateFeedbackLaw law(s, model);
+  const Eigen::VectorXd x = model.startState(2, 1, 0.5, -0.5) + 0.3 * Eigen::VectorXd::Random(n);
+  auto workspace = law.makeWorkspace();
+  Eigen::MatrixXd j(2, n);
+  ASSERT_TRUE(law.jacobian(x, j, workspace));
+  const Eigen::MatrixXd fd = kfb_test::numericJacobian(
+      [&](const Eigen::VectorXd& z) { return Eigen::VectorXd(law.control(z)); }, x);
+  EXPECT_EIGEN_NEAR(j, fd, 1e-6 * (1 + fd.cwiseAbs().maxCoeff()));
+  const kfb::Lqr lqr(model);
+  ASSERT_TRUE(kfb::LqrFeedbackLaw(lqr).jacobian(x, j, workspace));
+  EXPECT_EIGEN_NEAR(j, -lqr.gain(), 0.0);
 }
 
 TEST(SurrogateFeedbackLaw, RejectsMismatchedInput) {
