@@ -86,6 +86,9 @@ add_library(kfb
   src/feedback/box-limited-feedback-law.cpp
   src/feedback/closed-loop.cpp
   src/data/sample-set-file.cpp
+  src/data/start-grid.cpp
+  src/data/open-loop-batch.cpp
+  src/data/lqr-superposition.cpp
   src/io/atomic-file.cpp
   src/io/binary-format.cpp
   src/memory-advice.cpp

@@ -80,8 +80,58 @@ Setter point(Vector2& target) {
     target << readNumber(v[0], key + "[0]"), readNumber(v[1], key + "[1]");
   };
 }
+Setter range(GridRange& target) {
+  return [&target](const json& v, const std::string& key) {
+    if (!v.is_array() || v.size() != 3) wrongType(key, v, "an array [first, last, step]");
+    target = {readNumber(v[0], key + "[0]"), readNumber(v[1], key + "[1]"),
+              readNumber(v[2], key + "[2]")};
+    (void)target.values(key.c_str());  // validates
+  };
+}
+Setter interval(std::array<double, 2>& target) {
+  return [&target](const json& v, const std::string& key) {
+    if (!v.is_array() || v.size() != 2) wrongType(key, v, "an array [min, max]");
+    target = {readNumber(v[0], key + "[0]"), readNumber(v[1], key + "[1]")};
+    if (!(target[0] <= target[1]))
+      throw InvalidArgument("config key '" + key + "' = " + v.dump() + " must have min <= max");
+  };
+}
+Setter numbers(std::vector<double>& target) {
+  return [&target](const json& v, const std::string& key) {
+    if (!v.is_array() || v.empty()) wrongType(key, v, "a non-empty array of numbers");
+    target.clear();
+    for (std::size_t i = 0; i < v.size(); ++i)
+      target.push_back(readNumber(v[i], key + "[" + std::to_string(i) + "]"));
+  };
+}
+Setter count(int& target, int min, int max) {
+  return [&target, min, max](const json& v, const std::string& key) {
+    target = readInteger(v, key);
+    if (target < min || target > max)
+      throw InvalidArgument("config key '" + key + "' = " + v.dump() +
+                            " is out of range: expected an integer in [" + std::to_string(min) +
+                            ", " + std::to_string(max) + "]");
+  };
+}
+Setter positive(double& target) {
+  return [&target](const json& v, const std::string& key) {
+    target = readNumber(v, key);
+    if (!(target > 0))
+      throw InvalidArgument("config key '" + key + "' = " + v.dump() +
+                            " is out of range: expected a number > 0");
+  };
+}
+
 Setter object(const std::map<std::string, Setter>& setters) {
   return [setters](const json& v, const std::string& key) { readObject(v, key, setters); };
+}
+
+long long count_seed(const json& v, const std::string& key) {
+  const int seed = readInteger(v, key);
+  if (seed < 0)
+    throw InvalidArgument("config key '" + key + "' = " + v.dump() +
+                          " is out of range: expected an integer >= 0");
+  return seed;
 }
 
 }  // namespace
@@ -113,7 +163,31 @@ Config parseConfig(const std::string& text, const std::string& source) {
        {"obstacle", object({{"center", point(g.obstacle.center)},
                             {"radius", number(g.obstacle.radius)},
                             {"beta", number(g.obstacle.beta)}})},
-       {"horizon", number(g.horizon)}});
+       {"horizon", number(g.horizon)},
+       {"pipeline",
+        object({{"grid", object({{"dx", range(config.pipeline.grid_dx)},
+                                 {"dy", range(config.pipeline.grid_dy)}})},
+                {"sample_step", positive(config.pipeline.sample_step)},
+                {"sample_until", positive(config.pipeline.sample_until)},
+                {"open_loop_tol", positive(config.pipeline.open_loop_tol)},
+                {"lqr", object({{"trajectories", count(config.pipeline.lqr_trajectories, 1, 1000000)},
+                                {"seed", [&config](const json& v, const std::string& key) {
+                                   config.pipeline.lqr_seed =
+                                       static_cast<std::uint64_t>(count_seed(v, key));
+                                 }},
+                                {"dx", interval(config.pipeline.lqr_dx)},
+                                {"dy", interval(config.pipeline.lqr_dy)},
+                                {"vx", interval(config.pipeline.lqr_vx)},
+                                {"vy", interval(config.pipeline.lqr_vy)}})},
+                {"vkoga", object({{"linear_centers", count(config.pipeline.linear_centers, 1, 100000000)},
+                                  {"centers", count(config.pipeline.centers, 1, 100000000)},
+                                  {"gamma_grid", numbers(config.pipeline.gamma_grid)},
+                                  {"folds", count(config.pipeline.folds, 2, 1000)}})},
+                {"threads", count(config.pipeline.threads, 0, 1024)}})}});
+  for (double gamma : config.pipeline.gamma_grid)
+    if (!(gamma > 0) || !std::isfinite(gamma))
+      throw InvalidArgument("config key 'pipeline.vkoga.gamma_grid' has " +
+                            nlohmann::json(gamma).dump() + ": expected numbers > 0");
   try {
     g.validate();
   } catch (const InvalidArgument& e) {
@@ -130,6 +204,31 @@ Config loadConfig(const std::string& path) {
   if (in.bad()) throw FileError("cannot read config file '" + path + "'");
   return parseConfig(text.str(), "'" + path + "'");
 }
+
+namespace {
+
+json pipelineJson(const PipelineConfig& p) {
+  auto r = [](const GridRange& g) { return json::array({g.first, g.last, g.step}); };
+  return {{"grid", {{"dx", r(p.grid_dx)}, {"dy", r(p.grid_dy)}}},
+          {"sample_step", p.sample_step},
+          {"sample_until", p.sample_until},
+          {"open_loop_tol", p.open_loop_tol},
+          {"lqr",
+           {{"trajectories", p.lqr_trajectories},
+            {"seed", p.lqr_seed},
+            {"dx", p.lqr_dx},
+            {"dy", p.lqr_dy},
+            {"vx", p.lqr_vx},
+            {"vy", p.lqr_vy}}},
+          {"vkoga",
+           {{"linear_centers", p.linear_centers},
+            {"centers", p.centers},
+            {"gamma_grid", p.gamma_grid},
+            {"folds", p.folds}}},
+          {"threads", p.threads}};
+}
+
+}  // namespace
 
 json toJson(const Config& config) {
   const auto& g = config.gst;
@@ -150,7 +249,8 @@ json toJson(const Config& config) {
            {{"center", {g.obstacle.center(0), g.obstacle.center(1)}},
             {"radius", g.obstacle.radius},
             {"beta", g.obstacle.beta}}},
-          {"horizon", g.horizon}};
+          {"horizon", g.horizon},
+          {"pipeline", pipelineJson(config.pipeline)}};
 }
 
 }  // namespace kfb::cli

@@ -10,6 +10,9 @@
 //           [--max-centers n] [--tol t] [--rule f|p|fp] [--base S] --out S2
 //   kfb closed-loop [--config F] (--surrogate S | --law lqr) --x0 dx,dy,vx,vy
 //           [--reference traj.csv] [--out traj.csv] [--no-obstacle]
+//   kfb data [--config F] [--out DIR] [--force]
+//   kfb train [--config F] --data DIR --out S
+//   kfb reproduce [--config F] [--out results] [--force]
 //
 // Exit codes: 0 success, 2 bad input (one-line message on stderr), 3 numerical failure.
 #include <iostream>
@@ -22,6 +25,8 @@
 #include "commands.hpp"
 #include "config.hpp"
 #include "fit-command.hpp"
+#include "figures.hpp"
+#include "pipeline.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/version.hpp"
 
@@ -106,13 +111,31 @@ int main(int argc, char** argv) {
   cl_cmd->add_option("--method", closed.method, "bdf or adams")
       ->check(CLI::IsMember({"bdf", "adams"}));
 
+  kfb::cli::PipelineOptions pipeline;
+  CLI::App* data_cmd = app.add_subcommand("data", "Offline data: LQR stage and obstacle grid");
+  CLI::App* train_cmd = app.add_subcommand("train", "Two-stage surrogate from kfb data's output");
+  CLI::App* repro_cmd =
+      app.add_subcommand("reproduce", "The whole pipeline: Table 1, Figures 2-3, report");
+  for (CLI::App* sub : {data_cmd, train_cmd, repro_cmd})
+    sub->add_option("--config", pipeline.config_path, "JSON config file")->check(CLI::ExistingFile);
+  data_cmd->add_option("--out", pipeline.out, "Directory (default results/data)");
+  data_cmd->add_flag("--force", pipeline.force, "Recompute even if the cache matches");
+  train_cmd->add_option("--data", pipeline.data_dir, "Directory written by kfb data")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  train_cmd->add_option("--out", pipeline.out, "Surrogate file to write")->required();
+  repro_cmd->add_option("--out", pipeline.out, "Directory (default results)");
+  repro_cmd->add_flag("--force", pipeline.force, "Recompute the data even if cached");
+
   // CLI11 reports an unknown command only as a missing subcommand; name it instead.
   if (argc > 1 && argv[1][0] != '-') {
     const std::string command = argv[1];
     if (command != "config" && command != "model" && command != "lqr" && command != "open-loop" &&
-        command != "fit" && command != "closed-loop") {
+        command != "fit" && command != "closed-loop" && command != "data" &&
+        command != "train" && command != "reproduce") {
       std::cerr << "kfb: unknown command '" << command
-                << "' (expected config, model, lqr, open-loop, fit or closed-loop)\n";
+                << "' (expected config, model, lqr, open-loop, fit, closed-loop, data, train or "
+                   "reproduce)\n";
       return 2;
     }
   }
@@ -135,6 +158,12 @@ int main(int argc, char** argv) {
     if (ol_cmd->parsed()) out = kfb::cli::runOpenLoop(options);
     if (fit_cmd->parsed()) out = kfb::cli::runFit(fit);
     if (cl_cmd->parsed()) out = kfb::cli::runClosedLoop(closed);
+    if (data_cmd->parsed()) out = kfb::cli::runData(pipeline);
+    if (train_cmd->parsed()) out = kfb::cli::runTrain(pipeline);
+    if (repro_cmd->parsed()) {
+      out = kfb::cli::runReproduce(pipeline);
+      std::cerr << kfb::cli::table1Markdown(out["table1"]);
+    }
     std::cout << out.dump(2) << "\n";
     return 0;
   } catch (const kfb::InvalidArgument& e) {

@@ -46,6 +46,11 @@ struct SampleSetTpl {
                         const Eigen::Ref<const MatrixXs>& values);
   /// \brief Appends another set of the same dimensions.
   void append(const SampleSetTpl& other);
+  /// \brief The sets one after the other (one allocation; append() in a loop would copy
+  /// quadratically). Empty sets are skipped; all must have the given dimensions.
+  static SampleSetTpl concatenate(const std::vector<SampleSetTpl>& parts,
+                                  Eigen::Index input_dim,
+                                  Eigen::Index output_dim);
 
   /// \throws InvalidArgument for inconsistent sizes, d or q < 1, or non-finite entries.
   void validate() const;

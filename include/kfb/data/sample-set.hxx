@@ -83,6 +83,35 @@ void SampleSetTpl<Scalar>::append(const SampleSetTpl& other) {
 }
 
 template <typename Scalar>
+SampleSetTpl<Scalar> SampleSetTpl<Scalar>::concatenate(const std::vector<SampleSetTpl>& parts,
+                                                       Eigen::Index input_dim,
+                                                       Eigen::Index output_dim) {
+  SampleSetTpl out = empty(input_dim, output_dim);
+  Eigen::Index rows = 0;
+  for (const auto& part : parts) {
+    if (part.size() == 0) continue;
+    part.validate();
+    if (part.inputDim() != input_dim || part.outputDim() != output_dim)
+      throw InvalidArgument("sample set: cannot concatenate samples of other dimensions");
+    rows += part.size();
+  }
+  out.x.resize(rows, input_dim);
+  out.y.resize(rows, output_dim);
+  out.time.resize(rows);
+  out.trajectory.reserve(static_cast<std::size_t>(rows));
+  Eigen::Index at = 0;
+  for (const auto& part : parts) {
+    if (part.size() == 0) continue;
+    out.x.middleRows(at, part.size()) = part.x;
+    out.y.middleRows(at, part.size()) = part.y;
+    out.time.segment(at, part.size()) = part.time;
+    out.trajectory.insert(out.trajectory.end(), part.trajectory.begin(), part.trajectory.end());
+    at += part.size();
+  }
+  return out;
+}
+
+template <typename Scalar>
 void SampleSetTpl<Scalar>::validate() const {
   if (x.cols() < 1 || y.cols() < 1)
     throw InvalidArgument("sample set: input and output dimensions must be >= 1 (got " +

@@ -51,6 +51,10 @@ struct VkogaOptionsTpl {
   /// numerically in the span of the centres (a duplicate, or the linear kernel past its rank);
   /// it is excluded and the next best point is taken, so no coefficient blows up (in [0, 1)).
   Scalar pivot_tol = Scalar(1e-10);
+  /// A step whose new direction is small, P(x*)² < reorthogonalization_tol · k(x*, x*), gets a
+  /// second Gram–Schmidt pass (one more GEMV) so that round-off cannot accumulate in the basis
+  /// (in [0, 1]; 0: never, 1: always).
+  Scalar reorthogonalization_tol = Scalar(1e-2);
   /// Regularisation λ ≥ 0: the result interpolates (K + λI)α = Y on the centres.
   Scalar regularization = Scalar(0);
   /// Threads for the per-step work (0: OpenMP's default, i.e. all cores). The points are
@@ -90,6 +94,7 @@ struct VkogaResultTpl {
   /// rounding (vⱼ vanishes at the earlier centres) with K(X_n, X_n) + λI = V(X_n) V(X_n)ᵀ.
   MatrixXs basis_at_centers;
   Eigen::Index rejected_points = 0;  ///< points excluded by the pivot guard
+  Eigen::Index reorthogonalized_steps = 0;  ///< steps that needed a second Gram–Schmidt pass
   std::size_t memory_bytes = 0;      ///< working memory of the run (Newton basis etc.)
   double seconds = 0;
 };

@@ -61,6 +61,9 @@ void VkogaOptionsTpl<Scalar>::validate() const {
   if (max_centers < 1) internal::throwOutOfRange("max_centers", max_centers, "an integer >= 1");
   requireNonNegative("residual_tol", residual_tol);
   requireNonNegative("power_tol", power_tol);
+  if (!(reorthogonalization_tol >= Scalar(0) && reorthogonalization_tol <= Scalar(1)))
+    internal::throwOutOfRange("reorthogonalization_tol", reorthogonalization_tol,
+                              "a number in [0, 1]");
   if (!(pivot_tol >= Scalar(0) && pivot_tol < Scalar(1)))
     internal::throwOutOfRange("pivot_tol", pivot_tol, "a number in [0, 1)");
   requireNonNegative("regularization", regularization);
@@ -187,7 +190,7 @@ typename VkogaTpl<Scalar>::Result VkogaTpl<Scalar>::fit(const Kernel& kernel,
   std::vector<Index> centers;
   std::vector<VkogaStepTpl<Scalar>> history;
   centers.reserve(static_cast<std::size_t>(n_max));
-  Index n = 0, rejected = 0;
+  Index n = 0, rejected = 0, reorthogonalized = 0;
   VkogaStop stop = VkogaStop::kMaxCenters;
   std::ostringstream message;
   message.precision(6);
@@ -224,10 +227,45 @@ typename VkogaTpl<Scalar>::Result VkogaTpl<Scalar>::fit(const Kernel& kernel,
     }
     const Index best = all.best;
 
-    // Pivot guard on the fresh power function k(x*, x*) − ‖V(x*)‖², not the cumulative update
-    // (which loses accuracy by cancellation once P² is small).
+    // Pass 1: u = k(X, x*) − V V(x*)ᵀ, the new direction on all points (into V's column n).
     selected_basis = ws.basis.row(best).head(n).transpose();
-    const Scalar fresh_p2 = ws.diagonal(best) - selected_basis.squaredNorm();
+    selected_point = x.row(best).transpose();
+    auto u = ws.basis.col(n);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads)
+#endif
+    for (Index block = 0; block < n_blocks; ++block) {
+      const Index begin = block * block_rows, rows = std::min(block_rows, n_points - begin);
+      auto ub = u.segment(begin, rows);
+      kernel.column(x.middleRows(begin, rows), ws.squared_norms.segment(begin, rows),
+                    selected_point, ub);
+      if (n > 0) ub.noalias() -= ws.basis.block(begin, 0, rows, n) * selected_basis;
+    }
+    // A small new direction (P(x*)² ≪ k(x*, x*)) is the difference of nearly equal numbers and
+    // keeps round-off components along the earlier vⱼ, which then spoil every later step (the
+    // linear kernel near its rank, clustered trajectory data). One more Gram–Schmidt pass in the
+    // native space removes them: u's Newton coefficients are δ = L⁻¹ u(X_n), u ← u − V δ.
+    if (n > 0 && u(best) < options_.reorthogonalization_tol * ws.diagonal(best)) {
+      MatrixXs lower(n, n);
+      VectorXs at_centers(n);
+      for (Index j = 0; j < n; ++j) {
+        const Index cj = centers[static_cast<std::size_t>(j)];
+        lower.row(j) = ws.basis.row(cj).head(n);
+        at_centers(j) = u(cj);
+      }
+      lower.template triangularView<Eigen::Lower>().solveInPlace(at_centers);
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads)
+#endif
+      for (Index block = 0; block < n_blocks; ++block) {
+        const Index begin = block * block_rows, rows = std::min(block_rows, n_points - begin);
+        u.segment(begin, rows).noalias() -= ws.basis.block(begin, 0, rows, n) * at_centers;
+      }
+      ++reorthogonalized;
+    }
+    // Pivot guard on the freshly computed P(x*)² = u(x*), not the cumulative update (which loses
+    // accuracy by cancellation once P² is small).
+    const Scalar fresh_p2 = u(best);
     if (!(fresh_p2 > options_.pivot_tol * ws.diagonal(best)) || !(fresh_p2 > Scalar(0))) {
       ws.state[static_cast<std::size_t>(best)] = Workspace::kRejected;
       ws.power2(best) = std::max(Scalar(0), fresh_p2);
@@ -239,21 +277,17 @@ typename VkogaTpl<Scalar>::Result VkogaTpl<Scalar>::fit(const Kernel& kernel,
     history.push_back({best, sqrt(all.f_max), sqrt(all.p_max), sqrt(fresh_p2)});
     c = ws.residual.col(best) / pivot;
     newton.row(n) = c.transpose();
-    selected_point = x.row(best).transpose();
     ws.state[static_cast<std::size_t>(best)] = Workspace::kCenter;
+    u(best) = fresh_p2 + lambda;  // so that v(x*) = P(x*) exactly: V(X_n)'s diagonal is the pivot
 
-    // One fused pass per block: v = (k(X, x*) − V V(x*)ᵀ + λ e*)/P(x*), then
-    // R ← R − c vᵀ, ‖R‖², P² ← P² − v², and the block's scan for the next step.
+    // Pass 2, per block: v = u/P(x*), R ← R − c vᵀ, ‖R‖², P² ← P² − v², and the block's scan
+    // for the next step (the residual block stays in cache).
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(threads)
 #endif
     for (Index block = 0; block < n_blocks; ++block) {
       const Index begin = block * block_rows, rows = std::min(block_rows, n_points - begin);
-      auto v = ws.basis.col(n).segment(begin, rows);
-      kernel.column(x.middleRows(begin, rows), ws.squared_norms.segment(begin, rows),
-                    selected_point, v);
-      if (n > 0) v.noalias() -= ws.basis.block(begin, 0, rows, n) * selected_basis;
-      if (best >= begin && best < begin + rows) v(best - begin) += lambda;
+      auto v = u.segment(begin, rows);
       v /= pivot;
       auto r = ws.residual.middleCols(begin, rows);
       r.noalias() -= c * v.transpose();
@@ -278,6 +312,12 @@ typename VkogaTpl<Scalar>::Result VkogaTpl<Scalar>::fit(const Kernel& kernel,
   }
   MatrixXs alpha = newton.topRows(n);
   if (n > 0) lower.template triangularView<Eigen::Lower>().transpose().solveInPlace(alpha);
+  if (!alpha.allFinite())
+    throw NumericalError("VKOGA: the coefficients overflow (" + std::to_string(n) +
+                         " centres, smallest pivot P(x*) = " +
+                         internal::formatValue(lower.diagonal().minCoeff()) +
+                         "); raise pivot_tol (now " + internal::formatValue(options_.pivot_tol) +
+                         ") or regularization");
 
   Result result(n > 0 ? KernelExpansionTpl<Scalar>(kernel, std::move(centres), std::move(alpha))
                       : KernelExpansionTpl<Scalar>(kernel, dim, out_dim));
@@ -288,6 +328,7 @@ typename VkogaTpl<Scalar>::Result VkogaTpl<Scalar>::fit(const Kernel& kernel,
   result.newton_coefficients = newton.topRows(n);
   result.basis_at_centers = std::move(lower);
   result.rejected_points = rejected;
+  result.reorthogonalized_steps = reorthogonalized;
   result.memory_bytes = ws.bytes();
   {
     using std::sqrt;

@@ -1,0 +1,328 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "pipeline.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "config.hpp"
+#include "figures.hpp"
+#include "kfb/data/lqr-superposition.hpp"
+#include "kfb/data/open-loop-batch.hpp"
+#include "kfb/data/sample-set-file.hpp"
+#include "kfb/data/start-grid.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/feedback/closed-loop.hpp"
+#include "kfb/feedback/surrogate-feedback-law.hpp"
+#include "kfb/feedback/trajectory-error.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/io/atomic-file.hpp"
+#include "kfb/kernels/gamma-cross-validation.hpp"
+#include "kfb/kernels/surrogate-file.hpp"
+#include "kfb/kernels/vkoga.hpp"
+#include "kfb/ocp/open-loop-solver.hpp"
+#include "kfb/version.hpp"
+#include "progress-line.hpp"
+
+namespace kfb::cli {
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+Config configOf(const PipelineOptions& options) {
+  return options.config_path.empty() ? Config{} : loadConfig(options.config_path);
+}
+
+void writeJson(const fs::path& path, const json& j) {
+  writeFileAtomically(
+      path.string(), [&](std::ostream& out) { out << j.dump(2) << "\n"; }, false);
+}
+
+void makeDirectory(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw FileError("cannot create directory '" + dir.string() + "': " + ec.message());
+}
+
+// Everything the data depend on; equal keys mean the cached data are valid.
+std::string dataKey(const Config& config) {
+  json j = toJson(config);
+  j["pipeline"].erase("vkoga");
+  j["pipeline"].erase("threads");
+  j["library"] = KFB_VERSION_STRING;
+  const std::string text = j.dump();
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+OpenLoopOptionsTpl<double> openLoopOptions(const Config& config, bool with_obstacle) {
+  OpenLoopOptionsTpl<double> o;
+  o.rel_tol = config.pipeline.open_loop_tol;
+  o.with_obstacle = with_obstacle;
+  return o;
+}
+
+json recordJson(const OpenLoopRecord& r) {
+  return {{"start", r.start.array()}, {"converged", r.converged}, {"status", r.status},
+          {"cost", r.cost},           {"max_penetration", r.max_penetration},
+          {"seconds", r.seconds},     {"samples", r.samples},
+          {"message", r.message}};
+}
+
+struct DataSets {
+  SampleSetTpl<double> lqr, obstacle;
+  std::vector<StartSpec> obstacle_starts;
+  json summary;
+};
+
+DataSets generateData(const Config& config, const fs::path& dir, bool force) {
+  const GstModelTpl<double> model(config.gst);
+  const PipelineConfig& p = config.pipeline;
+  const fs::path lqr_file = dir / "lqr-samples.kfbd", obstacle_file = dir / "obstacle-samples.kfbd",
+                 summary_file = dir / "data.json";
+  const std::string key = dataKey(config);
+  DataSets data;
+  data.obstacle_starts = obstacleTrainingStarts(model, p.grid_dx, p.grid_dy);
+  if (!force && fs::exists(summary_file) && fs::exists(lqr_file) && fs::exists(obstacle_file)) {
+    std::ifstream in(summary_file);
+    json cached;
+    try {
+      in >> cached;
+    } catch (const json::exception&) {
+      cached = json::object();
+    }
+    if (cached.value("cache_key", "") == key) {
+      data.lqr = loadSampleSet(lqr_file.string());
+      data.obstacle = loadSampleSet(obstacle_file.string());
+      data.summary = cached;
+      data.summary["cache"] = "reused";
+      return data;
+    }
+  }
+  makeDirectory(dir);
+  const auto t0 = Clock::now();
+  // LQR stage: four obstacle-free solves superposed (§5).
+  std::vector<OpenLoopRecord> basis;
+  const auto lqr_starts =
+      uniformStarts(std::size_t(p.lqr_trajectories), p.lqr_seed, p.lqr_dx, p.lqr_dy, p.lqr_vx, p.lqr_vy);
+  data.lqr = lqrSuperposedSamples(model, openLoopOptions(config, false), lqr_starts, p.sample_step,
+                                  p.sample_until, &basis);
+  const double lqr_seconds = since(t0);
+  // The obstacle grid, in parallel.
+  ProgressLine progress("open-loop solves on the training grid");
+  const OpenLoopBatch batch(model, openLoopOptions(config, true), p.sample_step, p.sample_until,
+                           p.threads);
+  const auto grid = batch.run(data.obstacle_starts,
+                              [&](long done, long total) { progress.update(done, total); });
+  data.obstacle = grid.samples;
+  saveSampleSet(data.lqr, lqr_file.string());
+  saveSampleSet(data.obstacle, obstacle_file.string());
+
+  std::vector<double> seconds;
+  json records = json::array();
+  for (const auto& r : grid.records) {
+    records.push_back(recordJson(r));
+    seconds.push_back(r.seconds);
+  }
+  std::sort(seconds.begin(), seconds.end());
+  json basis_json = json::array();
+  for (const auto& r : basis) basis_json.push_back(recordJson(r));
+  data.summary = {{"cache_key", key},
+                  {"cache", "computed"},
+                  {"lqr", {{"trajectories", p.lqr_trajectories},
+                           {"samples", data.lqr.size()},
+                           {"unit_solves", basis_json},
+                           {"seconds", lqr_seconds}}},
+                  {"obstacle", {{"starts", grid.records.size()},
+                                {"failed", grid.numFailed()},
+                                {"samples", data.obstacle.size()},
+                                {"seconds", grid.seconds},
+                                {"solve_seconds_median",
+                                 seconds.empty() ? 0.0 : seconds[seconds.size() / 2]},
+                                {"solve_seconds_max", seconds.empty() ? 0.0 : seconds.back()},
+                                {"records", records}}},
+                  {"seconds", since(t0)}};
+  writeJson(summary_file, data.summary);
+  return data;
+}
+
+struct Trained {
+  MultiStageSurrogateTpl<double> surrogate{1, 1};
+  json summary;
+};
+
+Trained train(const Config& config, const DataSets& data) {
+  const PipelineConfig& p = config.pipeline;
+  const auto t0 = Clock::now();
+  if (data.lqr.size() == 0) throw InvalidArgument("train: the LQR-stage data are empty");
+  if (data.obstacle.size() == 0)
+    throw InvalidArgument("train: the obstacle data are empty (every training solve failed?)");
+  const Eigen::Index n = data.lqr.inputDim();
+  Trained out;
+  out.surrogate = MultiStageSurrogateTpl<double>(n, n);
+
+  VkogaOptions linear;
+  linear.max_centers = p.linear_centers;
+  linear.threads = p.threads;
+  ProgressLine progress("stage 1: linear kernel");
+  linear.progress = [&](Eigen::Index k, Eigen::Index all) { progress.update(k, all); };
+  const auto stage1 = Vkoga(linear).fit(Kernel::linear(), data.lqr.x, data.lqr.y);
+  out.surrogate.addStage(stage1.expansion);
+
+  const Eigen::MatrixXd residual = out.surrogate.residual(data.obstacle.x, data.obstacle.y);
+  VkogaOptions second;
+  second.max_centers = p.centers;
+  second.threads = p.threads;
+  progress.relabel("stage 2: cross-validating gamma");
+  const GammaCrossValidation cv(second, p.folds);
+  const auto curve = cv.run(KernelType::kLinearGaussian, p.gamma_grid, data.obstacle.x, residual,
+                            data.obstacle.trajectory,
+                            [&](Eigen::Index k, Eigen::Index all) { progress.update(k, all); });
+  progress.relabel("stage 2: linear x Gaussian kernel, gamma = " + std::to_string(curve.bestGamma()));
+  second.progress = [&](Eigen::Index k, Eigen::Index all) { progress.update(k, all); };
+  const auto stage2 =
+      Vkoga(second).fit(Kernel::linearGaussian(curve.bestGamma()), data.obstacle.x, residual);
+  out.surrogate.addStage(stage2.expansion);
+
+  auto stageJson = [](const VkogaResult& fit, const SampleSetTpl<double>& samples) {
+    return json{{"kernel", fit.expansion.kernel().describe()},
+                {"centers", fit.expansion.numCenters()},
+                {"trajectories", samples.numTrajectoriesAmong(fit.centers)},
+                {"max_residual", fit.max_residual},
+                {"stop", toString(fit.stop)},
+                {"stop_message", fit.message},
+                {"rejected_points", fit.rejected_points},
+                {"memory_bytes", fit.memory_bytes},
+                {"seconds", fit.seconds}};
+  };
+  out.summary = {{"stage1", stageJson(stage1, data.lqr)},
+                 {"stage2", stageJson(stage2, data.obstacle)},
+                 {"cross_validation",
+                  {{"folds", p.folds},
+                   {"gammas", curve.gammas},
+                   {"rms_error", curve.rms_error},
+                   {"max_error", curve.max_error},
+                   {"best_gamma", curve.bestGamma()},
+                   {"seconds", curve.seconds}}},
+                 {"residual_before_stage2", residual.rowwise().norm().maxCoeff()},
+                 {"seconds", since(t0)}};
+  // For Figure 2: the centres' lower-left corners and speeds.
+  json centers = json::array();
+  for (const auto* fit : {&stage1, &stage2}) {
+    const int stage = fit == &stage1 ? 1 : 2;
+    const auto& c = fit->expansion.centers();
+    for (Eigen::Index j = 0; j < c.rows(); ++j)
+      centers.push_back({stage, c(j, 0), c(j, 1), std::hypot(c(j, n / 2), c(j, n / 2 + 1))});
+  }
+  out.summary["center_corners"] = centers;
+  return out;
+}
+
+// The paper's test starts (gst-model.md §5).
+const std::vector<std::pair<std::string, StartSpec>>& testStarts() {
+  static const std::vector<std::pair<std::string, StartSpec>> starts = {
+      {"x0,1", {8, 4, 0, 0}}, {"x0,2", {9, 0, 0, 0}}, {"x0,3", {8, 4, 0, -10}}};
+  return starts;
+}
+
+}  // namespace
+
+json runData(const PipelineOptions& options) {
+  const Config config = configOf(options);
+  const fs::path dir = options.out.empty() ? fs::path("results/data") : fs::path(options.out);
+  DataSets data = generateData(config, dir, options.force);
+  json out = data.summary;
+  out["obstacle"].erase("records");
+  out["directory"] = dir.string();
+  return out;
+}
+
+json runTrain(const PipelineOptions& options) {
+  const Config config = configOf(options);
+  if (options.data_dir.empty()) throw InvalidArgument("--data DIR is required");
+  if (options.out.empty()) throw InvalidArgument("--out FILE is required");
+  const fs::path dir(options.data_dir);
+  DataSets data;
+  data.lqr = loadSampleSet((dir / "lqr-samples.kfbd").string());
+  data.obstacle = loadSampleSet((dir / "obstacle-samples.kfbd").string());
+  Trained t = train(config, data);
+  saveSurrogate(t.surrogate, options.out);
+  t.summary.erase("center_corners");
+  t.summary["surrogate"] = options.out;
+  return t.summary;
+}
+
+json runReproduce(const PipelineOptions& options) {
+  const auto t0 = Clock::now();
+  const Config config = configOf(options);
+  const GstModelTpl<double> model(config.gst);
+  const fs::path out = options.out.empty() ? fs::path("results") : fs::path(options.out);
+  makeDirectory(out);
+  DataSets data = generateData(config, out / "data", options.force);
+  const double data_seconds = since(t0);
+  Trained trained = train(config, data);
+  saveSurrogate(trained.surrogate, (out / "surrogate.kfbs").string());
+
+  // Stage 1 alone is the obstacle-free surrogate.
+  MultiStageSurrogateTpl<double> linear_only(model.stateDim(), model.stateDim());
+  linear_only.addStage(trained.surrogate.stages().front());
+  const SurrogateFeedbackLaw full_law(trained.surrogate, model);
+  const SurrogateFeedbackLaw linear_law(linear_only, model);
+
+  json table = json::array();
+  std::vector<TrajectoryPair> corners;
+  ProgressLine progress("online tests");
+  int done = 0;
+  for (const auto& [name, s] : testStarts()) {
+    const Eigen::VectorXd x0 = model.startState(s.dx, s.dy, s.vx, s.vy);
+    for (bool obstacle : {false, true}) {
+      const OpenLoopSolverTpl<double> solver(model, openLoopOptions(config, obstacle));
+      const auto ol = solver.solve(x0);
+      if (!ol.converged())
+        throw NumericalError("reproduce: the open-loop solve from " + name + " failed: " + ol.message);
+      ClosedLoopOptions cl_options;
+      cl_options.with_obstacle = obstacle;
+      const ClosedLoopSimulator simulator(model, cl_options);
+      const auto sr = simulator.simulate(obstacle ? full_law : linear_law, x0);
+      table.push_back({{"start", name},
+                       {"x0", s.array()},
+                       {"obstacle", obstacle},
+                       {"l2_error", l2Error(ol.x, sr.x)},
+                       {"ex_time_ol", ol.seconds},
+                       {"ex_time_sr", sr.seconds},
+                       {"cost_ol", ol.cost},
+                       {"cost_sr", sr.cost},
+                       {"max_penetration_ol", ol.max_penetration},
+                       {"max_penetration_sr", sr.max_penetration},
+                       {"rhs_evaluations", sr.rhs_evaluations}});
+      if (obstacle) corners.push_back({name, ol.t, ol.x.topRows(2), sr.x.topRows(2)});
+      progress.update(++done, 6);
+    }
+  }
+  const json figures = writeFigures(out, config, data.obstacle_starts, trained.summary["center_corners"],
+                                    corners);
+  trained.summary.erase("center_corners");
+  const json summary = {{"table1", table},
+                        {"data", [&] {
+                           json d = data.summary;
+                           d["obstacle"].erase("records");
+                           return d;
+                         }()},
+                        {"train", trained.summary},
+                        {"figures", figures},
+                        {"seconds", {{"data", data_seconds}, {"total", since(t0)}}}};
+  writeJson(out / "table1.json", table);
+  writeReport(out, summary);
+  return summary;
+}
+
+}  // namespace kfb::cli

@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_DATA_OPEN_LOOP_BATCH_HPP_
+#define KFB_DATA_OPEN_LOOP_BATCH_HPP_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "kfb/data/sample-set.hpp"
+#include "kfb/data/start-grid.hpp"
+#include "kfb/fwd.hpp"
+#include "kfb/ocp/open-loop-solver.hpp"
+
+namespace kfb {
+
+/// \brief What one solve of a batch gave.
+struct OpenLoopRecord {
+  StartSpec start;
+  bool converged = false;
+  std::string status;   ///< BvpStatus name, or "error"
+  std::string message;  ///< the solver's message or the exception's
+  double cost = 0, max_penetration = 0, seconds = 0;
+  long samples = 0;     ///< samples this trajectory contributed
+};
+
+/// \brief The open-loop solves of a batch of starts and their (x, p) samples.
+struct OpenLoopBatchResult {
+  SampleSetTpl<double> samples;        ///< trajectory id = index of the start in the batch
+  std::vector<OpenLoopRecord> records; ///< one per start, in order
+  double seconds = 0;
+  std::size_t numFailed() const;
+};
+
+/// \brief Solves the open-loop problem from many starts on a pool of threads and samples every
+/// trajectory into (x, p = ∇v) pairs every `sample_step` along the spec's grid.
+///
+/// Each thread owns its solver; start i always yields trajectory id i and the samples are
+/// assembled in start order, so the result is identical for any number of threads. A solve that
+/// fails (not converged, or an exception) is recorded with its reason and contributes no samples;
+/// the batch goes on.
+class OpenLoopBatch {
+ public:
+  /// \param[in] sample_step time between samples (a multiple of the solver's output step)
+  /// \param[in] sample_until last sample time (samples at t ≤ sample_until; ≥ 0)
+  /// \param[in] threads 0: all hardware threads
+  OpenLoopBatch(const GstModelTpl<double>& model,
+                OpenLoopOptionsTpl<double> options,
+                double sample_step,
+                double sample_until,
+                int threads = 0);
+
+  /// \param[in] progress optional, called (from the calling thread) with (done, total)
+  OpenLoopBatchResult run(const std::vector<StartSpec>& starts,
+                          const std::function<void(long, long)>& progress = {}) const;
+
+  /// Every `stride`-th grid point at t ≤ until of a solved trajectory, as (x, p) rows.
+  static void sample(const OpenLoopResultTpl<double>& result,
+                     long long id,
+                     Eigen::Index stride,
+                     double until,
+                     SampleSetTpl<double>& out);
+
+ private:
+  const GstModelTpl<double>& model_;
+  OpenLoopOptionsTpl<double> options_;
+  Eigen::Index stride_;
+  double until_;
+  int threads_;
+};
+
+}  // namespace kfb
+
+#endif  // KFB_DATA_OPEN_LOOP_BATCH_HPP_

@@ -1,0 +1,67 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "kfb/data/lqr-superposition.hpp"
+
+#include <array>
+#include <chrono>
+#include <cmath>
+
+#include "kfb/errors.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/validation.hpp"
+
+namespace kfb {
+
+SampleSetTpl<double> lqrSuperposedSamples(const GstModelTpl<double>& model,
+                                          OpenLoopOptionsTpl<double> options,
+                                          const std::vector<StartSpec>& starts,
+                                          double sample_step,
+                                          double sample_until,
+                                          std::vector<OpenLoopRecord>* basis) {
+  requireNonNegative("lqr.sample_until", sample_until);
+  options.with_obstacle = false;
+  requirePositive("lqr.sample_step", sample_step);
+  const auto stride = static_cast<Eigen::Index>(std::llround(sample_step / options.output_step));
+  if (stride < 1 || std::abs(double(stride) * options.output_step - sample_step) > 1e-9)
+    throw InvalidArgument("lqr.sample_step = " + internal::formatValue(sample_step) +
+                          " must be a positive multiple of the output step");
+  const OpenLoopSolverTpl<double> solver(model, options);
+  const std::array<StartSpec, 4> units = {
+      {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}};
+  std::array<Eigen::MatrixXd, 4> x, p;
+  Eigen::VectorXd t;
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = solver.solve(model.startState(units[i].dx, units[i].dy, units[i].vx, units[i].vy));
+    if (!r.converged())
+      throw NumericalError("LQR stage: the obstacle-free solve from unit start " +
+                           std::to_string(i + 1) + " failed: " + r.message);
+    x[i] = r.x;
+    p[i] = r.p;
+    t = r.t;
+    if (basis)
+      basis->push_back({units[i], true, toString(r.status), r.message, r.cost, r.max_penetration,
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                        0});
+  }
+  Eigen::Index count = 0;
+  while (count * stride < t.size() && t(count * stride) <= sample_until + 1e-9) ++count;
+  Eigen::VectorXd ts(count);
+  for (Eigen::Index k = 0; k < count; ++k) ts(k) = t(k * stride);
+  std::vector<SampleSetTpl<double>> parts(starts.size());
+  Eigen::MatrixXd xs(count, model.stateDim()), ps(count, model.stateDim());
+  for (std::size_t j = 0; j < starts.size(); ++j) {
+    const auto c = starts[j].array();
+    xs.setZero();
+    ps.setZero();
+    for (std::size_t i = 0; i < 4; ++i)
+      for (Eigen::Index k = 0; k < count; ++k) {
+        xs.row(k) += c[i] * x[i].col(k * stride).transpose();
+        ps.row(k) += c[i] * p[i].col(k * stride).transpose();
+      }
+    parts[j] = SampleSetTpl<double>::empty(model.stateDim(), model.stateDim());
+    parts[j].appendTrajectory(static_cast<long long>(j), ts, xs, ps);
+  }
+  return SampleSetTpl<double>::concatenate(parts, model.stateDim(), model.stateDim());
+}
+
+}  // namespace kfb

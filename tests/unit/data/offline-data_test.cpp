@@ -1,0 +1,107 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Start grids, the parallel open-loop batch and the LQR-stage superposition.
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "kfb/data/lqr-superposition.hpp"
+#include "kfb/data/open-loop-batch.hpp"
+#include "kfb/data/start-grid.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb_test/eigen-matchers.hpp"
+
+namespace {
+
+TEST(StartGrid, ObstacleTrainingGridLeavesOutStartsTouchingTheBall) {
+  const kfb::GstModel model;
+  const auto starts = kfb::obstacleTrainingStarts(model, {2, 11, 0.5}, {-1.5, 6, 0.5});
+  // 19 × 16 grid points; independently: a start is left out iff some node of the 4 × 3 body
+  // (reference (i, j), i = 0..3, j = 0..2, clamped nodes included) is in the closed ball.
+  int kept = 0;
+  for (int ix = 0; ix < 19; ++ix)
+    for (int iy = 0; iy < 16; ++iy) {
+      const double dx = 2 + 0.5 * ix, dy = -1.5 + 0.5 * iy;
+      bool inside = false;
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 3; ++j)
+          inside |= std::hypot(i + dx - 5.0, j + dy + 1.5) <= 2.0;
+      kept += inside ? 0 : 1;
+    }
+  EXPECT_EQ(static_cast<int>(starts.size()), kept);
+  for (const auto& s : starts) EXPECT_EQ(s.vx, 0.0);
+  EXPECT_THROW(kfb::obstacleTrainingStarts(model, {2, 1, 0.5}, {0, 1, 1}), kfb::InvalidArgument);
+  EXPECT_THROW(kfb::obstacleTrainingStarts(model, {2, 3, 0}, {0, 1, 1}), kfb::InvalidArgument);
+}
+
+TEST(StartGrid, UniformStartsAreReproducibleAndInTheBox) {
+  const auto a = kfb::uniformStarts(600, 1, {0, 11}, {-2, 6}, {-10, 10}, {-10, 10});
+  const auto b = kfb::uniformStarts(600, 1, {0, 11}, {-2, 6}, {-10, 10}, {-10, 10});
+  const auto c = kfb::uniformStarts(600, 2, {0, 11}, {-2, 6}, {-10, 10}, {-10, 10});
+  double mean = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].array(), b[i].array());
+    EXPECT_GE(a[i].dx, 0);
+    EXPECT_LT(a[i].dx, 11);
+    EXPECT_GE(a[i].vy, -10);
+    EXPECT_LT(a[i].vy, 10);
+    mean += a[i].dx / 600;
+  }
+  EXPECT_NE(a[0].array(), c[0].array());
+  EXPECT_NEAR(mean, 5.5, 0.5);  // 600 uniform draws: σ of the mean ≈ 0.13
+}
+
+// Linearity: the superposed LQR-stage trajectory equals the direct obstacle-free solve.
+TEST(LqrSuperposition, EqualsTheDirectSolve) {
+  const kfb::GstModel model;
+  kfb::OpenLoopOptions options;
+  options.with_obstacle = false;
+  const std::vector<kfb::StartSpec> starts = {{7.5, -1, 3, -4}, {2, 5, -6, 1}};
+  std::vector<kfb::OpenLoopRecord> basis;
+  const auto samples = kfb::lqrSuperposedSamples(model, options, starts, 0.5, 22.0, &basis);
+  EXPECT_EQ(basis.size(), 4u);
+  ASSERT_EQ(samples.size(), 2 * 45);  // t = 0, 0.5, …, 22
+  const kfb::OpenLoopSolver solver(model, options);
+  const auto direct = solver.solve(model.startState(2, 5, -6, 1));
+  ASSERT_TRUE(direct.converged());
+  for (int k = 0; k < 45; ++k) {
+    EXPECT_EQ(samples.trajectory[45 + k], 1);
+    EXPECT_NEAR(samples.time(45 + k), 0.5 * k, 1e-12);
+    EXPECT_EIGEN_NEAR(samples.x.row(45 + k).transpose(), direct.x.col(50 * k),
+                      1e-5 * direct.x.cwiseAbs().maxCoeff());
+    EXPECT_EIGEN_NEAR(samples.y.row(45 + k).transpose(), direct.p.col(50 * k),
+                      1e-5 * direct.p.cwiseAbs().maxCoeff());
+  }
+}
+
+TEST(OpenLoopBatch, IsIdenticalForAnyThreadCountAndRecordsFailures) {
+  const kfb::GstModel model;
+  kfb::OpenLoopOptions options;
+  const std::vector<kfb::StartSpec> starts = {
+      {8, 4, 0, 0}, {std::numeric_limits<double>::quiet_NaN(), 0, 0, 0}, {11, 6, 0, 0}, {2, 3, 0, 0}};
+  const auto one = kfb::OpenLoopBatch(model, options, 0.2, 22.0, 1).run(starts);
+  long calls = 0;
+  const auto two = kfb::OpenLoopBatch(model, options, 0.2, 22.0, 2).run(starts, [&](long, long) { ++calls; });
+  EXPECT_GE(calls, 1);
+  ASSERT_EQ(one.records.size(), 4u);
+  EXPECT_EQ(one.numFailed(), 1u);
+  EXPECT_FALSE(one.records[1].converged);
+  EXPECT_EQ(one.records[1].status, "error");
+  EXPECT_NE(one.records[1].message.find("dx = nan"), std::string::npos) << one.records[1].message;
+  for (std::size_t i : {0u, 2u, 3u}) EXPECT_TRUE(one.records[i].converged) << one.records[i].message;
+  // Samples of the converged starts only, ids = start indices, in order; bit-identical.
+  EXPECT_EQ(one.samples.size(), 3 * 111);
+  EXPECT_EQ(one.samples.trajectory.front(), 0);
+  EXPECT_EQ(one.samples.trajectory.back(), 3);
+  EXPECT_TRUE(one.samples.x == two.samples.x);
+  EXPECT_TRUE(one.samples.y == two.samples.y);
+  EXPECT_EQ(one.samples.trajectory, two.samples.trajectory);
+  EXPECT_THROW(kfb::OpenLoopBatch(model, options, 0.015, 22.0, 1), kfb::InvalidArgument);
+  // Sampling up to t = 10 keeps t = 0, 0.2, …, 10.
+  const auto early = kfb::OpenLoopBatch(model, options, 0.2, 10.0, 2).run({{8, 4, 0, 0}});
+  EXPECT_EQ(early.samples.size(), 51);
+  EXPECT_NEAR(early.samples.time(50), 10.0, 1e-12);
+}
+
+}  // namespace
