@@ -1,17 +1,11 @@
 #!/usr/bin/env bash
-# The main job: builds kfb and runs the GST benchmark on the default config.
-# (Until the offline/online pipeline lands this is the model summary, and for the paper's three
-# test starts the LQR value and the optimal open loop with the obstacle.)
+# The main job: builds kfb and runs the paper's whole offline/online pipeline on the default
+# config (or $KFB_CONFIG): kfb reproduce — training data, the two-stage surrogate, the online
+# tests — writing Table 1, Figures 2–3 and results/report.md. The JSON summary goes to stdout,
+# Table 1 as Markdown to stderr. A rerun reuses the cached training data (results/data).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh >&2
-kfb=build/bin/kfb
 config=(${KFB_CONFIG:+--config "$KFB_CONFIG"})
-echo "== kfb model" >&2
-"$kfb" model "${config[@]}"
-for x0 in 8,4,0,0 9,0,0,0 8,4,0,-10; do
-  echo "== kfb lqr --x0 $x0" >&2
-  "$kfb" lqr "${config[@]}" --x0 "$x0"
-  echo "== kfb open-loop --x0 $x0" >&2
-  "$kfb" open-loop "${config[@]}" --x0 "$x0"
-done
+build/bin/kfb reproduce "${config[@]}" --out "${KFB_RESULTS:-results}"
+echo "report: ${KFB_RESULTS:-results}/report.md" >&2

@@ -56,6 +56,7 @@ if(KFB_BUILD_EXAMPLES)
   gtest_discover_tests(kfb-unit-cli TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST
                        PROPERTIES LABELS unit)
   add_subdirectory(cli)
+  add_subdirectory(e2e)
 endif()
 
 add_subdirectory(package)

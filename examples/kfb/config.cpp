@@ -165,25 +165,28 @@ Config parseConfig(const std::string& text, const std::string& source) {
                             {"beta", number(g.obstacle.beta)}})},
        {"horizon", number(g.horizon)},
        {"pipeline",
-        object({{"grid", object({{"dx", range(config.pipeline.grid_dx)},
-                                 {"dy", range(config.pipeline.grid_dy)}})},
-                {"sample_step", positive(config.pipeline.sample_step)},
-                {"sample_until", positive(config.pipeline.sample_until)},
-                {"open_loop_tol", positive(config.pipeline.open_loop_tol)},
-                {"lqr", object({{"trajectories", count(config.pipeline.lqr_trajectories, 1, 1000000)},
-                                {"seed", [&config](const json& v, const std::string& key) {
-                                   config.pipeline.lqr_seed =
-                                       static_cast<std::uint64_t>(count_seed(v, key));
-                                 }},
-                                {"dx", interval(config.pipeline.lqr_dx)},
-                                {"dy", interval(config.pipeline.lqr_dy)},
-                                {"vx", interval(config.pipeline.lqr_vx)},
-                                {"vy", interval(config.pipeline.lqr_vy)}})},
-                {"vkoga", object({{"linear_centers", count(config.pipeline.linear_centers, 1, 100000000)},
-                                  {"centers", count(config.pipeline.centers, 1, 100000000)},
-                                  {"gamma_grid", numbers(config.pipeline.gamma_grid)},
-                                  {"folds", count(config.pipeline.folds, 2, 1000)}})},
-                {"threads", count(config.pipeline.threads, 0, 1024)}})}});
+        object(
+            {{"grid", object({{"dx", range(config.pipeline.grid_dx)},
+                              {"dy", range(config.pipeline.grid_dy)}})},
+             {"sample_step", positive(config.pipeline.sample_step)},
+             {"sample_until", positive(config.pipeline.sample_until)},
+             {"open_loop_tol", positive(config.pipeline.open_loop_tol)},
+             {"lqr", object({{"trajectories", count(config.pipeline.lqr_trajectories, 1, 1000000)},
+                             {"seed",
+                              [&config](const json& v, const std::string& key) {
+                                config.pipeline.lqr_seed =
+                                    static_cast<std::uint64_t>(count_seed(v, key));
+                              }},
+                             {"dx", interval(config.pipeline.lqr_dx)},
+                             {"dy", interval(config.pipeline.lqr_dy)},
+                             {"vx", interval(config.pipeline.lqr_vx)},
+                             {"vy", interval(config.pipeline.lqr_vy)}})},
+             {"vkoga",
+              object({{"linear_centers", count(config.pipeline.linear_centers, 1, 100000000)},
+                      {"centers", count(config.pipeline.centers, 1, 100000000)},
+                      {"gamma_grid", numbers(config.pipeline.gamma_grid)},
+                      {"folds", count(config.pipeline.folds, 2, 1000)}})},
+             {"threads", count(config.pipeline.threads, 0, 1024)}})}});
   for (double gamma : config.pipeline.gamma_grid)
     if (!(gamma > 0) || !std::isfinite(gamma))
       throw InvalidArgument("config key 'pipeline.vkoga.gamma_grid' has " +

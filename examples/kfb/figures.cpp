@@ -100,8 +100,9 @@ json writeFigures(const fs::path& dir,
     const std::string col = colours[k % 4];
     gp << (k ? ", \\\n     " : "") << "'fig3.csv' skip 1 using ($1==" << k
        << "?$3:1/0):4 with lines lw 2 lc rgb '" << col << "' title '" << paths[k].name
-       << " open loop', 'fig3.csv' skip 1 using ($1==" << k << "?$5:1/0):6 with lines lw 2 dt 2 lc rgb '"
-       << col << "' title '" << paths[k].name << " surrogate'";
+       << " open loop', 'fig3.csv' skip 1 using ($1==" << k
+       << "?$5:1/0):6 with lines lw 2 dt 2 lc rgb '" << col << "' title '" << paths[k].name
+       << " surrogate'";
   }
   gp << "\n";
   writeText(dir / "fig3.gp", gp.str());
@@ -124,8 +125,9 @@ std::string table1Markdown(const json& rows) {
   md << "| start | obstacle | L2-Error | ExTimeOL [s] | ExTimeSR [s] | cost OL | cost SR | "
         "max C OL | max C SR |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows)
-    md << "| " << r["start"].get<std::string>() << " | " << (r["obstacle"].get<bool>() ? "yes" : "no")
-       << " | " << format(r["l2_error"].get<double>(), "%.3e") << " | "
+    md << "| " << r["start"].get<std::string>() << " | "
+       << (r["obstacle"].get<bool>() ? "yes" : "no") << " | "
+       << format(r["l2_error"].get<double>(), "%.3e") << " | "
        << format(r["ex_time_ol"].get<double>(), "%.3f") << " | "
        << format(r["ex_time_sr"].get<double>(), "%.4f") << " | "
        << format(r["cost_ol"].get<double>(), "%.7g") << " | "
@@ -155,7 +157,8 @@ void writeReport(const fs::path& dir, const json& summary) {
        << train[stage]["centers"] << " | " << train[stage]["trajectories"] << " | "
        << format(train[stage]["max_residual"].get<double>(), "%.3e") << " |\n";
   md << "\nγ by " << train["cross_validation"]["folds"] << "-fold cross-validation (folds by "
-     << "trajectory): chosen γ = " << train["cross_validation"]["best_gamma"] << "\n\n| γ | RMS error | max error |\n|---|---|---|\n";
+     << "trajectory): chosen γ = " << train["cross_validation"]["best_gamma"]
+     << "\n\n| γ | RMS error | max error |\n|---|---|---|\n";
   for (std::size_t k = 0; k < train["cross_validation"]["gammas"].size(); ++k)
     md << "| " << train["cross_validation"]["gammas"][k] << " | "
        << format(train["cross_validation"]["rms_error"][k].get<double>(), "%.4e") << " | "
@@ -165,15 +168,14 @@ void writeReport(const fs::path& dir, const json& summary) {
      << data["lqr"]["samples"] << " samples\n"
      << "- obstacle grid: " << data["obstacle"]["starts"] << " starts, "
      << data["obstacle"]["failed"] << " failed, " << data["obstacle"]["samples"] << " samples, "
-     << format(data["obstacle"]["seconds"].get<double>(), "%.1f") << " s (cache: "
-     << data["cache"].get<std::string>() << ")\n"
-     << "- wall time of the whole run: " << format(summary["seconds"]["total"].get<double>(), "%.1f")
-     << " s\n";
+     << format(data["obstacle"]["seconds"].get<double>(), "%.1f")
+     << " s (cache: " << data["cache"].get<std::string>() << ")\n"
+     << "- wall time of the whole run: "
+     << format(summary["seconds"]["total"].get<double>(), "%.1f") << " s\n";
   writeText(dir / "report.md", md.str());
   writeText(dir / "table1.md", table1Markdown(summary["table1"]));
-  writeFileAtomically(
-      (dir / "summary.json").string(), [&](std::ostream& out) { out << summary.dump(2) << "\n"; },
-      false);
+  writeFileAtomically((dir / "summary.json").string(),
+                      [&](std::ostream& out) { out << summary.dump(2) << "\n"; }, false);
 }
 
 }  // namespace kfb::cli

@@ -24,11 +24,11 @@
 #include "closed-loop-command.hpp"
 #include "commands.hpp"
 #include "config.hpp"
-#include "fit-command.hpp"
 #include "figures.hpp"
-#include "pipeline.hpp"
+#include "fit-command.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/version.hpp"
+#include "pipeline.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"kfb — kernel surrogates for optimal feedback control of the GST benchmark"};
@@ -131,8 +131,8 @@ int main(int argc, char** argv) {
   if (argc > 1 && argv[1][0] != '-') {
     const std::string command = argv[1];
     if (command != "config" && command != "model" && command != "lqr" && command != "open-loop" &&
-        command != "fit" && command != "closed-loop" && command != "data" &&
-        command != "train" && command != "reproduce") {
+        command != "fit" && command != "closed-loop" && command != "data" && command != "train" &&
+        command != "reproduce") {
       std::cerr << "kfb: unknown command '" << command
                 << "' (expected config, model, lqr, open-loop, fit, closed-loop, data, train or "
                    "reproduce)\n";

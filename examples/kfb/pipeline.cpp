@@ -33,7 +33,9 @@ using json = nlohmann::json;
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
 
 Config configOf(const PipelineOptions& options) {
   return options.config_path.empty() ? Config{} : loadConfig(options.config_path);
@@ -72,9 +74,13 @@ OpenLoopOptionsTpl<double> openLoopOptions(const Config& config, bool with_obsta
 }
 
 json recordJson(const OpenLoopRecord& r) {
-  return {{"start", r.start.array()}, {"converged", r.converged}, {"status", r.status},
-          {"cost", r.cost},           {"max_penetration", r.max_penetration},
-          {"seconds", r.seconds},     {"samples", r.samples},
+  return {{"start", r.start.array()},
+          {"converged", r.converged},
+          {"status", r.status},
+          {"cost", r.cost},
+          {"max_penetration", r.max_penetration},
+          {"seconds", r.seconds},
+          {"samples", r.samples},
           {"message", r.message}};
 }
 
@@ -112,17 +118,17 @@ DataSets generateData(const Config& config, const fs::path& dir, bool force) {
   const auto t0 = Clock::now();
   // LQR stage: four obstacle-free solves superposed (§5).
   std::vector<OpenLoopRecord> basis;
-  const auto lqr_starts =
-      uniformStarts(std::size_t(p.lqr_trajectories), p.lqr_seed, p.lqr_dx, p.lqr_dy, p.lqr_vx, p.lqr_vy);
+  const auto lqr_starts = uniformStarts(std::size_t(p.lqr_trajectories), p.lqr_seed, p.lqr_dx,
+                                        p.lqr_dy, p.lqr_vx, p.lqr_vy);
   data.lqr = lqrSuperposedSamples(model, openLoopOptions(config, false), lqr_starts, p.sample_step,
                                   p.sample_until, &basis);
   const double lqr_seconds = since(t0);
   // The obstacle grid, in parallel.
   ProgressLine progress("open-loop solves on the training grid");
   const OpenLoopBatch batch(model, openLoopOptions(config, true), p.sample_step, p.sample_until,
-                           p.threads);
-  const auto grid = batch.run(data.obstacle_starts,
-                              [&](long done, long total) { progress.update(done, total); });
+                            p.threads);
+  const auto grid =
+      batch.run(data.obstacle_starts, [&](long done, long total) { progress.update(done, total); });
   data.obstacle = grid.samples;
   saveSampleSet(data.lqr, lqr_file.string());
   saveSampleSet(data.obstacle, obstacle_file.string());
@@ -138,18 +144,19 @@ DataSets generateData(const Config& config, const fs::path& dir, bool force) {
   for (const auto& r : basis) basis_json.push_back(recordJson(r));
   data.summary = {{"cache_key", key},
                   {"cache", "computed"},
-                  {"lqr", {{"trajectories", p.lqr_trajectories},
-                           {"samples", data.lqr.size()},
-                           {"unit_solves", basis_json},
-                           {"seconds", lqr_seconds}}},
-                  {"obstacle", {{"starts", grid.records.size()},
-                                {"failed", grid.numFailed()},
-                                {"samples", data.obstacle.size()},
-                                {"seconds", grid.seconds},
-                                {"solve_seconds_median",
-                                 seconds.empty() ? 0.0 : seconds[seconds.size() / 2]},
-                                {"solve_seconds_max", seconds.empty() ? 0.0 : seconds.back()},
-                                {"records", records}}},
+                  {"lqr",
+                   {{"trajectories", p.lqr_trajectories},
+                    {"samples", data.lqr.size()},
+                    {"unit_solves", basis_json},
+                    {"seconds", lqr_seconds}}},
+                  {"obstacle",
+                   {{"starts", grid.records.size()},
+                    {"failed", grid.numFailed()},
+                    {"samples", data.obstacle.size()},
+                    {"seconds", grid.seconds},
+                    {"solve_seconds_median", seconds.empty() ? 0.0 : seconds[seconds.size() / 2]},
+                    {"solve_seconds_max", seconds.empty() ? 0.0 : seconds.back()},
+                    {"records", records}}},
                   {"seconds", since(t0)}};
   writeJson(summary_file, data.summary);
   return data;
@@ -187,7 +194,8 @@ Trained train(const Config& config, const DataSets& data) {
   const auto curve = cv.run(KernelType::kLinearGaussian, p.gamma_grid, data.obstacle.x, residual,
                             data.obstacle.trajectory,
                             [&](Eigen::Index k, Eigen::Index all) { progress.update(k, all); });
-  progress.relabel("stage 2: linear x Gaussian kernel, gamma = " + std::to_string(curve.bestGamma()));
+  progress.relabel("stage 2: linear x Gaussian kernel, gamma = " +
+                   std::to_string(curve.bestGamma()));
   second.progress = [&](Eigen::Index k, Eigen::Index all) { progress.update(k, all); };
   const auto stage2 =
       Vkoga(second).fit(Kernel::linearGaussian(curve.bestGamma()), data.obstacle.x, residual);
@@ -288,7 +296,8 @@ json runReproduce(const PipelineOptions& options) {
       const OpenLoopSolverTpl<double> solver(model, openLoopOptions(config, obstacle));
       const auto ol = solver.solve(x0);
       if (!ol.converged())
-        throw NumericalError("reproduce: the open-loop solve from " + name + " failed: " + ol.message);
+        throw NumericalError("reproduce: the open-loop solve from " + name +
+                             " failed: " + ol.message);
       ClosedLoopOptions cl_options;
       cl_options.with_obstacle = obstacle;
       const ClosedLoopSimulator simulator(model, cl_options);
@@ -303,16 +312,19 @@ json runReproduce(const PipelineOptions& options) {
                        {"cost_sr", sr.cost},
                        {"max_penetration_ol", ol.max_penetration},
                        {"max_penetration_sr", sr.max_penetration},
+                       {"final_state_norm_sr", sr.x.col(sr.x.cols() - 1).norm()},
+                       {"x0_norm", x0.norm()},
                        {"rhs_evaluations", sr.rhs_evaluations}});
       if (obstacle) corners.push_back({name, ol.t, ol.x.topRows(2), sr.x.topRows(2)});
       progress.update(++done, 6);
     }
   }
-  const json figures = writeFigures(out, config, data.obstacle_starts, trained.summary["center_corners"],
-                                    corners);
+  const json figures =
+      writeFigures(out, config, data.obstacle_starts, trained.summary["center_corners"], corners);
   trained.summary.erase("center_corners");
   const json summary = {{"table1", table},
-                        {"data", [&] {
+                        {"data",
+                         [&] {
                            json d = data.summary;
                            d["obstacle"].erase("records");
                            return d;

@@ -25,13 +25,13 @@ SampleSetTpl<double> lqrSuperposedSamples(const GstModelTpl<double>& model,
     throw InvalidArgument("lqr.sample_step = " + internal::formatValue(sample_step) +
                           " must be a positive multiple of the output step");
   const OpenLoopSolverTpl<double> solver(model, options);
-  const std::array<StartSpec, 4> units = {
-      {{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}};
+  const std::array<StartSpec, 4> units = {{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}};
   std::array<Eigen::MatrixXd, 4> x, p;
   Eigen::VectorXd t;
   for (std::size_t i = 0; i < 4; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r = solver.solve(model.startState(units[i].dx, units[i].dy, units[i].vx, units[i].vy));
+    const auto r =
+        solver.solve(model.startState(units[i].dx, units[i].dy, units[i].vx, units[i].vy));
     if (!r.converged())
       throw NumericalError("LQR stage: the obstacle-free solve from unit start " +
                            std::to_string(i + 1) + " failed: " + r.message);
@@ -39,9 +39,9 @@ SampleSetTpl<double> lqrSuperposedSamples(const GstModelTpl<double>& model,
     p[i] = r.p;
     t = r.t;
     if (basis)
-      basis->push_back({units[i], true, toString(r.status), r.message, r.cost, r.max_penetration,
-                        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                        0});
+      basis->push_back(
+          {units[i], true, toString(r.status), r.message, r.cost, r.max_penetration,
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 0});
   }
   Eigen::Index count = 0;
   while (count * stride < t.size() && t(count * stride) <= sample_until + 1e-9) ++count;

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <unsupported/Eigen/SparseExtra>
+#include "kfb_test/cli-runner.hpp"
 
 #include "kfb/data/sample-set-file.hpp"
 #include "kfb/fem/gst-model.hpp"
@@ -24,18 +25,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int exit_code;
-  std::string out, err;
-  nlohmann::json json() const { return nlohmann::json::parse(out); }
-};
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using kfb_test::CliResult;
+using kfb_test::slurp;
 
 class KfbCli : public ::testing::Test {
  protected:
@@ -54,13 +45,7 @@ class KfbCli : public ::testing::Test {
     return p;
   }
 
-  CliResult run(const std::string& args) {
-    const fs::path out = dir_ / "stdout", err = dir_ / "stderr";
-    const std::string cmd = std::string("'") + KFB_CLI_PATH + "' " + args + " >'" + out.string() +
-                            "' 2>'" + err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
-  }
+  CliResult run(const std::string& args) { return kfb_test::runKfb(KFB_CLI_PATH, args, dir_); }
 
   // Bad input: exit code 2, nothing on stdout, one line on stderr containing `expected`.
   void expectBadInput(const std::string& args, const std::string& expected) {

@@ -20,13 +20,13 @@ struct OpenLoopRecord {
   std::string status;   ///< BvpStatus name, or "error"
   std::string message;  ///< the solver's message or the exception's
   double cost = 0, max_penetration = 0, seconds = 0;
-  long samples = 0;     ///< samples this trajectory contributed
+  long samples = 0;  ///< samples this trajectory contributed
 };
 
 /// \brief The open-loop solves of a batch of starts and their (x, p) samples.
 struct OpenLoopBatchResult {
-  SampleSetTpl<double> samples;        ///< trajectory id = index of the start in the batch
-  std::vector<OpenLoopRecord> records; ///< one per start, in order
+  SampleSetTpl<double> samples;         ///< trajectory id = index of the start in the batch
+  std::vector<OpenLoopRecord> records;  ///< one per start, in order
   double seconds = 0;
   std::size_t numFailed() const;
 };

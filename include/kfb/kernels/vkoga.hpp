@@ -93,9 +93,9 @@ struct VkogaResultTpl {
   /// V(X_n) (n × n): the Newton basis at the centres, row j at centre j. Lower triangular up to
   /// rounding (vⱼ vanishes at the earlier centres) with K(X_n, X_n) + λI = V(X_n) V(X_n)ᵀ.
   MatrixXs basis_at_centers;
-  Eigen::Index rejected_points = 0;  ///< points excluded by the pivot guard
+  Eigen::Index rejected_points = 0;         ///< points excluded by the pivot guard
   Eigen::Index reorthogonalized_steps = 0;  ///< steps that needed a second Gram–Schmidt pass
-  std::size_t memory_bytes = 0;      ///< working memory of the run (Newton basis etc.)
+  std::size_t memory_bytes = 0;             ///< working memory of the run (Newton basis etc.)
   double seconds = 0;
 };
 

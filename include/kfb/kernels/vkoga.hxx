@@ -313,11 +313,11 @@ typename VkogaTpl<Scalar>::Result VkogaTpl<Scalar>::fit(const Kernel& kernel,
   MatrixXs alpha = newton.topRows(n);
   if (n > 0) lower.template triangularView<Eigen::Lower>().transpose().solveInPlace(alpha);
   if (!alpha.allFinite())
-    throw NumericalError("VKOGA: the coefficients overflow (" + std::to_string(n) +
-                         " centres, smallest pivot P(x*) = " +
-                         internal::formatValue(lower.diagonal().minCoeff()) +
-                         "); raise pivot_tol (now " + internal::formatValue(options_.pivot_tol) +
-                         ") or regularization");
+    throw NumericalError(
+        "VKOGA: the coefficients overflow (" + std::to_string(n) +
+        " centres, smallest pivot P(x*) = " + internal::formatValue(lower.diagonal().minCoeff()) +
+        "); raise pivot_tol (now " + internal::formatValue(options_.pivot_tol) +
+        ") or regularization");
 
   Result result(n > 0 ? KernelExpansionTpl<Scalar>(kernel, std::move(centres), std::move(alpha))
                       : KernelExpansionTpl<Scalar>(kernel, dim, out_dim));

@@ -25,8 +25,7 @@ TEST(StartGrid, ObstacleTrainingGridLeavesOutStartsTouchingTheBall) {
       const double dx = 2 + 0.5 * ix, dy = -1.5 + 0.5 * iy;
       bool inside = false;
       for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 3; ++j)
-          inside |= std::hypot(i + dx - 5.0, j + dy + 1.5) <= 2.0;
+        for (int j = 0; j < 3; ++j) inside |= std::hypot(i + dx - 5.0, j + dy + 1.5) <= 2.0;
       kept += inside ? 0 : 1;
     }
   EXPECT_EQ(static_cast<int>(starts.size()), kept);
@@ -78,18 +77,22 @@ TEST(LqrSuperposition, EqualsTheDirectSolve) {
 TEST(OpenLoopBatch, IsIdenticalForAnyThreadCountAndRecordsFailures) {
   const kfb::GstModel model;
   kfb::OpenLoopOptions options;
-  const std::vector<kfb::StartSpec> starts = {
-      {8, 4, 0, 0}, {std::numeric_limits<double>::quiet_NaN(), 0, 0, 0}, {11, 6, 0, 0}, {2, 3, 0, 0}};
+  const std::vector<kfb::StartSpec> starts = {{8, 4, 0, 0},
+                                              {std::numeric_limits<double>::quiet_NaN(), 0, 0, 0},
+                                              {11, 6, 0, 0},
+                                              {2, 3, 0, 0}};
   const auto one = kfb::OpenLoopBatch(model, options, 0.2, 22.0, 1).run(starts);
   long calls = 0;
-  const auto two = kfb::OpenLoopBatch(model, options, 0.2, 22.0, 2).run(starts, [&](long, long) { ++calls; });
+  const auto two =
+      kfb::OpenLoopBatch(model, options, 0.2, 22.0, 2).run(starts, [&](long, long) { ++calls; });
   EXPECT_GE(calls, 1);
   ASSERT_EQ(one.records.size(), 4u);
   EXPECT_EQ(one.numFailed(), 1u);
   EXPECT_FALSE(one.records[1].converged);
   EXPECT_EQ(one.records[1].status, "error");
   EXPECT_NE(one.records[1].message.find("dx = nan"), std::string::npos) << one.records[1].message;
-  for (std::size_t i : {0u, 2u, 3u}) EXPECT_TRUE(one.records[i].converged) << one.records[i].message;
+  for (std::size_t i : {0u, 2u, 3u})
+    EXPECT_TRUE(one.records[i].converged) << one.records[i].message;
   // Samples of the converged starts only, ids = start indices, in order; bit-identical.
   EXPECT_EQ(one.samples.size(), 3 * 111);
   EXPECT_EQ(one.samples.trajectory.front(), 0);
