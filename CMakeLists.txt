@@ -15,6 +15,19 @@ option(KFB_WITH_UMFPACK "UMFPACK sparse LU backend (GPL-2+ licensed dependency)"
 option(KFB_CHECK_RUNTIME_MALLOC "Define EIGEN_RUNTIME_NO_MALLOC for allocation checks" OFF)
 option(KFB_NATIVE_ARCH "Compile for this machine's CPU (-march=native); the build is then not portable" OFF)
 option(KFB_WITH_OPENMP "Use both/all cores in VKOGA (OpenMP)" ON)
+option(KFB_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(KFB_BUILD_FUZZERS "libFuzzer targets and their bounded ctests (label fuzz; clang)" OFF)
+
+if(KFB_SANITIZE OR KFB_BUILD_FUZZERS)
+  # This project's targets only (not exported): an instrumented build is for testing.
+  set(_kfb_sanitizers -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
+  if(KFB_BUILD_FUZZERS)
+    list(APPEND _kfb_sanitizers -fsanitize=fuzzer-no-link)  # coverage feedback from the library
+  endif()
+  add_compile_options(${_kfb_sanitizers})
+  add_link_options(${_kfb_sanitizers})
+endif()
 
 
 include(GNUInstallDirs)
@@ -108,6 +121,10 @@ endif()
 if(KFB_WITH_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
   target_link_libraries(kfb PRIVATE OpenMP::OpenMP_CXX)
+  # OpenMP is for VKOGA's own parallel loops. Eigen would otherwise also split every GEMM over
+  # the threads — a loss for the BVP solver's small blocks, and oversubscription when solves run
+  # in parallel (measured: an open-loop test 3.8 s → 26 s).
+  target_compile_definitions(kfb PRIVATE EIGEN_DONT_PARALLELIZE)
 endif()
 target_compile_definitions(kfb PUBLIC KFB_EXPLICIT_INSTANTIATION)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
@@ -132,6 +149,9 @@ if(KFB_BUILD_TESTS)
 endif()
 if(KFB_BUILD_BENCHMARKS)
   add_subdirectory(benchmarks)
+endif()
+if(KFB_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # --- Install and package export ----------------------------------------------------------------

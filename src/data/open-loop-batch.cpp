@@ -103,9 +103,6 @@ OpenLoopBatchResult OpenLoopBatch::run(const std::vector<StartSpec>& starts,
     }
   };
 
-  // Eigen's own OpenMP parallelism inside every solve would oversubscribe the cores.
-  const int eigen_threads = Eigen::nbThreads();
-  if (threads > 1) Eigen::setNbThreads(1);
   std::vector<std::thread> pool;
   for (int k = 0; k < threads; ++k) pool.emplace_back(worker);
   {
@@ -121,7 +118,6 @@ OpenLoopBatchResult OpenLoopBatch::run(const std::vector<StartSpec>& starts,
     }
   }
   for (auto& t : pool) t.join();
-  Eigen::setNbThreads(eigen_threads);
 
   OpenLoopBatchResult result;
   result.samples =

@@ -1,8 +1,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # Install into a staging prefix, then configure, build and run downstream projects that know the
 # library only through find_package(KernelFeedback).
-if(NOT KFB_INSTALL)
-  return()
+if(NOT KFB_INSTALL OR KFB_SANITIZE OR KFB_BUILD_FUZZERS)
+  return()  # an instrumented libkfb cannot link into the uninstrumented consumers
 endif()
 set(_stage "${CMAKE_CURRENT_BINARY_DIR}/stage")
 add_test(NAME package.install

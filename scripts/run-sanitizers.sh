@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (clang), plus the libFuzzer
+# targets' bounded runs (label fuzz), in build-sanitize/. Any sanitizer report fails the run
+# (-fno-sanitize-recover, halt_on_error). Not included: the package tests (an instrumented
+# library cannot link into uninstrumented consumers) and the e2e run (the same code paths as the
+# unit and CLI tests, several times slower instrumented).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/install-deps.sh
+CC=clang CXX=clang++ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DKFB_SANITIZE=ON -DKFB_BUILD_FUZZERS=ON -DKFB_FUZZ_SECONDS="${KFB_FUZZ_SECONDS:-30}" "$@"
+cmake --build build-sanitize -j "$(nproc)"
+export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+ctest --test-dir build-sanitize --output-on-failure -j "$(nproc)" -LE "e2e|format"
