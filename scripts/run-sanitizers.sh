@@ -7,7 +7,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh
-CC=clang CXX=clang++ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+# -O1 -g1: a fraction of -O2's compile time for Eigen-heavy code, still fast enough to run the
+# suite, and with line numbers in the reports; assertions stay on (no NDEBUG).
+CC=clang CXX=clang++ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug \
+  -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
   -DKFB_SANITIZE=ON -DKFB_BUILD_FUZZERS=ON -DKFB_FUZZ_SECONDS="${KFB_FUZZ_SECONDS:-30}" "$@"
 cmake --build build-sanitize -j "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=1

@@ -69,7 +69,7 @@ if(KFB_CLANG_FORMAT)
        "${PROJECT_SOURCE_DIR}/src/*.cpp" "${PROJECT_SOURCE_DIR}/tests/*.cpp"
        "${PROJECT_SOURCE_DIR}/tests/*.hpp" "${PROJECT_SOURCE_DIR}/examples/*.cpp"
        "${PROJECT_SOURCE_DIR}/examples/*.hpp"
-       "${PROJECT_SOURCE_DIR}/benchmarks/*.cpp")
+       "${PROJECT_SOURCE_DIR}/benchmarks/*.cpp" "${PROJECT_SOURCE_DIR}/fuzz/*.cpp")
   add_test(NAME format.clang-format
            COMMAND ${KFB_CLANG_FORMAT} --dry-run -Werror ${_kfb_format_sources})
   set_tests_properties(format.clang-format PROPERTIES LABELS format)

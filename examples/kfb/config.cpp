@@ -77,7 +77,10 @@ template <typename Vector2>
 Setter point(Vector2& target) {
   return [&target](const json& v, const std::string& key) {
     if (!v.is_array() || v.size() != 2) wrongType(key, v, "an array of 2 numbers");
-    target << readNumber(v[0], key + "[0]"), readNumber(v[1], key + "[1]");
+    // Both read before assigning: a throw inside Eigen's comma initializer would leave it
+    // half-filled (and assert in its destructor).
+    const double first = readNumber(v[0], key + "[0]"), second = readNumber(v[1], key + "[1]");
+    target << first, second;
   };
 }
 Setter range(GridRange& target) {
@@ -140,7 +143,7 @@ Config parseConfig(const std::string& text, const std::string& source) {
   json document;
   try {
     document = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // syntax errors, and numbers that overflow a double
     throw InvalidArgument("config " + source + " is not valid JSON: " + e.what());
   }
   Config config;

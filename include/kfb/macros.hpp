@@ -10,11 +10,14 @@
 /// consumer links `KernelFeedback::kfb` (which defines `KFB_EXPLICIT_INSTANTIATION`) it declares
 /// `extern template class X<double>;`, so the double instantiation compiled into libkfb is used
 /// instead of being instantiated again. A consumer of `KernelFeedback::headers` alone gets plain
-/// header-only behaviour for every scalar type.
+/// header-only behaviour for every scalar type. `KFB_DECLARE_EXTERN_TEMPLATE_STRUCT` is the same
+/// for templates declared `struct` (the class-key must match, or clang warns).
 #ifdef KFB_EXPLICIT_INSTANTIATION
 #define KFB_DECLARE_EXTERN_TEMPLATE_CLASS(X) extern template class X<double>;
+#define KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(X) extern template struct X<double>;
 #else
 #define KFB_DECLARE_EXTERN_TEMPLATE_CLASS(X)
+#define KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(X)
 #endif
 
 #endif  // KFB_MACROS_HPP_

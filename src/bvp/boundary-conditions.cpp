@@ -3,5 +3,5 @@
 #include "kfb/bvp/boundary-conditions.hpp"
 
 namespace kfb {
-template class SeparatedBoundaryConditionsTpl<double>;
+template struct SeparatedBoundaryConditionsTpl<double>;
 }  // namespace kfb

@@ -3,5 +3,5 @@
 #include "kfb/bvp/bvp-solution.hpp"
 
 namespace kfb {
-template class BvpSolutionTpl<double>;
+template struct BvpSolutionTpl<double>;
 }  // namespace kfb

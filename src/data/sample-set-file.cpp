@@ -171,6 +171,7 @@ SampleSetTpl<double> readSampleSetCsv(std::istream& in, const std::string& sourc
   if (in.bad()) throw FileError("'" + source + "' could not be read");
   const Eigen::Index n = static_cast<Eigen::Index>(ids.size());
   auto samples = SampleSetTpl<double>::empty(d, q);
+  if (n == 0) return samples;  // a header alone is an empty set (and no Map of a null pointer)
   const Eigen::Map<const RowMajor> table(values.data(), n, 1 + d + q);
   samples.trajectory = std::move(ids);
   samples.time = table.col(0);

@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <exception>
 #include <sstream>
 #include <utility>
@@ -77,7 +78,9 @@ void collectError(int, const char*, const char* function, char* message, void* s
                              const std::string& detail = {}) {
   std::ostringstream os;
   os.precision(10);
-  os << "CVODE: " << call << " returned " << CVodeGetReturnFlagName(flag) << " (" << flag << ")";
+  char* name = CVodeGetReturnFlagName(flag);  // malloc'ed by SUNDIALS: the caller frees it
+  os << "CVODE: " << call << " returned " << (name ? name : "?") << " (" << flag << ")";
+  std::free(name);
   if (mem) {
     sunrealtype t = 0, h = 0;
     long steps = 0;

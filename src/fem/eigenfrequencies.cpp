@@ -3,5 +3,5 @@
 #include "kfb/fem/eigenfrequencies.hpp"
 
 namespace kfb {
-template class ModalSpectrumTpl<double>;
+template struct ModalSpectrumTpl<double>;
 }  // namespace kfb

@@ -3,5 +3,5 @@
 #include "kfb/fem/gst-parameters.hpp"
 
 namespace kfb {
-template class GstParametersTpl<double>;
+template struct GstParametersTpl<double>;
 }  // namespace kfb

@@ -3,6 +3,6 @@
 #include "kfb/fem/q1-element.hpp"
 
 namespace kfb {
-template class PlaneStressMaterialTpl<double>;
+template struct PlaneStressMaterialTpl<double>;
 template class Q1ElementTpl<double>;
 }  // namespace kfb

@@ -3,7 +3,7 @@
 #include "kfb/ocp/open-loop-solver.hpp"
 
 namespace kfb {
-template class OpenLoopOptionsTpl<double>;
-template class OpenLoopResultTpl<double>;
+template struct OpenLoopOptionsTpl<double>;
+template struct OpenLoopResultTpl<double>;
 template class OpenLoopSolverTpl<double>;
 }  // namespace kfb

@@ -3,6 +3,6 @@
 #include "kfb/ocp/riccati.hpp"
 
 namespace kfb {
-template class CareSolutionTpl<double>;
+template struct CareSolutionTpl<double>;
 template class CareSolverTpl<double>;
 }  // namespace kfb

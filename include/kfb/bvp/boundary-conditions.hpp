@@ -43,6 +43,6 @@ struct SeparatedBoundaryConditionsTpl {
 }  // namespace kfb
 
 #include "kfb/bvp/boundary-conditions.hxx"
-KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::SeparatedBoundaryConditionsTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::SeparatedBoundaryConditionsTpl)
 
 #endif  // KFB_BVP_BOUNDARY_CONDITIONS_HPP_

@@ -61,6 +61,6 @@ struct BvpSolutionTpl {
 }  // namespace kfb
 
 #include "kfb/bvp/bvp-solution.hxx"
-KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::BvpSolutionTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::BvpSolutionTpl)
 
 #endif  // KFB_BVP_BVP_SOLUTION_HPP_

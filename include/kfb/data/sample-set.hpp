@@ -60,6 +60,6 @@ struct SampleSetTpl {
 
 #include "kfb/data/sample-set.hxx"
 
-KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::SampleSetTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::SampleSetTpl)
 
 #endif  // KFB_DATA_SAMPLE_SET_HPP_

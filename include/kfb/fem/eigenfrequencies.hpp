@@ -38,6 +38,6 @@ struct ModalSpectrumTpl {
 }  // namespace kfb
 
 #include "kfb/fem/eigenfrequencies.hxx"
-KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::ModalSpectrumTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::ModalSpectrumTpl)
 
 #endif  // KFB_FEM_EIGENFREQUENCIES_HPP_

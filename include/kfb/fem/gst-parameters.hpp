@@ -60,6 +60,6 @@ struct GstParametersTpl {
 }  // namespace kfb
 
 #include "kfb/fem/gst-parameters.hxx"
-KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::GstParametersTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::GstParametersTpl)
 
 #endif  // KFB_FEM_GST_PARAMETERS_HPP_

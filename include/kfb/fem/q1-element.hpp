@@ -71,7 +71,7 @@ class Q1ElementTpl {
 }  // namespace kfb
 
 #include "kfb/fem/q1-element.hxx"
-KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::PlaneStressMaterialTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::PlaneStressMaterialTpl)
 KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::Q1ElementTpl)
 
 #endif  // KFB_FEM_Q1_ELEMENT_HPP_

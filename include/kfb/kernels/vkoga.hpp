@@ -141,7 +141,7 @@ class VkogaTpl {
 
 #include "kfb/kernels/vkoga.hxx"
 
-KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::VkogaOptionsTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::VkogaOptionsTpl)
 KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::VkogaTpl)
 
 #endif  // KFB_KERNELS_VKOGA_HPP_

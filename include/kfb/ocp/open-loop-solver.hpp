@@ -102,8 +102,8 @@ class OpenLoopSolverTpl {
 }  // namespace kfb
 
 #include "kfb/ocp/open-loop-solver.hxx"
-KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::OpenLoopOptionsTpl)
-KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::OpenLoopResultTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::OpenLoopOptionsTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::OpenLoopResultTpl)
 KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::OpenLoopSolverTpl)
 
 #endif  // KFB_OCP_OPEN_LOOP_SOLVER_HPP_

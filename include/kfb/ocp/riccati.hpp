@@ -75,7 +75,7 @@ class CareSolverTpl {
 }  // namespace kfb
 
 #include "kfb/ocp/riccati.hxx"
-KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::CareSolutionTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::CareSolutionTpl)
 KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::CareSolverTpl)
 
 #endif  // KFB_OCP_RICCATI_HPP_

@@ -56,6 +56,11 @@ TEST(CliConfig, ValuesAreRead) {
 TEST(CliConfig, ErrorsNameTheKey) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"{", "not valid JSON"},
+      // Found by the config fuzzer: a number that overflows a double is a JSON error, not a crash.
+      {R"({"horizon": 1E400})", "not valid JSON"},
+      {R"({"obstacle": {"center": [1, "x"]}})", "obstacle.center[1]"},
+      {R"({"pipeline": {"vkoga": {"gamma_grid": [0.1, -1]}}})", "gamma_grid"},
+      {R"({"pipeline": {"grid": {"dx": [2, 1, 0.5]}}})", "pipeline.grid.dx"},
       {"[1, 2]", "must be an object"},
       {R"({"mesh": {"nz": 3}})", "unknown config key 'mesh.nz'"},
       {R"({"meshes": {}})", "unknown config key 'meshes'"},

@@ -118,6 +118,13 @@ TEST(SampleSetFile, MalformedCsvIsRejectedWithLineAndColumn) {
   EXPECT_NE(csvError(header + "1,0,1,nan,3\n").find("finite"), std::string::npos);
   EXPECT_NE(csvError(header + "1,0,1,1e999,3\n").find("finite"), std::string::npos);
   EXPECT_NE(csvError(header + "x,0,1,2,3\n").find("trajectory id"), std::string::npos);
+  // A header alone is an empty set (found by the sample-set fuzzer: UB on an empty table).
+  {
+    std::istringstream in(header);
+    const auto empty = kfb::readSampleSetCsv(in, "d.csv");
+    EXPECT_EQ(empty.size(), 0);
+    EXPECT_EQ(empty.inputDim(), 2);
+  }
   // Windows line ends are accepted.
   EXPECT_EQ(csvError("trajectory,t,x0,y0\r\n1,0,1,2\r\n"), "accepted");
 }
