@@ -152,7 +152,7 @@ template <typename Scalar>
 std::string KernelTpl<Scalar>::describe() const {
   if (type_ == KernelType::kLinear) return "linear";
   std::ostringstream os;
-  os.precision(17);
+  os.precision(6);  // a label; the exact γ is gamma()
   os << toString(type_) << "(gamma=" << gamma_ << ")";
   return os.str();
 }
