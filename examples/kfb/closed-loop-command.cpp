@@ -23,7 +23,7 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
     throw InvalidArgument("give exactly one of --surrogate FILE and --law lqr");
   if (!options.law.empty() && options.law != "lqr")
     throw InvalidArgument("--law = \"" + options.law + "\" is unknown: expected lqr");
-  const Config config = options.config_path.empty() ? Config{} : loadConfig(options.config_path);
+  const Config config = loadConfigOrDefaults(options.config_path);
   const GstModelTpl<double> model(config.gst);
   const Eigen::VectorXd x0 = parseStartState(options.x0, model);
 

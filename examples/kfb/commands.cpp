@@ -27,9 +27,7 @@ double secondsSince(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-Config configFrom(const Options& options) {
-  return options.config_path.empty() ? Config{} : loadConfig(options.config_path);
-}
+Config configFrom(const Options& options) { return loadConfigOrDefaults(options.config_path); }
 
 // Writes one matrix in Matrix Market format, atomically: a failed export never leaves a
 // truncated file under the final name.

@@ -236,6 +236,10 @@ json pipelineJson(const PipelineConfig& p) {
 
 }  // namespace
 
+Config loadConfigOrDefaults(const std::string& path) {
+  return path.empty() ? Config{} : loadConfig(path);
+}
+
 json toJson(const Config& config) {
   const auto& g = config.gst;
   return {{"mesh",

@@ -48,6 +48,8 @@ struct Config {
 Config parseConfig(const std::string& text, const std::string& source);
 /// \brief Reads and parses a config file. \throws kfb::FileError, kfb::InvalidArgument
 Config loadConfig(const std::string& path);
+/// \brief loadConfig(path), or the defaults when path is empty (no --config given).
+Config loadConfigOrDefaults(const std::string& path);
 /// \brief The full config as JSON (what `kfb config` prints for the defaults).
 nlohmann::json toJson(const Config& config);
 

@@ -2,7 +2,6 @@
 #include "fit-command.hpp"
 
 #include <chrono>
-#include <optional>
 
 #include "kfb/data/sample-set-file.hpp"
 #include "kfb/errors.hpp"

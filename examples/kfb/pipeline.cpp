@@ -38,7 +38,7 @@ double since(Clock::time_point t0) {
 }
 
 Config configOf(const PipelineOptions& options) {
-  return options.config_path.empty() ? Config{} : loadConfig(options.config_path);
+  return loadConfigOrDefaults(options.config_path);
 }
 
 void writeJson(const fs::path& path, const json& j) {

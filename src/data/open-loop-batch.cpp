@@ -8,8 +8,6 @@
 #include <mutex>
 #include <thread>
 
-#include <Eigen/Core>
-
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/validation.hpp"
