@@ -76,3 +76,4 @@ if(KFB_CLANG_FORMAT)
 endif()
 
 kfb_add_unit_tests(bvp unit/bvp/collocation-solver_test.cpp)
+kfb_add_unit_tests(bad-input unit/bad-input_test.cpp)

@@ -271,6 +271,7 @@ ClosedLoopResult ClosedLoopSimulator::simulate(const FeedbackLawTpl<double>& law
   const int n = m.n;
   requireSize("closed loop: x0", x0, n);
   requireAllFinite("closed loop: x0", x0);
+  if (m.options.with_obstacle) m.obstacle.requireOutside("closed loop: x0", x0);
   if (law.stateDim() != n || law.controlDim() != m.d.cols())
     throw InvalidArgument("closed loop: the feedback law maps R^" + std::to_string(law.stateDim()) +
                           " -> R^" + std::to_string(law.controlDim()) + ", the model needs R^" +

@@ -160,7 +160,12 @@ TEST_F(KfbCli, BadInputExitsTwoWithAClearMessage) {
   expectBadInput("model " + with(R"({"mesh": {"nx": 0}})"), "mesh.nx = 0 is out of range");
   expectBadInput("lqr --x0 8,4,0", "--x0 has 3 entries");
   expectBadInput("lqr --x0 8,4,zero,0", "--x0: entry 3 'zero' is not a finite number");
+  expectBadInput("lqr --x0 8,nan,0,0", "--x0: entry 2 'nan' is not a finite number");
   expectBadInput("lqr", "--x0 is required");
+  expectBadInput("open-loop --x0 4,-2,0,0", "x0 starts inside the obstacle");
+  expectBadInput("closed-loop --law lqr --x0 4,-2,0,0", "x0 starts inside the obstacle");
+  expectBadInput("open-loop --x0 9,0,0,0 --tol 0", "tol");
+  expectBadInput("open-loop --x0 9,0,0,0 --frobnicate", "--frobnicate");
   expectBadInput("model --config no-such-file.json", "no-such-file.json");
   expectBadInput("frobnicate", "frobnicate");
 }
@@ -242,6 +247,9 @@ TEST_F(KfbCli, FitRejectsBadInput) {
   kfb::MultiStageSurrogate other(4, 2);
   kfb::saveSurrogate(other, (dir_ / "other.kfbs").string());
   expectBadInput(base + "--base '" + (dir_ / "other.kfbs").string() + "'", "--base surrogate");
+  kfb::saveSampleSet(kfb::SampleSet::empty(3, 2), (dir_ / "empty.kfbd").string());
+  expectBadInput("fit --data '" + (dir_ / "empty.kfbd").string() + "' --out '" + out.string() + "'",
+                 "empty");
   EXPECT_FALSE(fs::exists(out)) << "a failed fit wrote its output";
 }
 

@@ -33,7 +33,7 @@ class SurrogateFeedbackLawTpl : public FeedbackLawTpl<Scalar_> {
   /// \brief The law of the GST model (its E, D, R) with the surrogate s: R^N → R^N of ∇v.
   SurrogateFeedbackLawTpl(const Surrogate& surrogate, const GstModelTpl<Scalar>& model);
   /// \brief The law for E ẋ = A x + D u with control cost uᵀRu.
-  /// \throws InvalidArgument for mismatched sizes or a non-SPD R; NumericalError for singular E.
+  /// \throws InvalidArgument for mismatched sizes, a non-SPD R or a singular E.
   SurrogateFeedbackLawTpl(const Surrogate& surrogate,
                           const SparseMatrixXs& e,
                           const SparseMatrixXs& d,

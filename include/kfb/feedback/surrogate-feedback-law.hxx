@@ -36,7 +36,10 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> surrogateControlMap(
     throw InvalidArgument("surrogate feedback law: R must be symmetric positive definite");
   Eigen::SparseLU<Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>> lu(e);
   if (lu.info() != Eigen::Success)
-    throw NumericalError("surrogate feedback law: E is singular (" + lu.lastErrorMessage() + ")");
+    throw InvalidArgument(
+        "surrogate feedback law: E is singular: expected an invertible N x N "
+        "matrix (sparse LU: " +
+        lu.lastErrorMessage() + ")");
   const MatrixXs b_tilde = lu.solve(MatrixXs(d));
   return Scalar(-0.5) * r_llt.solve(b_tilde.transpose());
 }

@@ -2,6 +2,7 @@
 #ifndef KFB_FEM_BALL_OBSTACLE_HPP_
 #define KFB_FEM_BALL_OBSTACLE_HPP_
 
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -52,6 +53,11 @@ class BallObstacleTpl {
   void constraints(const Eigen::Ref<const VectorXs>& x, Eigen::Ref<VectorXs> c) const;
   /// \brief max_i C_i(x): the penetration depth measure (≤ 0: no node inside).
   Scalar maxConstraint(const Eigen::Ref<const VectorXs>& x) const;
+  /// \brief Requires every watched node of x outside the ball (max_i C_i(x) ≤ 0). A start state
+  /// inside the obstacle has no meaningful penalised optimum: the exponential penalty there is
+  /// e^{β C} with β C in the hundreds, so solvers would only report overflow or non-convergence.
+  /// \throws InvalidArgument naming `name`, the deepest node and its C_i.
+  void requireOutside(const std::string& name, const Eigen::Ref<const VectorXs>& x) const;
   /// \brief ∇_{d_i} C_i(x) = 2 w_i, the only nonzero part of ∇C_i.
   Vector2s constraintGradient(const Eigen::Ref<const VectorXs>& x, int i) const;
   /// \brief ∇²_{d_i} C_i = −2 I₂, the only nonzero part of ∇²C_i (constant).

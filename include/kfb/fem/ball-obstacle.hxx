@@ -59,6 +59,25 @@ Scalar BallObstacleTpl<Scalar>::maxConstraint(const Eigen::Ref<const VectorXs>& 
 }
 
 template <typename Scalar>
+void BallObstacleTpl<Scalar>::requireOutside(const std::string& name,
+                                             const Eigen::Ref<const VectorXs>& x) const {
+  checkState(x);
+  int deepest = -1;
+  Scalar worst = 0;
+  for (int i = 0; i < numConstraints(); ++i) {
+    const Scalar c = radius_ * radius_ - offset(x, i).squaredNorm();
+    if (c > worst) worst = c, deepest = i;
+  }
+  if (deepest < 0) return;
+  const Vector2s position = reference_.col(deepest) + x.template segment<2>(dofs_[deepest]);
+  throw InvalidArgument(name + " starts inside the obstacle: node " + std::to_string(deepest) +
+                        " at (" + internal::formatValue(position.x()) + ", " +
+                        internal::formatValue(position.y()) +
+                        ") has C = r_ob^2 - |c_ob - X|^2 = " + internal::formatValue(worst) +
+                        " > 0; expected every watched node outside the ball (C <= 0)");
+}
+
+template <typename Scalar>
 typename BallObstacleTpl<Scalar>::Vector2s BallObstacleTpl<Scalar>::constraintGradient(
     const Eigen::Ref<const VectorXs>& x, int i) const {
   return Scalar(2) * offset(x, i);

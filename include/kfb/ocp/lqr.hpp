@@ -29,7 +29,8 @@ class LqrTpl {
 
   /// \param[in] e E (N × N, nonsingular)  \param[in] a A (N × N)  \param[in] d D (N × m)
   /// \param[in] q Q (N × N, symmetric PSD)  \param[in] r R (m × m, SPD)
-  /// \throws InvalidArgument for bad input, NumericalError for singular E or a failed CARE.
+  /// \throws InvalidArgument for bad input (including a singular E), NumericalError for a failed
+  /// CARE.
   LqrTpl(const SparseMatrixXs& e,
          const SparseMatrixXs& a,
          const SparseMatrixXs& d,

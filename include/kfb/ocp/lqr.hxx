@@ -25,11 +25,13 @@ LqrTpl<Scalar>::LqrTpl(const SparseMatrixXs& e,
   Eigen::SparseLU<SparseMatrixXs, Eigen::COLAMDOrdering<int>> lu;
   lu.compute(e);
   if (lu.info() != Eigen::Success)
-    throw NumericalError("LQR: E is singular (sparse LU failed: " + lu.lastErrorMessage() + ")");
+    throw InvalidArgument("LQR: E is singular: expected an invertible N x N matrix (sparse LU: " +
+                          lu.lastErrorMessage() + ")");
   a_tilde_ = lu.solve(MatrixXs(a));
   b_tilde_ = lu.solve(MatrixXs(d));
   if (!a_tilde_.allFinite() || !b_tilde_.allFinite())
-    throw NumericalError("LQR: E is numerically singular (E⁻¹A has non-finite entries)");
+    throw InvalidArgument(
+        "LQR: E is numerically singular: E^-1 A has non-finite entries; expected an invertible E");
   solution_ = CareSolverTpl<Scalar>::solve(a_tilde_, b_tilde_, MatrixXs(q), r);
   gain_ = r.llt().solve(b_tilde_.transpose() * solution_.P);
 }

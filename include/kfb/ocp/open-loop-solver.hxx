@@ -145,6 +145,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   const auto start = std::chrono::steady_clock::now();
   requireSize("x0", x0, model_.stateDim());
   requireAllFinite("x0", x0);
+  if (options_.with_obstacle) model_.obstacle().requireOutside("x0", x0);
   const VectorXs mesh = gradedMesh(model_.parameters().horizon, options_.initial_nodes);
   // β = 0: the LQ problem is linear, so one Newton step from any guess solves it on a mesh.
   MatrixXs guess = MatrixXs::Zero(2 * model_.stateDim(), mesh.size());
@@ -170,6 +171,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   const auto start = std::chrono::steady_clock::now();
   requireSize("x0", x0, model_.stateDim());
   requireAllFinite("x0", x0);
+  if (options_.with_obstacle) model_.obstacle().requireOutside("x0", x0);
   if (!neighbour.converged() || neighbour.bvp.y.rows() != 2 * model_.stateDim()) return solve(x0);
   Result result;
   if (!options_.with_obstacle) {

@@ -96,7 +96,7 @@ TEST(Lqr, SingularEIsReported) {
   a.insert(0, 1) = 1;
   d.insert(1, 0) = 1;
   q.setIdentity();
-  EXPECT_THROW(Lqr(e, a, d, q, Eigen::MatrixXd::Identity(1, 1)), kfb::NumericalError);
+  EXPECT_THROW(Lqr(e, a, d, q, Eigen::MatrixXd::Identity(1, 1)), kfb::InvalidArgument);
   EXPECT_THROW(Lqr(e, a, Sparse(3, 1), q, Eigen::MatrixXd::Identity(1, 1)), kfb::InvalidArgument);
 }
 
