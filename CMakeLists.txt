@@ -98,6 +98,8 @@ add_library(kfb
   src/feedback/surrogate-feedback-law.cpp
   src/feedback/box-limited-feedback-law.cpp
   src/feedback/closed-loop.cpp
+  src/feedback/force-pulses.cpp
+  src/feedback/measurement-noise.cpp
   src/data/sample-set-file.cpp
   src/data/start-grid.cpp
   src/data/open-loop-batch.cpp

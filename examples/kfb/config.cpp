@@ -129,12 +129,58 @@ Setter object(const std::map<std::string, Setter>& setters) {
   return [setters](const json& v, const std::string& key) { readObject(v, key, setters); };
 }
 
-long long count_seed(const json& v, const std::string& key) {
-  const int seed = readInteger(v, key);
-  if (seed < 0)
-    throw InvalidArgument("config key '" + key + "' = " + v.dump() +
-                          " is out of range: expected an integer >= 0");
-  return seed;
+Setter nonNegative(double& target) {
+  return [&target](const json& v, const std::string& key) {
+    target = readNumber(v, key);
+    if (!(target >= 0))
+      throw InvalidArgument("config key '" + key + "' = " + v.dump() +
+                            " is out of range: expected a number >= 0");
+  };
+}
+
+Setter startList(std::vector<std::array<double, 4>>& target) {
+  return [&target](const json& v, const std::string& key) {
+    if (!v.is_array()) wrongType(key, v, "an array of [dx, dy, vx, vy] arrays");
+    std::vector<std::array<double, 4>> starts;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::string at = key + "[" + std::to_string(i) + "]";
+      if (!v[i].is_array() || v[i].size() != 4) wrongType(at, v[i], "an array [dx, dy, vx, vy]");
+      std::array<double, 4> s{};
+      for (std::size_t j = 0; j < 4; ++j)
+        s[j] = readNumber(v[i][j], at + "[" + std::to_string(j) + "]");
+      starts.push_back(s);
+    }
+    target = std::move(starts);
+  };
+}
+
+Setter pulseList(std::vector<PulseConfig>& target) {
+  return [&target](const json& v, const std::string& key) {
+    if (!v.is_array()) wrongType(key, v, "an array of {start, duration, force} objects");
+    std::vector<PulseConfig> pulses(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      PulseConfig& p = pulses[i];
+      const std::string at = key + "[" + std::to_string(i) + "]";
+      readObject(v[i], at,
+                 {{"start", nonNegative(p.start)},
+                  {"duration", positive(p.duration)},
+                  {"force", [&p](const json& f, const std::string& k) {
+                     if (!f.is_array() || f.size() != 2) wrongType(k, f, "an array [fx, fy]");
+                     p.force = {readNumber(f[0], k + "[0]"), readNumber(f[1], k + "[1]")};
+                   }}});
+    }
+    target = std::move(pulses);
+  };
+}
+
+Setter seed(std::uint64_t& target) {
+  return [&target](const json& v, const std::string& key) {
+    const int value = readInteger(v, key);
+    if (value < 0)
+      throw InvalidArgument("config key '" + key + "' = " + v.dump() +
+                            " is out of range: expected an integer >= 0");
+    target = static_cast<std::uint64_t>(value);
+  };
 }
 
 }  // namespace
@@ -148,6 +194,7 @@ Config parseConfig(const std::string& text, const std::string& source) {
   }
   Config config;
   auto& g = config.gst;
+  auto& r = config.robustness;
   readObject(
       document, "",
       {{"mesh", object({{"Lx", number(g.mesh.Lx)},
@@ -175,11 +222,7 @@ Config parseConfig(const std::string& text, const std::string& source) {
              {"sample_until", positive(config.pipeline.sample_until)},
              {"open_loop_tol", positive(config.pipeline.open_loop_tol)},
              {"lqr", object({{"trajectories", count(config.pipeline.lqr_trajectories, 1, 1000000)},
-                             {"seed",
-                              [&config](const json& v, const std::string& key) {
-                                config.pipeline.lqr_seed =
-                                    static_cast<std::uint64_t>(count_seed(v, key));
-                              }},
+                             {"seed", seed(config.pipeline.lqr_seed)},
                              {"dx", interval(config.pipeline.lqr_dx)},
                              {"dy", interval(config.pipeline.lqr_dy)},
                              {"vx", interval(config.pipeline.lqr_vx)},
@@ -189,7 +232,22 @@ Config parseConfig(const std::string& text, const std::string& source) {
                       {"centers", count(config.pipeline.centers, 1, 100000000)},
                       {"gamma_grid", numbers(config.pipeline.gamma_grid)},
                       {"folds", count(config.pipeline.folds, 2, 1000)}})},
-             {"threads", count(config.pipeline.threads, 0, 1024)}})}});
+             {"threads", count(config.pipeline.threads, 0, 1024)}})},
+       {"robustness", object({{"starts", startList(r.starts)},
+                              {"grid", object({{"dx", range(r.dx)},
+                                               {"dy", range(r.dy)},
+                                               {"vx", range(r.vx)},
+                                               {"vy", range(r.vy)}})},
+                              {"pulses", pulseList(r.pulses)},
+                              {"mismatch", nonNegative(r.mismatch)},
+                              {"noise", object({{"sigma", nonNegative(r.noise_sigma)},
+                                                {"hold", positive(r.noise_hold)},
+                                                {"seed", seed(r.noise_seed)}})},
+                              {"success_factor", positive(r.success_factor)},
+                              {"penetration_tolerance", nonNegative(r.penetration_tolerance)}})}});
+  if (!(r.mismatch < 1))
+    throw InvalidArgument("config key 'robustness.mismatch' = " + json(r.mismatch).dump() +
+                          " is out of range: expected a number in [0, 1)");
   for (double gamma : config.pipeline.gamma_grid)
     if (!(gamma > 0) || !std::isfinite(gamma))
       throw InvalidArgument("config key 'pipeline.vkoga.gamma_grid' has " +
@@ -212,6 +270,21 @@ Config loadConfig(const std::string& path) {
 }
 
 namespace {
+
+json robustnessJson(const RobustnessConfig& r) {
+  auto range = [](const GridRange& g) { return json::array({g.first, g.last, g.step}); };
+  json pulses = json::array();
+  for (const auto& p : r.pulses)
+    pulses.push_back({{"start", p.start}, {"duration", p.duration}, {"force", p.force}});
+  return {{"starts", r.starts},
+          {"grid",
+           {{"dx", range(r.dx)}, {"dy", range(r.dy)}, {"vx", range(r.vx)}, {"vy", range(r.vy)}}},
+          {"pulses", pulses},
+          {"mismatch", r.mismatch},
+          {"noise", {{"sigma", r.noise_sigma}, {"hold", r.noise_hold}, {"seed", r.noise_seed}}},
+          {"success_factor", r.success_factor},
+          {"penetration_tolerance", r.penetration_tolerance}};
+}
 
 json pipelineJson(const PipelineConfig& p) {
   auto r = [](const GridRange& g) { return json::array({g.first, g.last, g.step}); };
@@ -260,7 +333,8 @@ json toJson(const Config& config) {
             {"radius", g.obstacle.radius},
             {"beta", g.obstacle.beta}}},
           {"horizon", g.horizon},
-          {"pipeline", pipelineJson(config.pipeline)}};
+          {"pipeline", pipelineJson(config.pipeline)},
+          {"robustness", robustnessJson(config.robustness)}};
 }
 
 }  // namespace kfb::cli

@@ -37,10 +37,36 @@ struct PipelineConfig {
   int threads = 0;                                  ///< 0: all cores
 };
 
+/// A force pulse on the gripper: (fx, fy) during [start, start + duration).
+struct PulseConfig {
+  double start = 0, duration = 0;
+  std::array<double, 2> force{0, 0};
+};
+
+/// kfb robustness (docs/robustness.md): the test starts, the perturbations, the success rule.
+struct RobustnessConfig {
+  /// The paper's three test starts, then the grid (starts inside the obstacle are skipped).
+  std::vector<std::array<double, 4>> starts{{8, 4, 0, 0}, {9, 0, 0, 0}, {8, 4, 0, -10}};
+  /// Beside and level with the ball, where the obstacle shapes the optimal path, with velocities
+  /// (the training data have none).
+  GridRange dx{8, 10, 2}, dy{-1, 1, 2}, vx{-2, 2, 4}, vy{-2, 2, 4};
+  /// Pushes of about an eighth of the open loop's peak control (|u| ≈ 85 from x0,2) while the
+  /// body passes the obstacle: down towards it, then against the direction of travel.
+  std::vector<PulseConfig> pulses{{1.0, 0.5, {0, -10}}, {3.0, 0.5, {10, 0}}};
+  double mismatch = 0.2;         ///< plants with Young's modulus and masses × (1 ± mismatch)
+  double noise_sigma = 0.05;     ///< state-measurement noise σ (state units)
+  double noise_hold = 0.01;      ///< sensor period: noise held piecewise constant
+  std::uint64_t noise_seed = 1;  ///< SplitMix64 seed (the same noise for every start)
+  double success_factor = 1e-2;  ///< success: ‖x(T)‖ ≤ success_factor·‖x0‖ ...
+  /// ... and max(C, 0) ≤ max(C_open loop, 0) + penetration_tolerance·r_ob².
+  double penetration_tolerance = 1e-3;
+};
+
 /// Everything a config file can set. Every key is optional and defaults to gst-model.md.
 struct Config {
   GstParametersTpl<double> gst;
   PipelineConfig pipeline;
+  RobustnessConfig robustness;
 };
 
 /// \brief Parses config text. \param[in] source name used in messages (file path or "<string>")

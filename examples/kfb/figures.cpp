@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "gnuplot.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
 
@@ -14,30 +15,12 @@ namespace {
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
-void writeText(const fs::path& path, const std::string& text) {
-  writeFileAtomically(
-      path.string(), [&](std::ostream& out) { out << text; }, false);
-}
-
 std::string obstacleCircle(const Config& config) {
   std::ostringstream os;
   os << "set object 1 circle at " << config.gst.obstacle.center(0) << ","
      << config.gst.obstacle.center(1) << " size " << config.gst.obstacle.radius
      << " fc rgb 'gray40' fs transparent solid 0.25 border lc rgb 'black' behind\n";
   return os.str();
-}
-
-bool haveGnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
-
-std::string runGnuplot(const fs::path& dir, const std::string& script) {
-  const std::string cmd = "cd '" + dir.string() + "' && gnuplot '" + script + "' 2>&1";
-  FILE* pipe = ::popen(cmd.c_str(), "r");
-  if (!pipe) return "cannot start gnuplot";
-  std::string output;
-  char buffer[256];
-  while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
-  const int status = ::pclose(pipe);
-  return status == 0 ? std::string() : "gnuplot failed: " + output;
 }
 
 std::string format(double v, const char* spec = "%.3g") {

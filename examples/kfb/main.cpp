@@ -13,6 +13,7 @@
 //   kfb data [--config F] [--out DIR] [--force]
 //   kfb train [--config F] --data DIR --out S
 //   kfb reproduce [--config F] [--out results] [--force]
+//   kfb robustness [--config F] [--surrogate S | --data results/data] [--out results/robustness]
 //
 // Exit codes: 0 success, 2 bad input (one-line message on stderr), 3 numerical failure.
 #include <iostream>
@@ -29,6 +30,7 @@
 #include "kfb/errors.hpp"
 #include "kfb/version.hpp"
 #include "pipeline.hpp"
+#include "robustness.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"kfb — kernel surrogates for optimal feedback control of the GST benchmark"};
@@ -127,15 +129,28 @@ int main(int argc, char** argv) {
   repro_cmd->add_option("--out", pipeline.out, "Directory (default results)");
   repro_cmd->add_flag("--force", pipeline.force, "Recompute the data even if cached");
 
+  kfb::cli::RobustnessOptions robust;
+  CLI::App* robust_cmd = app.add_subcommand(
+      "robustness", "Closed loop under force pulses, model mismatch and noise, vs LQR");
+  robust_cmd->add_option("--config", robust.config_path, "JSON config file")
+      ->check(CLI::ExistingFile);
+  robust_cmd
+      ->add_option("--surrogate", robust.surrogate,
+                   "Surrogate file (default: train it like kfb train)")
+      ->check(CLI::ExistingFile);
+  robust_cmd->add_option("--data", robust.data_dir,
+                         "Data cache for training (default results/data, shared with reproduce)");
+  robust_cmd->add_option("--out", robust.out, "Directory (default results/robustness)");
+
   // CLI11 reports an unknown command only as a missing subcommand; name it instead.
   if (argc > 1 && argv[1][0] != '-') {
     const std::string command = argv[1];
     if (command != "config" && command != "model" && command != "lqr" && command != "open-loop" &&
         command != "fit" && command != "closed-loop" && command != "data" && command != "train" &&
-        command != "reproduce") {
+        command != "reproduce" && command != "robustness") {
       std::cerr << "kfb: unknown command '" << command
-                << "' (expected config, model, lqr, open-loop, fit, closed-loop, data, train or "
-                   "reproduce)\n";
+                << "' (expected config, model, lqr, open-loop, fit, closed-loop, data, train, "
+                   "reproduce or robustness)\n";
       return 2;
     }
   }
@@ -163,6 +178,10 @@ int main(int argc, char** argv) {
     if (repro_cmd->parsed()) {
       out = kfb::cli::runReproduce(pipeline);
       std::cerr << kfb::cli::table1Markdown(out["table1"]);
+    }
+    if (robust_cmd->parsed()) {
+      out = kfb::cli::runRobustness(robust);
+      std::cerr << kfb::cli::robustnessMarkdown(out);
     }
     std::cout << out.dump(2) << "\n";
     return 0;

@@ -57,6 +57,7 @@ std::string dataKey(const Config& config) {
   json j = toJson(config);
   j["pipeline"].erase("vkoga");
   j["pipeline"].erase("threads");
+  j.erase("robustness");
   j["library"] = KFB_VERSION_STRING;
   const std::string text = j.dump();
   std::uint64_t h = 14695981039346656037ull;
@@ -64,13 +65,6 @@ std::string dataKey(const Config& config) {
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
-}
-
-OpenLoopOptionsTpl<double> openLoopOptions(const Config& config, bool with_obstacle) {
-  OpenLoopOptionsTpl<double> o;
-  o.rel_tol = config.pipeline.open_loop_tol;
-  o.with_obstacle = with_obstacle;
-  return o;
 }
 
 json recordJson(const OpenLoopRecord& r) {
@@ -243,6 +237,27 @@ const std::vector<std::pair<std::string, StartSpec>>& testStarts() {
 }
 
 }  // namespace
+
+OpenLoopOptionsTpl<double> openLoopOptions(const Config& config, bool with_obstacle) {
+  OpenLoopOptionsTpl<double> o;
+  o.rel_tol = config.pipeline.open_loop_tol;
+  o.with_obstacle = with_obstacle;
+  return o;
+}
+
+MultiStageSurrogateTpl<double> trainSurrogate(const Config& config,
+                                              const std::string& data_dir,
+                                              bool force,
+                                              json* summary) {
+  DataSets data = generateData(config, data_dir, force);
+  Trained trained = train(config, data);
+  if (summary) {
+    data.summary["obstacle"].erase("records");
+    trained.summary.erase("center_corners");
+    *summary = {{"data", data.summary}, {"train", trained.summary}};
+  }
+  return std::move(trained.surrogate);
+}
 
 json runData(const PipelineOptions& options) {
   const Config config = configOf(options);

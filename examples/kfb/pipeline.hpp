@@ -7,6 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "config.hpp"
+#include "kfb/kernels/multi-stage-surrogate.hpp"
+#include "kfb/ocp/open-loop-solver.hpp"
+
 namespace kfb::cli {
 
 struct PipelineOptions {
@@ -22,6 +26,15 @@ nlohmann::json runData(const PipelineOptions& options);
 /// kfb train: stage 1 (linear) on the LQR data, stage 2 (linear×Gaussian, γ by CV) on the
 /// residual of the obstacle data; writes the surrogate file `out`.
 nlohmann::json runTrain(const PipelineOptions& options);
+/// The open-loop solver options of the pipeline's solves (tolerance from the config).
+OpenLoopOptionsTpl<double> openLoopOptions(const Config& config, bool with_obstacle);
+/// The two-stage surrogate as kfb train makes it, from the data in `data_dir` (reused when the
+/// cache matches the config, computed otherwise). \param[out] summary the data and training
+/// summaries, if not null.
+MultiStageSurrogateTpl<double> trainSurrogate(const Config& config,
+                                              const std::string& data_dir,
+                                              bool force,
+                                              nlohmann::json* summary = nullptr);
 /// kfb reproduce: data → train → the online tests; Table 1, Figures 2–3 and a report in `out`.
 nlohmann::json runReproduce(const PipelineOptions& options);
 

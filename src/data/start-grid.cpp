@@ -6,6 +6,7 @@
 
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/split-mix64.hpp"
 #include "kfb/validation.hpp"
 
 namespace kfb {
@@ -38,17 +39,8 @@ std::vector<StartSpec> obstacleTrainingStarts(const GstModelTpl<double>& model,
 
 namespace {
 
-// SplitMix64 (Steele, Lea & Flood 2014): tiny, full-period, and fixed by its definition.
-std::uint64_t splitMix64(std::uint64_t& state) {
-  std::uint64_t z = (state += 0x9E3779B97F4A7C15ull);
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
-}
-
-double uniform(std::uint64_t& state, const std::array<double, 2>& range) {
-  const double unit = double(splitMix64(state) >> 11) * 0x1.0p-53;  // [0, 1)
-  return range[0] + (range[1] - range[0]) * unit;
+double uniform(SplitMix64& random, const std::array<double, 2>& range) {
+  return range[0] + (range[1] - range[0]) * random.uniform();
 }
 
 }  // namespace
@@ -63,13 +55,13 @@ std::vector<StartSpec> uniformStarts(std::size_t count,
     if (!(std::isfinite((*r)[0]) && std::isfinite((*r)[1]) && (*r)[0] <= (*r)[1]))
       throw InvalidArgument("uniformStarts: a range [" + internal::formatValue((*r)[0]) + ", " +
                             internal::formatValue((*r)[1]) + "] is not finite and ordered");
-  std::uint64_t state = seed;
+  SplitMix64 random(seed);
   std::vector<StartSpec> starts(count);
   for (auto& s : starts) {
-    s.dx = uniform(state, dx);
-    s.dy = uniform(state, dy);
-    s.vx = uniform(state, vx);
-    s.vy = uniform(state, vy);
+    s.dx = uniform(random, dx);
+    s.dy = uniform(random, dy);
+    s.vx = uniform(random, vx);
+    s.vy = uniform(random, vy);
   }
   return starts;
 }

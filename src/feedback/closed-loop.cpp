@@ -9,6 +9,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -106,6 +107,7 @@ void ClosedLoopOptions::validate() const {
   requirePositive("closed_loop.abs_tol", abs_tol);
   if (max_steps < 1)
     internal::throwOutOfRange("closed_loop.max_steps", max_steps, "an integer >= 1");
+  for (double b : breakpoints) requireFinite("closed_loop.breakpoints entry", b);
   if (horizon > 0) {
     const double intervals = horizon / output_step;
     if (std::abs(intervals - std::round(intervals)) > 1e-9 * intervals)
@@ -147,6 +149,27 @@ struct ClosedLoopSimulator::Impl {
 namespace {
 
 // What the right-hand side needs during one simulate() call.
+// CVODE's work counters (they restart at every CVodeReInit).
+struct SolverCounters {
+  long steps = 0, rhs = 0, jacobians = 0, linear_rhs = 0, setups = 0;
+  static SolverCounters of(void* mem, ClosedLoopOptions::Method method) {
+    SolverCounters c;
+    CVodeGetNumSteps(mem, &c.steps);
+    CVodeGetNumRhsEvals(mem, &c.rhs);
+    if (method == ClosedLoopOptions::Method::kBdf) {
+      CVodeGetNumJacEvals(mem, &c.jacobians);
+      CVodeGetNumLinRhsEvals(mem, &c.linear_rhs);
+      CVodeGetNumLinSolvSetups(mem, &c.setups);
+    }
+    return c;
+  }
+  SolverCounters& operator+=(const SolverCounters& o) {
+    steps += o.steps, rhs += o.rhs, jacobians += o.jacobians;
+    linear_rhs += o.linear_rhs, setups += o.setups;
+    return *this;
+  }
+};
+
 struct RhsData {
   const ClosedLoopSimulator::Impl* model;
   const FeedbackLawTpl<double>* law;
@@ -329,8 +352,19 @@ ClosedLoopResult ClosedLoopSimulator::simulate(const FeedbackLawTpl<double>& law
   result.u.resize(m.d.cols(), intervals + 1);
   result.x.col(0) = x0;
   // One internal step at a time; the grid points it passes are interpolated by CVODE's own
-  // dense output (CVodeGetDky), which costs no right-hand side evaluations.
-  check(mem, "CVodeSetStopTime", CVodeSetStopTime(mem, o.horizon));
+  // dense output (CVodeGetDky), which costs no right-hand side evaluations. At a breakpoint the
+  // integration stops exactly there and restarts (CVodeReInit keeps the solvers), so no jump of
+  // d(t) or of the measurement falls inside a step.
+  std::vector<double> stops;
+  for (double b : o.breakpoints)
+    if (b > 0 && b < o.horizon) stops.push_back(b);
+  std::sort(stops.begin(), stops.end());
+  stops.erase(std::unique(stops.begin(), stops.end()), stops.end());
+  stops.push_back(o.horizon);
+  std::size_t stop = 0;
+  check(mem, "CVodeSetStopTime", CVodeSetStopTime(mem, stops[stop]));
+  // CVodeReInit zeroes CVODE's counters: they are summed over the pieces.
+  SolverCounters before;
   Vector grid_state(n + 1, context.ctx);
   Eigen::Index next = 1;
   sunrealtype reached = 0;
@@ -340,17 +374,23 @@ ClosedLoopResult ClosedLoopSimulator::simulate(const FeedbackLawTpl<double>& law
     if (flag < 0) throwCvode(mem, "CVode", flag, cvode_message);
     long steps = 0;
     CVodeGetNumSteps(mem, &steps);
-    if (steps >= o.max_steps)
+    if (before.steps + steps >= o.max_steps)
       throw NumericalError("CVODE: closed_loop.max_steps = " + std::to_string(o.max_steps) +
                            " steps taken before t = " + internal::formatValue(o.horizon) +
                            " (reached t = " + internal::formatValue(double(reached)) +
                            "); the closed loop is too stiff or unstable for these tolerances");
-    for (; next <= intervals &&
-           (result.t(next) <= reached || (next == intervals && flag == CV_TSTOP_RETURN));
+    const bool at_stop = flag == CV_TSTOP_RETURN;
+    const bool at_end = at_stop && stop + 1 == stops.size();
+    for (; next <= intervals && (result.t(next) <= reached || (next == intervals && at_end));
          ++next) {
       check(mem, "CVodeGetDky",
             CVodeGetDky(mem, std::min<double>(result.t(next), reached), 0, grid_state.v));
       result.x.col(next) = grid_state.map().head(n);
+    }
+    if (at_stop && !at_end) {
+      before += SolverCounters::of(mem, o.method);
+      check(mem, "CVodeReInit", CVodeReInit(mem, reached, y.v));
+      check(mem, "CVodeSetStopTime", CVodeSetStopTime(mem, stops[++stop]));
     }
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -363,15 +403,13 @@ ClosedLoopResult ClosedLoopSimulator::simulate(const FeedbackLawTpl<double>& law
     result.max_penetration = std::max(result.max_penetration, m.obstacle.maxConstraint(x));
   }
   result.cost = y.map()(n);
-  CVodeGetNumSteps(mem, &result.steps);
-  CVodeGetNumRhsEvals(mem, &result.rhs_evaluations);
-  if (o.method == ClosedLoopOptions::Method::kBdf) {
-    long fd_rhs = 0;
-    CVodeGetNumJacEvals(mem, &result.jacobian_evaluations);
-    CVodeGetNumLinRhsEvals(mem, &fd_rhs);
-    result.rhs_evaluations += fd_rhs;  // the difference-quotient Jacobian's evaluations too
-    CVodeGetNumLinSolvSetups(mem, &result.linear_solver_setups);
-  }
+  SolverCounters total = before;
+  total += SolverCounters::of(mem, o.method);
+  result.steps = total.steps;
+  // The difference-quotient Jacobian's evaluations count too.
+  result.rhs_evaluations = total.rhs + total.linear_rhs;
+  result.jacobian_evaluations = total.jacobians;
+  result.linear_solver_setups = total.setups;
   result.total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

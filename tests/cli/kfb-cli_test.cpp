@@ -294,3 +294,68 @@ TEST_F(KfbCli, ClosedLoopRejectsBadInput) {
       "closed-loop --law lqr --x0 9,0,0,0 --reference '" + (dir_ / "short.csv").string() + "'",
       "not on the grid");
 }
+
+// With the exact LQR value gradient as the surrogate, the surrogate law is the LQR law: every
+// scenario must give the same verdicts and costs for both (two code paths, one law), the open-loop
+// optimum bounds the cost of the unperturbed plants from below, and σ = 0 noise changes nothing.
+// Costs agree to 1e-4 only: through the ball the penalty e^{βC} (costs up to 1e10) amplifies the
+// integrator's 1e-6 differences.
+TEST_F(KfbCli, RobustnessStudyIsConsistentForTheExactLqrSurrogate) {
+  const kfb::GstModel model;
+  const kfb::Lqr lqr(model);
+  const fs::path s = dir_ / "exact.kfbs", out = dir_ / "robustness";
+  kfb::MultiStageSurrogate exact(36, 36);
+  exact.addStage(
+      kfb::KernelExpansion(kfb::Kernel::linear(), Eigen::MatrixXd::Identity(36, 36), 2 * lqr.p()));
+  kfb::saveSurrogate(exact, s.string());
+  const fs::path config = writeConfig(R"({"robustness": {
+      "starts": [[9, 0, 0, 0], [4, -2, 0, 0]],
+      "grid": {"dx": [10, 10, 1], "dy": [1, 1, 1], "vx": [-2, -2, 1], "vy": [2, 2, 1]},
+      "noise": {"sigma": 0}}})");
+  const CliResult r = run("robustness --config '" + config.string() + "' --surrogate '" +
+                          s.string() + "' --out '" + out.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["starts"], 2);
+  ASSERT_EQ(j["skipped_inside_obstacle"].size(), 1u);  // [4 −2 0 0] is inside the ball
+  ASSERT_EQ(j["summary"].size(), 7u);
+  for (const auto& scenario : j["summary"]) {
+    EXPECT_EQ(scenario["surrogate"]["runs"], 2);
+    EXPECT_EQ(scenario["surrogate"]["successes"], scenario["lqr"]["successes"]) << scenario;
+  }
+  const auto all = nlohmann::json::parse(slurp(out / "robustness.json"));
+  std::map<std::string, nlohmann::json> by_key;
+  for (const auto& row : all["runs"]) {
+    ASSERT_FALSE(row.contains("message")) << row;
+    EXPECT_EQ(row["success"].get<bool>(),
+              row["reached"].get<bool>() && row["penetration_ok"].get<bool>());
+    EXPECT_EQ(row["reached"].get<bool>(), row["final_state_ratio"].get<double>() <= 1e-2);
+    const std::string scenario = row["scenario"];
+    if (scenario != "pulses" && scenario != "noise")
+      EXPECT_GE(row["cost_ratio"].get<double>(), 1 - 1e-5) << row;  // the optimum is a bound
+    by_key[row["start"].dump() + scenario + row["law"].get<std::string>()] = row;
+  }
+  for (const auto& [key, row] : by_key) {
+    if (row["law"] != "surrogate") continue;
+    const auto& twin = by_key.at(row["start"].dump() + row["scenario"].get<std::string>() + "lqr");
+    EXPECT_NEAR(row["cost"].get<double>(), twin["cost"].get<double>(),
+                1e-4 * twin["cost"].get<double>())
+        << key;
+    EXPECT_NEAR(row["penetration"].get<double>(), twin["penetration"].get<double>(), 1e-5);
+    const auto& clean = by_key.at(row["start"].dump() + "nominal" + "surrogate");
+    if (row["scenario"] == "noise")
+      EXPECT_NEAR(row["cost"].get<double>(), clean["cost"].get<double>(),
+                  1e-4 * clean["cost"].get<double>());
+  }
+  EXPECT_TRUE(fs::exists(out / "robustness.md"));
+  EXPECT_TRUE(fs::exists(out / "robustness.gp"));
+  expectBadInput("robustness --surrogate '" + s.string() + "' --config '" +
+                     writeConfig(R"({"robustness": {"mismatch": 1.5}})").string() + "'",
+                 "robustness.mismatch");
+  expectBadInput("robustness --surrogate '" + s.string() + "' --config '" +
+                     writeConfig(R"({"robustness": {"pulses": [{"start": 1, "duration": 0,
+                                   "force": [0, 1]}]}})")
+                         .string() +
+                     "'",
+                 "robustness.pulses[0].duration");
+}

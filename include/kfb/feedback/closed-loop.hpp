@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -31,6 +32,11 @@ struct ClosedLoopOptions {
   Method method = Method::kBdf;
   /// Cost with the obstacle penalty and report penetration (false: the LQ cost only).
   bool with_obstacle = true;
+  /// Times where the disturbance or the measurement jumps (pulse edges: pulseEdges()). The
+  /// integration stops exactly there and restarts, so no jump falls inside a step — otherwise
+  /// the error control can smear a jump or step right over a short pulse that starts while the
+  /// state is at rest. Entries outside (0, T) are ignored; must be finite.
+  std::vector<double> breakpoints;
 
   /// \throws InvalidArgument naming the option.
   void validate() const;

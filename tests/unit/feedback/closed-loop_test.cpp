@@ -16,22 +16,15 @@
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb_test/eigen-matchers.hpp"
+#include "lqr-loop-fixture.hpp"
 
 namespace {
 
 using kfb::ClosedLoopOptions;
 using kfb::ClosedLoopSimulator;
 
-class ClosedLoop : public ::testing::Test {
+class ClosedLoop : public LqrLoopFixture {
  protected:
-  static void SetUpTestSuite() {
-    model_ = std::make_unique<kfb::GstModel>();
-    lqr_ = std::make_unique<kfb::Lqr>(*model_);
-  }
-  static void TearDownTestSuite() {
-    lqr_.reset();
-    model_.reset();
-  }
   // Tight tolerances: these tests compare against closed forms to 1e-6 and better.
   static ClosedLoopOptions lqOptions() {
     ClosedLoopOptions o;
@@ -40,15 +33,7 @@ class ClosedLoop : public ::testing::Test {
     o.abs_tol = 1e-11;
     return o;
   }
-  // The closed-loop matrix Ã − B̃G of the LQR law.
-  static Eigen::MatrixXd closedLoopMatrix() {
-    return lqr_->aTilde() - lqr_->bTilde() * lqr_->gain();
-  }
-  static std::unique_ptr<kfb::GstModel> model_;
-  static std::unique_ptr<kfb::Lqr> lqr_;
 };
-std::unique_ptr<kfb::GstModel> ClosedLoop::model_;
-std::unique_ptr<kfb::Lqr> ClosedLoop::lqr_;
 
 TEST_F(ClosedLoop, LqrLawMatchesTheMatrixExponential) {
   const ClosedLoopSimulator sim(*model_, lqOptions());

@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Plots as gnuplot scripts beside their CSV data, rendered to PNG when gnuplot is installed.
+#ifndef KFB_CLI_GNUPLOT_HPP_
+#define KFB_CLI_GNUPLOT_HPP_
+
+#include <filesystem>
+#include <string>
+
+namespace kfb::cli {
+
+/// Writes `text` to `path` atomically (temporary file, then rename).
+void writeText(const std::filesystem::path& path, const std::string& text);
+/// Whether `gnuplot` is on the PATH.
+bool haveGnuplot();
+/// Runs `gnuplot script` in `dir`; returns "" on success, else why it failed (with its output).
+std::string runGnuplot(const std::filesystem::path& dir, const std::string& script);
+
+}  // namespace kfb::cli
+
+#endif  // KFB_CLI_GNUPLOT_HPP_

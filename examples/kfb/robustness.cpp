@@ -1,0 +1,355 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "robustness.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include "config.hpp"
+#include "gnuplot.hpp"
+#include "kfb/data/open-loop-batch.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/feedback/closed-loop.hpp"
+#include "kfb/feedback/force-pulses.hpp"
+#include "kfb/feedback/lqr-feedback-law.hpp"
+#include "kfb/feedback/measurement-noise.hpp"
+#include "kfb/feedback/surrogate-feedback-law.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/kernels/surrogate-file.hpp"
+#include "kfb/ocp/lqr.hpp"
+#include "pipeline.hpp"
+#include "progress-line.hpp"
+
+namespace kfb::cli {
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+// A plant the closed loop runs on; the laws always know only the nominal one.
+struct Plant {
+  std::string name;
+  std::unique_ptr<GstModelTpl<double>> model;
+};
+
+struct Scenario {
+  std::string name, description;
+  std::size_t plant;  // index into the plants
+  bool pulses, noise;
+};
+
+std::vector<Plant> makePlants(const Config& config) {
+  const double m = config.robustness.mismatch;
+  std::vector<Plant> plants;
+  auto add = [&](std::string name, const GstParametersTpl<double>& p) {
+    plants.push_back({std::move(name), std::make_unique<GstModelTpl<double>>(p)});
+  };
+  add("nominal", config.gst);
+  for (double factor : {1 - m, 1 + m}) {
+    GstParametersTpl<double> young = config.gst;
+    young.material.young *= factor;
+    add("young x" + json(factor).dump(), young);
+  }
+  for (double factor : {1 - m, 1 + m}) {
+    GstParametersTpl<double> mass = config.gst;
+    mass.material.density *= factor;
+    mass.gripper.mass *= factor;
+    add("masses x" + json(factor).dump(), mass);
+  }
+  return plants;
+}
+
+std::vector<Scenario> makeScenarios(const std::vector<Plant>& plants) {
+  std::vector<Scenario> s = {{"nominal", "the plant the surrogate was trained on", 0, false, false},
+                             {"pulses", "force pulses on the gripper", 0, true, false}};
+  for (std::size_t k = 1; k < plants.size(); ++k)
+    s.push_back({plants[k].name, "plant with " + plants[k].name, k, false, false});
+  s.push_back({"noise", "state-measurement noise", 0, false, true});
+  return s;
+}
+
+std::vector<StartSpec> testStarts(const RobustnessConfig& r,
+                                  const GstModelTpl<double>& model,
+                                  json& skipped) {
+  std::vector<StartSpec> candidates;
+  for (const auto& s : r.starts) candidates.push_back({s[0], s[1], s[2], s[3]});
+  for (double dx : r.dx.values("robustness.grid.dx"))
+    for (double dy : r.dy.values("robustness.grid.dy"))
+      for (double vx : r.vx.values("robustness.grid.vx"))
+        for (double vy : r.vy.values("robustness.grid.vy")) candidates.push_back({dx, dy, vx, vy});
+  std::vector<StartSpec> starts;
+  skipped = json::array();
+  for (const auto& s : candidates) {
+    if (model.obstacle().maxConstraint(model.startState(s.dx, s.dy, s.vx, s.vy)) > 0)
+      skipped.push_back(s.array());
+    else
+      starts.push_back(s);
+  }
+  if (starts.empty())
+    throw InvalidArgument("robustness: every test start lies inside the obstacle");
+  return starts;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+json nullIfNaN(double v) { return std::isfinite(v) ? json(v) : json(); }
+
+// One closed loop and its verdict.
+struct Run {
+  std::size_t start, scenario;
+  bool surrogate;
+  json row;
+};
+
+void writePlot(const fs::path& dir, const json& summary, json& out) {
+  std::ostringstream csv;
+  csv << "scenario,success_sr,success_lqr,median_ratio_sr,median_ratio_lqr\n";
+  for (const auto& s : summary) {
+    auto fraction = [&](const char* law) {
+      return s[law]["successes"].get<double>() / std::max(1.0, s[law]["runs"].get<double>());
+    };
+    auto ratio = [&](const char* law) {
+      return s[law]["median_cost_ratio"].is_null() ? std::nan("")
+                                                   : s[law]["median_cost_ratio"].get<double>();
+    };
+    csv << '"' << s["scenario"].get<std::string>() << "\"," << fraction("surrogate") << ","
+        << fraction("lqr") << "," << ratio("surrogate") << "," << ratio("lqr") << "\n";
+  }
+  writeText(dir / "robustness-summary.csv", csv.str());
+  writeText(dir / "robustness.gp",
+            "# kfb robustness: success rate and median cost ratio per scenario\n"
+            "set terminal pngcairo size 1100,800 font ',11'\n"
+            "set output 'robustness.png'\n"
+            "set datafile separator ','\n"
+            "set datafile missing 'nan'\n"
+            "set style data histograms\n"
+            "set style histogram clustered gap 1\n"
+            "set style fill solid 0.8 border -1\n"
+            "set xtics rotate by -25 noenhanced\n"
+            "set key top left\n"
+            "set grid ytics\n"
+            "set multiplot layout 2,1\n"
+            "set title 'success: |x(T)| <= factor |x0| and penetration within the open loop'\n"
+            "set yrange [0:1.1]\n"
+            "set ylabel 'fraction of starts'\n"
+            "plot 'robustness-summary.csv' every ::1 using 2:xtic(1) title 'surrogate' lc rgb "
+            "'#1f77b4', '' every ::1 using 3 title 'LQR' lc rgb '#d62728'\n"
+            "set title 'median excess cost over the open-loop optimum of the plant'\n"
+            "set yrange [1e-4:*]\n"
+            "set logscale y\n"
+            "set format y '10^{%L}'\n"
+            "set ylabel 'J_{closed loop} / J_{open loop} - 1'\n"
+            "plot 'robustness-summary.csv' every ::1 using ($4-1):xtic(1) title 'surrogate' lc "
+            "rgb '#1f77b4', '' every ::1 using ($5-1) title 'LQR' lc rgb '#d62728'\n"
+            "unset multiplot\n");
+  out["plot_script"] = "robustness.gp";
+  if (!haveGnuplot()) {
+    out["png"] = "not written: gnuplot is not installed (apt-get install gnuplot-nox)";
+    return;
+  }
+  const std::string error = runGnuplot(dir, "robustness.gp");
+  out["png"] = error.empty() ? json("robustness.png") : json("not written: " + error);
+}
+
+}  // namespace
+
+json runRobustness(const RobustnessOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Config config = loadConfigOrDefaults(options.config_path);
+  const RobustnessConfig& r = config.robustness;
+  const fs::path out(options.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw FileError("cannot create directory '" + out.string() + "': " + ec.message());
+
+  const std::vector<Plant> plants = makePlants(config);
+  const GstModelTpl<double>& nominal = *plants.front().model;
+  const std::vector<Scenario> scenarios = makeScenarios(plants);
+  json skipped;
+  const std::vector<StartSpec> starts = testStarts(r, nominal, skipped);
+
+  json training;
+  const MultiStageSurrogateTpl<double> surrogate =
+      options.surrogate.empty() ? trainSurrogate(config, options.data_dir, false, &training)
+                                : loadSurrogate(options.surrogate);
+  if (options.surrogate.empty()) saveSurrogate(surrogate, (out / "surrogate.kfbs").string());
+  const SurrogateFeedbackLaw surrogate_law(surrogate, nominal);
+  const LqrFeedbackLaw lqr_law{Lqr(nominal)};
+
+  std::vector<ForcePulse> pulses;
+  for (const auto& p : r.pulses)
+    pulses.push_back({p.start, p.duration, Eigen::Vector2d(p.force[0], p.force[1])});
+  const Disturbance push = forcePulses(nominal.D(), pulses);
+  const double horizon = config.gst.horizon;
+  const Measurement noise =
+      heldGaussianNoise(nominal.stateDim(), r.noise_sigma, r.noise_hold, horizon, r.noise_seed);
+
+  // The reference: the open-loop optimum of every plant from every start.
+  std::vector<OpenLoopBatchResult> optimum;
+  {
+    ProgressLine progress("open-loop optima (" + std::to_string(plants.size()) + " plants)");
+    for (std::size_t k = 0; k < plants.size(); ++k) {
+      const OpenLoopBatch batch(*plants[k].model, openLoopOptions(config, true), 0.01, 0.0,
+                                config.pipeline.threads);
+      optimum.push_back(batch.run(starts, [&](long done, long total) {
+        progress.update(static_cast<long long>(k * total + done),
+                        static_cast<long long>(plants.size() * total));
+      }));
+    }
+  }
+
+  // The closed loops, shared out to threads (each run owns its simulator: CVODE and KLU keep
+  // per-solve state).
+  std::vector<Run> runs;
+  for (std::size_t i = 0; i < starts.size(); ++i)
+    for (std::size_t s = 0; s < scenarios.size(); ++s)
+      for (bool sr : {true, false}) runs.push_back({i, s, sr, json()});
+  const double r_ob = config.gst.obstacle.radius;
+  const double allowance = r.penetration_tolerance * r_ob * r_ob;
+  std::atomic<std::size_t> next{0}, done{0};
+  std::mutex progress_mutex;
+  ProgressLine progress("closed loops");
+  auto worker = [&]() {
+    for (std::size_t k; (k = next.fetch_add(1)) < runs.size();) {
+      Run& run = runs[k];
+      const Scenario& scenario = scenarios[run.scenario];
+      const StartSpec& s = starts[run.start];
+      const OpenLoopRecord& ol = optimum[scenario.plant].records[run.start];
+      const GstModelTpl<double>& plant = *plants[scenario.plant].model;
+      const Eigen::VectorXd x0 = plant.startState(s.dx, s.dy, s.vx, s.vy);
+      json row = {{"start", s.array()},
+                  {"scenario", scenario.name},
+                  {"law", run.surrogate ? "surrogate" : "lqr"},
+                  {"open_loop_converged", ol.converged},
+                  {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
+                  {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
+      try {
+        ClosedLoopOptions settings;
+        if (scenario.pulses) settings.breakpoints = pulseEdges(pulses);
+        if (scenario.noise) settings.breakpoints = heldNoiseBreakpoints(r.noise_hold, horizon);
+        const ClosedLoopSimulator simulator(plant, settings);
+        const FeedbackLaw& law =
+            run.surrogate ? static_cast<const FeedbackLaw&>(surrogate_law) : lqr_law;
+        const ClosedLoopResult cl = simulator.simulate(law, x0, scenario.pulses ? push : nullptr,
+                                                       scenario.noise ? noise : nullptr);
+        const double final_ratio = cl.x.col(cl.x.cols() - 1).norm() / x0.norm();
+        const double penetration = std::max(0.0, cl.max_penetration);
+        const bool reached = final_ratio <= r.success_factor;
+        const bool contact_ok = penetration <= std::max(0.0, ol.max_penetration) + allowance;
+        row["final_state_ratio"] = final_ratio;
+        row["penetration"] = penetration;
+        row["cost"] = cl.cost;
+        row["cost_ratio"] = nullIfNaN(ol.converged ? cl.cost / ol.cost : std::nan(""));
+        row["reached"] = reached;
+        row["penetration_ok"] = contact_ok;
+        row["success"] = reached && contact_ok;
+        row["seconds"] = cl.seconds;
+      } catch (const std::exception& e) {  // CVODE gave up: the loop went unstable
+        row["success"] = false;
+        row["message"] = e.what();
+      }
+      run.row = std::move(row);
+      const std::size_t finished = ++done;
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress.update(static_cast<long long>(finished), static_cast<long long>(runs.size()));
+    }
+  };
+  const int threads = config.pipeline.threads > 0
+                          ? config.pipeline.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::thread> pool;
+  for (int k = 0; k < threads; ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+
+  json rows = json::array();
+  json summary = json::array();
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    json entry = {{"scenario", scenarios[s].name}, {"description", scenarios[s].description}};
+    for (bool sr : {true, false}) {
+      int successes = 0, runs_here = 0, failed_integrations = 0;
+      std::vector<double> ratios;
+      double worst_penetration = 0, worst_ratio = 0;
+      for (const Run& run : runs) {
+        if (run.scenario != s || run.surrogate != sr) continue;
+        ++runs_here;
+        successes += run.row["success"].get<bool>() ? 1 : 0;
+        if (run.row.contains("message")) {
+          ++failed_integrations;
+          continue;
+        }
+        worst_penetration = std::max(worst_penetration, run.row["penetration"].get<double>());
+        if (!run.row["cost_ratio"].is_null()) {
+          ratios.push_back(run.row["cost_ratio"].get<double>());
+          worst_ratio = std::max(worst_ratio, ratios.back());
+        }
+      }
+      entry[sr ? "surrogate" : "lqr"] = {
+          {"runs", runs_here},
+          {"successes", successes},
+          {"failed_integrations", failed_integrations},
+          {"median_cost_ratio", nullIfNaN(median(ratios))},
+          {"max_cost_ratio", nullIfNaN(ratios.empty() ? NAN : worst_ratio)},
+          {"max_penetration", worst_penetration}};
+    }
+    summary.push_back(entry);
+  }
+  for (const Run& run : runs) rows.push_back(run.row);
+  json open_loop = json::array();
+  for (std::size_t k = 0; k < plants.size(); ++k)
+    open_loop.push_back({{"plant", plants[k].name},
+                         {"failed", optimum[k].numFailed()},
+                         {"seconds", optimum[k].seconds}});
+
+  json result = {
+      {"summary", summary},
+      {"starts", starts.size()},
+      {"skipped_inside_obstacle", skipped},
+      {"open_loop", open_loop},
+      {"surrogate", options.surrogate.empty() ? json("trained") : json(options.surrogate)},
+      {"settings", toJson(config)["robustness"]}};
+  if (!training.is_null()) result["training"] = training;
+  writePlot(out, summary, result);
+  result["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  json everything = result;
+  everything["runs"] = rows;
+  writeText(out / "robustness.json", everything.dump(2) + "\n");
+  writeText(out / "robustness.md", robustnessMarkdown(result));
+  result["files"] = {"robustness.json", "robustness.md", "robustness-summary.csv", "robustness.gp"};
+  return result;
+}
+
+std::string robustnessMarkdown(const json& result) {
+  auto fmt = [](const json& v) {
+    if (v.is_null()) return std::string("–");
+    char b[32];
+    std::snprintf(b, sizeof b, "%.4g", v.get<double>());
+    return std::string(b);
+  };
+  std::ostringstream os;
+  os << "| scenario | SR success | LQR success | SR median J/J* | LQR median J/J* | SR max J/J* | "
+        "LQR max J/J* | SR max pen. | LQR max pen. |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& s : result["summary"]) {
+    const auto& a = s["surrogate"];
+    const auto& b = s["lqr"];
+    os << "| " << s["scenario"].get<std::string>() << " | " << a["successes"] << "/" << a["runs"]
+       << " | " << b["successes"] << "/" << b["runs"] << " | " << fmt(a["median_cost_ratio"])
+       << " | " << fmt(b["median_cost_ratio"]) << " | " << fmt(a["max_cost_ratio"]) << " | "
+       << fmt(b["max_cost_ratio"]) << " | " << fmt(a["max_penetration"]) << " | "
+       << fmt(b["max_penetration"]) << " |\n";
+  }
+  return os.str();
+}
+
+}  // namespace kfb::cli
