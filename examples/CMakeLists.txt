@@ -3,9 +3,15 @@
 add_library(kfb_cli_core STATIC kfb/config.cpp kfb/commands.cpp kfb/start-state.cpp
                                 kfb/trajectory-csv.cpp kfb/progress-line.cpp kfb/fit-command.cpp
                                 kfb/closed-loop-command.cpp kfb/pipeline.cpp kfb/figures.cpp
-                                kfb/gnuplot.cpp kfb/robustness.cpp)
+                                kfb/gnuplot.cpp kfb/robustness.cpp kfb/distributed-data.cpp)
 target_include_directories(kfb_cli_core PUBLIC kfb)
 target_link_libraries(kfb_cli_core PUBLIC KernelFeedback::kfb nlohmann_json::nlohmann_json)
+if(KFB_WITH_MPI)
+  target_sources(kfb_cli_core PRIVATE kfb/mpi-data.cpp)
+  target_link_libraries(kfb_cli_core PUBLIC MPI::MPI_CXX)
+else()
+  target_sources(kfb_cli_core PRIVATE kfb/mpi-data-unavailable.cpp)
+endif()
 
 add_executable(kfb_cli kfb/main.cpp)
 set_target_properties(kfb_cli PROPERTIES OUTPUT_NAME kfb RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")

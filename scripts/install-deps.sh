@@ -8,6 +8,7 @@ packages=(
   libcli11-dev nlohmann-json3-dev
   gnuplot-nox clang-format
   clang libclang-rt-14-dev
+  libopenmpi-dev openmpi-bin python3
 )
 missing=()
 for p in "${packages[@]}"; do

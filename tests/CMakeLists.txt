@@ -78,3 +78,12 @@ endif()
 
 kfb_add_unit_tests(bvp unit/bvp/collocation-solver_test.cpp)
 kfb_add_unit_tests(bad-input unit/bad-input_test.cpp)
+
+# kfb data distributed: mpirun -np 2 and 3, shards + merge, a killed rank and the resumed rerun
+# all give the single-process data set (label mpi; only in builds with MPI).
+if(KFB_WITH_MPI AND TARGET kfb_cli AND MPIEXEC_EXECUTABLE)
+  add_test(NAME mpi.distributed-data
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/distributed-data-test.sh
+                   $<TARGET_FILE:kfb_cli> ${MPIEXEC_EXECUTABLE} ${CMAKE_CURRENT_BINARY_DIR}/mpi-work)
+  set_tests_properties(mpi.distributed-data PROPERTIES LABELS mpi TIMEOUT 600)
+endif()

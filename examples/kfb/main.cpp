@@ -10,7 +10,8 @@
 //           [--max-centers n] [--tol t] [--rule f|p|fp] [--base S] --out S2
 //   kfb closed-loop [--config F] (--surrogate S | --law lqr) --x0 dx,dy,vx,vy
 //           [--reference traj.csv] [--out traj.csv] [--no-obstacle]
-//   kfb data [--config F] [--out DIR] [--force]
+//   kfb data [--config F] [--out DIR] [--force] [--shard i/K]   (also under mpirun -np K)
+//   kfb data merge [--config F] [--out DIR]
 //   kfb train [--config F] --data DIR --out S
 //   kfb reproduce [--config F] [--out results] [--force]
 //   kfb robustness [--config F] [--surrogate S | --data results/data] [--out results/robustness]
@@ -25,6 +26,7 @@
 #include "closed-loop-command.hpp"
 #include "commands.hpp"
 #include "config.hpp"
+#include "distributed-data.hpp"
 #include "figures.hpp"
 #include "fit-command.hpp"
 #include "kfb/errors.hpp"
@@ -122,6 +124,15 @@ int main(int argc, char** argv) {
     sub->add_option("--config", pipeline.config_path, "JSON config file")->check(CLI::ExistingFile);
   data_cmd->add_option("--out", pipeline.out, "Directory (default results/data)");
   data_cmd->add_flag("--force", pipeline.force, "Recompute even if the cache matches");
+  std::string shard;
+  data_cmd->add_option("--shard", shard,
+                       "Solve only shard i of K of the obstacle grid into DIR/parts (job arrays; "
+                       "then kfb data merge)");
+  CLI::App* merge_cmd =
+      data_cmd->add_subcommand("merge", "Merge the shards' parts into the data set");
+  merge_cmd->add_option("--config", pipeline.config_path, "JSON config file")
+      ->check(CLI::ExistingFile);
+  merge_cmd->add_option("--out", pipeline.out, "Directory (default results/data)");
   train_cmd->add_option("--data", pipeline.data_dir, "Directory written by kfb data")
       ->required()
       ->check(CLI::ExistingDirectory);
@@ -173,7 +184,17 @@ int main(int argc, char** argv) {
     if (ol_cmd->parsed()) out = kfb::cli::runOpenLoop(options);
     if (fit_cmd->parsed()) out = kfb::cli::runFit(fit);
     if (cl_cmd->parsed()) out = kfb::cli::runClosedLoop(closed);
-    if (data_cmd->parsed()) out = kfb::cli::runData(pipeline);
+    if (data_cmd->parsed()) {
+      if (merge_cmd->parsed())
+        out = kfb::cli::runDataMerge(pipeline);
+      else if (!shard.empty())
+        out = kfb::cli::runDataShard(pipeline, kfb::cli::Shard::parse(shard));
+      else if (kfb::cli::launchedByMpi())
+        out = kfb::cli::runDataMpi(pipeline);  // null on ranks other than 0
+      else
+        out = kfb::cli::runData(pipeline);
+      if (out.is_null()) return 0;
+    }
     if (train_cmd->parsed()) out = kfb::cli::runTrain(pipeline);
     if (repro_cmd->parsed()) {
       out = kfb::cli::runReproduce(pipeline);

@@ -52,46 +52,29 @@ void makeDirectory(const fs::path& dir) {
   if (ec) throw FileError("cannot create directory '" + dir.string() + "': " + ec.message());
 }
 
-// Everything the data depend on; equal keys mean the cached data are valid.
-std::string dataKey(const Config& config) {
-  json j = toJson(config);
-  j["pipeline"].erase("vkoga");
-  j["pipeline"].erase("threads");
-  j.erase("robustness");
-  j["library"] = KFB_VERSION_STRING;
-  const std::string text = j.dump();
-  std::uint64_t h = 14695981039346656037ull;
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
-}
-
-json recordJson(const OpenLoopRecord& r) {
-  return {{"start", r.start.array()},
-          {"converged", r.converged},
-          {"status", r.status},
-          {"cost", r.cost},
-          {"max_penetration", r.max_penetration},
-          {"seconds", r.seconds},
-          {"samples", r.samples},
-          {"message", r.message}};
-}
-
 struct DataSets {
   SampleSetTpl<double> lqr, obstacle;
   std::vector<StartSpec> obstacle_starts;
   json summary;
 };
 
-DataSets generateData(const Config& config, const fs::path& dir, bool force) {
+// The obstacle grid in this process, in parallel.
+OpenLoopBatchResult solveLocally(const OpenLoopBatch& batch, const std::vector<StartSpec>& starts) {
+  ProgressLine progress("open-loop solves on the training grid");
+  return batch.run(starts, [&](long done, long total) { progress.update(done, total); });
+}
+
+DataSets generateData(const Config& config,
+                      const fs::path& dir,
+                      bool force,
+                      const ObstacleStage& obstacle_stage = solveLocally) {
   const GstModelTpl<double> model(config.gst);
   const PipelineConfig& p = config.pipeline;
   const fs::path lqr_file = dir / "lqr-samples.kfbd", obstacle_file = dir / "obstacle-samples.kfbd",
                  summary_file = dir / "data.json";
   const std::string key = dataKey(config);
   DataSets data;
-  data.obstacle_starts = obstacleTrainingStarts(model, p.grid_dx, p.grid_dy);
+  data.obstacle_starts = obstacleStarts(config, model);
   if (!force && fs::exists(summary_file) && fs::exists(lqr_file) && fs::exists(obstacle_file)) {
     std::ifstream in(summary_file);
     json cached;
@@ -117,12 +100,7 @@ DataSets generateData(const Config& config, const fs::path& dir, bool force) {
   data.lqr = lqrSuperposedSamples(model, openLoopOptions(config, false), lqr_starts, p.sample_step,
                                   p.sample_until, &basis);
   const double lqr_seconds = since(t0);
-  // The obstacle grid, in parallel.
-  ProgressLine progress("open-loop solves on the training grid");
-  const OpenLoopBatch batch(model, openLoopOptions(config, true), p.sample_step, p.sample_until,
-                            p.threads);
-  const auto grid =
-      batch.run(data.obstacle_starts, [&](long done, long total) { progress.update(done, total); });
+  const auto grid = obstacle_stage(obstacleBatch(config, model), data.obstacle_starts);
   data.obstacle = grid.samples;
   saveSampleSet(data.lqr, lqr_file.string());
   saveSampleSet(data.obstacle, obstacle_file.string());
@@ -238,6 +216,42 @@ const std::vector<std::pair<std::string, StartSpec>>& testStarts() {
 
 }  // namespace
 
+// Everything the data depend on; equal keys mean the cached data are valid.
+std::string dataKey(const Config& config) {
+  json j = toJson(config);
+  j["pipeline"].erase("vkoga");
+  j["pipeline"].erase("threads");
+  j.erase("robustness");
+  j["library"] = KFB_VERSION_STRING;
+  const std::string text = j.dump();
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+json recordJson(const OpenLoopRecord& r) {
+  return {{"start", r.start.array()},
+          {"converged", r.converged},
+          {"status", r.status},
+          {"cost", r.cost},
+          {"max_penetration", r.max_penetration},
+          {"seconds", r.seconds},
+          {"samples", r.samples},
+          {"message", r.message}};
+}
+
+OpenLoopBatch obstacleBatch(const Config& config, const GstModelTpl<double>& model) {
+  const PipelineConfig& p = config.pipeline;
+  return OpenLoopBatch(model, openLoopOptions(config, true), p.sample_step, p.sample_until,
+                       p.threads);
+}
+
+std::vector<StartSpec> obstacleStarts(const Config& config, const GstModelTpl<double>& model) {
+  return obstacleTrainingStarts(model, config.pipeline.grid_dx, config.pipeline.grid_dy);
+}
+
 OpenLoopOptionsTpl<double> openLoopOptions(const Config& config, bool with_obstacle) {
   OpenLoopOptionsTpl<double> o;
   o.rel_tol = config.pipeline.open_loop_tol;
@@ -259,14 +273,19 @@ MultiStageSurrogateTpl<double> trainSurrogate(const Config& config,
   return std::move(trained.surrogate);
 }
 
-json runData(const PipelineOptions& options) {
+json runData(const PipelineOptions& options, const ObstacleStage& obstacle_stage) {
   const Config config = configOf(options);
-  const fs::path dir = options.out.empty() ? fs::path("results/data") : fs::path(options.out);
-  DataSets data = generateData(config, dir, options.force);
+  const fs::path dir = dataDirectory(options);
+  DataSets data = obstacle_stage ? generateData(config, dir, true, obstacle_stage)
+                                 : generateData(config, dir, options.force);
   json out = data.summary;
   out["obstacle"].erase("records");
   out["directory"] = dir.string();
   return out;
+}
+
+std::string dataDirectory(const PipelineOptions& options) {
+  return options.out.empty() ? std::string("results/data") : options.out;
 }
 
 json runTrain(const PipelineOptions& options) {

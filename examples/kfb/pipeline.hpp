@@ -7,7 +7,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <functional>
+#include <vector>
+
 #include "config.hpp"
+#include "kfb/data/open-loop-batch.hpp"
+#include "kfb/data/start-grid.hpp"
+#include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/multi-stage-surrogate.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
 
@@ -20,9 +26,26 @@ struct PipelineOptions {
   bool force = false;       ///< recompute the data even if the cache matches
 };
 
+/// How the obstacle grid's solves are run: in this process (the default), or distributed
+/// (shards, MPI: kfb/distributed-data.hpp). Must return one record per start, in start order.
+using ObstacleStage =
+    std::function<OpenLoopBatchResult(const OpenLoopBatch&, const std::vector<StartSpec>&)>;
+
 /// kfb data: LQR-stage and obstacle-grid samples into `out` (cached: a rerun with the same
-/// config reuses them).
-nlohmann::json runData(const PipelineOptions& options);
+/// config reuses them). With an `obstacle_stage`, the cache is not consulted and that stage
+/// supplies the obstacle grid's results.
+nlohmann::json runData(const PipelineOptions& options, const ObstacleStage& obstacle_stage = {});
+/// The directory kfb data writes: `out`, default results/data.
+std::string dataDirectory(const PipelineOptions& options);
+/// The obstacle training starts of the config (gst-model.md §5), in their fixed order.
+std::vector<StartSpec> obstacleStarts(const Config& config, const GstModelTpl<double>& model);
+/// The batch that solves them (the config's tolerance, sampling and threads).
+OpenLoopBatch obstacleBatch(const Config& config, const GstModelTpl<double>& model);
+/// Everything the data depend on (config minus training and robustness settings, library
+/// version), hashed: equal keys mean cached data and parts are valid.
+std::string dataKey(const Config& config);
+/// A solve's record as JSON (as in data.json).
+nlohmann::json recordJson(const OpenLoopRecord& record);
 /// kfb train: stage 1 (linear) on the LQR data, stage 2 (linear×Gaussian, γ by CV) on the
 /// residual of the obstacle data; writes the surrogate file `out`.
 nlohmann::json runTrain(const PipelineOptions& options);

@@ -4,7 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
+#include <exception>
 #include <mutex>
 #include <thread>
 
@@ -54,73 +54,108 @@ void OpenLoopBatch::sample(const OpenLoopResultTpl<double>& result,
   out.appendTrajectory(id, t, x, p);
 }
 
+OpenLoopPart OpenLoopBatch::solve(const StartSpec& start, long long index) const {
+  const OpenLoopSolverTpl<double> solver(model_, options_);
+  OpenLoopPart part;
+  OpenLoopRecord& record = part.record;
+  record.start = start;
+  part.samples = SampleSetTpl<double>::empty(model_.stateDim(), model_.stateDim());
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    const auto result = solver.solve(model_.startState(start.dx, start.dy, start.vx, start.vy));
+    record.converged = result.converged();
+    record.status = toString(result.status);
+    record.message = result.message;
+    record.cost = result.cost;
+    record.max_penetration = result.max_penetration;
+    if (record.converged) {
+      sample(result, index, stride_, until_, part.samples);
+      record.samples = static_cast<long>(part.samples.size());
+    }
+  } catch (const std::exception& e) {
+    record.converged = false;
+    record.status = "error";
+    record.message = e.what();
+  }
+  record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return part;
+}
+
+void OpenLoopBatch::runScheduled(const std::vector<StartSpec>& starts,
+                                 const std::function<long()>& next,
+                                 const std::function<void(long, OpenLoopPart&&)>& done) const {
+  const long total = static_cast<long>(starts.size());
+  const int threads = std::max(
+      1, std::min<int>(threads_ > 0 ? threads_ : int(std::thread::hardware_concurrency()), total));
+  std::mutex mutex;
+  std::exception_ptr error;
+  auto worker = [&]() {
+    for (long i; (i = next()) >= 0;) {
+      if (i >= total) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!error)
+          error = std::make_exception_ptr(
+              InvalidArgument("open-loop batch: scheduled start index " + std::to_string(i) +
+                              " >= " + std::to_string(total) + " starts"));
+        return;
+      }
+      OpenLoopPart part = solve(starts[static_cast<std::size_t>(i)], i);
+      std::lock_guard<std::mutex> lock(mutex);
+      if (error) return;
+      try {
+        done(i, std::move(part));
+      } catch (...) {
+        error = std::current_exception();
+        return;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 0; k < threads; ++k) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  if (error) std::rethrow_exception(error);
+}
+
+OpenLoopBatchResult OpenLoopBatch::assemble(std::vector<OpenLoopPart> parts,
+                                            Eigen::Index state_dim) {
+  OpenLoopBatchResult result;
+  std::vector<SampleSetTpl<double>> samples;
+  samples.reserve(parts.size());
+  for (auto& part : parts) {
+    if (part.samples.inputDim() != state_dim || part.samples.outputDim() != state_dim)
+      throw InvalidArgument("open-loop batch: a part has samples R^" +
+                            std::to_string(part.samples.inputDim()) + " -> R^" +
+                            std::to_string(part.samples.outputDim()) + ", expected R^" +
+                            std::to_string(state_dim) + " (missing part?)");
+    result.seconds += part.record.seconds;
+    result.records.push_back(std::move(part.record));
+    samples.push_back(std::move(part.samples));
+  }
+  result.samples = SampleSetTpl<double>::concatenate(samples, state_dim, state_dim);
+  return result;
+}
+
 OpenLoopBatchResult OpenLoopBatch::run(const std::vector<StartSpec>& starts,
                                        const std::function<void(long, long)>& progress) const {
   const auto begin = std::chrono::steady_clock::now();
   const long total = static_cast<long>(starts.size());
-  const int threads = std::max(
-      1, std::min<int>(threads_ > 0 ? threads_ : int(std::thread::hardware_concurrency()), total));
-  std::vector<SampleSetTpl<double>> per_start(starts.size());
-  std::vector<OpenLoopRecord> records(starts.size());
+  std::vector<OpenLoopPart> parts(starts.size());
+  for (auto& p : parts)
+    p.samples = SampleSetTpl<double>::empty(model_.stateDim(), model_.stateDim());
   std::atomic<long> next{0};
   long done = 0;
-  std::mutex mutex;
-  std::condition_variable changed;
-
-  auto worker = [&]() {
-    const OpenLoopSolverTpl<double> solver(model_, options_);
-    for (long i; (i = next.fetch_add(1)) < total;) {
-      const StartSpec& s = starts[static_cast<std::size_t>(i)];
-      OpenLoopRecord& record = records[static_cast<std::size_t>(i)];
-      record.start = s;
-      const auto t0 = std::chrono::steady_clock::now();
-      try {
-        const auto result = solver.solve(model_.startState(s.dx, s.dy, s.vx, s.vy));
-        record.converged = result.converged();
-        record.status = toString(result.status);
-        record.message = result.message;
-        record.cost = result.cost;
-        record.max_penetration = result.max_penetration;
-        if (record.converged) {
-          auto& samples = per_start[static_cast<std::size_t>(i)];
-          samples = SampleSetTpl<double>::empty(model_.stateDim(), model_.stateDim());
-          sample(result, i, stride_, until_, samples);
-          record.samples = static_cast<long>(samples.size());
-        }
-      } catch (const std::exception& e) {
-        record.converged = false;
-        record.status = "error";
-        record.message = e.what();
-      }
-      record.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        ++done;
-      }
-      changed.notify_one();
-    }
-  };
-
-  std::vector<std::thread> pool;
-  for (int k = 0; k < threads; ++k) pool.emplace_back(worker);
-  {
-    std::unique_lock<std::mutex> lock(mutex);
-    for (long shown = -1; shown < total;) {
-      changed.wait(lock, [&] { return done != shown; });
-      shown = done;
-      if (progress) {
-        lock.unlock();
-        progress(shown, total);
-        lock.lock();
-      }
-    }
-  }
-  for (auto& t : pool) t.join();
-
-  OpenLoopBatchResult result;
-  result.samples =
-      SampleSetTpl<double>::concatenate(per_start, model_.stateDim(), model_.stateDim());
-  result.records = std::move(records);
+  if (progress) progress(0, total);
+  runScheduled(
+      starts,
+      [&] {
+        const long i = next.fetch_add(1);
+        return i < total ? i : -1L;
+      },
+      [&](long i, OpenLoopPart&& part) {
+        parts[static_cast<std::size_t>(i)] = std::move(part);
+        if (progress) progress(++done, total);
+      });
+  OpenLoopBatchResult result = assemble(std::move(parts), model_.stateDim());
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return result;
 }

@@ -359,3 +359,30 @@ TEST_F(KfbCli, RobustnessStudyIsConsistentForTheExactLqrSurrogate) {
                      "'",
                  "robustness.pulses[0].duration");
 }
+
+// Shards and their merge give the data set of one process, bit for bit (the MPI variant of the
+// same is the ctest mpi.distributed-data).
+TEST_F(KfbCli, DataShardsMergeIntoTheSingleProcessDataSet) {
+  const std::string config =
+      "--config '" +
+      writeConfig(R"({"pipeline": {"grid": {"dx": [9, 11, 1], "dy": [0, 0, 1]},
+                                   "lqr": {"trajectories": 5}}})")
+          .string() +
+      "' ";
+  const fs::path one = dir_ / "one", split = dir_ / "split";
+  ASSERT_EQ(run("data " + config + "--out '" + one.string() + "'").exit_code, 0);
+  const std::string out = "--out '" + split.string() + "' ";
+  CliResult r = run("data " + config + out + "--shard 1/2");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.json()["solved"], 1);  // starts 0, 1, 2: shard 1 of 2 holds start 1
+  expectBadInput("data merge " + config + out, "2 of 3 parts are missing");
+  ASSERT_EQ(run("data " + config + out + "--shard 0/2").exit_code, 0);
+  r = run("data " + config + out + "--shard 0/2");  // rerun: nothing left to do
+  EXPECT_EQ(r.json()["solved"], 0);
+  EXPECT_EQ(r.json()["already_there"], 2);
+  ASSERT_EQ(run("data merge " + config + out).exit_code, 0);
+  for (const char* f : {"obstacle-samples.kfbd", "lqr-samples.kfbd"})
+    EXPECT_TRUE(slurp(one / f) == slurp(split / f)) << f;
+  expectBadInput("data " + config + out + "--shard 2/2", "--shard = \"2/2\" is invalid");
+  expectBadInput("data --out '" + split.string() + "' --shard 0/2", "are of another config");
+}

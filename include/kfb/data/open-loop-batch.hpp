@@ -31,6 +31,12 @@ struct OpenLoopBatchResult {
   std::size_t numFailed() const;
 };
 
+/// \brief One start's solve: its record and, if it converged, its samples.
+struct OpenLoopPart {
+  OpenLoopRecord record;
+  SampleSetTpl<double> samples;  ///< trajectory id = the start's index in the batch
+};
+
 /// \brief Solves the open-loop problem from many starts on a pool of threads and samples every
 /// trajectory into (x, p = ∇v) pairs every `sample_step` along the spec's grid.
 ///
@@ -49,9 +55,24 @@ class OpenLoopBatch {
                 double sample_until,
                 int threads = 0);
 
-  /// \param[in] progress optional, called (from the calling thread) with (done, total)
+  /// \param[in] progress optional, called with (done, total), one call at a time
   OpenLoopBatchResult run(const std::vector<StartSpec>& starts,
                           const std::function<void(long, long)>& progress = {}) const;
+
+  /// \brief One solve (thread-safe): start `index` of a batch, its samples with that id. A
+  /// failure (not converged, or an exception) is recorded, never thrown.
+  OpenLoopPart solve(const StartSpec& start, long long index) const;
+
+  /// \brief The building block of distributed runs: the pool's threads take start indices from
+  /// `next` (called concurrently; a negative index ends a thread) and hand each finished part to
+  /// `done` (called one at a time, from the worker threads).
+  void runScheduled(const std::vector<StartSpec>& starts,
+                    const std::function<long()>& next,
+                    const std::function<void(long index, OpenLoopPart&& part)>& done) const;
+
+  /// \brief The batch result from one part per start, in start order: the same result as
+  /// run(), however the parts were computed. \throws InvalidArgument if a part is missing.
+  static OpenLoopBatchResult assemble(std::vector<OpenLoopPart> parts, Eigen::Index state_dim);
 
   /// Every `stride`-th grid point at t ≤ until of a solved trajectory, as (x, p) rows.
   static void sample(const OpenLoopResultTpl<double>& result,
