@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <sstream>
 #include <system_error>
 
 #include <unsupported/Eigen/SparseExtra>
@@ -76,6 +77,26 @@ json runModel(const Options& options) {
     exportMatrix(dir, "D", model.D());
     exportMatrix(dir, "Q", model.Q());
     exportMatrix(dir, "R", Eigen::SparseMatrix<double>(model.R().sparseView()));
+    // The obstacle constraints and the scalars, so that another solver can set up the same
+    // penalised problem (benchmarks/scipy/solve-bvp-compare.py does).
+    const auto obstacle = model.obstacle();
+    std::ostringstream csv;
+    csv.precision(17);
+    csv << "dof,x,y\n";
+    for (int i = 0; i < obstacle.numConstraints(); ++i)
+      csv << obstacle.positionDof(i) << "," << obstacle.referencePositions()(0, i) << ","
+          << obstacle.referencePositions()(1, i) << "\n";
+    writeFileAtomically((dir / "obstacle.csv").string(), [&](std::ostream& o) { o << csv.str(); },
+                        false);
+    const json problem = {
+        {"N", model.stateDim()},
+        {"horizon", config.gst.horizon},
+        {"obstacle",
+         {{"center", {config.gst.obstacle.center(0), config.gst.obstacle.center(1)}},
+          {"radius", config.gst.obstacle.radius},
+          {"beta", config.gst.obstacle.beta}}}};
+    writeFileAtomically((dir / "problem.json").string(),
+                        [&](std::ostream& o) { o << problem.dump(2) << "\n"; }, false);
     out["exported"] = dir.string();
   }
   out["seconds"] = secondsSince(start);

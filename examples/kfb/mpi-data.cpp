@@ -48,7 +48,7 @@ void dispatch(int ranks, const std::function<long()>& next) {
           "MPI_Irecv");
     while (!flag) {
       check(MPI_Test(&request, &flag, &status), "MPI_Test");
-      if (!flag) std::this_thread::sleep_for(std::chrono::microseconds(200));
+      if (!flag) std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     if (status.MPI_TAG == kTagFinished) {
       ++finished;

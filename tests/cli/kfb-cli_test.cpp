@@ -101,6 +101,29 @@ TEST_F(KfbCli, ModelExportWritesMatrixMarketFiles) {
               1e-12 * Eigen::MatrixXd(matrix).cwiseAbs().maxCoeff())
         << name;
   }
+  // The constrained nodes: with them the exported state reproduces maxConstraint.
+  std::istringstream csv(slurp(out / "obstacle.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line, "dof,x,y");
+  const auto obstacle = model.obstacle();
+  const Eigen::VectorXd x = model.startState(4, -1, 0, 0);
+  double worst = -1e300;
+  int rows = 0;
+  for (char comma; std::getline(csv, line); ++rows) {
+    std::istringstream row(line);
+    int dof = 0;
+    double px = 0, py = 0;
+    row >> dof >> comma >> px >> comma >> py;
+    const Eigen::Vector2d w = obstacle.center() - Eigen::Vector2d(px, py) - x.segment<2>(dof);
+    worst = std::max(worst, obstacle.radius() * obstacle.radius() - w.squaredNorm());
+  }
+  EXPECT_EQ(rows, obstacle.numConstraints());
+  EXPECT_NEAR(worst, obstacle.maxConstraint(x), 1e-12);
+  const auto problem = nlohmann::json::parse(slurp(out / "problem.json"));
+  EXPECT_EQ(problem["N"], 36);
+  EXPECT_EQ(problem["obstacle"]["beta"], 10.0);
+  EXPECT_EQ(problem["horizon"], 22.0);
 }
 
 TEST_F(KfbCli, LqrPrintsValueAndResidual) {

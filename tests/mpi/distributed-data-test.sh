@@ -54,7 +54,9 @@ set +e
 status=$?
 set -e
 [ $status -ne 0 ] || fail "mpirun exited 0 although rank 1 was killed"
-grep -qi "signal 9\|killed" crash.err || fail "the killed rank was not reported: $(cat crash.err)"
+# mpirun names the killed rank, or — if rank 0 noticed first — our abort names the MPI failure.
+grep -qi "signal 9\|killed\|MPI_ABORT" crash.err ||
+  fail "the killed rank was not reported: $(cat crash.err)"
 done_before=$(ls crashed/parts/*.json 2> /dev/null | wc -l)
 "$mpiexec" -np 2 "$kfb" data --config small.json --out crashed > resumed.json
 python3 -c "import json,sys; m=json.load(open('resumed.json'))['mpi']; \
