@@ -93,15 +93,18 @@ DataSets generateData(const Config& config,
   }
   makeDirectory(dir);
   const auto t0 = Clock::now();
+  // The obstacle grid first: it is the expensive stage, and the one that can fail for want of
+  // input (a merge with parts missing) — then no LQR stage is computed in vain.
+  const auto grid = obstacle_stage(obstacleBatch(config, model), data.obstacle_starts);
+  data.obstacle = grid.samples;
   // LQR stage: four obstacle-free solves superposed (§5).
+  const auto t_lqr = Clock::now();
   std::vector<OpenLoopRecord> basis;
   const auto lqr_starts = uniformStarts(std::size_t(p.lqr_trajectories), p.lqr_seed, p.lqr_dx,
                                         p.lqr_dy, p.lqr_vx, p.lqr_vy);
   data.lqr = lqrSuperposedSamples(model, openLoopOptions(config, false), lqr_starts, p.sample_step,
                                   p.sample_until, &basis);
-  const double lqr_seconds = since(t0);
-  const auto grid = obstacle_stage(obstacleBatch(config, model), data.obstacle_starts);
-  data.obstacle = grid.samples;
+  const double lqr_seconds = since(t_lqr);
   saveSampleSet(data.lqr, lqr_file.string());
   saveSampleSet(data.obstacle, obstacle_file.string());
 

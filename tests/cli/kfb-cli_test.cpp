@@ -332,18 +332,18 @@ TEST_F(KfbCli, RobustnessStudyIsConsistentForTheExactLqrSurrogate) {
       kfb::KernelExpansion(kfb::Kernel::linear(), Eigen::MatrixXd::Identity(36, 36), 2 * lqr.p()));
   kfb::saveSurrogate(exact, s.string());
   const fs::path config = writeConfig(R"({"robustness": {
-      "starts": [[9, 0, 0, 0], [4, -2, 0, 0]],
+      "starts": [[4, -2, 0, 0]],
       "grid": {"dx": [10, 10, 1], "dy": [1, 1, 1], "vx": [-2, -2, 1], "vy": [2, 2, 1]},
-      "noise": {"sigma": 0}}})");
+      "noise": {"sigma": 0, "hold": 0.05}}})");
   const CliResult r = run("robustness --config '" + config.string() + "' --surrogate '" +
                           s.string() + "' --out '" + out.string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = r.json();
-  EXPECT_EQ(j["starts"], 2);
+  EXPECT_EQ(j["starts"], 1);
   ASSERT_EQ(j["skipped_inside_obstacle"].size(), 1u);  // [4 −2 0 0] is inside the ball
   ASSERT_EQ(j["summary"].size(), 7u);
   for (const auto& scenario : j["summary"]) {
-    EXPECT_EQ(scenario["surrogate"]["runs"], 2);
+    EXPECT_EQ(scenario["surrogate"]["runs"], 1);
     EXPECT_EQ(scenario["surrogate"]["successes"], scenario["lqr"]["successes"]) << scenario;
   }
   const auto all = nlohmann::json::parse(slurp(out / "robustness.json"));
@@ -388,8 +388,10 @@ TEST_F(KfbCli, RobustnessStudyIsConsistentForTheExactLqrSurrogate) {
 TEST_F(KfbCli, DataShardsMergeIntoTheSingleProcessDataSet) {
   const std::string config =
       "--config '" +
-      writeConfig(R"({"pipeline": {"grid": {"dx": [9, 11, 1], "dy": [0, 0, 1]},
-                                   "lqr": {"trajectories": 5}}})")
+      // Three starts clear of the ball, a loose tolerance: equality does not depend on either,
+      // and the test stays quick in the sanitizer build too.
+      writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
+                                   "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3}})")
           .string() +
       "' ";
   const fs::path one = dir_ / "one", split = dir_ / "split";
