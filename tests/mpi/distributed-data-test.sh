@@ -47,9 +47,14 @@ grep -q "3 of 6 parts are missing" merge.err || fail "merge did not name the mis
 "$kfb" data merge --config small.json --out shards > /dev/null
 same shards
 
-# Kill rank 1 a second into the run: mpirun must fail and say so; the rerun resumes.
+# Kill rank 1 once the first part is on disk (a fixed delay raced the machine's load: killed before
+# any part, or after the last): mpirun must fail and say so; the rerun resumes from the parts.
 set +e
-"$mpiexec" -np 2 bash -c 'if [ "$OMPI_COMM_WORLD_RANK" = 1 ]; then (sleep 1; kill -9 $$) & fi;
+"$mpiexec" -np 2 bash -c 'if [ "$OMPI_COMM_WORLD_RANK" = 1 ]; then
+    (until compgen -G "crashed/parts/start-*.json" > /dev/null; do
+      kill -0 $$ 2> /dev/null || exit 0; sleep 0.05  # rank 1 ended on its own: stop watching
+    done; kill -9 $$) &
+  fi
   exec "$0" data --config small.json --out crashed' "$kfb" > crash.out 2> crash.err
 status=$?
 set -e
@@ -57,7 +62,10 @@ set -e
 # mpirun names the killed rank, or — if rank 0 noticed first — our abort names the MPI failure.
 grep -qi "signal 9\|killed\|MPI_ABORT" crash.err ||
   fail "the killed rank was not reported: $(cat crash.err)"
-done_before=$(ls crashed/parts/*.json 2> /dev/null | wc -l)
+shopt -s nullglob
+left=(crashed/parts/start-*.json)
+done_before=${#left[@]}
+[ "$done_before" -ge 1 ] || fail "no part was left although rank 1 was killed after the first"
 "$mpiexec" -np 2 "$kfb" data --config small.json --out crashed > resumed.json
 python3 -c "import json,sys; m=json.load(open('resumed.json'))['mpi']; \
 sys.exit(0 if m['resumed_parts']==$done_before else 1)" \
