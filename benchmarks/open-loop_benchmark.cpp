@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Wall time of one open-loop (PMP BVP) solve at tol 1e-6 from the paper's test starts, with and
-// without the obstacle, on the default GST model (N = 36). Counters: mesh nodes, factorisations.
+// without the obstacle, on the default GST model (N = 36), with the Newton matrix eliminated by
+// row-pivoted block LU (elimination 0, the default) or block QR (1). Counters: mesh nodes,
+// factorisations.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -17,6 +19,8 @@ void openLoop(benchmark::State& state) {
   const kfb::GstModel model;
   kfb::OpenLoopOptions options;
   options.with_obstacle = state.range(1) != 0;
+  options.elimination =
+      state.range(2) == 0 ? kfb::AbdElimination::kPivotedLu : kfb::AbdElimination::kHouseholderQr;
   const kfb::OpenLoopSolver solver(model, options);
   const auto& s = kStarts[static_cast<std::size_t>(state.range(0))];
   const Eigen::VectorXd x0 = model.startState(s[0], s[1], s[2], s[3]);
@@ -31,8 +35,8 @@ void openLoop(benchmark::State& state) {
 }
 
 BENCHMARK(openLoop)
-    ->ArgNames({"start", "obstacle"})
-    ->ArgsProduct({{0, 1, 2}, {0, 1}})
+    ->ArgNames({"start", "obstacle", "elimination"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 

@@ -13,6 +13,12 @@
 
 namespace kfb {
 
+/// \brief How AlmostBlockDiagonalSolverTpl reduces each window (see there).
+enum class AbdElimination {
+  kPivotedLu,     ///< Gaussian elimination with row pivoting in the window (default, faster)
+  kHouseholderQr  ///< Householder QR of the window (backward stable under any row scaling)
+};
+
 /// \brief Structured solver of the almost-block-diagonal (ABD) Newton system of a collocation
 /// method with separated boundary conditions,
 ///
@@ -23,17 +29,24 @@ namespace kfb {
 ///     [          S_{M−1} R_{M−1}] [   ]   [r_{M−1}]
 ///     [                   B_b  ] [y_M]   [r_b]
 ///
-/// with B_a n_a × n, S_i, R_i n × n, B_b n_b × n, n_a + n_b = n. Block elimination with
-/// orthogonal transformations confined to a sliding window: at step i the n_a rows carried over
-/// from step i−1 and the n rows of block row i are reduced by a Householder QR on the y_i columns;
-/// n rows become final, n_a rows (now only in the y_{i+1} columns) move on. No fill outside the
-/// blocks, backward stable, O(M n³) flops and O(M n²) memory (docs/math/bvp-collocation.md).
+/// with B_a n_a × n, S_i, R_i n × n, B_b n_b × n, n_a + n_b = n. Block elimination confined to a
+/// sliding window: at step i the n_a rows carried over from step i−1 and the n rows of block row i
+/// are reduced on the y_i columns; n rows become final, n_a rows (now only in the y_{i+1} columns)
+/// move on, and the last carried rows with B_b form an n × n system. No fill outside the blocks,
+/// O(M n³) flops and O(M n²) memory (docs/math/bvp-collocation.md §2). Two reductions:
+/// - AbdElimination::kPivotedLu (default): Gaussian elimination with row pivoting over the window's
+///   n_a + n rows (as SOLVEBLOK/COLROW and bvp4c's sparse LU), about half the flops of QR;
+/// - AbdElimination::kHouseholderQr: Householder QR of the window, backward stable whatever the
+///   row scaling.
 template <typename Scalar_>
 class AlmostBlockDiagonalSolverTpl {
  public:
   using Scalar = Scalar_;
   using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+
+  explicit AlmostBlockDiagonalSolverTpl(AbdElimination method = AbdElimination::kPivotedLu)
+      : method_(method) {}
 
   /// \brief Factorises. \param[in] s S_i and \param[in] r R_i (M each, n × n)
   /// \throws InvalidArgument for inconsistent sizes; NumericalError if the system is singular
@@ -42,13 +55,33 @@ class AlmostBlockDiagonalSolverTpl {
                  const std::vector<MatrixXs>& s,
                  const std::vector<MatrixXs>& r,
                  const MatrixXs& right);
+
+  /// \name Streaming factorisation
+  /// The same factorisation, block row by block row, so that a caller assembling S_i, R_i need
+  /// not keep them: begin(), then addBlockRow() for i = 0 … M−1, then finish(). Throws as
+  /// factorize(); after a throw the solver holds no usable factorisation until the next begin().
+  /// \{
+  void begin(const MatrixXs& left, int blocks);
+  void addBlockRow(const Eigen::Ref<const MatrixXs>& s, const Eigen::Ref<const MatrixXs>& r);
+  void finish(const MatrixXs& right);
+  /// \}
   /// \brief Solves in place; rows ordered [r_a; r_0; …; r_{M−1}; r_b], unknowns [y_0; …; y_M].
   void solveInPlace(Eigen::Ref<VectorXs> b) const;
 
+  AbdElimination method() const { return method_; }
+
  private:
-  int n_ = 0, na_ = 0, m_ = 0;
+  void reduceWindowLu(int i, MatrixXs& rows);
+  void checkPivots(int i, const Eigen::Ref<const VectorXs>& pivots) const;
+
+  AbdElimination method_;
+  int n_ = 0, na_ = 0, m_ = 0, added_ = 0;
+  bool factorized_ = false;
+  MatrixXs carried_, window_, right_part_;  // streaming state and scratch
   std::vector<Eigen::HouseholderQR<MatrixXs>> qr_;
-  std::vector<MatrixXs> coupling_;  // top n rows of Qᵀ[0; R_i]
+  std::vector<MatrixXs> lu_;              // per window: L (unit lower) and U of the y_i columns
+  std::vector<std::vector<int>> pivots_;  // per window: row transpositions, as LAPACK's getrf
+  std::vector<MatrixXs> coupling_;        // top n rows of the reduced [0; R_i]
   Eigen::PartialPivLU<MatrixXs> last_;
 };
 

@@ -3,6 +3,8 @@
 #define KFB_BVP_COLLOCATION_SOLVER_HPP_
 
 #include <functional>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -14,6 +16,19 @@
 #include "kfb/fwd.hpp"
 
 namespace kfb {
+
+namespace internal {
+/// Whether a BVP problem offers the split Jacobian ∂G/∂z = G₀ + varying block (see
+/// CollocationSolver).
+template <typename Problem, typename = void>
+struct HasSplitJacobian : std::false_type {};
+template <typename Problem>
+struct HasSplitJacobian<Problem,
+                        std::void_t<decltype(std::declval<const Problem&>().constantJacobian()),
+                                    decltype(std::declval<const Problem&>().varyingJacobianRows()),
+                                    decltype(std::declval<const Problem&>().varyingJacobianCols())>>
+    : std::true_type {};
+}  // namespace internal
 
 /// \brief Options of the collocation BVP solver (docs/math/bvp-collocation.md).
 template <typename Scalar_>
@@ -33,6 +48,8 @@ struct CollocationOptionsTpl {
   /// Newton stops when the scaled correction max_k |Δ_k| / w_k ≤ newton_tol_factor·rel_tol.
   Scalar newton_tol_factor = Scalar(1e-2);
   Scalar min_damping = Scalar(1e-4);  ///< smallest Newton damping factor λ before giving up
+  /// How the almost-block-diagonal Newton matrix is eliminated (row-pivoted block LU or block QR).
+  AbdElimination elimination = AbdElimination::kPivotedLu;
   /// Called after each mesh iteration with (nodes, max error estimate); for progress lines.
   std::function<void(int, Scalar)> progress;
 
@@ -51,7 +68,8 @@ struct CollocationOptionsTpl {
 ///     Φ_i = y_{i+1} − y_i − (h/6)(f_i + 4 f_{i+½} + f_{i+1}) = 0,
 ///
 /// so the Newton matrix is almost block diagonal with dense n × n blocks, solved by the
-/// structured block-QR elimination of AlmostBlockDiagonalSolverTpl. Newton with an
+/// structured elimination of AlmostBlockDiagonalSolverTpl (row-pivoted block LU by default, block
+/// QR as an option), each block row streamed into it as it is assembled. Newton with an
 /// affine-invariant damped step (natural monotonicity test on the simplified correction) and
 /// Jacobian reuse while it contracts fast. Mesh control: error estimate per interval, 1–3 nodes
 /// inserted where it is too large, over-resolved pairs merged, a node cap. A Newton failure is
@@ -63,6 +81,17 @@ struct CollocationOptionsTpl {
 /// Eigen::Ref<VectorXs> g) const` and `void jacobian(Scalar t, const Eigen::Ref<const VectorXs>& z,
 /// SparseMatrix& j) const` (∂G/∂z; its sparsity pattern must not depend on t or z), with
 /// `SparseMatrix = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>`.
+///
+/// **Split Jacobian (optional).** A problem whose Jacobian is a constant matrix plus a small
+/// varying block, ∂G/∂z = G₀ + Σ_{a,b} H_ab(t, z) e_{rows[a]} e_{cols[b]}ᵀ, may say so with
+/// `const SparseMatrix& constantJacobian() const` (G₀), `const std::vector<int>&
+/// varyingJacobianRows() const`, `const std::vector<int>& varyingJacobianCols() const` (distinct
+/// indices each) and `void varyingJacobian(Scalar t, const Eigen::Ref<const VectorXs>& z,
+/// Eigen::Ref<MatrixXs> h) const` (the |rows| × |cols| block H). The solver then forms
+/// J₀ = 𝓜⁻¹G₀, J₀² and W = 𝓜⁻¹[e_rows] once per solve, and the Newton blocks with rank-|rows|
+/// updates: O(n²·|rows|) per interval instead of O(n³) and no mass-matrix solve per point
+/// (docs/math/bvp-collocation.md §2). `jacobian()` must still be the full ∂G/∂z (it is the
+/// fallback and the tests compare the two).
 template <typename Problem>
 class CollocationSolver {
  public:
@@ -94,6 +123,8 @@ class CollocationSolver {
   bool newton(Workspace& w, VectorXs& z, Solution& out) const;
   void residual(Workspace& w, const VectorXs& z, VectorXs& r) const;
   void factorizeJacobian(Workspace& w, const VectorXs& z) const;
+  void prepareSplitJacobian(Workspace& w) const;
+  void assembleSplitBlocks(Workspace& w, const VectorXs& z) const;
   MatrixXs denseJacobian(Workspace& w, Scalar t, const Eigen::Ref<const VectorXs>& y) const;
   void estimateError(Workspace& w, const VectorXs& z, Solution& out) const;
   void fillSolution(Workspace& w, const VectorXs& z, Solution& out) const;

@@ -57,9 +57,17 @@ struct CollocationSolver<Problem>::Workspace {
   MatrixXs f_mid;      // f at the midpoints (n × M)
   VectorXs scale;      // w_k (size n)
   SparseMatrixXs jac;  // scratch: ∂G/∂z at one point
-  std::vector<MatrixXs> s, r;
+  MatrixXs s, r;  // scratch: ∂Φ_i/∂y_i and ∂Φ_i/∂y_{i+1}, streamed into the elimination
   AlmostBlockDiagonalSolverTpl<Scalar> abd;
   Eigen::SparseLU<SparseMatrixXs, Eigen::COLAMDOrdering<int>> mass_lu;
+  // Split Jacobian, J(z) = J₀ + W H(z) Cᵀ (C selects the varying columns); constant per solve.
+  bool split = false;
+  std::vector<int> rows, cols;  // the varying block's rows and columns
+  MatrixXs j0, j0_sq;           // J₀ = 𝓜⁻¹G₀ and J₀²
+  MatrixXs w_rows;              // W = 𝓜⁻¹[e_rows]          (n × r)
+  MatrixXs j0_cols;             // L = Cᵀ J₀ = J₀[cols, :]   (c × n)
+  MatrixXs j0_w;                // P = J₀ W                  (n × r)
+  MatrixXs w_cols;              // Cᵀ W = W[cols, :]         (c × r)
 };
 
 template <typename Problem>
@@ -116,12 +124,105 @@ void CollocationSolver<Problem>::residual(Workspace& w, const VectorXs& z, Vecto
 }
 
 template <typename Problem>
+void CollocationSolver<Problem>::prepareSplitJacobian(Workspace& w) const {
+  if constexpr (internal::HasSplitJacobian<Problem>::value) {
+    const int n = w.n;
+    const SparseMatrixXs& g0 = problem_.constantJacobian();
+    if (g0.rows() != n || g0.cols() != n)
+      throw InvalidArgument("collocation: constantJacobian() must be n × n with n = " +
+                            std::to_string(n));
+    w.rows = problem_.varyingJacobianRows();
+    w.cols = problem_.varyingJacobianCols();
+    for (const auto* indices : {&w.rows, &w.cols}) {
+      std::vector<int> sorted = *indices;
+      std::sort(sorted.begin(), sorted.end());
+      if (!sorted.empty() && (sorted.front() < 0 || sorted.back() >= n ||
+                              std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()))
+        throw InvalidArgument(
+            "collocation: the varying Jacobian rows and columns must be distinct "
+            "indices in [0, " +
+            std::to_string(n) + ")");
+    }
+    const auto r = static_cast<Eigen::Index>(w.rows.size());
+    const auto c = static_cast<Eigen::Index>(w.cols.size());
+    w.j0 = w.mass_lu.solve(MatrixXs(g0));
+    w.j0_sq.noalias() = w.j0 * w.j0;
+    MatrixXs unit = MatrixXs::Zero(n, r);
+    for (Eigen::Index a = 0; a < r; ++a) unit(w.rows[static_cast<std::size_t>(a)], a) = Scalar(1);
+    w.w_rows = w.mass_lu.solve(unit);
+    w.j0_cols.resize(c, n);
+    w.w_cols.resize(c, r);
+    for (Eigen::Index b = 0; b < c; ++b) {
+      w.j0_cols.row(b) = w.j0.row(w.cols[static_cast<std::size_t>(b)]);
+      w.w_cols.row(b) = w.w_rows.row(w.cols[static_cast<std::size_t>(b)]);
+    }
+    w.j0_w.noalias() = w.j0 * w.w_rows;
+    w.split = true;
+  }
+}
+
+template <typename Problem>
+void CollocationSolver<Problem>::assembleSplitBlocks(Workspace& w, const VectorXs& z) const {
+  if constexpr (internal::HasSplitJacobian<Problem>::value) {
+    // With J_k = J₀ + W H_k Cᵀ the products of the Newton blocks expand to
+    //   J_½ J_k = J₀² + W (H_½ L) + (P + W H_½ CᵀW) H_k Cᵀ,
+    // a rank-r update of the constant J₀² plus updates of the c varying columns only.
+    const int n = w.n;
+    const auto r = static_cast<Eigen::Index>(w.rows.size());
+    const auto c = static_cast<Eigen::Index>(w.cols.size());
+    auto varying = [&](Scalar t, const auto& y, MatrixXs& h) {
+      h.resize(r, c);
+      problem_.varyingJacobian(t, y, h);
+    };
+    MatrixXs h_left, h_right, h_mid, wh_left, wh_right, wh_mid, pq, low_rank, col_s, col_r;
+    varying(w.t(0), z.head(n), h_left);
+    wh_left.noalias() = w.w_rows * h_left;
+    for (int i = 0; i < w.m; ++i) {
+      const Scalar h = w.t(i + 1) - w.t(i), h6 = h / Scalar(6), h12 = h * h / Scalar(12);
+      varying(w.t(i + 1), z.segment((i + 1) * n, n), h_right);
+      varying(w.t(i) + h / Scalar(2), w.mid.col(i), h_mid);
+      wh_right.noalias() = w.w_rows * h_right;
+      wh_mid.noalias() = w.w_rows * h_mid;
+      // Constant parts: ∂Φ_i/∂y_i     = −I − (h/2)J₀ − (h²/12)J₀²,
+      //                 ∂Φ_i/∂y_{i+1} =  I − (h/2)J₀ + (h²/12)J₀².
+      w.s = -(h / Scalar(2)) * w.j0 - h12 * w.j0_sq;
+      w.s.diagonal().array() -= Scalar(1);
+      w.r = -(h / Scalar(2)) * w.j0 + h12 * w.j0_sq;
+      w.r.diagonal().array() += Scalar(1);
+      if (r > 0 && c > 0) {
+        low_rank.noalias() = w.w_rows * (h_mid * w.j0_cols);  // W H_½ L, shared by both blocks
+        w.s.noalias() -= h12 * low_rank;
+        w.r.noalias() += h12 * low_rank;
+        pq = w.j0_w;
+        pq.noalias() += wh_mid * w.w_cols;  // P + W H_½ CᵀW
+        col_s.noalias() = -h6 * (wh_left + Scalar(2) * wh_mid);
+        col_s.noalias() -= h12 * (pq * h_left);
+        col_r.noalias() = -h6 * (wh_right + Scalar(2) * wh_mid);
+        col_r.noalias() += h12 * (pq * h_right);
+        for (Eigen::Index b = 0; b < c; ++b) {
+          const int col = w.cols[static_cast<std::size_t>(b)];
+          w.s.col(col) += col_s.col(b);
+          w.r.col(col) += col_r.col(b);
+        }
+      }
+      w.abd.addBlockRow(w.s, w.r);
+      h_left.swap(h_right);
+      wh_left.swap(wh_right);
+    }
+  }
+}
+
+template <typename Problem>
 void CollocationSolver<Problem>::factorizeJacobian(Workspace& w, const VectorXs& z) const {
   // Needs w.f and w.mid of z (the last residual() call).
   const int n = w.n;
+  w.abd.begin(MatrixXs(conditions_.left), w.m);
+  if (w.split) {
+    assembleSplitBlocks(w, z);
+    w.abd.finish(MatrixXs(conditions_.right));
+    return;
+  }
   const MatrixXs eye = MatrixXs::Identity(n, n);
-  w.s.resize(w.m);
-  w.r.resize(w.m);
   MatrixXs j_left = denseJacobian(w, w.t(0), z.head(n));
   for (int i = 0; i < w.m; ++i) {
     const Scalar h = w.t(i + 1) - w.t(i);
@@ -129,13 +230,14 @@ void CollocationSolver<Problem>::factorizeJacobian(Workspace& w, const VectorXs&
     const MatrixXs j_mid = denseJacobian(w, w.t(i) + h / Scalar(2), w.mid.col(i));
     // ∂Φ_i/∂y_i and ∂Φ_i/∂y_{i+1}, with ∂y_{i+½}/∂y_i = I/2 + (h/8)J_i, ∂y_{i+½}/∂y_{i+1} = I/2 −
     // (h/8)J_{i+1}.
-    w.s[i] = -eye - (h / Scalar(6)) * (j_left + Scalar(2) * j_mid);
-    w.s[i].noalias() -= (h * h / Scalar(12)) * (j_mid * j_left);
-    w.r[i] = eye - (h / Scalar(6)) * (j_right + Scalar(2) * j_mid);
-    w.r[i].noalias() += (h * h / Scalar(12)) * (j_mid * j_right);
+    w.s = -eye - (h / Scalar(6)) * (j_left + Scalar(2) * j_mid);
+    w.s.noalias() -= (h * h / Scalar(12)) * (j_mid * j_left);
+    w.r = eye - (h / Scalar(6)) * (j_right + Scalar(2) * j_mid);
+    w.r.noalias() += (h * h / Scalar(12)) * (j_mid * j_right);
+    w.abd.addBlockRow(w.s, w.r);
     j_left = j_right;
   }
-  w.abd.factorize(MatrixXs(conditions_.left), w.s, w.r, MatrixXs(conditions_.right));
+  w.abd.finish(MatrixXs(conditions_.right));
 }
 
 template <typename Problem>
@@ -322,9 +424,11 @@ typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solve(
   Workspace w;
   w.n = n;
   w.na = static_cast<int>(conditions_.left.rows());
+  w.abd = AlmostBlockDiagonalSolverTpl<Scalar>(options_.elimination);
   w.mass_lu.compute(problem_.massMatrix());
   if (w.mass_lu.info() != Eigen::Success)
     throw NumericalError("collocation: the mass matrix is singular");
+  prepareSplitJacobian(w);
   VectorXs z = Eigen::Map<const VectorXs>(guess.data(), guess.size());
   Solution out;
   VectorXs current_mesh = mesh;

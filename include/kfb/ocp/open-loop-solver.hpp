@@ -28,6 +28,11 @@ struct OpenLoopOptionsTpl {
   Scalar beta_start = Scalar(1);   ///< first β of the continuation (then × growth)
   Scalar beta_growth = Scalar(4);  ///< initial ratio β_{k+1}/β_k; adapted on the way
   int max_continuation_steps = 60;
+  /// Newton iterations allowed per mesh in an intermediate β step: a step that needs more was too
+  /// large, and failing it early (then halving the growth in log β) is cheaper than damping on.
+  int continuation_max_newton = 8;
+  /// Elimination of the collocation Newton matrix (block LU with row pivoting, or block QR).
+  AbdElimination elimination = AbdElimination::kPivotedLu;
   Scalar output_step = Scalar(0.01);  ///< equidistant output grid (gst-model.md §6)
 
   void validate() const;
@@ -87,7 +92,8 @@ class OpenLoopSolverTpl {
                                    const VectorXs& x0,
                                    Scalar tol,
                                    const VectorXs& mesh,
-                                   const MatrixXs& guess) const;
+                                   const MatrixXs& guess,
+                                   int max_newton = 0) const;  // 0: the collocation default
   Result continuation(const VectorXs& x0,
                       BvpSolutionTpl<Scalar> start,
                       Scalar beta_start,

@@ -26,6 +26,9 @@ void OpenLoopOptionsTpl<Scalar>::validate() const {
     internal::throwOutOfRange("beta_growth", beta_growth, "a finite number > 1");
   if (max_continuation_steps < 1)
     internal::throwOutOfRange("max_continuation_steps", max_continuation_steps, "an integer >= 1");
+  if (continuation_max_newton < 1)
+    internal::throwOutOfRange("continuation_max_newton", continuation_max_newton,
+                              "an integer >= 1");
   requirePositive("output_step", output_step);
 }
 
@@ -43,9 +46,12 @@ BvpSolutionTpl<Scalar> OpenLoopSolverTpl<Scalar>::collocate(const Problem& probl
                                                             const VectorXs& x0,
                                                             Scalar tol,
                                                             const VectorXs& mesh,
-                                                            const MatrixXs& guess) const {
+                                                            const MatrixXs& guess,
+                                                            int max_newton) const {
   CollocationOptionsTpl<Scalar> c;
   c.rel_tol = tol;
+  c.elimination = options_.elimination;
+  if (max_newton > 0) c.max_newton_iterations = max_newton;
   c.max_nodes = options_.max_nodes;
   const CollocationSolver<Problem> solver(problem, problem.boundaryConditions(x0), c);
   return solver.solve(mesh, guess);
@@ -95,15 +101,22 @@ template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuation(
     const VectorXs& x0, BvpSolutionTpl<Scalar> accepted, Scalar beta_start, Result result) const {
   const Scalar target = model_.parameters().obstacle.beta;
-  Scalar beta_ok = 0;
+  Scalar beta_ok = 0, beta_prev = 0;
+  BvpSolutionTpl<Scalar> previous;  // the accepted solution before `accepted`, for the predictor
   Scalar beta_try = std::min(beta_start, target);
   Scalar growth = options_.beta_growth;
   for (int step = 0; step < options_.max_continuation_steps; ++step) {
     const bool final_step = beta_try >= target;
     obstacle_problem_.setPenaltyBeta(beta_try);
+    // Secant predictor in log β from the last two accepted solutions (on the newer one's mesh).
+    MatrixXs guess = accepted.y;
+    if (beta_prev > 0 && beta_ok > beta_prev) {
+      const Scalar ratio = std::log(beta_try / beta_ok) / std::log(beta_ok / beta_prev);
+      guess += ratio * (accepted.y - previous.evaluate(accepted.t));
+    }
     BvpSolutionTpl<Scalar> trial =
         collocate(obstacle_problem_, x0, final_step ? options_.rel_tol : options_.continuation_tol,
-                  accepted.t, accepted.y);
+                  accepted.t, guess, final_step ? 0 : options_.continuation_max_newton);
     result.newton_iterations += trial.newton_iterations;
     result.factorizations += trial.factorizations;
     if (trial.status == BvpStatus::kMaxNodes) {
@@ -116,7 +129,9 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
       }
       // Few Newton iterations: the step was easy, take a bigger one next.
       if (trial.newton_iterations <= 4) growth = std::min(growth * growth, Scalar(1e4));
+      beta_prev = beta_ok;
       beta_ok = beta_try;
+      previous = std::move(accepted);
       accepted = std::move(trial);
       beta_try = std::min(target, beta_ok * growth);
     } else {

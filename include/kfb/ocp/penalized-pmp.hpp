@@ -2,6 +2,7 @@
 #ifndef KFB_OCP_PENALIZED_PMP_HPP_
 #define KFB_OCP_PENALIZED_PMP_HPP_
 
+#include <array>
 #include <vector>
 
 #include <Eigen/Core>
@@ -26,7 +27,9 @@ namespace kfb {
 ///
 /// so w = [x; λ] solves 𝓜 w' = G(w) with 𝓜 = blkdiag(E, Eᵀ) and the sparse Jacobian
 /// ∂G/∂w = [[A, −½DR⁻¹Dᵀ], [−2Q − ∇²Π(x), −Aᵀ]]. The costate p = Eᵀλ is ∇ₓv along the optimal
-/// trajectory. Satisfies the Problem concept of CollocationSolver.
+/// trajectory. Satisfies the Problem concept of CollocationSolver, with the split Jacobian:
+/// G₀ = [[A, −½DR⁻¹Dᵀ], [−2Q, −Aᵀ]] is constant and only −∇²Π(x) varies, on the rows λ_c and
+/// columns x_c of the constrained position dofs c (none without the obstacle).
 template <typename Scalar_>
 class PenalizedPmpProblemTpl {
  public:
@@ -56,6 +59,14 @@ class PenalizedPmpProblemTpl {
   void rhs(Scalar t, const Eigen::Ref<const VectorXs>& w, Eigen::Ref<VectorXs> g) const;
   /// \brief ∂G/∂w (2N × 2N sparse); the pattern is fixed (penalty blocks always present).
   void jacobian(Scalar t, const Eigen::Ref<const VectorXs>& w, SparseMatrixXs& j) const;
+  /// \brief The constant part G₀ of ∂G/∂w (explicit zeros at the penalty blocks).
+  const SparseMatrixXs& constantJacobian() const { return jac_template_; }
+  /// \brief Rows N + c of the varying block (the λ components of the constrained dofs c).
+  const std::vector<int>& varyingJacobianRows() const { return varying_rows_; }
+  /// \brief Columns c of the varying block (the constrained position dofs).
+  const std::vector<int>& varyingJacobianCols() const { return varying_cols_; }
+  /// \brief The varying block −∇²Π(x) on (rows, cols) (block diagonal, 2 × 2 per constraint).
+  void varyingJacobian(Scalar t, const Eigen::Ref<const VectorXs>& w, Eigen::Ref<MatrixXs> h) const;
 
   /// \brief x(0) = x0 on the first N components, λ(T) = 0 on the last N.
   Conditions boundaryConditions(const VectorXs& x0) const;
@@ -76,6 +87,7 @@ class PenalizedPmpProblemTpl {
   Penalty penalty_;
   SparseMatrixXs jac_template_;  // constant part, explicit zeros at the penalty blocks
   std::vector<std::array<int, 4>> penalty_slots_;
+  std::vector<int> varying_rows_, varying_cols_;
 };
 
 }  // namespace kfb

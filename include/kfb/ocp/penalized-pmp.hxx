@@ -73,6 +73,12 @@ PenalizedPmpProblemTpl<Scalar>::PenalizedPmpProblemTpl(const GstModelTpl<Scalar>
         penalty_slots_[i][2 * a + b] =
             static_cast<int>(std::lower_bound(begin, end, row) - jac_template_.innerIndexPtr());
       }
+  if (with_obstacle_)
+    for (int i = 0; i < obstacle.numConstraints(); ++i)
+      for (int a = 0; a < 2; ++a) {
+        varying_rows_.push_back(n + obstacle.positionDof(i) + a);
+        varying_cols_.push_back(obstacle.positionDof(i) + a);
+      }
 }
 
 template <typename Scalar>
@@ -122,6 +128,17 @@ void PenalizedPmpProblemTpl<Scalar>::jacobian(Scalar,
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < 2; ++b) values[penalty_slots_[i][2 * a + b]] -= h(a, b);
   }
+}
+
+template <typename Scalar>
+void PenalizedPmpProblemTpl<Scalar>::varyingJacobian(Scalar,
+                                                     const Eigen::Ref<const VectorXs>& w,
+                                                     Eigen::Ref<MatrixXs> h) const {
+  h.setZero();
+  if (!with_obstacle_) return;
+  const auto x = w.head(n_);
+  for (int i = 0; i < penalty_.obstacle().numConstraints(); ++i)
+    h.template block<2, 2>(2 * i, 2 * i) = -penalty_.hessianBlock(x, i);
 }
 
 template <typename Scalar>

@@ -3,11 +3,15 @@
 
 #include <cmath>
 #include <functional>
+#include <tuple>
+#include <vector>
 
 #include <gtest/gtest.h>
 
 #include "kfb/errors.hpp"
 #include "kfb_test/eigen-matchers.hpp"
+#include "kfb_test/expect-error.hpp"
+#include "kfb_test/full-jacobian-only.hpp"
 
 namespace {
 
@@ -169,29 +173,163 @@ TEST(Collocation, BadInputIsRejected) {
                kfb::InvalidArgument);
 }
 
-TEST(AlmostBlockDiagonal, MatchesADenseSolve) {
+struct AbdSystem {
+  int n, na, m;
+  Matrix left, right;
+  std::vector<Matrix> s, r;
+  Matrix dense() const {
+    Matrix d = Matrix::Zero(n * (m + 1), n * (m + 1));
+    d.topLeftCorner(na, n) = left;
+    for (int i = 0; i < m; ++i) {
+      d.block(na + i * n, i * n, n, n) = s[i];
+      d.block(na + i * n, (i + 1) * n, n, n) = r[i];
+    }
+    d.bottomRightCorner(n - na, n) = right;
+    return d;
+  }
+};
+
+// Random blocks; with `permuted` the S_i rows are shuffled and their diagonal made tiny, so that
+// elimination without row pivoting would divide by (almost) zero.
+AbdSystem randomAbd(int n, int na, int m, bool permuted) {
+  AbdSystem a{n, na, m, Matrix::Random(na, n), Matrix::Random(n - na, n), {}, {}};
+  for (int i = 0; i < m; ++i) {
+    Matrix s = Matrix::Random(n, n) - 2 * Matrix::Identity(n, n);
+    if (permuted) {
+      Eigen::PermutationMatrix<Eigen::Dynamic> shift(n);
+      for (int k = 0; k < n; ++k) shift.indices()(k) = (k + 1) % n;
+      s = shift * s;
+      s.diagonal() *= 1e-9;
+    }
+    a.s.push_back(s);
+    a.r.push_back(Matrix::Random(n, n) + 2 * Matrix::Identity(n, n));
+  }
+  return a;
+}
+
+class AbdElimination : public ::testing::TestWithParam<kfb::AbdElimination> {};
+
+TEST_P(AbdElimination, MatchesADenseSolve) {
   std::srand(11);
-  const int n = 5, na = 2, m = 6;
-  const Matrix left = Matrix::Random(na, n), right = Matrix::Random(n - na, n);
-  std::vector<Matrix> s(m), r(m);
-  for (int i = 0; i < m; ++i) {
-    s[i] = Matrix::Random(n, n) - 2 * Matrix::Identity(n, n);
-    r[i] = Matrix::Random(n, n) + 2 * Matrix::Identity(n, n);
+  // n above the LU panel width (16) so that the blocked trailing updates run too.
+  for (const auto& [n, na, m, permuted] :
+       {std::tuple{5, 2, 6, false}, std::tuple{5, 2, 6, true}, std::tuple{37, 20, 4, false},
+        std::tuple{37, 17, 4, true}}) {
+    const AbdSystem a = randomAbd(n, na, m, permuted);
+    const Matrix dense = a.dense();
+    const Vector b = Vector::Random(n * (m + 1));
+    kfb::AlmostBlockDiagonalSolverTpl<double> abd(GetParam());
+    abd.factorize(a.left, a.s, a.r, a.right);
+    Vector x = b;
+    abd.solveInPlace(x);
+    EXPECT_EIGEN_NEAR(x, Vector(dense.fullPivLu().solve(b)), 1e-9) << "n " << n << " na " << na;
+    EXPECT_LT((dense * x - b).norm(), 1e-11 * b.norm() * dense.norm()) << "n " << n;
   }
-  Matrix dense = Matrix::Zero(n * (m + 1), n * (m + 1));
-  dense.topLeftCorner(na, n) = left;
-  for (int i = 0; i < m; ++i) {
-    dense.block(na + i * n, i * n, n, n) = s[i];
-    dense.block(na + i * n, (i + 1) * n, n, n) = r[i];
-  }
-  dense.bottomRightCorner(n - na, n) = right;
-  const Vector b = Vector::Random(n * (m + 1));
-  kfb::AlmostBlockDiagonalSolverTpl<double> abd;
-  abd.factorize(left, s, r, right);
+}
+
+TEST_P(AbdElimination, StreamingIsTheBatchFactorisationAndMisuseIsRejected) {
+  std::srand(5);
+  const AbdSystem a = randomAbd(6, 3, 5, true);
+  kfb::AlmostBlockDiagonalSolverTpl<double> batch(GetParam()), streamed(GetParam());
+  const Vector b = Vector::Random(6 * 6);
   Vector x = b;
-  abd.solveInPlace(x);
-  EXPECT_EIGEN_NEAR(x, Vector(dense.fullPivLu().solve(b)), 1e-10);
-  EXPECT_LT((dense * x - b).norm(), 1e-11 * b.norm());
+  EXPECT_THROW(streamed.solveInPlace(x), kfb::InvalidArgument);  // nothing factorised yet
+  batch.factorize(a.left, a.s, a.r, a.right);
+  streamed.begin(a.left, a.m);
+  for (int i = 0; i < a.m; ++i) streamed.addBlockRow(a.s[i], a.r[i]);
+  EXPECT_THROW(streamed.addBlockRow(a.s[0], a.r[0]), kfb::InvalidArgument);  // one too many
+  streamed.finish(a.right);
+  Vector y = b;
+  batch.solveInPlace(x);
+  streamed.solveInPlace(y);
+  EXPECT_EQ(x, y);
+  streamed.begin(a.left, a.m);
+  streamed.addBlockRow(a.s[0], a.r[0]);
+  EXPECT_THROW(streamed.finish(a.right), kfb::InvalidArgument);  // block rows missing
+  EXPECT_THROW(streamed.solveInPlace(y), kfb::InvalidArgument);  // incomplete factorisation
+  EXPECT_THROW(streamed.addBlockRow(Matrix::Zero(5, 6), a.r[1]), kfb::InvalidArgument);
+}
+
+TEST_P(AbdElimination, SingularBlockIsReported) {
+  std::srand(3);
+  AbdSystem a = randomAbd(6, 3, 5, false);
+  a.s[2].setZero();  // y_2 then appears only in the 3 carried rows: rank 3 < 6
+  kfb::AlmostBlockDiagonalSolverTpl<double> abd(GetParam());
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::NumericalError>(
+      [&] { abd.factorize(a.left, a.s, a.r, a.right); }, {"ABD: singular at block 2"}));
+}
+
+INSTANTIATE_TEST_SUITE_P(Both,
+                         AbdElimination,
+                         ::testing::Values(kfb::AbdElimination::kPivotedLu,
+                                           kfb::AbdElimination::kHouseholderQr),
+                         [](const auto& info) {
+                           return info.param == kfb::AbdElimination::kPivotedLu ? "PivotedLu"
+                                                                                : "HouseholderQr";
+                         });
+
+// z = [y₁, y₂, v₁, v₂] with 𝓜 z' = G(z): two coupled oscillators, the second with a stiffening
+// spring sinh(y₂), under a non-diagonal mass matrix. ∂G/∂z is constant but for the entry
+// (row 3, column 1) = −c·cosh(y₂): a split Jacobian with one varying row and column.
+struct SplitOscillators {
+  using Scalar = double;
+  static constexpr double c = 4;
+  Sparse mass, g0;
+  std::vector<int> rows{3}, cols{1};
+  SplitOscillators() : mass(4, 4), g0(4, 4) {
+    std::vector<Eigen::Triplet<double>> m{{0, 0, 2}, {1, 1, 2}, {0, 1, 0.5}, {1, 0, 0.5},
+                                          {2, 2, 1}, {3, 3, 1}, {2, 3, 0.3}, {3, 2, 0.3}};
+    mass.setFromTriplets(m.begin(), m.end());
+    std::vector<Eigen::Triplet<double>> g{{0, 2, 1},   {1, 3, 1},   {2, 0, -1.5},
+                                          {2, 1, 0.5}, {3, 0, 0.5}, {3, 1, 0}};
+    g0.setFromTriplets(g.begin(), g.end());
+  }
+  int dim() const { return 4; }
+  const Sparse& massMatrix() const { return mass; }
+  void rhs(double, const Eigen::Ref<const Vector>& z, Eigen::Ref<Vector> g) const {
+    g = g0 * z;
+    g(3) -= c * std::sinh(z(1));
+  }
+  void jacobian(double t, const Eigen::Ref<const Vector>& z, Sparse& j) const {
+    j = g0;
+    Matrix h(1, 1);
+    varyingJacobian(t, z, h);
+    j.coeffRef(3, 1) += h(0, 0);
+  }
+  const Sparse& constantJacobian() const { return g0; }
+  const std::vector<int>& varyingJacobianRows() const { return rows; }
+  const std::vector<int>& varyingJacobianCols() const { return cols; }
+  void varyingJacobian(double, const Eigen::Ref<const Vector>& z, Eigen::Ref<Matrix> h) const {
+    h(0, 0) = -c * std::cosh(z(1));
+  }
+};
+
+static_assert(kfb::internal::HasSplitJacobian<SplitOscillators>::value);
+static_assert(
+    !kfb::internal::HasSplitJacobian<kfb_test::FullJacobianOnly<SplitOscillators>>::value);
+
+TEST(Collocation, SplitJacobianPathMatchesTheGenericPath) {
+  const SplitOscillators split;
+  const kfb_test::FullJacobianOnly<SplitOscillators> full{split};
+  const Conditions bc =
+      Conditions::fixComponents(4, {0, 1}, Eigen::Vector2d(1, 1.5), {0, 1}, Eigen::Vector2d(0, 0));
+  const Vector mesh = Vector::LinSpaced(11, 0, 2);
+  const Matrix guess = Matrix::Zero(4, mesh.size());
+  kfb::CollocationOptions o;
+  o.rel_tol = 1e-8;
+  const auto a = kfb::CollocationSolver<SplitOscillators>(split, bc, o).solve(mesh, guess);
+  o.elimination = kfb::AbdElimination::kHouseholderQr;
+  const auto b = kfb::CollocationSolver<kfb_test::FullJacobianOnly<SplitOscillators>>(full, bc, o)
+                     .solve(mesh, guess);
+  ASSERT_TRUE(a.converged()) << a.message;
+  ASSERT_TRUE(b.converged()) << b.message;
+  // Same Newton matrices up to roundoff, so the same iterates, meshes and solution.
+  EXPECT_EQ(a.newton_iterations, b.newton_iterations);
+  EXPECT_EQ(a.factorizations, b.factorizations);
+  ASSERT_EQ(a.t.size(), b.t.size());
+  EXPECT_EIGEN_NEAR(a.y, b.y, 1e-10 * b.y.cwiseAbs().maxCoeff());
+  EXPECT_GT(a.newton_iterations, a.factorizations - 1);  // nonlinear: Newton really iterated
+  EXPECT_GT(a.factorizations, 1);
 }
 
 }  // namespace

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 #include <Eigen/SparseLU>
 
+#include "kfb/bvp/collocation-solver.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb_test/eigen-matchers.hpp"
 #include "kfb_test/finite-difference.hpp"
+#include "kfb_test/full-jacobian-only.hpp"
 
 namespace {
 
@@ -31,6 +33,64 @@ TEST(PenalizedPmp, JacobianMatchesFiniteDifferencesNearTheObstacle) {
   Eigen::SparseMatrix<double, Eigen::ColMajor, int> j_free;
   PenalizedPmpProblem(model, false).jacobian(0.0, w, j_free);
   EXPECT_EQ(j.nonZeros(), j_free.nonZeros());
+}
+
+TEST(PenalizedPmp, SplitJacobianAddsUpToTheFullJacobian) {
+  // G₀ + Σ H_ab e_rows[a] e_cols[b]ᵀ must be jacobian(), which the test above checks against
+  // finite differences; without the obstacle the varying block is empty.
+  const kfb::GstModel model;
+  const PenalizedPmpProblem problem(model, true);
+  Eigen::VectorXd w(problem.dim());
+  w.head(model.stateDim()) = model.startState(5.0, 0.45, 0.3, -0.2);
+  w.tail(model.stateDim()) = Eigen::VectorXd::Random(model.stateDim());
+  const auto& rows = problem.varyingJacobianRows();
+  const auto& cols = problem.varyingJacobianCols();
+  ASSERT_EQ(rows.size(), 2u * model.obstacle().numConstraints());
+  ASSERT_EQ(cols.size(), rows.size());
+  Eigen::MatrixXd h(rows.size(), cols.size());
+  problem.varyingJacobian(0.0, w, h);
+  EXPECT_GT(h.cwiseAbs().maxCoeff(), 1e-3);  // the start is near the ball: the penalty acts
+  Eigen::MatrixXd assembled = problem.constantJacobian();
+  for (std::size_t a = 0; a < rows.size(); ++a)
+    for (std::size_t b = 0; b < cols.size(); ++b)
+      assembled(rows[a], cols[b]) += h(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b));
+  Eigen::SparseMatrix<double, Eigen::ColMajor, int> j;
+  problem.jacobian(0.0, w, j);
+  EXPECT_EIGEN_NEAR(assembled, Eigen::MatrixXd(j), 1e-14 * Eigen::MatrixXd(j).norm());
+  const PenalizedPmpProblem free(model, false);
+  EXPECT_TRUE(free.varyingJacobianRows().empty());
+  EXPECT_TRUE(free.varyingJacobianCols().empty());
+}
+
+TEST(PenalizedPmp, SplitJacobianAndBlockLuSolveAsTheGenericPathWithBlockQr) {
+  // One penalised solve (β = 1, the first continuation step, from the LQ solution, a start that
+  // runs into the ball) two ways: split Jacobian + row-pivoted block LU, and the full Jacobian
+  // through 𝓜⁻¹ + block QR.
+  const kfb::GstModel model;
+  const Eigen::VectorXd x0 = model.startState(9, 0, 0, 0);
+  const PenalizedPmpProblem free(model, false);
+  PenalizedPmpProblem penalised(model, true);
+  penalised.setPenaltyBeta(1);
+  const Eigen::VectorXd mesh = kfb::gradedMesh(model.parameters().horizon, 61);
+  kfb::CollocationOptions o;
+  o.rel_tol = 1e-3;
+  const auto lq = kfb::CollocationSolver<PenalizedPmpProblem>(free, free.boundaryConditions(x0), o)
+                      .solve(mesh, Eigen::MatrixXd::Zero(free.dim(), mesh.size()));
+  ASSERT_TRUE(lq.converged()) << lq.message;
+  const auto split =
+      kfb::CollocationSolver<PenalizedPmpProblem>(penalised, penalised.boundaryConditions(x0), o)
+          .solve(lq);
+  o.elimination = kfb::AbdElimination::kHouseholderQr;
+  const kfb_test::FullJacobianOnly<PenalizedPmpProblem> generic{penalised};
+  const auto full = kfb::CollocationSolver<kfb_test::FullJacobianOnly<PenalizedPmpProblem>>(
+                        generic, penalised.boundaryConditions(x0), o)
+                        .solve(lq);
+  ASSERT_TRUE(split.converged()) << split.message;
+  ASSERT_TRUE(full.converged()) << full.message;
+  EXPECT_GT(split.newton_iterations, 2);  // the penalty makes it genuinely nonlinear
+  EXPECT_EQ(split.newton_iterations, full.newton_iterations);
+  ASSERT_EQ(split.t.size(), full.t.size());
+  EXPECT_EIGEN_NEAR(split.y, full.y, 1e-9 * full.y.cwiseAbs().maxCoeff());
 }
 
 TEST(PenalizedPmp, LqrCostateIsAStationaryPoint) {
