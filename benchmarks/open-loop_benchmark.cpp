@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Wall time of one open-loop (PMP BVP) solve at tol 1e-6 from the paper's test starts, with and
 // without the obstacle, on the default GST model (N = 36), with the Newton matrix eliminated by
-// row-pivoted block LU (elimination 0, the default) or block QR (1). Counters: mesh nodes,
+// row-pivoted block LU (elimination 0, the default) or block QR (1), by the 3-stage order-4
+// formula (order 4, the default) or the 4-stage one (order 6). Counters: mesh nodes,
 // factorisations.
 #include <benchmark/benchmark.h>
 
@@ -21,6 +22,8 @@ void openLoop(benchmark::State& state) {
   options.with_obstacle = state.range(1) != 0;
   options.elimination =
       state.range(2) == 0 ? kfb::AbdElimination::kPivotedLu : kfb::AbdElimination::kHouseholderQr;
+  options.formula =
+      state.range(3) == 6 ? kfb::CollocationFormula::kLobatto4 : kfb::CollocationFormula::kLobatto3;
   const kfb::OpenLoopSolver solver(model, options);
   const auto& s = kStarts[static_cast<std::size_t>(state.range(0))];
   const Eigen::VectorXd x0 = model.startState(s[0], s[1], s[2], s[3]);
@@ -35,8 +38,8 @@ void openLoop(benchmark::State& state) {
 }
 
 BENCHMARK(openLoop)
-    ->ArgNames({"start", "obstacle", "elimination"})
-    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}})
+    ->ArgNames({"start", "obstacle", "elimination", "order"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}, {4, 6}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 

@@ -126,6 +126,8 @@ json runOpenLoop(const Options& options) {
   OpenLoopOptionsTpl<double> settings;
   settings.rel_tol = options.tol;
   settings.with_obstacle = !options.no_obstacle;
+  settings.formula =
+      options.order == 6 ? CollocationFormula::kLobatto4 : CollocationFormula::kLobatto3;
   const OpenLoopSolverTpl<double> solver(model, settings);
   const auto result = solver.solve(x0);
   if (!options.out_csv.empty())
@@ -141,6 +143,7 @@ json runOpenLoop(const Options& options) {
               {"continuation_betas", result.betas},
               {"rejected_steps", result.rejected_steps},
               {"tol", options.tol},
+              {"order", options.order},
               {"seconds", result.seconds}};
   if (!result.converged()) out["message"] = result.message;
   return out;

@@ -15,6 +15,7 @@ struct Options {
   std::string x0;            ///< "dx,dy,vx,vy" or N comma-separated numbers
   bool no_obstacle = false;  ///< open-loop: the LQ problem without penalty
   double tol = 1e-6;         ///< open-loop: collocation relative tolerance
+  int order = 4;             ///< open-loop: 4 (3-stage Lobatto IIIA) or 6 (4-stage)
   std::string out_csv;       ///< open-loop: trajectory CSV (empty: none)
 };
 

@@ -5,7 +5,8 @@
 //   kfb config                          the full default config
 //   kfb model [--config F] [--export DIR]
 //   kfb lqr   [--config F] --x0 dx,dy,vx,vy
-//   kfb open-loop [--config F] --x0 dx,dy,vx,vy [--no-obstacle] [--tol 1e-6] [--out traj.csv]
+//   kfb open-loop [--config F] --x0 dx,dy,vx,vy [--no-obstacle] [--tol 1e-6] [--order 4|6]
+//           [--out traj.csv]
 //   kfb fit --data D --kernel linear|gauss|lingauss [--gamma g | --gamma-cv g1,g2,…]
 //           [--max-centers n] [--tol t] [--rule f|p|fp] [--base S] --out S2
 //   kfb closed-loop [--config F] (--surrogate S | --law lqr) --x0 dx,dy,vx,vy
@@ -61,6 +62,10 @@ int main(int argc, char** argv) {
       ->add_option("--tol", options.tol,
                    "Collocation relative tolerance (docs/math/bvp-collocation.md)")
       ->check(CLI::Range(1e-12, 0.1));
+  ol_cmd
+      ->add_option("--order", options.order,
+                   "Collocation order: 4 (3-stage Lobatto IIIA) or 6 (4-stage)")
+      ->check(CLI::IsMember({4, 6}));
   ol_cmd->add_option("--out", options.out_csv, "Write t, x, p, u on the 0.01 grid as CSV");
 
   kfb::cli::FitOptions fit;

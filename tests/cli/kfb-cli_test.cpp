@@ -158,6 +158,13 @@ TEST_F(KfbCli, OpenLoopPrintsSummaryAndWritesTheTrajectoryCsv) {
   EXPECT_EQ(rows, 2201);  // 0, 0.01, …, 22
   expectBadInput("open-loop --x0 8,4,0,0 --tol 0", "--tol");
   expectBadInput("open-loop --x0 8,4", "--x0 has 2 entries");
+  expectBadInput("open-loop --x0 8,4,0,0 --order 5", "--order");
+  // The order-6 formula: the same LQR value on fewer mesh nodes.
+  const CliResult six = run("open-loop --x0 8,4,0,0 --no-obstacle --order 6");
+  ASSERT_EQ(six.exit_code, 0) << six.err;
+  EXPECT_EQ(six.json()["order"], 6);
+  EXPECT_NEAR(six.json()["cost"].get<double>(), 1163.784577, 1e-5 * 1163.8);
+  EXPECT_LT(six.json()["mesh_nodes"].get<int>(), j["mesh_nodes"].get<int>());
 }
 
 TEST_F(KfbCli, ConfigPrintsTheDefaultsThatModelAccepts) {

@@ -23,9 +23,10 @@ enum class BvpStatus {
 /// \brief Human-readable name: "converged", "max_nodes", "singular", "not_converged".
 const char* toString(BvpStatus status);
 
-/// \brief Solution of a BVP on a mesh, with its diagnostics and a C¹ piecewise-cubic interpolant
-/// (the Lobatto IIIA collocation polynomial: Hermite cubic through y_i, y_{i+1} with slopes
-/// z'(t_i), z'(t_{i+1})).
+/// \brief Solution of a BVP on a mesh, with its diagnostics and a C¹ piecewise-polynomial
+/// interpolant, the Lobatto IIIA collocation polynomial: for the 3-stage formula the Hermite cubic
+/// through y_i, y_{i+1} with slopes z'(t_i), z'(t_{i+1}); for the 4-stage formula the quartic that
+/// also passes through the midpoint value `y_mid` (the cubic plus 16(y_mid − cubic(½))s²(1−s)²).
 template <typename Scalar_>
 struct BvpSolutionTpl {
   using Scalar = Scalar_;
@@ -37,6 +38,7 @@ struct BvpSolutionTpl {
   VectorXs t;               ///< mesh t_0 = 0 < … < t_M = T (size M+1)
   MatrixXs y;               ///< z(t_i), column i (n × (M+1))
   MatrixXs dy;              ///< z'(t_i) = 𝓜⁻¹G(t_i, z(t_i)) (n × (M+1))
+  MatrixXs y_mid;           ///< 4-stage formula: z at the interval midpoints (n × M); else empty
   VectorXs error_estimate;  ///< per interval (size M), compared against rel_tol
   Scalar max_error_estimate = 0;
   int newton_iterations = 0;  ///< over all meshes
@@ -56,6 +58,7 @@ struct BvpSolutionTpl {
 
  private:
   Eigen::Index intervalOf(Scalar tau) const;
+  VectorXs midpointBump(Eigen::Index i) const;  // y_mid − cubic(½) on interval i
 };
 
 }  // namespace kfb

@@ -40,7 +40,20 @@ typename BvpSolutionTpl<Scalar>::VectorXs BvpSolutionTpl<Scalar>::evaluate(Scala
   const Scalar h10 = s * (Scalar(1) - s) * (Scalar(1) - s);
   const Scalar h01 = s * s * (Scalar(3) - Scalar(2) * s);
   const Scalar h11 = s * s * (s - Scalar(1));
-  return h00 * y.col(i) + (h * h10) * dy.col(i) + h01 * y.col(i + 1) + (h * h11) * dy.col(i + 1);
+  VectorXs value =
+      h00 * y.col(i) + (h * h10) * dy.col(i) + h01 * y.col(i + 1) + (h * h11) * dy.col(i + 1);
+  if (y_mid.cols() == t.size() - 1)
+    value += (Scalar(16) * s * s * (Scalar(1) - s) * (Scalar(1) - s)) * midpointBump(i);
+  return value;
+}
+
+template <typename Scalar>
+typename BvpSolutionTpl<Scalar>::VectorXs BvpSolutionTpl<Scalar>::midpointBump(
+    Eigen::Index i) const {
+  // y_mid − cubic(½): the cubic Hermite at s = ½ is (y_i + y_{i+1})/2 + h(z'_i − z'_{i+1})/8.
+  const Scalar h = t(i + 1) - t(i);
+  return y_mid.col(i) - Scalar(0.5) * (y.col(i) + y.col(i + 1)) -
+         (h / Scalar(8)) * (dy.col(i) - dy.col(i + 1));
 }
 
 template <typename Scalar>
@@ -54,7 +67,10 @@ typename BvpSolutionTpl<Scalar>::VectorXs BvpSolutionTpl<Scalar>::evaluateDeriva
   const Scalar d10 = (Scalar(1) - s) * (Scalar(1) - Scalar(3) * s);
   const Scalar d01 = -d00;
   const Scalar d11 = s * (Scalar(3) * s - Scalar(2));
-  return d00 * y.col(i) + d10 * dy.col(i) + d01 * y.col(i + 1) + d11 * dy.col(i + 1);
+  VectorXs slope = d00 * y.col(i) + d10 * dy.col(i) + d01 * y.col(i + 1) + d11 * dy.col(i + 1);
+  if (y_mid.cols() == t.size() - 1)
+    slope += (Scalar(32) * s * (Scalar(1) - s) * (Scalar(1) - Scalar(2) * s) / h) * midpointBump(i);
+  return slope;
 }
 
 template <typename Scalar>

@@ -30,14 +30,21 @@ struct HasSplitJacobian<Problem,
     : std::true_type {};
 }  // namespace internal
 
+/// \brief The Lobatto IIIA collocation formula of CollocationSolver.
+enum class CollocationFormula {
+  kLobatto3,  ///< 3 stages (Hermite–Simpson), order 4, the midpoint condensed explicitly (bvp4c)
+  kLobatto4   ///< 4 stages, order 6, the two interior stages condensed per interval (bvp5c)
+};
+
 /// \brief Options of the collocation BVP solver (docs/math/bvp-collocation.md).
 template <typename Scalar_>
 struct CollocationOptionsTpl {
   using Scalar = Scalar_;
   /// Relative tolerance: the solve is accepted when on every interval the estimated error
   /// h_i·max_τ |r_k(τ)| / w_k ≤ rel_tol for every component k, r = S' − 𝓜⁻¹G(S) the residual of
-  /// the collocation polynomial at the two interior Lobatto points and w_k = max_i |z_k(t_i)| +
-  /// abs_floor the component's magnitude over the trajectory.
+  /// the collocation polynomial between its collocation points (3-stage: the two interior 5-point
+  /// Lobatto points; 4-stage: ½ and ½ ± √15/10) and w_k = max_i |z_k(t_i)| + abs_floor the
+  /// component's magnitude over the trajectory.
   Scalar rel_tol = Scalar(1e-6);
   Scalar abs_floor = Scalar(1e-6);  ///< floor of the component scale w_k (> 0)
   int max_nodes = 5000;             ///< mesh node cap; exceeding it returns kMaxNodes
@@ -48,6 +55,8 @@ struct CollocationOptionsTpl {
   /// Newton stops when the scaled correction max_k |Δ_k| / w_k ≤ newton_tol_factor·rel_tol.
   Scalar newton_tol_factor = Scalar(1e-2);
   Scalar min_damping = Scalar(1e-4);  ///< smallest Newton damping factor λ before giving up
+  /// The collocation formula: 3-stage order 4 (default) or 4-stage order 6.
+  CollocationFormula formula = CollocationFormula::kLobatto3;
   /// How the almost-block-diagonal Newton matrix is eliminated (row-pivoted block LU or block QR).
   AbdElimination elimination = AbdElimination::kPivotedLu;
   /// Called after each mesh iteration with (nodes, max error estimate); for progress lines.
@@ -59,7 +68,8 @@ struct CollocationOptionsTpl {
 
 /// \brief Global collocation solver for two-point BVPs with a constant mass matrix,
 /// \f[ \mathcal M z'(t) = G(t, z), \quad t \in [0, T], \qquad B_a z(0) = g_a,\; B_b z(T) = g_b, \f]
-/// by the 3-stage Lobatto IIIA formula (Hermite–Simpson, order 4 at the mesh points).
+/// by Lobatto IIIA collocation: the 3-stage formula (Hermite–Simpson, order 4 at the mesh points,
+/// default) or the 4-stage formula (order 6, CollocationFormula::kLobatto4).
 ///
 /// f = 𝓜⁻¹G and its Jacobian 𝓜⁻¹∂G/∂z are applied through a sparse LU of 𝓜 (never an inverse).
 /// The midpoint stage is condensed as in bvp4c: per interval [t_i, t_{i+1}], h = t_{i+1} − t_i,
@@ -67,7 +77,9 @@ struct CollocationOptionsTpl {
 ///     y_{i+½} = (y_i + y_{i+1})/2 − (h/8)(f_{i+1} − f_i)
 ///     Φ_i = y_{i+1} − y_i − (h/6)(f_i + 4 f_{i+½} + f_{i+1}) = 0,
 ///
-/// so the Newton matrix is almost block diagonal with dense n × n blocks, solved by the
+/// The 4-stage formula keeps its interior stages Y_{i,2}, Y_{i,3} as Newton unknowns and eliminates
+/// them per interval (a local 2n × 2n LU), which leaves the same structure on the mesh values.
+/// So the Newton matrix is almost block diagonal with dense n × n blocks, solved by the
 /// structured elimination of AlmostBlockDiagonalSolverTpl (row-pivoted block LU by default, block
 /// QR as an option), each block row streamed into it as it is assembled. Newton with an
 /// affine-invariant damped step (natural monotonicity test on the simplified correction) and
@@ -112,17 +124,25 @@ class CollocationSolver {
   /// \param[in] mesh t_0 = 0 < … < t_M = T (size M+1 ≥ 2), strictly increasing
   /// \param[in] guess z at the mesh nodes (n × (M+1))
   Solution solve(const VectorXs& mesh, const MatrixXs& guess) const;
-  /// \brief Warm start from a previous solution (its mesh and values), e.g. of a neighbouring
-  /// problem in a continuation.
-  Solution solve(const Solution& previous) const { return solve(previous.t, previous.y); }
+  /// \brief Warm start from a previous solution (its mesh, values and interpolant, which also
+  /// gives the 4-stage formula's interior stages), e.g. of a neighbouring problem in a
+  /// continuation.
+  Solution solve(const Solution& previous) const;
 
   const Options& options() const { return options_; }
 
  private:
   struct Workspace;
+  Solution solveFrom(const VectorXs& mesh, const MatrixXs& guess, const Solution* shape) const;
+  bool fourStage() const { return options_.formula == CollocationFormula::kLobatto4; }
+  VectorXs unknownsOn(const VectorXs& mesh, const Solution& interpolant) const;
   bool newton(Workspace& w, VectorXs& z, Solution& out) const;
   void residual(Workspace& w, const VectorXs& z, VectorXs& r) const;
+  void residualFourStage(Workspace& w, const VectorXs& z, VectorXs& r) const;
   void factorizeJacobian(Workspace& w, const VectorXs& z) const;
+  void factorizeFourStage(Workspace& w, const VectorXs& z) const;
+  void solveNewtonSystem(const Workspace& w, VectorXs& b) const;
+  MatrixXs pointJacobian(Workspace& w, Scalar t, const Eigen::Ref<const VectorXs>& y) const;
   void prepareSplitJacobian(Workspace& w) const;
   void assembleSplitBlocks(Workspace& w, const VectorXs& z) const;
   MatrixXs denseJacobian(Workspace& w, Scalar t, const Eigen::Ref<const VectorXs>& y) const;

@@ -68,7 +68,46 @@ struct CollocationSolver<Problem>::Workspace {
   MatrixXs j0_cols;             // L = Cᵀ J₀ = J₀[cols, :]   (c × n)
   MatrixXs j0_w;                // P = J₀ W                  (n × r)
   MatrixXs w_cols;              // Cᵀ W = W[cols, :]         (c × r)
+  // 4-stage formula: f at the interior stages (n × 2M, columns 2i and 2i+1), and per interval
+  // the LU of the stage block ∂ψ/∂Y, (∂ψ/∂Y)⁻¹∂ψ/∂y_i, (∂ψ/∂Y)⁻¹∂ψ/∂y_{i+1} and ∂Φ/∂Y.
+  MatrixXs f_stage;
+  std::vector<Eigen::PartialPivLU<MatrixXs>> stage_lu;
+  std::vector<MatrixXs> stage_left, stage_right, phi_stage;
+  Eigen::Index nodeUnknowns() const { return static_cast<Eigen::Index>(n) * (m + 1); }
 };
+
+namespace internal {
+/// The 4-stage Lobatto IIIA tableau: nodes c, matrix A (row 0 zero, row 3 = b), weights b, and the
+/// weights b_k(½) of its continuous extension at the midpoint.
+template <typename Scalar>
+struct LobattoFour {
+  Scalar c[4], a[4][4], b[4], half[4];
+  LobattoFour() {
+    const Scalar r5 = std::sqrt(Scalar(5));
+    const Scalar c_[4] = {Scalar(0), (Scalar(5) - r5) / Scalar(10), (Scalar(5) + r5) / Scalar(10),
+                          Scalar(1)};
+    const Scalar b_[4] = {Scalar(1) / Scalar(12), Scalar(5) / Scalar(12), Scalar(5) / Scalar(12),
+                          Scalar(1) / Scalar(12)};
+    const Scalar a1[4] = {(Scalar(11) + r5) / Scalar(120), (Scalar(25) - r5) / Scalar(120),
+                          (Scalar(25) - Scalar(13) * r5) / Scalar(120),
+                          (Scalar(-1) + r5) / Scalar(120)};
+    const Scalar a2[4] = {(Scalar(11) - r5) / Scalar(120),
+                          (Scalar(25) + Scalar(13) * r5) / Scalar(120),
+                          (Scalar(25) + r5) / Scalar(120), (Scalar(-1) - r5) / Scalar(120)};
+    const Scalar h_[4] = {Scalar(17) / Scalar(192), (Scalar(40) + Scalar(15) * r5) / Scalar(192),
+                          (Scalar(40) - Scalar(15) * r5) / Scalar(192), Scalar(-1) / Scalar(192)};
+    for (int k = 0; k < 4; ++k) {
+      c[k] = c_[k];
+      b[k] = b_[k];
+      half[k] = h_[k];
+      a[0][k] = Scalar(0);
+      a[1][k] = a1[k];
+      a[2][k] = a2[k];
+      a[3][k] = b_[k];
+    }
+  }
+};
+}  // namespace internal
 
 template <typename Problem>
 CollocationSolver<Problem>::CollocationSolver(const Problem& problem,
@@ -98,7 +137,53 @@ typename CollocationSolver<Problem>::MatrixXs CollocationSolver<Problem>::denseJ
 }
 
 template <typename Problem>
+void CollocationSolver<Problem>::residualFourStage(Workspace& w,
+                                                   const VectorXs& z,
+                                                   VectorXs& r) const {
+  // Unknowns [y_0 … y_M; Y_{0,1} Y_{0,2} … Y_{M−1,2}], residuals [B_a y_0 − g_a; Φ_0 … Φ_{M−1};
+  // B_b y_M − g_b; ψ_{0,1} ψ_{0,2} …] with, per interval, f_k = f(t_i + c_k h, Y_k), Y_0 = y_i,
+  // Y_3 = y_{i+1}:  Φ_i = y_{i+1} − y_i − h Σ_k b_k f_k,  ψ_{i,j} = Y_j − y_i − h Σ_k a_jk f_k.
+  const internal::LobattoFour<Scalar> lob;
+  const int n = w.n;
+  const Eigen::Index nodes = w.nodeUnknowns();
+  MatrixXs g(n, w.m + 1), g_stage(n, 2 * w.m);
+  for (int i = 0; i <= w.m; ++i) problem_.rhs(w.t(i), z.segment(i * n, n), g.col(i));
+  for (int i = 0; i < w.m; ++i)
+    for (int j = 0; j < 2; ++j)
+      problem_.rhs(w.t(i) + lob.c[j + 1] * (w.t(i + 1) - w.t(i)),
+                   z.segment(nodes + (2 * i + j) * n, n), g_stage.col(2 * i + j));
+  w.f = w.mass_lu.solve(g);
+  w.f_stage = w.mass_lu.solve(g_stage);
+  r.resize(z.size());
+  w.mid.resize(n, w.m);
+  r.head(w.na) = conditions_.left * z.head(n) - conditions_.left_value;
+  VectorXs sum(n);
+  for (int i = 0; i < w.m; ++i) {
+    const Scalar h = w.t(i + 1) - w.t(i);
+    const auto f = [&](int k) {
+      return k == 0 ? w.f.col(i) : k == 3 ? w.f.col(i + 1) : w.f_stage.col(2 * i + k - 1);
+    };
+    const auto y_i = z.segment(i * n, n);
+    auto weighted = [&](const Scalar* weights) -> const VectorXs& {
+      sum = weights[0] * f(0) + weights[1] * f(1) + weights[2] * f(2) + weights[3] * f(3);
+      return sum;
+    };
+    r.segment(w.na + i * n, n) = z.segment((i + 1) * n, n) - y_i - h * weighted(lob.b);
+    for (int j = 1; j <= 2; ++j)
+      r.segment(nodes + (2 * i + j - 1) * n, n) =
+          z.segment(nodes + (2 * i + j - 1) * n, n) - y_i - h * weighted(lob.a[j]);
+    w.mid.col(i) = y_i + h * weighted(lob.half);
+  }
+  r.segment(nodes - (n - w.na), n - w.na) =
+      conditions_.right * z.segment(nodes - n, n) - conditions_.right_value;
+}
+
+template <typename Problem>
 void CollocationSolver<Problem>::residual(Workspace& w, const VectorXs& z, VectorXs& r) const {
+  if (fourStage()) {
+    residualFourStage(w, z, r);
+    return;
+  }
   const int n = w.n;
   MatrixXs g(n, w.m + 1);
   for (int i = 0; i <= w.m; ++i) problem_.rhs(w.t(i), z.segment(i * n, n), g.col(i));
@@ -213,8 +298,110 @@ void CollocationSolver<Problem>::assembleSplitBlocks(Workspace& w, const VectorX
 }
 
 template <typename Problem>
+typename CollocationSolver<Problem>::MatrixXs CollocationSolver<Problem>::pointJacobian(
+    Workspace& w, Scalar t, const Eigen::Ref<const VectorXs>& y) const {
+  if constexpr (internal::HasSplitJacobian<Problem>::value) {
+    if (w.split) {
+      MatrixXs j = w.j0;  // J = J₀ + W H Cᵀ
+      if (!w.rows.empty() && !w.cols.empty()) {
+        MatrixXs h(static_cast<Eigen::Index>(w.rows.size()),
+                   static_cast<Eigen::Index>(w.cols.size()));
+        problem_.varyingJacobian(t, y, h);
+        const MatrixXs wh = w.w_rows * h;
+        for (std::size_t b = 0; b < w.cols.size(); ++b)
+          j.col(w.cols[b]) += wh.col(static_cast<Eigen::Index>(b));
+      }
+      return j;
+    }
+  }
+  return denseJacobian(w, t, y);
+}
+
+template <typename Problem>
+void CollocationSolver<Problem>::factorizeFourStage(Workspace& w, const VectorXs& z) const {
+  // Per interval the stage rows ψ = [ψ_1; ψ_2] are eliminated locally: with K = ∂ψ/∂Y (2n × 2n),
+  // ΔY = K⁻¹(b_ψ − ∂ψ/∂y_i Δy_i − ∂ψ/∂y_{i+1} Δy_{i+1}), which leaves on the mesh values
+  // S_i = ∂Φ/∂y_i − ∂Φ/∂Y K⁻¹∂ψ/∂y_i and R_i = ∂Φ/∂y_{i+1} − ∂Φ/∂Y K⁻¹∂ψ/∂y_{i+1}.
+  const internal::LobattoFour<Scalar> lob;
+  const int n = w.n;
+  const Eigen::Index nodes = w.nodeUnknowns();
+  w.abd.begin(MatrixXs(conditions_.left), w.m);
+  w.stage_lu.resize(w.m);
+  w.stage_left.resize(w.m);
+  w.stage_right.resize(w.m);
+  w.phi_stage.resize(w.m);
+  MatrixXs k(2 * n, 2 * n), k_left(2 * n, n), k_right(2 * n, n);
+  MatrixXs jac[4];
+  jac[0] = pointJacobian(w, w.t(0), z.head(n));
+  for (int i = 0; i < w.m; ++i) {
+    const Scalar h = w.t(i + 1) - w.t(i);
+    for (int j = 1; j <= 2; ++j)
+      jac[j] = pointJacobian(w, w.t(i) + lob.c[j] * h, z.segment(nodes + (2 * i + j - 1) * n, n));
+    jac[3] = pointJacobian(w, w.t(i + 1), z.segment((i + 1) * n, n));
+    for (int j = 1; j <= 2; ++j) {
+      for (int l = 1; l <= 2; ++l) {
+        auto block = k.block((j - 1) * n, (l - 1) * n, n, n);
+        block = (-h * lob.a[j][l]) * jac[l];
+        if (j == l) block.diagonal().array() += Scalar(1);
+      }
+      k_left.middleRows((j - 1) * n, n) = (-h * lob.a[j][0]) * jac[0];
+      k_left.middleRows((j - 1) * n, n).diagonal().array() -= Scalar(1);
+      k_right.middleRows((j - 1) * n, n) = (-h * lob.a[j][3]) * jac[3];
+    }
+    auto& lu = w.stage_lu[i];
+    lu.compute(k);
+    const Scalar rcond = lu.rcond();
+    if (!(rcond > Scalar(100) * std::numeric_limits<Scalar>::epsilon()))
+      throw NumericalError("the stage system of interval " + std::to_string(i) +
+                           " is singular (rcond " + internal::formatValue(rcond) + ")");
+    w.stage_left[i] = lu.solve(k_left);
+    w.stage_right[i] = lu.solve(k_right);
+    auto& phi = w.phi_stage[i];
+    phi.resize(n, 2 * n);
+    phi.leftCols(n) = (-h * lob.b[1]) * jac[1];
+    phi.rightCols(n) = (-h * lob.b[2]) * jac[2];
+    w.s = (-h * lob.b[0]) * jac[0];
+    w.s.diagonal().array() -= Scalar(1);
+    w.s.noalias() -= phi * w.stage_left[i];
+    w.r = (-h * lob.b[3]) * jac[3];
+    w.r.diagonal().array() += Scalar(1);
+    w.r.noalias() -= phi * w.stage_right[i];
+    w.abd.addBlockRow(w.s, w.r);
+    jac[0].swap(jac[3]);
+  }
+  w.abd.finish(MatrixXs(conditions_.right));
+}
+
+template <typename Problem>
+void CollocationSolver<Problem>::solveNewtonSystem(const Workspace& w, VectorXs& b) const {
+  if (!fourStage()) {
+    w.abd.solveInPlace(b);
+    return;
+  }
+  const int n = w.n;
+  const Eigen::Index nodes = w.nodeUnknowns();
+  VectorXs u;
+  for (int i = 0; i < w.m; ++i) {  // condense: b_Φ ← b_Φ − ∂Φ/∂Y K⁻¹ b_ψ
+    auto stage = b.segment(nodes + 2 * i * n, 2 * n);
+    u = w.stage_lu[i].solve(stage);
+    stage = u;
+    b.segment(w.na + i * n, n).noalias() -= w.phi_stage[i] * u;
+  }
+  w.abd.solveInPlace(b.head(nodes));
+  for (int i = 0; i < w.m; ++i) {  // recover ΔY = K⁻¹b_ψ − X_i Δy_i − X_{i+1} Δy_{i+1}
+    auto stage = b.segment(nodes + 2 * i * n, 2 * n);
+    stage.noalias() -= w.stage_left[i] * b.segment(i * n, n);
+    stage.noalias() -= w.stage_right[i] * b.segment((i + 1) * n, n);
+  }
+}
+
+template <typename Problem>
 void CollocationSolver<Problem>::factorizeJacobian(Workspace& w, const VectorXs& z) const {
   // Needs w.f and w.mid of z (the last residual() call).
+  if (fourStage()) {
+    factorizeFourStage(w, z);
+    return;
+  }
   const int n = w.n;
   w.abd.begin(MatrixXs(conditions_.left), w.m);
   if (w.split) {
@@ -271,7 +458,7 @@ bool CollocationSolver<Problem>::newton(Workspace& w, VectorXs& z, Solution& out
       }
       ++out.factorizations;
       delta = -r;
-      w.abd.solveInPlace(delta);
+      solveNewtonSystem(w, delta);
     }  // else: delta holds the simplified correction of the previous step (chord step)
     const Scalar norm_delta = scaled_norm(delta);
     if (!std::isfinite(norm_delta)) break;
@@ -287,7 +474,7 @@ bool CollocationSolver<Problem>::newton(Workspace& w, VectorXs& z, Solution& out
       residual(w, z_trial, r_trial);
       if (r_trial.allFinite()) {
         delta_bar = -r_trial;
-        w.abd.solveInPlace(delta_bar);
+        solveNewtonSystem(w, delta_bar);
         theta = scaled_norm(delta_bar) / norm_delta;
         if (std::isfinite(theta) && theta <= Scalar(1) - lambda / Scalar(4)) {
           accepted = true;
@@ -339,6 +526,10 @@ void CollocationSolver<Problem>::fillSolution(Workspace& w,
   out.t = w.t;
   out.y = Eigen::Map<const MatrixXs>(z.data(), n, w.m + 1);
   out.dy = w.f;
+  if (fourStage())
+    out.y_mid = w.mid;
+  else
+    out.y_mid.resize(n, 0);
 }
 
 template <typename Problem>
@@ -347,16 +538,23 @@ void CollocationSolver<Problem>::estimateError(Workspace& w,
                                                Solution& out) const {
   fillSolution(w, z, out);
   const int n = w.n;
-  // Residual r = S' − 𝓜⁻¹G(S) at the interior 5-point Lobatto nodes ½ ± √(3/7)/2 of each interval
-  // (r vanishes at the ends and the midpoint by collocation).
-  const Scalar offset = std::sqrt(Scalar(3) / Scalar(7)) / Scalar(2);  // Lobatto-5 nodes
-  MatrixXs s(n, 2 * w.m), ds(n, 2 * w.m), g(n, 2 * w.m);
+  // Residual r = S' − 𝓜⁻¹G(S) between the collocation points, where r vanishes: 3-stage at the
+  // interior 5-point Lobatto nodes ½ ± √(3/7)/2, 4-stage at ½ and ½ ± √15/10 (as bvp5c).
+  std::vector<Scalar> samples;
+  if (fourStage())
+    samples = {Scalar(0.5) - std::sqrt(Scalar(15)) / Scalar(10), Scalar(0.5),
+               Scalar(0.5) + std::sqrt(Scalar(15)) / Scalar(10)};
+  else
+    samples = {Scalar(0.5) - std::sqrt(Scalar(3) / Scalar(7)) / Scalar(2),
+               Scalar(0.5) + std::sqrt(Scalar(3) / Scalar(7)) / Scalar(2)};
+  const int per = static_cast<int>(samples.size());
+  MatrixXs s(n, per * w.m), ds(n, per * w.m), g(n, per * w.m);
   for (int i = 0; i < w.m; ++i)
-    for (int side = 0; side < 2; ++side) {
-      const Scalar tau = w.t(i) + (Scalar(0.5) + (side ? offset : -offset)) * (w.t(i + 1) - w.t(i));
-      s.col(2 * i + side) = out.evaluate(tau);
-      ds.col(2 * i + side) = out.evaluateDerivative(tau);
-      problem_.rhs(tau, s.col(2 * i + side), g.col(2 * i + side));
+    for (int k = 0; k < per; ++k) {
+      const Scalar tau = w.t(i) + samples[static_cast<std::size_t>(k)] * (w.t(i + 1) - w.t(i));
+      s.col(per * i + k) = out.evaluate(tau);
+      ds.col(per * i + k) = out.evaluateDerivative(tau);
+      problem_.rhs(tau, s.col(per * i + k), g.col(per * i + k));
     }
   const MatrixXs residual = ds - MatrixXs(w.mass_lu.solve(g));
   w.scale = scales(z, n);
@@ -364,7 +562,8 @@ void CollocationSolver<Problem>::estimateError(Workspace& w,
   for (int i = 0; i < w.m; ++i) {
     const Scalar h = w.t(i + 1) - w.t(i);
     const Scalar worst =
-        (residual.middleCols(2 * i, 2).cwiseAbs().array().colwise() / w.scale.array()).maxCoeff();
+        (residual.middleCols(per * i, per).cwiseAbs().array().colwise() / w.scale.array())
+            .maxCoeff();
     out.error_estimate(i) =
         std::isfinite(worst) ? h * worst : std::numeric_limits<Scalar>::infinity();
   }
@@ -375,6 +574,9 @@ template <typename Problem>
 typename CollocationSolver<Problem>::VectorXs CollocationSolver<Problem>::adaptMesh(
     const Solution& current, bool allow_removal) const {
   const Scalar tol = options_.rel_tol;
+  // est ∝ h^p with p the order of the interpolant: 4 (cubic) or 5 (quartic).
+  const Scalar order = fourStage() ? Scalar(5) : Scalar(4);
+  const Scalar merge_below = tol / (Scalar(4) * std::pow(Scalar(2), order));
   const auto& t = current.t;
   const auto& est = current.error_estimate;
   const Eigen::Index m = est.size();
@@ -382,16 +584,16 @@ typename CollocationSolver<Problem>::VectorXs CollocationSolver<Problem>::adaptM
   for (Eigen::Index i = 0; i < m;) {
     const Scalar e = est(i);
     if (e > tol) {
-      // est ∝ h⁴: k pieces reduce it by k⁴; aim at half the tolerance, 2 to 4 pieces.
-      const Scalar wanted = std::ceil(std::pow(e / (Scalar(0.5) * tol), Scalar(0.25)));
+      // k pieces reduce the estimate by k^p; aim at half the tolerance, 2 to 4 pieces.
+      const Scalar wanted = std::ceil(std::pow(e / (Scalar(0.5) * tol), Scalar(1) / order));
       const int pieces = std::isfinite(wanted) ? std::clamp(static_cast<int>(wanted), 2, 4) : 4;
       for (int k = 1; k < pieces; ++k)
         mesh.push_back(t(i) + (t(i + 1) - t(i)) * Scalar(k) / Scalar(pieces));
       mesh.push_back(t(i + 1));
       ++i;
-    } else if (allow_removal && i + 1 < m && std::max(e, est(i + 1)) < tol / Scalar(64) &&
+    } else if (allow_removal && i + 1 < m && std::max(e, est(i + 1)) < merge_below &&
                (t(i + 2) - t(i)) < Scalar(3) * std::min(t(i + 1) - t(i), t(i + 2) - t(i + 1))) {
-      mesh.push_back(t(i + 2));  // merging doubles h: predicted estimate ≤ 16·max < tol/4
+      mesh.push_back(t(i + 2));  // merging doubles h: predicted estimate ≤ 2^p·max < tol/4
       i += 2;
     } else {
       mesh.push_back(t(i + 1));
@@ -402,8 +604,39 @@ typename CollocationSolver<Problem>::VectorXs CollocationSolver<Problem>::adaptM
 }
 
 template <typename Problem>
+typename CollocationSolver<Problem>::VectorXs CollocationSolver<Problem>::unknownsOn(
+    const VectorXs& mesh, const Solution& interpolant) const {
+  const int n = problem_.dim();
+  const Eigen::Index m = mesh.size() - 1;
+  VectorXs z(n * (mesh.size() + (fourStage() ? 2 * m : 0)));
+  for (Eigen::Index i = 0; i <= m; ++i) z.segment(i * n, n) = interpolant.evaluate(mesh(i));
+  if (fourStage()) {
+    const internal::LobattoFour<Scalar> lob;
+    for (Eigen::Index i = 0; i < m; ++i)
+      for (int j = 0; j < 2; ++j)
+        z.segment(n * (m + 1 + 2 * i + j), n) =
+            interpolant.evaluate(mesh(i) + lob.c[j + 1] * (mesh(i + 1) - mesh(i)));
+  }
+  return z;
+}
+
+template <typename Problem>
 typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solve(
     const VectorXs& mesh, const MatrixXs& guess) const {
+  return solveFrom(mesh, guess, nullptr);
+}
+
+template <typename Problem>
+typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solve(
+    const Solution& previous) const {
+  const bool usable = previous.t.size() >= 2 && previous.dy.rows() == previous.y.rows() &&
+                      previous.dy.cols() == previous.y.cols();
+  return solveFrom(previous.t, previous.y, usable ? &previous : nullptr);
+}
+
+template <typename Problem>
+typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solveFrom(
+    const VectorXs& mesh, const MatrixXs& guess, const Solution* shape) const {
   const int n = problem_.dim();
   const Eigen::Index nodes = mesh.size();
   if (nodes < 2) throw InvalidArgument("collocation: the initial mesh needs at least 2 nodes");
@@ -430,6 +663,20 @@ typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solve(
     throw NumericalError("collocation: the mass matrix is singular");
   prepareSplitJacobian(w);
   VectorXs z = Eigen::Map<const VectorXs>(guess.data(), guess.size());
+  if (fourStage()) {
+    if (shape) {
+      z = unknownsOn(mesh, *shape);  // the previous solution's interpolant gives the stages
+    } else {
+      // Only node values given: the stages from the linear interpolant between them.
+      const internal::LobattoFour<Scalar> lob;
+      const Eigen::Index m = nodes - 1;
+      z.conservativeResize(n * (nodes + 2 * m));
+      for (Eigen::Index i = 0; i < m; ++i)
+        for (int j = 0; j < 2; ++j)
+          z.segment(n * (nodes + 2 * i + j), n) =
+              (Scalar(1) - lob.c[j + 1]) * guess.col(i) + lob.c[j + 1] * guess.col(i + 1);
+    }
+  }
   Solution out;
   VectorXs current_mesh = mesh;
   std::vector<Eigen::Index> sizes_seen;
@@ -462,8 +709,7 @@ typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solve(
     if (std::find(sizes_seen.begin(), sizes_seen.end(), next.size()) != sizes_seen.end())
       allow_removal = false;
     sizes_seen.push_back(next.size());
-    VectorXs next_z(n * next.size());
-    for (Eigen::Index i = 0; i < next.size(); ++i) next_z.segment(i * n, n) = out.evaluate(next(i));
+    VectorXs next_z = unknownsOn(next, out);
     z.swap(next_z);
     current_mesh = next;
   }

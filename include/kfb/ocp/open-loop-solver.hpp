@@ -33,6 +33,8 @@ struct OpenLoopOptionsTpl {
   int continuation_max_newton = 8;
   /// Elimination of the collocation Newton matrix (block LU with row pivoting, or block QR).
   AbdElimination elimination = AbdElimination::kPivotedLu;
+  /// Collocation formula: 3-stage order 4 (default) or 4-stage order 6.
+  CollocationFormula formula = CollocationFormula::kLobatto3;
   Scalar output_step = Scalar(0.01);  ///< equidistant output grid (gst-model.md §6)
 
   void validate() const;
@@ -88,12 +90,17 @@ class OpenLoopSolverTpl {
 
  private:
   Result finish(const Problem& problem, BvpSolutionTpl<Scalar> bvp, Result result) const;
+  /// The secant predictor in log β (step = log(β_try/β_k), last_step = log(β_k/β_{k−1}) or 0).
+  static BvpSolutionTpl<Scalar> predict(const BvpSolutionTpl<Scalar>& current,
+                                        const BvpSolutionTpl<Scalar>& previous,
+                                        Scalar step,
+                                        Scalar last_step);
+  /// One collocation solve from `start` (mesh, values and interpolant); max_newton 0: default.
   BvpSolutionTpl<Scalar> collocate(const Problem& problem,
                                    const VectorXs& x0,
                                    Scalar tol,
-                                   const VectorXs& mesh,
-                                   const MatrixXs& guess,
-                                   int max_newton = 0) const;  // 0: the collocation default
+                                   const BvpSolutionTpl<Scalar>& start,
+                                   int max_newton = 0) const;
   Result continuation(const VectorXs& x0,
                       BvpSolutionTpl<Scalar> start,
                       Scalar beta_start,

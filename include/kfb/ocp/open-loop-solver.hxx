@@ -45,16 +45,16 @@ template <typename Scalar>
 BvpSolutionTpl<Scalar> OpenLoopSolverTpl<Scalar>::collocate(const Problem& problem,
                                                             const VectorXs& x0,
                                                             Scalar tol,
-                                                            const VectorXs& mesh,
-                                                            const MatrixXs& guess,
+                                                            const BvpSolutionTpl<Scalar>& start,
                                                             int max_newton) const {
   CollocationOptionsTpl<Scalar> c;
   c.rel_tol = tol;
   c.elimination = options_.elimination;
+  c.formula = options_.formula;
   if (max_newton > 0) c.max_newton_iterations = max_newton;
   c.max_nodes = options_.max_nodes;
   const CollocationSolver<Problem> solver(problem, problem.boundaryConditions(x0), c);
-  return solver.solve(mesh, guess);
+  return solver.solve(start);
 }
 
 template <typename Scalar>
@@ -74,7 +74,8 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::finish(
     result.p.col(k) = problem.costate(w.col(k));
     result.u.col(k) = problem.control(w.col(k));
   }
-  // Cost by Simpson's rule on each collocation interval (4th order, like the collocation).
+  // Cost on each collocation interval by a rule of the formula's order: Simpson (order 4) for the
+  // 3-stage formula, 4-point Lobatto (order 6) for the 4-stage one.
   auto r_pen = [&](const VectorXs& wk) {
     return problem.runningCost(wk.head(n), problem.control(wk));
   };
@@ -84,8 +85,17 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::finish(
   for (Eigen::Index i = 0; i + 1 < bvp.t.size(); ++i) {
     const Scalar h = bvp.t(i + 1) - bvp.t(i);
     const VectorXs mid = bvp.evaluate(bvp.t(i) + h / Scalar(2));
-    cost +=
-        h / Scalar(6) * (r_pen(bvp.y.col(i)) + Scalar(4) * r_pen(mid) + r_pen(bvp.y.col(i + 1)));
+    if (bvp.y_mid.cols() > 0) {
+      const Scalar offset = Scalar(0.5) / std::sqrt(Scalar(5));  // c = ½ ∓ 1/(2√5)
+      const VectorXs left = bvp.evaluate(bvp.t(i) + (Scalar(0.5) - offset) * h);
+      const VectorXs right = bvp.evaluate(bvp.t(i) + (Scalar(0.5) + offset) * h);
+      cost += h / Scalar(12) *
+              (r_pen(bvp.y.col(i)) + Scalar(5) * (r_pen(left) + r_pen(right)) +
+               r_pen(bvp.y.col(i + 1)));
+    } else {
+      cost +=
+          h / Scalar(6) * (r_pen(bvp.y.col(i)) + Scalar(4) * r_pen(mid) + r_pen(bvp.y.col(i + 1)));
+    }
     penetration = std::max(penetration, obstacle.maxConstraint(bvp.y.col(i).head(n)));
     penetration = std::max(penetration, obstacle.maxConstraint(mid.head(n)));
   }
@@ -95,6 +105,27 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::finish(
   result.max_penetration = penetration;
   result.bvp = std::move(bvp);
   return result;
+}
+
+template <typename Scalar>
+BvpSolutionTpl<Scalar> OpenLoopSolverTpl<Scalar>::predict(const BvpSolutionTpl<Scalar>& current,
+                                                          const BvpSolutionTpl<Scalar>& previous,
+                                                          Scalar step,
+                                                          Scalar last_step) {
+  // Secant predictor in log β: z + (step/last_step)(z − z_prev) on z's mesh, applied to the
+  // values, slopes and midpoints alike so that the guess keeps an interpolant of the same kind.
+  BvpSolutionTpl<Scalar> guess = current;
+  if (!(last_step > Scalar(0)) || previous.t.size() < 2) return guess;
+  const Scalar ratio = step / last_step;
+  for (Eigen::Index i = 0; i < current.t.size(); ++i) {
+    guess.y.col(i) += ratio * (current.y.col(i) - previous.evaluate(current.t(i)));
+    guess.dy.col(i) += ratio * (current.dy.col(i) - previous.evaluateDerivative(current.t(i)));
+  }
+  for (Eigen::Index i = 0; i < current.y_mid.cols(); ++i)
+    guess.y_mid.col(i) +=
+        ratio *
+        (current.y_mid.col(i) - previous.evaluate((current.t(i) + current.t(i + 1)) / Scalar(2)));
+  return guess;
 }
 
 template <typename Scalar>
@@ -108,15 +139,11 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
   for (int step = 0; step < options_.max_continuation_steps; ++step) {
     const bool final_step = beta_try >= target;
     obstacle_problem_.setPenaltyBeta(beta_try);
-    // Secant predictor in log β from the last two accepted solutions (on the newer one's mesh).
-    MatrixXs guess = accepted.y;
-    if (beta_prev > 0 && beta_ok > beta_prev) {
-      const Scalar ratio = std::log(beta_try / beta_ok) / std::log(beta_ok / beta_prev);
-      guess += ratio * (accepted.y - previous.evaluate(accepted.t));
-    }
     BvpSolutionTpl<Scalar> trial =
         collocate(obstacle_problem_, x0, final_step ? options_.rel_tol : options_.continuation_tol,
-                  accepted.t, guess, final_step ? 0 : options_.continuation_max_newton);
+                  predict(accepted, previous, std::log(beta_try / beta_ok),
+                          beta_prev > 0 ? std::log(beta_ok / beta_prev) : Scalar(0)),
+                  final_step ? 0 : options_.continuation_max_newton);
     result.newton_iterations += trial.newton_iterations;
     result.factorizations += trial.factorizations;
     if (trial.status == BvpStatus::kMaxNodes) {
@@ -166,9 +193,12 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   MatrixXs guess = MatrixXs::Zero(2 * model_.stateDim(), mesh.size());
   guess.topRows(model_.stateDim()).colwise() = x0;
   Result result;
+  BvpSolutionTpl<Scalar> initial;
+  initial.t = mesh;
+  initial.y = guess;  // values only: the 4-stage formula interpolates its stages linearly
   BvpSolutionTpl<Scalar> lq =
       collocate(free_problem_, x0,
-                options_.with_obstacle ? options_.continuation_tol : options_.rel_tol, mesh, guess);
+                options_.with_obstacle ? options_.continuation_tol : options_.rel_tol, initial);
   result.newton_iterations += lq.newton_iterations;
   result.factorizations += lq.factorizations;
   if (!options_.with_obstacle || !lq.converged()) {
@@ -190,8 +220,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   if (!neighbour.converged() || neighbour.bvp.y.rows() != 2 * model_.stateDim()) return solve(x0);
   Result result;
   if (!options_.with_obstacle) {
-    BvpSolutionTpl<Scalar> bvp =
-        collocate(free_problem_, x0, options_.rel_tol, neighbour.bvp.t, neighbour.bvp.y);
+    BvpSolutionTpl<Scalar> bvp = collocate(free_problem_, x0, options_.rel_tol, neighbour.bvp);
     result.newton_iterations += bvp.newton_iterations;
     result.factorizations += bvp.factorizations;
     result = finish(free_problem_, std::move(bvp), std::move(result));

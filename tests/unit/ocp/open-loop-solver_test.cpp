@@ -66,6 +66,29 @@ TEST(OpenLoop, AgreesWithTheIndependentImplementationAtX02) {
   EXPECT_NEAR(r.max_penetration, 0.197, 0.005);
 }
 
+TEST(OpenLoop, FourStageFormulaAgreesWithTheThreeStageAndTheLqr) {
+  // The order-6 formula on the same problems: x0,2 with the obstacle (same cost and penetration
+  // within the tolerance, on a coarser mesh) and x0,1 without it (the LQR value).
+  const kfb::GstModel model;
+  OpenLoopOptions four;
+  four.formula = kfb::CollocationFormula::kLobatto4;
+  const Eigen::VectorXd x02 = model.startState(9, 0, 0, 0);
+  const auto a = OpenLoopSolver(model).solve(x02);
+  const auto b = OpenLoopSolver(model, four).solve(x02);
+  ASSERT_TRUE(a.converged()) << a.message;
+  ASSERT_TRUE(b.converged()) << b.message;
+  EXPECT_LT(std::abs(a.cost - b.cost), 1e-6 * a.cost);
+  EXPECT_NEAR(a.max_penetration, b.max_penetration, 1e-5);
+  EXPECT_LT(b.bvp.numNodes(), a.bvp.numNodes());
+  EXPECT_EQ(b.bvp.y_mid.cols(), b.bvp.numNodes() - 1);
+  four.with_obstacle = false;
+  const Eigen::VectorXd x01 = model.startState(8, 4, 0, 0);
+  const auto free = OpenLoopSolver(model, four).solve(x01);
+  ASSERT_TRUE(free.converged()) << free.message;
+  const double v = kfb::Lqr(model).value(x01);
+  EXPECT_NEAR(free.cost, v, 1e-7 * v);
+}
+
 TEST(OpenLoop, WarmStartFromANeighbourConverges) {
   const kfb::GstModel model;
   const OpenLoopSolver solver(model);
