@@ -234,7 +234,8 @@ void CollocationSolver<Problem>::prepareSplitJacobian(Workspace& w) const {
     w.j0_sq.noalias() = w.j0 * w.j0;
     MatrixXs unit = MatrixXs::Zero(n, r);
     for (Eigen::Index a = 0; a < r; ++a) unit(w.rows[static_cast<std::size_t>(a)], a) = Scalar(1);
-    w.w_rows = w.mass_lu.solve(unit);
+    // SparseLU cannot take a right-hand side without columns (it indexes column 0).
+    w.w_rows = r > 0 ? MatrixXs(w.mass_lu.solve(unit)) : MatrixXs(n, 0);
     w.j0_cols.resize(c, n);
     w.w_cols.resize(c, r);
     for (Eigen::Index b = 0; b < c; ++b) {
