@@ -19,8 +19,11 @@ std::vector<double> GridRange::values(const char* name) const {
   if (!(first <= last))
     throw InvalidArgument(key + ": first = " + internal::formatValue(first) +
                           " must be <= last = " + internal::formatValue(last));
-  const auto count = static_cast<long long>(std::floor((last - first) / step + 1e-9)) + 1;
-  if (count > 1000000) internal::throwOutOfRange(key, count, "at most 10^6 grid values");
+  // Checked as a double before the cast: a huge span (or last − first overflowing to inf) would
+  // not fit the integer.
+  const double span = std::floor((last - first) / step + 1e-9) + 1;
+  if (!(span <= 1e6)) internal::throwOutOfRange(key, span, "at most 10^6 grid values");
+  const auto count = static_cast<long long>(span);
   std::vector<double> out;
   for (long long i = 0; i < count; ++i) out.push_back(first + double(i) * step);
   return out;

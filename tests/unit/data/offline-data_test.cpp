@@ -11,6 +11,7 @@
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb_test/eigen-matchers.hpp"
+#include "kfb_test/expect-error.hpp"
 
 namespace {
 
@@ -32,6 +33,15 @@ TEST(StartGrid, ObstacleTrainingGridLeavesOutStartsTouchingTheBall) {
   for (const auto& s : starts) EXPECT_EQ(s.vx, 0.0);
   EXPECT_THROW(kfb::obstacleTrainingStarts(model, {2, 1, 0.5}, {0, 1, 1}), kfb::InvalidArgument);
   EXPECT_THROW(kfb::obstacleTrainingStarts(model, {2, 3, 0}, {0, 1, 1}), kfb::InvalidArgument);
+}
+
+TEST(StartGrid, RangesWithTooManyValuesAreRejectedBeforeCounting) {
+  // Found by the config fuzzer: a span beyond any integer was cast before the size check.
+  EXPECT_EQ(kfb::GridRange({-1, 1, 0.5}).values("grid.dy").size(), 5u);
+  for (const kfb::GridRange& r :
+       {kfb::GridRange{-1, 1e59, 1}, kfb::GridRange{-1e308, 1e308, 1}, kfb::GridRange{0, 1e6, 1}})
+    EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>([&] { (void)r.values("grid.dy"); },
+                                                           {"grid.dy", "at most 10^6"}));
 }
 
 TEST(StartGrid, UniformStartsAreReproducibleAndInTheBox) {
