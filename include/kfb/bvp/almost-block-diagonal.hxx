@@ -85,9 +85,9 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::begin(const MatrixXs& left, int block
     lu_.clear();
     pivots_.clear();
   }
-  carried_ = left;  // n_a rows, in the current y_i columns
-  window_.resize(na_ + n_, lu ? 2 * n_ : n_);
-  right_part_.resize(na_ + n_, n_);
+  carried_ = left;                             // n_a rows, in the current y_i columns
+  window_.resize(na_ + n_, lu ? 2 * n_ : n_);  // LU: the whole block row [carried 0; S R]
+  right_part_.resize(na_ + n_, lu ? 0 : n_);   // QR only: [0; R] reduced beside the window
 }
 
 template <typename Scalar>
