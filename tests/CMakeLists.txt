@@ -29,6 +29,7 @@ kfb_add_unit_tests(ocp
   unit/ocp/penalized-pmp_test.cpp
   unit/ocp/open-loop-solver_test.cpp)
 kfb_add_unit_tests(linalg unit/linalg/klu-solver_test.cpp)
+kfb_add_unit_tests(support unit/support/eigen-matchers_test.cpp)
 kfb_add_unit_tests(kernels
   unit/kernels/kernel_test.cpp
   unit/kernels/vkoga_test.cpp
