@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "commands.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <sstream>
@@ -128,9 +129,13 @@ json runOpenLoop(const Options& options) {
   settings.with_obstacle = !options.no_obstacle;
   settings.formula =
       options.order == 6 ? CollocationFormula::kLobatto4 : CollocationFormula::kLobatto3;
+  if (options.max_nodes > 0) {
+    settings.max_nodes = options.max_nodes;
+    settings.initial_nodes = std::min(settings.initial_nodes, options.max_nodes);
+  }
   const OpenLoopSolverTpl<double> solver(model, settings);
   const auto result = solver.solve(x0);
-  if (!options.out_csv.empty())
+  if (!options.out_csv.empty() && (result.converged() || options.write_failed))
     writeTrajectoryCsv(options.out_csv, result.t, result.x, result.p, result.u);
   json out = {{"converged", result.converged()},
               {"status", toString(result.status)},
@@ -145,7 +150,15 @@ json runOpenLoop(const Options& options) {
               {"tol", options.tol},
               {"order", options.order},
               {"seconds", result.seconds}};
-  if (!result.converged()) out["message"] = result.message;
+  if (!result.converged()) {
+    out["message"] = result.message;
+    out[kFailureKey] = "the open-loop solve did not converge (" +
+                       std::string(toString(result.status)) + "): " + result.message;
+    if (!options.out_csv.empty())
+      out["csv"] = options.write_failed
+                       ? "written although the solve failed (--write-failed)"
+                       : "not written: the solve failed (--write-failed writes it)";
+  }
   return out;
 }
 

@@ -66,7 +66,14 @@ int main(int argc, char** argv) {
       ->add_option("--order", options.order,
                    "Collocation order: 4 (3-stage Lobatto IIIA) or 6 (4-stage)")
       ->check(CLI::IsMember({4, 6}));
-  ol_cmd->add_option("--out", options.out_csv, "Write t, x, p, u on the 0.01 grid as CSV");
+  ol_cmd->add_option("--out", options.out_csv,
+                     "Write t, x, p, u on the 0.01 grid as CSV (only if the solve converged)");
+  ol_cmd->add_flag("--write-failed", options.write_failed,
+                   "Write the --out CSV even if the solve did not converge");
+  ol_cmd
+      ->add_option("--max-nodes", options.max_nodes,
+                   "Collocation mesh cap (default 5000); reaching it is a failure (exit 3)")
+      ->check(CLI::Range(3, 10000000));
 
   kfb::cli::FitOptions fit;
   CLI::App* fit_cmd = app.add_subcommand("fit", "Fit one VKOGA surrogate stage to a sample set");
@@ -210,6 +217,11 @@ int main(int argc, char** argv) {
       std::cerr << kfb::cli::robustnessMarkdown(out);
     }
     std::cout << out.dump(2) << "\n";
+    if (out.is_object() && out.contains(kfb::cli::kFailureKey)) {
+      std::cerr << "kfb: numerical failure: " << out[kfb::cli::kFailureKey].get<std::string>()
+                << "\n";
+      return 3;
+    }
     return 0;
   } catch (const kfb::InvalidArgument& e) {
     std::cerr << "kfb: " << e.what() << "\n";

@@ -24,6 +24,9 @@ Eigen::VectorXd parseStartState(const std::string& text, const GstModelTpl<doubl
     if (item.empty() || last == first || *last != '\0' || errno == ERANGE || !std::isfinite(v))
       throw InvalidArgument("--x0: entry " + std::to_string(values.size() + 1) + " '" + item +
                             "' is not a finite number (expected dx,dy,vx,vy)");
+    if (std::abs(v) > kMaxStartMagnitude)
+      throw InvalidArgument("--x0: entry " + std::to_string(values.size() + 1) + " = " + item +
+                            " is out of range: expected |value| <= 1e6");
     values.push_back(v);
     if (end == std::string::npos) break;
     begin = end + 1;

@@ -11,8 +11,15 @@
 
 namespace kfb::cli {
 
+/// Largest magnitude of a start-state entry the CLI accepts. The benchmark's lengths and speeds
+/// are O(1)–O(10); beyond 1e6 the squared distances of the obstacle constraints and the cost
+/// (x'Qx ~ 1e12·N) leave the range where a tolerance of 1e-6 means anything, and near 1e154
+/// they overflow. A start that large is a typo, not a problem to solve.
+inline constexpr double kMaxStartMagnitude = 1e6;
+
 /// \brief "dx,dy,vx,vy" (a rigid translation, gst-model.md §5) or all N entries of x0,
-/// comma-separated. \throws kfb::InvalidArgument naming `--x0` and what was wrong.
+/// comma-separated, each finite with |value| <= kMaxStartMagnitude.
+/// \throws kfb::InvalidArgument naming `--x0` and what was wrong.
 Eigen::VectorXd parseStartState(const std::string& text, const GstModelTpl<double>& model);
 
 }  // namespace kfb::cli

@@ -167,6 +167,36 @@ TEST_F(KfbCli, OpenLoopPrintsSummaryAndWritesTheTrajectoryCsv) {
   EXPECT_LT(six.json()["mesh_nodes"].get<int>(), j["mesh_nodes"].get<int>());
 }
 
+// A solve that fails is a numerical failure: exit 3, the JSON still on stdout (saying why), one
+// line on stderr, and no trajectory CSV unless asked for.
+TEST_F(KfbCli, OpenLoopThatDoesNotConvergeExitsThree) {
+  const fs::path csv = dir_ / "traj.csv";
+  // 70 nodes are too few for x0,2 (the LQ step alone needs 74 at the continuation tolerance).
+  const std::string args = "open-loop --x0 9,0,0,0 --max-nodes 70 --out '" + csv.string() + "'";
+  CliResult r = run(args);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  const auto j = r.json();
+  EXPECT_FALSE(j["converged"].get<bool>());
+  EXPECT_EQ(j["status"], "max_nodes");
+  EXPECT_NE(j["failure"].get<std::string>().find("max_nodes = 70"), std::string::npos) << j;
+  EXPECT_EQ(r.err.rfind("kfb: numerical failure: the open-loop solve did not converge", 0), 0u)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_FALSE(fs::exists(csv));
+  r = run(args + " --write-failed");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_TRUE(fs::exists(csv));
+  // A converged solve under the same flags exits 0 and writes the file.
+  fs::remove(csv);
+  r = run("open-loop --x0 9,0,0,0 --no-obstacle --max-nodes 400 --out '" + csv.string() + "'");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(r.json().contains("failure"));
+  EXPECT_TRUE(fs::exists(csv));
+  // Absurd starts are bad input, not a failed solve.
+  expectBadInput("open-loop --x0 1e308,4,0,0", "--x0: entry 1 = 1e308 is out of range");
+  expectBadInput("closed-loop --law lqr --x0 8,4,0,-2e6", "--x0: entry 4 = -2e6 is out of range");
+}
+
 TEST_F(KfbCli, ConfigPrintsTheDefaultsThatModelAccepts) {
   const CliResult r = run("config");
   ASSERT_EQ(r.exit_code, 0) << r.err;
