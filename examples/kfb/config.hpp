@@ -26,9 +26,10 @@ struct PipelineConfig {
   /// gradient of the (practically infinite-horizon) value function any more; P(t) approaches the
   /// stationary Riccati solution like e^{−2·1.05·(T − t)}, so T − 6 keeps that bias below 1e-5.
   double sample_until = 16;
-  double open_loop_tol = 1e-6;  ///< collocation tolerance of the training solves
-  int lqr_trajectories = 600;   ///< superposed LQR-stage trajectories
-  std::uint64_t lqr_seed = 1;   ///< seed of their starts
+  double open_loop_tol = 1e-6;     ///< collocation tolerance of the training solves
+  int open_loop_max_nodes = 5000;  ///< collocation mesh cap of the training solves
+  int lqr_trajectories = 600;      ///< superposed LQR-stage trajectories
+  std::uint64_t lqr_seed = 1;      ///< seed of their starts
   std::array<double, 2> lqr_dx{0, 11}, lqr_dy{-2, 6}, lqr_vx{-10, 10}, lqr_vy{-10, 10};
   int linear_centers = 28;                          ///< stage 1 (linear kernel) budget
   int centers = 566;                                ///< stage 2 (linear×Gaussian) budget

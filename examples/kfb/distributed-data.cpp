@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "commands.hpp"
 #include "config.hpp"
 #include "gnuplot.hpp"
 #include "kfb/data/sample-set-file.hpp"
@@ -127,6 +128,14 @@ std::optional<OpenLoopPart> readPart(const fs::path& dir, long index, const Star
   return part;
 }
 
+std::optional<OpenLoopPart> readConvergedPart(const fs::path& dir,
+                                              long index,
+                                              const StartSpec& expected) {
+  auto part = readPart(dir, index, expected);
+  if (part && !part->record.converged) return std::nullopt;
+  return part;
+}
+
 std::string serializePart(long index, const OpenLoopPart& part) {
   const std::string record = recordJson(part.record).dump(), samples = sampleBytes(part.samples);
   std::string out;
@@ -172,7 +181,7 @@ json runDataShard(const PipelineOptions& options, const Shard& shard) {
   std::vector<long> todo;
   long existing = 0;
   for (long i = shard.index; i < static_cast<long>(starts.size()); i += shard.count) {
-    if (readPart(dir, i, starts[static_cast<std::size_t>(i)]))
+    if (readConvergedPart(dir, i, starts[static_cast<std::size_t>(i)]))
       ++existing;
     else
       todo.push_back(i);
@@ -193,12 +202,16 @@ json runDataShard(const PipelineOptions& options, const Shard& shard) {
         failed += part.record.converged ? 0 : 1;
         progress.update(++solved, static_cast<long long>(todo.size()));
       });
-  return {{"shard", std::to_string(shard.index) + "/" + std::to_string(shard.count)},
-          {"directory", dir.string()},
-          {"starts_in_shard", static_cast<long>(todo.size()) + existing},
-          {"solved", solved},
-          {"failed", failed},
-          {"already_there", existing}};
+  json out = {{"shard", std::to_string(shard.index) + "/" + std::to_string(shard.count)},
+              {"directory", dir.string()},
+              {"starts_in_shard", static_cast<long>(todo.size()) + existing},
+              {"solved", solved},
+              {"failed", failed},
+              {"already_there", existing}};
+  if (failed > 0 && !options.allow_failures)
+    out[kFailureKey] = std::to_string(failed) + " of the shard's solves failed (their records " +
+                       "are in the parts; a rerun retries them; --allow-failures accepts them)";
+  return out;
 }
 
 json runDataMerge(const PipelineOptions& options) {

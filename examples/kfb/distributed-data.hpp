@@ -39,6 +39,12 @@ void writePart(const std::filesystem::path& dir, long index, const OpenLoopPart&
 std::optional<OpenLoopPart> readPart(const std::filesystem::path& dir,
                                      long index,
                                      const StartSpec& expected);
+/// The part a resumed run keeps: a complete part whose solve converged. A failed solve's part
+/// is not kept (nothing if missing or failed): the rerun solves that start again, so that a
+/// failure of an interrupted or overloaded run does not stick.
+std::optional<OpenLoopPart> readConvergedPart(const std::filesystem::path& dir,
+                                              long index,
+                                              const StartSpec& expected);
 /// The parts as bytes (the .json then the .kfbd content, length-prefixed) and back: how MPI ranks
 /// send their parts to rank 0.
 std::string serializePart(long index, const OpenLoopPart& part);

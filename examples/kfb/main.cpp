@@ -136,6 +136,9 @@ int main(int argc, char** argv) {
     sub->add_option("--config", pipeline.config_path, "JSON config file")->check(CLI::ExistingFile);
   data_cmd->add_option("--out", pipeline.out, "Directory (default results/data)");
   data_cmd->add_flag("--force", pipeline.force, "Recompute even if the cache matches");
+  for (CLI::App* sub : {data_cmd, train_cmd, repro_cmd})
+    sub->add_flag("--allow-failures", pipeline.allow_failures,
+                  "Accept failed training solves (train on the others) instead of exit 3");
   std::string shard;
   data_cmd->add_option("--shard", shard,
                        "Solve only shard i of K of the obstacle grid into DIR/parts (job arrays; "
@@ -164,6 +167,8 @@ int main(int argc, char** argv) {
   robust_cmd->add_option("--data", robust.data_dir,
                          "Data cache for training (default results/data, shared with reproduce)");
   robust_cmd->add_option("--out", robust.out, "Directory (default results/robustness)");
+  robust_cmd->add_flag("--allow-failures", robust.allow_failures,
+                       "Train even if some training solves failed");
 
   // CLI11 reports an unknown command only as a missing subcommand; name it instead.
   if (argc > 1 && argv[1][0] != '-') {

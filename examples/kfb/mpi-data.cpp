@@ -73,7 +73,8 @@ json runOnRanks(const PipelineOptions& options, int rank, int ranks) {
   std::vector<long> todo;
   if (rank == 0) {
     for (long i = 0; i < total; ++i) {
-      parts[static_cast<std::size_t>(i)] = readPart(dir, i, starts[static_cast<std::size_t>(i)]);
+      parts[static_cast<std::size_t>(i)] =
+          readConvergedPart(dir, i, starts[static_cast<std::size_t>(i)]);
       if (!parts[static_cast<std::size_t>(i)]) todo.push_back(i);
     }
   }

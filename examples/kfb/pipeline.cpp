@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "commands.hpp"
 #include "config.hpp"
 #include "figures.hpp"
 #include "kfb/data/lqr-superposition.hpp"
@@ -137,6 +138,14 @@ DataSets generateData(const Config& config,
   return data;
 }
 
+// Training on a data set with holes gives a surrogate that is silently worse where the failed
+// starts were; that takes an explicit --allow-failures.
+void requireNoFailedSolves(const DataSets& data, bool allow_failures) {
+  const std::string failure = failedSolvesMessage(data.summary);
+  if (!failure.empty() && !allow_failures)
+    throw NumericalError(failure + "; --allow-failures trains on the others");
+}
+
 struct Trained {
   MultiStageSurrogateTpl<double> surrogate{1, 1};
   json summary;
@@ -234,6 +243,26 @@ std::string dataKey(const Config& config) {
   return hex;
 }
 
+std::string failedSolvesMessage(const json& data_summary) {
+  if (!data_summary.is_object() || !data_summary.contains("obstacle")) return {};
+  const json& obstacle = data_summary["obstacle"];
+  const long failed = obstacle.value("failed", 0L);
+  if (failed == 0) return {};
+  std::string message = std::to_string(failed) + " of " +
+                        std::to_string(obstacle.value("starts", 0L)) + " training solves failed";
+  int listed = 0;
+  for (const auto& r : obstacle.value("records", json::array())) {
+    if (r.value("converged", true)) continue;
+    if (listed == 3) {
+      message += "; …";
+      break;
+    }
+    message += (listed++ ? "; " : " (") + std::string("start ") + r["start"].dump() + ": " +
+               r.value("message", std::string());
+  }
+  return listed ? message + ")" : message;
+}
+
 json recordJson(const OpenLoopRecord& r) {
   return {{"start", r.start.array()},
           {"converged", r.converged},
@@ -258,6 +287,8 @@ std::vector<StartSpec> obstacleStarts(const Config& config, const GstModelTpl<do
 OpenLoopOptionsTpl<double> openLoopOptions(const Config& config, bool with_obstacle) {
   OpenLoopOptionsTpl<double> o;
   o.rel_tol = config.pipeline.open_loop_tol;
+  o.max_nodes = config.pipeline.open_loop_max_nodes;
+  o.initial_nodes = std::min(o.initial_nodes, o.max_nodes);
   o.with_obstacle = with_obstacle;
   return o;
 }
@@ -265,8 +296,10 @@ OpenLoopOptionsTpl<double> openLoopOptions(const Config& config, bool with_obsta
 MultiStageSurrogateTpl<double> trainSurrogate(const Config& config,
                                               const std::string& data_dir,
                                               bool force,
+                                              bool allow_failures,
                                               json* summary) {
   DataSets data = generateData(config, data_dir, force);
+  requireNoFailedSolves(data, allow_failures);
   Trained trained = train(config, data);
   if (summary) {
     data.summary["obstacle"].erase("records");
@@ -282,6 +315,9 @@ json runData(const PipelineOptions& options, const ObstacleStage& obstacle_stage
   DataSets data = obstacle_stage ? generateData(config, dir, true, obstacle_stage)
                                  : generateData(config, dir, options.force);
   json out = data.summary;
+  const std::string failure = failedSolvesMessage(data.summary);
+  if (!failure.empty() && !options.allow_failures)
+    out[kFailureKey] = failure + " (their records are in data.json; --allow-failures accepts them)";
   out["obstacle"].erase("records");
   out["directory"] = dir.string();
   return out;
@@ -299,6 +335,15 @@ json runTrain(const PipelineOptions& options) {
   DataSets data;
   data.lqr = loadSampleSet((dir / "lqr-samples.kfbd").string());
   data.obstacle = loadSampleSet((dir / "obstacle-samples.kfbd").string());
+  if (fs::exists(dir / "data.json")) {
+    std::ifstream in(dir / "data.json");
+    try {
+      in >> data.summary;
+    } catch (const json::exception& e) {
+      throw FileError("'" + (dir / "data.json").string() + "' is not valid JSON: " + e.what());
+    }
+    requireNoFailedSolves(data, options.allow_failures);
+  }
   Trained t = train(config, data);
   saveSurrogate(t.surrogate, options.out);
   t.summary.erase("center_corners");
@@ -313,6 +358,7 @@ json runReproduce(const PipelineOptions& options) {
   const fs::path out = options.out.empty() ? fs::path("results") : fs::path(options.out);
   makeDirectory(out);
   DataSets data = generateData(config, out / "data", options.force);
+  requireNoFailedSolves(data, options.allow_failures);
   const double data_seconds = since(t0);
   Trained trained = train(config, data);
   saveSurrogate(trained.surrogate, (out / "surrogate.kfbs").string());

@@ -24,6 +24,9 @@ struct PipelineOptions {
   std::string out;          ///< output directory (data, reproduce) or surrogate file (train)
   std::string data_dir;     ///< train: the directory `kfb data` wrote
   bool force = false;       ///< recompute the data even if the cache matches
+  /// Go on when some training solves failed (train on the others). Without it kfb data exits 3
+  /// and the commands that train stop before training.
+  bool allow_failures = false;
 };
 
 /// How the obstacle grid's solves are run: in this process (the default), or distributed
@@ -46,6 +49,9 @@ OpenLoopBatch obstacleBatch(const Config& config, const GstModelTpl<double>& mod
 std::string dataKey(const Config& config);
 /// A solve's record as JSON (as in data.json).
 nlohmann::json recordJson(const OpenLoopRecord& record);
+/// The failure message of a data summary (data.json) whose obstacle grid has failed solves:
+/// how many, the first few starts and their reasons; empty if none failed.
+std::string failedSolvesMessage(const nlohmann::json& data_summary);
 /// kfb train: stage 1 (linear) on the LQR data, stage 2 (linear×Gaussian, γ by CV) on the
 /// residual of the obstacle data; writes the surrogate file `out`.
 nlohmann::json runTrain(const PipelineOptions& options);
@@ -53,10 +59,12 @@ nlohmann::json runTrain(const PipelineOptions& options);
 OpenLoopOptionsTpl<double> openLoopOptions(const Config& config, bool with_obstacle);
 /// The two-stage surrogate as kfb train makes it, from the data in `data_dir` (reused when the
 /// cache matches the config, computed otherwise). \param[out] summary the data and training
-/// summaries, if not null.
+/// summaries, if not null. \throws NumericalError if training solves failed and not
+/// `allow_failures`
 MultiStageSurrogateTpl<double> trainSurrogate(const Config& config,
                                               const std::string& data_dir,
                                               bool force,
+                                              bool allow_failures,
                                               nlohmann::json* summary = nullptr);
 /// kfb reproduce: data → train → the online tests; Table 1, Figures 2–3 and a report in `out`.
 nlohmann::json runReproduce(const PipelineOptions& options);

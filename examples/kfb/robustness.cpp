@@ -181,8 +181,9 @@ json runRobustness(const RobustnessOptions& options) {
 
   json training;
   const MultiStageSurrogateTpl<double> surrogate =
-      options.surrogate.empty() ? trainSurrogate(config, options.data_dir, false, &training)
-                                : loadSurrogate(options.surrogate);
+      options.surrogate.empty()
+          ? trainSurrogate(config, options.data_dir, false, options.allow_failures, &training)
+          : loadSurrogate(options.surrogate);
   if (options.surrogate.empty()) saveSurrogate(surrogate, (out / "surrogate.kfbs").string());
   const SurrogateFeedbackLaw surrogate_law(surrogate, nominal);
   const LqrFeedbackLaw lqr_law{Lqr(nominal)};
@@ -255,7 +256,7 @@ json runRobustness(const RobustnessOptions& options) {
         row["penetration_ok"] = contact_ok;
         row["success"] = reached && contact_ok;
         row["seconds"] = cl.seconds;
-      } catch (const std::exception& e) {  // CVODE gave up: the loop went unstable
+      } catch (const NumericalError& e) {  // CVODE gave up: the loop went unstable
         row["success"] = false;
         row["message"] = e.what();
       }

@@ -16,6 +16,7 @@ struct RobustnessOptions {
   std::string surrogate;                  ///< .kfbs file; empty: train (data cached in data_dir)
   std::string data_dir = "results/data";  ///< the data cache shared with kfb reproduce
   std::string out = "results/robustness";
+  bool allow_failures = false;  ///< train even if some training solves failed
 };
 
 /// Runs the study; writes robustness.json, robustness.md and the plot into `out`; returns the

@@ -72,7 +72,9 @@ OpenLoopPart OpenLoopBatch::solve(const StartSpec& start, long long index) const
       sample(result, index, stride_, until_, part.samples);
       record.samples = static_cast<long>(part.samples.size());
     }
-  } catch (const std::exception& e) {
+  } catch (const NumericalError& e) {
+    // Only the solver's own numerical failures make a failed record. Bad input, a logic error or
+    // std::bad_alloc is not a property of this start: it propagates and ends the batch.
     record.converged = false;
     record.status = "error";
     record.message = e.what();
@@ -88,26 +90,26 @@ void OpenLoopBatch::runScheduled(const std::vector<StartSpec>& starts,
   const int threads = std::max(
       1, std::min<int>(threads_ > 0 ? threads_ : int(std::thread::hardware_concurrency()), total));
   std::mutex mutex;
-  std::exception_ptr error;
+  std::exception_ptr error;  // the first exception of any thread; the others then stop
+  std::atomic<bool> failed{false};
+  auto fail = [&](std::exception_ptr e) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (!error) error = std::move(e);
+    failed = true;
+  };
   auto worker = [&]() {
-    for (long i; (i = next()) >= 0;) {
-      if (i >= total) {
+    try {
+      for (long i; !failed && (i = next()) >= 0;) {
+        if (i >= total)
+          throw InvalidArgument("open-loop batch: scheduled start index " + std::to_string(i) +
+                                " >= " + std::to_string(total) + " starts");
+        OpenLoopPart part = solve(starts[static_cast<std::size_t>(i)], i);
         std::lock_guard<std::mutex> lock(mutex);
-        if (!error)
-          error = std::make_exception_ptr(
-              InvalidArgument("open-loop batch: scheduled start index " + std::to_string(i) +
-                              " >= " + std::to_string(total) + " starts"));
-        return;
-      }
-      OpenLoopPart part = solve(starts[static_cast<std::size_t>(i)], i);
-      std::lock_guard<std::mutex> lock(mutex);
-      if (error) return;
-      try {
+        if (error) return;
         done(i, std::move(part));
-      } catch (...) {
-        error = std::current_exception();
-        return;
       }
+    } catch (...) {
+      fail(std::current_exception());
     }
   };
   std::vector<std::thread> pool;

@@ -448,3 +448,56 @@ TEST_F(KfbCli, DataShardsMergeIntoTheSingleProcessDataSet) {
   expectBadInput("data " + config + out + "--shard 2/2", "--shard = \"2/2\" is invalid");
   expectBadInput("data --out '" + split.string() + "' --shard 0/2", "are of another config");
 }
+
+// Failed training solves are a numerical failure of kfb data (exit 3, the records kept) unless
+// --allow-failures; the commands that train refuse such data the same way; a resumed shard run
+// solves the failed starts again instead of keeping their parts. The mesh cap of 365 nodes sits
+// between what the obstacle-free unit solves need (≤ 345) and what the two starts beside the
+// ball need (≥ 384), so two of the four starts fail for a reason the test controls.
+TEST_F(KfbCli, FailedTrainingSolvesExitThreeUnlessAllowed) {
+  const std::string config =
+      "--config '" +
+      writeConfig(R"({"pipeline": {"grid": {"dx": [8, 10, 2], "dy": [-1.5, 6, 7.5]},
+                                   "lqr": {"trajectories": 5}, "open_loop_max_nodes": 365,
+                                   "vkoga": {"gamma_grid": [0.1], "folds": 2}}})")
+          .string() +
+      "' ";
+  const fs::path data = dir_ / "data", surrogate = dir_ / "s.kfbs";
+  CliResult r = run("data " + config + "--out '" + data.string() + "'");
+  ASSERT_EQ(r.exit_code, 3) << r.err;
+  auto j = r.json();
+  EXPECT_EQ(j["obstacle"]["failed"], 2);
+  EXPECT_NE(j["failure"].get<std::string>().find("2 of 4 training solves failed"),
+            std::string::npos)
+      << j;
+  EXPECT_NE(r.err.find("more than max_nodes = 365"), std::string::npos) << r.err;
+  const auto records = nlohmann::json::parse(slurp(data / "data.json"))["obstacle"]["records"];
+  ASSERT_EQ(records.size(), 4u);
+  for (const auto& record : records)  // the starts beside the ball (dy = −1.5) failed
+    EXPECT_EQ(record["converged"].get<bool>(), record["start"][1].get<double>() > 0) << record;
+
+  r = run("data " + config + "--out '" + data.string() + "' --allow-failures");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(r.json().contains("failure"));
+  const std::string train =
+      "train " + config + "--data '" + data.string() + "' --out '" + surrogate.string() + "'";
+  r = run(train);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("--allow-failures"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(surrogate));
+  r = run(train + " --allow-failures");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(surrogate));
+
+  const std::string shard = "data " + config + "--out '" + (dir_ / "parts").string() + "' ";
+  r = run(shard + "--shard 0/1");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.json()["solved"], 4);
+  EXPECT_EQ(r.json()["failed"], 2);
+  r = run(shard + "--shard 0/1");  // the rerun keeps the converged parts, retries the others
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.json()["already_there"], 2);
+  EXPECT_EQ(r.json()["solved"], 2);
+  r = run(shard + "--shard 0/1 --allow-failures");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+}

@@ -17,7 +17,7 @@ namespace kfb {
 struct OpenLoopRecord {
   StartSpec start;
   bool converged = false;
-  std::string status;   ///< BvpStatus name, or "error"
+  std::string status;   ///< BvpStatus name, or "error" (a kfb::NumericalError was thrown)
   std::string message;  ///< the solver's message or the exception's
   double cost = 0, max_penetration = 0, seconds = 0;
   long samples = 0;  ///< samples this trajectory contributed
@@ -42,8 +42,9 @@ struct OpenLoopPart {
 ///
 /// Each thread owns its solver; start i always yields trajectory id i and the samples are
 /// assembled in start order, so the result is identical for any number of threads. A solve that
-/// fails (not converged, or an exception) is recorded with its reason and contributes no samples;
-/// the batch goes on.
+/// fails numerically (not converged, or a kfb::NumericalError) is recorded with its reason and
+/// contributes no samples; the batch goes on. Any other exception (bad input such as a start
+/// inside the obstacle, std::bad_alloc) ends the batch and is rethrown.
 class OpenLoopBatch {
  public:
   /// \param[in] sample_step time between samples (a multiple of the solver's output step)
@@ -60,7 +61,8 @@ class OpenLoopBatch {
                           const std::function<void(long, long)>& progress = {}) const;
 
   /// \brief One solve (thread-safe): start `index` of a batch, its samples with that id. A
-  /// failure (not converged, or an exception) is recorded, never thrown.
+  /// numerical failure (not converged, or a kfb::NumericalError) is recorded, not thrown.
+  /// \throws InvalidArgument for a bad start; other exceptions pass through
   OpenLoopPart solve(const StartSpec& start, long long index) const;
 
   /// \brief The building block of distributed runs: the pool's threads take start indices from

@@ -84,23 +84,28 @@ TEST(LqrSuperposition, EqualsTheDirectSolve) {
   }
 }
 
+// Start 1 lies beside the ball, where meeting the tolerance takes more than 365 mesh nodes (the
+// others need fewer than 300): its solve fails numerically, is recorded, and the batch goes on.
 TEST(OpenLoopBatch, IsIdenticalForAnyThreadCountAndRecordsFailures) {
   const kfb::GstModel model;
   kfb::OpenLoopOptions options;
-  const std::vector<kfb::StartSpec> starts = {{8, 4, 0, 0},
-                                              {std::numeric_limits<double>::quiet_NaN(), 0, 0, 0},
-                                              {11, 6, 0, 0},
-                                              {2, 3, 0, 0}};
+  options.max_nodes = 365;
+  const std::vector<kfb::StartSpec> starts = {
+      {8, 4, 0, 0}, {9, -1.5, 0, 0}, {11, 6, 0, 0}, {2, 3, 0, 0}};
   const auto one = kfb::OpenLoopBatch(model, options, 0.2, 22.0, 1).run(starts);
-  long calls = 0;
+  std::vector<std::pair<long, long>> calls;
   const auto two =
-      kfb::OpenLoopBatch(model, options, 0.2, 22.0, 2).run(starts, [&](long, long) { ++calls; });
-  EXPECT_GE(calls, 1);
+      kfb::OpenLoopBatch(model, options, 0.2, 22.0, 2).run(starts, [&](long done, long total) {
+        calls.emplace_back(done, total);
+      });
+  ASSERT_EQ(calls.size(), 5u);  // (0, 4) first, then one call per finished start, in order
+  for (long k = 0; k < 5; ++k) EXPECT_EQ(calls[k], std::make_pair(k, 4L));
   ASSERT_EQ(one.records.size(), 4u);
   EXPECT_EQ(one.numFailed(), 1u);
   EXPECT_FALSE(one.records[1].converged);
-  EXPECT_EQ(one.records[1].status, "error");
-  EXPECT_NE(one.records[1].message.find("dx = nan"), std::string::npos) << one.records[1].message;
+  EXPECT_EQ(one.records[1].status, "max_nodes");
+  EXPECT_NE(one.records[1].message.find("more than max_nodes = 365"), std::string::npos)
+      << one.records[1].message;
   for (std::size_t i : {0u, 2u, 3u})
     EXPECT_TRUE(one.records[i].converged) << one.records[i].message;
   // Samples of the converged starts only, ids = start indices, in order; bit-identical.
@@ -111,6 +116,19 @@ TEST(OpenLoopBatch, IsIdenticalForAnyThreadCountAndRecordsFailures) {
   EXPECT_TRUE(one.samples.y == two.samples.y);
   EXPECT_EQ(one.samples.trajectory, two.samples.trajectory);
   EXPECT_THROW(kfb::OpenLoopBatch(model, options, 0.015, 22.0, 1), kfb::InvalidArgument);
+  // Bad input is no failed solve: it ends the batch with the solver's own message.
+  const kfb::OpenLoopBatch batch(model, kfb::OpenLoopOptions(), 0.2, 22.0, 2);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] {
+        batch.run({{8, 4, 0, 0}, {nan, 0, 0, 0}});
+      },
+      {"dx = nan"}));
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] {
+        batch.run({{4, -2, 0, 0}});
+      },
+      {"x0 starts inside the obstacle"}));
   // Sampling up to t = 10 keeps t = 0, 0.2, …, 10.
   const auto early = kfb::OpenLoopBatch(model, options, 0.2, 10.0, 2).run({{8, 4, 0, 0}});
   EXPECT_EQ(early.samples.size(), 51);
