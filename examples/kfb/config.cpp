@@ -311,6 +311,11 @@ json pipelineJson(const PipelineConfig& p) {
 
 }  // namespace
 
+ClosedLoopVerdictRuleTpl<double> verdictRule(const Config& config) {
+  const double r_ob = config.gst.obstacle.radius;
+  return {config.robustness.success_factor, config.robustness.penetration_tolerance * r_ob * r_ob};
+}
+
 Config loadConfigOrDefaults(const std::string& path) {
   return path.empty() ? Config{} : loadConfig(path);
 }

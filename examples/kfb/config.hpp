@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "kfb/data/start-grid.hpp"
+#include "kfb/feedback/closed-loop-verdict.hpp"
 #include "kfb/fem/gst-parameters.hpp"
 
 namespace kfb::cli {
@@ -79,6 +80,9 @@ Config loadConfig(const std::string& path);
 Config loadConfigOrDefaults(const std::string& path);
 /// \brief The full config as JSON (what `kfb config` prints for the defaults).
 nlohmann::json toJson(const Config& config);
+/// \brief The success rule of Table 1 and kfb robustness: robustness.success_factor, and
+/// robustness.penetration_tolerance·r_ob² as the penetration allowance.
+ClosedLoopVerdictRuleTpl<double> verdictRule(const Config& config);
 
 }  // namespace kfb::cli
 

@@ -103,10 +103,23 @@ json writeFigures(const fs::path& dir,
   return out;
 }
 
+std::string failedRowReason(const json& row) {
+  if (row.value("success", false)) return {};
+  std::string reason;
+  if (!row.value("reached", false))
+    reason = "the surrogate loop ends at ||x(T)|| = " +
+             format(row["final_state_ratio"].get<double>(), "%.3g") + " ||x0||";
+  if (!row.value("penetration_ok", false))
+    reason += std::string(reason.empty() ? "" : "; ") + "it enters the ball to max C = " +
+              format(row["max_penetration_sr"].get<double>(), "%.4g") +
+              " against the open loop's " + format(row["max_penetration_ol"].get<double>(), "%.4g");
+  return reason;
+}
+
 std::string table1Markdown(const json& rows) {
   std::ostringstream md;
   md << "| start | obstacle | L2-Error | ExTimeOL [s] | ExTimeSR [s] | cost OL | cost SR | "
-        "max C OL | max C SR |\n|---|---|---|---|---|---|---|---|---|\n";
+        "max C OL | max C SR | verdict |\n|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : rows)
     md << "| " << r["start"].get<std::string>() << " | "
        << (r["obstacle"].get<bool>() ? "yes" : "no") << " | "
@@ -116,9 +129,22 @@ std::string table1Markdown(const json& rows) {
        << format(r["cost_ol"].get<double>(), "%.7g") << " | "
        << format(r["cost_sr"].get<double>(), "%.7g") << " | "
        << format(r["max_penetration_ol"].get<double>(), "%.4f") << " | "
-       << format(r["max_penetration_sr"].get<double>(), "%.4f") << " |\n";
+       << format(r["max_penetration_sr"].get<double>(), "%.4f") << " | "
+       << (r.value("success", false) ? std::string("ok") : "**FAILED**: " + failedRowReason(r))
+       << " |\n";
   return md.str();
 }
+
+namespace {
+
+std::string failedRowsNote(const json& summary) {
+  const int failed = summary.value("table1_failed_rows", 0);
+  if (failed == 0) return "All rows succeeded.\n\n";
+  return "**" + std::to_string(failed) + " of " + std::to_string(summary["table1"].size()) +
+         " rows failed** (marked in the verdict column).\n\n";
+}
+
+}  // namespace
 
 void writeReport(const fs::path& dir, const json& summary) {
   const json& train = summary["train"];
@@ -130,7 +156,10 @@ void writeReport(const fs::path& dir, const json& summary) {
      << table1Markdown(summary["table1"]) << "\n"
      << "L2-Error = sqrt(Σ‖x_OL − x_SR‖² / Σ‖x_OL‖²) on the 0.01 grid; without obstacle the "
         "surrogate is stage 1 alone, against the obstacle-free open loop. max C: penetration "
-        "(≤ 0: no node in the ball). ExTimeOL: the BVP solve; ExTimeSR: the CVODE solve.\n\n"
+        "(≤ 0: no node in the ball). ExTimeOL: the BVP solve; ExTimeSR: the CVODE solve. "
+        "Verdict: ok if the surrogate loop reaches ‖x(T)‖ ≤ robustness.success_factor·‖x0‖ and "
+        "max(C, 0) ≤ max(C_OL, 0) + robustness.penetration_tolerance·r_ob².\n\n"
+     << failedRowsNote(summary)
      << "## Figure 2: training starts and centres\n\n![Figure 2](fig2.png)\n\n"
      << "## Figure 3: lower-left corner paths, open loop vs surrogate\n\n![Figure 3](fig3.png)\n\n"
      << "## Training\n\n"

@@ -31,8 +31,12 @@ nlohmann::json writeFigures(const std::filesystem::path& dir,
                             const nlohmann::json& center_corners,
                             const std::vector<TrajectoryPair>& paths);
 
-/// Table 1 as a Markdown table (from the JSON rows of kfb reproduce).
+/// Table 1 as a Markdown table (from the JSON rows of kfb reproduce), with a verdict column
+/// that marks failed rows in bold.
 std::string table1Markdown(const nlohmann::json& rows);
+/// Why a Table 1 row failed, in one line ("" if it succeeded): the target not reached, the
+/// obstacle entered deeper than by the open loop, or both.
+std::string failedRowReason(const nlohmann::json& row);
 
 /// report.md in `dir`: Table 1, the figures, training and data summaries.
 void writeReport(const std::filesystem::path& dir, const nlohmann::json& summary);

@@ -216,6 +216,12 @@ int main(int argc, char** argv) {
     if (repro_cmd->parsed()) {
       out = kfb::cli::runReproduce(pipeline);
       std::cerr << kfb::cli::table1Markdown(out["table1"]);
+      // A failed row is a result, not an error of the command: warned about, exit code 0.
+      for (const auto& row : out["table1"])
+        if (!row["success"].get<bool>())
+          std::cerr << "kfb: warning: Table 1 row " << row["start"].get<std::string>()
+                    << (row["obstacle"].get<bool>() ? " with" : " without")
+                    << " obstacle failed: " << kfb::cli::failedRowReason(row) << "\n";
     }
     if (robust_cmd->parsed()) {
       out = kfb::cli::runRobustness(robust);

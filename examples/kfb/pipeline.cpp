@@ -370,6 +370,8 @@ json runReproduce(const PipelineOptions& options) {
   const SurrogateFeedbackLaw linear_law(linear_only, model);
 
   json table = json::array();
+  const ClosedLoopVerdictRuleTpl<double> rule = verdictRule(config);
+  int failed_rows = 0;
   std::vector<TrajectoryPair> corners;
   ProgressLine progress("online tests");
   int done = 0;
@@ -385,6 +387,8 @@ json runReproduce(const PipelineOptions& options) {
       cl_options.with_obstacle = obstacle;
       const ClosedLoopSimulator simulator(model, cl_options);
       const auto sr = simulator.simulate(obstacle ? full_law : linear_law, x0);
+      const auto verdict = judgeClosedLoop(x0, sr.x.col(sr.x.cols() - 1), sr.max_penetration,
+                                           ol.max_penetration, rule);
       table.push_back({{"start", name},
                        {"x0", s.array()},
                        {"obstacle", obstacle},
@@ -397,7 +401,13 @@ json runReproduce(const PipelineOptions& options) {
                        {"max_penetration_sr", sr.max_penetration},
                        {"final_state_norm_sr", sr.x.col(sr.x.cols() - 1).norm()},
                        {"x0_norm", x0.norm()},
+                       {"final_state_ratio", verdict.final_state_ratio},
+                       {"cost_ratio", sr.cost / ol.cost},
+                       {"reached", verdict.reached},
+                       {"penetration_ok", verdict.penetration_ok},
+                       {"success", verdict.success()},
                        {"rhs_evaluations", sr.rhs_evaluations}});
+      if (!verdict.success()) ++failed_rows;
       if (obstacle) corners.push_back({name, ol.t, ol.x.topRows(2), sr.x.topRows(2)});
       progress.update(++done, 6);
     }
@@ -406,6 +416,7 @@ json runReproduce(const PipelineOptions& options) {
       writeFigures(out, config, data.obstacle_starts, trained.summary["center_corners"], corners);
   trained.summary.erase("center_corners");
   const json summary = {{"table1", table},
+                        {"table1_failed_rows", failed_rows},
                         {"data",
                          [&] {
                            json d = data.summary;

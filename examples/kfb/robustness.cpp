@@ -216,8 +216,7 @@ json runRobustness(const RobustnessOptions& options) {
   for (std::size_t i = 0; i < starts.size(); ++i)
     for (std::size_t s = 0; s < scenarios.size(); ++s)
       for (bool sr : {true, false}) runs.push_back({i, s, sr, json()});
-  const double r_ob = config.gst.obstacle.radius;
-  const double allowance = r.penetration_tolerance * r_ob * r_ob;
+  const ClosedLoopVerdictRuleTpl<double> rule = verdictRule(config);
   std::atomic<std::size_t> next{0}, done{0};
   std::mutex progress_mutex;
   ProgressLine progress("closed loops");
@@ -244,17 +243,15 @@ json runRobustness(const RobustnessOptions& options) {
             run.surrogate ? static_cast<const FeedbackLaw&>(surrogate_law) : lqr_law;
         const ClosedLoopResult cl = simulator.simulate(law, x0, scenario.pulses ? push : nullptr,
                                                        scenario.noise ? noise : nullptr);
-        const double final_ratio = cl.x.col(cl.x.cols() - 1).norm() / x0.norm();
-        const double penetration = std::max(0.0, cl.max_penetration);
-        const bool reached = final_ratio <= r.success_factor;
-        const bool contact_ok = penetration <= std::max(0.0, ol.max_penetration) + allowance;
-        row["final_state_ratio"] = final_ratio;
-        row["penetration"] = penetration;
+        const auto verdict = judgeClosedLoop(x0, cl.x.col(cl.x.cols() - 1), cl.max_penetration,
+                                             ol.max_penetration, rule);
+        row["final_state_ratio"] = verdict.final_state_ratio;
+        row["penetration"] = std::max(0.0, cl.max_penetration);
         row["cost"] = cl.cost;
         row["cost_ratio"] = nullIfNaN(ol.converged ? cl.cost / ol.cost : std::nan(""));
-        row["reached"] = reached;
-        row["penetration_ok"] = contact_ok;
-        row["success"] = reached && contact_ok;
+        row["reached"] = verdict.reached;
+        row["penetration_ok"] = verdict.penetration_ok;
+        row["success"] = verdict.success();
         row["seconds"] = cl.seconds;
       } catch (const NumericalError& e) {  // CVODE gave up: the loop went unstable
         row["success"] = false;

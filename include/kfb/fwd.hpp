@@ -79,6 +79,10 @@ class BoxLimitedFeedbackLawTpl;
 template <typename Scalar>
 class FunctionFeedbackLawTpl;
 class ClosedLoopSimulator;
+template <typename Scalar>
+struct ClosedLoopVerdictRuleTpl;
+template <typename Scalar>
+struct ClosedLoopVerdictTpl;
 
 using StructuredMesh = StructuredMeshTpl<double>;
 using PlaneStressMaterial = PlaneStressMaterialTpl<double>;
@@ -115,6 +119,8 @@ using LqrFeedbackLaw = LqrFeedbackLawTpl<double>;
 using SurrogateFeedbackLaw = SurrogateFeedbackLawTpl<double>;
 using BoxLimitedFeedbackLaw = BoxLimitedFeedbackLawTpl<double>;
 using FunctionFeedbackLaw = FunctionFeedbackLawTpl<double>;
+using ClosedLoopVerdictRule = ClosedLoopVerdictRuleTpl<double>;
+using ClosedLoopVerdict = ClosedLoopVerdictTpl<double>;
 
 }  // namespace kfb
 

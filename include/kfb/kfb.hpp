@@ -39,6 +39,7 @@
 #include "kfb/data/sample-set.hpp"
 
 #include "kfb/feedback/box-limited-feedback-law.hpp"
+#include "kfb/feedback/closed-loop-verdict.hpp"
 #include "kfb/feedback/feedback-law.hpp"
 #include "kfb/feedback/function-feedback-law.hpp"
 #include "kfb/feedback/lqr-feedback-law.hpp"
