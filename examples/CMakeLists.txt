@@ -3,7 +3,8 @@
 add_library(kfb_cli_core STATIC kfb/config.cpp kfb/commands.cpp kfb/start-state.cpp
                                 kfb/trajectory-csv.cpp kfb/progress-line.cpp kfb/fit-command.cpp
                                 kfb/closed-loop-command.cpp kfb/pipeline.cpp kfb/figures.cpp
-                                kfb/gnuplot.cpp kfb/robustness.cpp kfb/distributed-data.cpp)
+                                kfb/gnuplot.cpp kfb/robustness.cpp kfb/distributed-data.cpp
+                                kfb/resource-check.cpp kfb/stage.cpp)
 target_include_directories(kfb_cli_core PUBLIC kfb)
 target_link_libraries(kfb_cli_core PUBLIC KernelFeedback::kfb nlohmann_json::nlohmann_json)
 if(KFB_WITH_MPI)

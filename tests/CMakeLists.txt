@@ -78,7 +78,7 @@ if(KFB_CLANG_FORMAT)
 endif()
 
 kfb_add_unit_tests(bvp unit/bvp/collocation-solver_test.cpp)
-kfb_add_unit_tests(bad-input unit/bad-input_test.cpp)
+kfb_add_unit_tests(bad-input unit/bad-input_test.cpp unit/memory-limit_test.cpp)
 
 # kfb data distributed: mpirun -np 2 and 3, shards + merge, a killed rank and the resumed rerun
 # all give the single-process data set (label mpi; only in builds with MPI).

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <memory>
 
+#include "commands.hpp"
 #include "config.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/feedback/closed-loop.hpp"
@@ -13,6 +14,8 @@
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/ocp/lqr.hpp"
+#include "resource-check.hpp"
+#include "stage.hpp"
 #include "start-state.hpp"
 #include "trajectory-csv.hpp"
 
@@ -24,12 +27,16 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   if (!options.law.empty() && options.law != "lqr")
     throw InvalidArgument("--law = \"" + options.law + "\" is unknown: expected lqr");
   const Config config = loadConfigOrDefaults(options.config_path);
-  const GstModelTpl<double> model(config.gst);
+  Workload work;
+  work.closed_loop = true;
+  work.lqr = options.law == "lqr";
+  checkResources(config, work);
+  const GstModelTpl<double> model = assembleModel(config);
   const Eigen::VectorXd x0 = parseStartState(options.x0, model);
 
   std::unique_ptr<FeedbackLaw> law;
   if (options.law == "lqr")
-    law = std::make_unique<LqrFeedbackLaw>(Lqr(model));
+    law = std::make_unique<LqrFeedbackLaw>(solveLqr(model));
   else
     law = std::make_unique<SurrogateFeedbackLaw>(loadSurrogate(options.surrogate), model);
 
@@ -43,6 +50,7 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
     throw InvalidArgument("--method = \"" + options.method +
                           "\" is unknown: expected bdf or adams");
   const ClosedLoopSimulator simulator(model, settings);
+  const Stage stage("the closed-loop simulation");
   const ClosedLoopResult result = simulator.simulate(*law, x0);
 
   nlohmann::json out = {{"law", options.law.empty() ? "surrogate" : "lqr"},

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <sstream>
 #include <system_error>
 
@@ -16,6 +18,9 @@
 #include "kfb/io/atomic-file.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
+#include "progress-line.hpp"
+#include "resource-check.hpp"
+#include "stage.hpp"
 #include "start-state.hpp"
 #include "trajectory-csv.hpp"
 
@@ -42,12 +47,33 @@ void exportMatrix(const std::filesystem::path& dir, const std::string& name, con
 
 }  // namespace
 
+LqrTpl<double> solveLqr(const GstModelTpl<double>& model) {
+  const double flops = 15 * CareSolverTpl<double>::flopsPerSignStep(model.stateDim());
+  if (flops > 1e11)  // beyond a few seconds: say what is coming
+    std::cerr << "kfb: the dense Riccati solve for N = " << model.stateDim() << " takes about "
+              << internal::formatValue(float(flops)) << " flops (O(N^3))\n";
+  ProgressLine progress("LQR: dense Riccati solve, N = " + std::to_string(model.stateDim()));
+  typename LqrTpl<double>::CareOptions care;
+  care.progress = [&](int step, double value, bool newton) {
+    char text[96];
+    std::snprintf(text, sizeof text,
+                  newton ? "Newton step %d, relative residual %.2e"
+                         : "matrix-sign step %d, relative change %.2e",
+                  step, value);
+    progress.status(text);
+  };
+  return LqrTpl<double>(model, care);
+}
+
 json runConfig() { return toJson(Config{}); }
 
 json runModel(const Options& options) {
   const auto start = Clock::now();
   const Config config = configFrom(options);
-  const GstModelTpl<double> model(config.gst);
+  Workload work;
+  work.modal_analysis = true;
+  checkResources(config, work);
+  const GstModelTpl<double> model = assembleModel(config);
   json out = {{"N", model.stateDim()},
               {"n_q", model.numReducedDofs()},
               {"n_nodes", model.mesh().numNodes()},
@@ -56,6 +82,7 @@ json runModel(const Options& options) {
               {"total_mass", model.totalMass()},
               {"nnz", {{"E", model.E().nonZeros()}, {"A", model.A().nonZeros()}}}};
   if (model.numReducedDofs() <= ModalSpectrumTpl<double>::kMaxDenseSize) {
+    const Stage stage("the modal analysis");
     const auto spectrum = ModalSpectrumTpl<double>::compute(model.stiffnessGS(), model.massGS());
     out["omega_min"] = spectrum.omega_min;
     out["omega_max"] = spectrum.omega_max;
@@ -107,9 +134,12 @@ json runModel(const Options& options) {
 json runLqr(const Options& options) {
   const auto start = Clock::now();
   const Config config = configFrom(options);
-  const GstModelTpl<double> model(config.gst);
+  Workload work;
+  work.lqr = true;
+  checkResources(config, work);
+  const GstModelTpl<double> model = assembleModel(config);
   const Eigen::VectorXd x0 = parseStartState(options.x0, model);
-  const LqrTpl<double> lqr(model);
+  const LqrTpl<double> lqr = solveLqr(model);
   const auto& sol = lqr.solution();
   return {{"N", model.stateDim()},
           {"value", lqr.value(x0)},
@@ -122,7 +152,11 @@ json runLqr(const Options& options) {
 
 json runOpenLoop(const Options& options) {
   const Config config = configFrom(options);
-  const GstModelTpl<double> model(config.gst);
+  Workload work;
+  work.open_loop = true;
+  work.order = options.order;
+  checkResources(config, work);
+  const GstModelTpl<double> model = assembleModel(config);
   const Eigen::VectorXd x0 = parseStartState(options.x0, model);
   OpenLoopOptionsTpl<double> settings;
   settings.rel_tol = options.tol;
@@ -134,6 +168,7 @@ json runOpenLoop(const Options& options) {
     settings.initial_nodes = std::min(settings.initial_nodes, options.max_nodes);
   }
   const OpenLoopSolverTpl<double> solver(model, settings);
+  const Stage stage("the open-loop solve");
   const auto result = solver.solve(x0);
   if (!options.out_csv.empty() && (result.converged() || options.write_failed))
     writeTrajectoryCsv(options.out_csv, result.t, result.x, result.p, result.u);

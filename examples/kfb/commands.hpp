@@ -7,6 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/lqr.hpp"
+
 namespace kfb::cli {
 
 struct Options {
@@ -25,6 +28,9 @@ struct Options {
 /// solves that failed) sets this key in its JSON to a one-line reason; kfb then prints the JSON
 /// as usual, the reason on stderr, and exits 3.
 inline constexpr const char* kFailureKey = "failure";
+
+/// The LQR of the model, with a progress line while the dense Riccati solve runs.
+LqrTpl<double> solveLqr(const GstModelTpl<double>& model);
 
 nlohmann::json runConfig();
 nlohmann::json runModel(const Options& options);

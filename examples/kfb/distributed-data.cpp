@@ -174,7 +174,8 @@ void deserializeParts(const std::string& bytes, std::vector<std::optional<OpenLo
 
 json runDataShard(const PipelineOptions& options, const Shard& shard) {
   const Config config = loadConfigOrDefaults(options.config_path);
-  const GstModelTpl<double> model(config.gst);
+  checkResources(config, pipelineWorkload(config, false, false));
+  const GstModelTpl<double> model = assembleModel(config);
   const fs::path dir = dataDirectory(options);
   const auto starts = obstacleStarts(config, model);
   preparePartsDirectory(dir, config, options.force);

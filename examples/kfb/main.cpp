@@ -19,6 +19,7 @@
 //
 // Exit codes: 0 success, 2 bad input (one-line message on stderr), 3 numerical failure.
 #include <iostream>
+#include <new>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -31,9 +32,12 @@
 #include "figures.hpp"
 #include "fit-command.hpp"
 #include "kfb/errors.hpp"
+#include "kfb/memory-limit.hpp"
 #include "kfb/version.hpp"
 #include "pipeline.hpp"
+#include "resource-check.hpp"
 #include "robustness.hpp"
+#include "stage.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"kfb — kernel surrogates for optimal feedback control of the GST benchmark"};
@@ -170,6 +174,13 @@ int main(int argc, char** argv) {
   robust_cmd->add_flag("--allow-failures", robust.allow_failures,
                        "Train even if some training solves failed");
 
+  std::string max_memory;
+  for (CLI::App* sub : {model_cmd, lqr_cmd, ol_cmd, fit_cmd, cl_cmd, data_cmd, merge_cmd, train_cmd,
+                        repro_cmd, robust_cmd})
+    sub->add_option("--max-memory", max_memory,
+                    "Refuse work that needs more memory than this (bytes, or with k/M/G/T: 8G); "
+                    "default: the available memory");
+
   // CLI11 reports an unknown command only as a missing subcommand; name it instead.
   if (argc > 1 && argv[1][0] != '-') {
     const std::string command = argv[1];
@@ -194,6 +205,7 @@ int main(int argc, char** argv) {
   }
 
   try {
+    if (!max_memory.empty()) kfb::setMemoryLimit(kfb::cli::parseMemorySize(max_memory));
     nlohmann::json out;
     if (config_cmd->parsed()) out = kfb::cli::runConfig();
     if (model_cmd->parsed()) out = kfb::cli::runModel(options);
@@ -242,6 +254,11 @@ int main(int argc, char** argv) {
     return 2;
   } catch (const kfb::NumericalError& e) {
     std::cerr << "kfb: numerical failure: " << e.what() << "\n";
+    return 3;
+  } catch (const std::bad_alloc&) {
+    // A step whose size was not estimated beforehand (checkResources) ran out of memory.
+    std::cerr << "kfb: numerical failure: out of memory in " << kfb::cli::Stage::current()
+              << " (try a smaller config, or more memory)\n";
     return 3;
   } catch (const std::exception& e) {
     std::cerr << "kfb: internal error: " << e.what() << "\n";

@@ -61,7 +61,8 @@ void dispatch(int ranks, const std::function<long()>& next) {
 
 json runOnRanks(const PipelineOptions& options, int rank, int ranks) {
   const Config config = loadConfigOrDefaults(options.config_path);
-  const GstModelTpl<double> model(config.gst);
+  checkResources(config, pipelineWorkload(config, false, false));
+  const GstModelTpl<double> model = assembleModel(config);
   const fs::path dir = dataDirectory(options);
   const auto starts = obstacleStarts(config, model);
   const long total = static_cast<long>(starts.size());

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "commands.hpp"
 #include "config.hpp"
@@ -26,6 +27,7 @@
 #include "kfb/ocp/open-loop-solver.hpp"
 #include "kfb/version.hpp"
 #include "progress-line.hpp"
+#include "resource-check.hpp"
 
 namespace kfb::cli {
 namespace {
@@ -69,7 +71,7 @@ DataSets generateData(const Config& config,
                       const fs::path& dir,
                       bool force,
                       const ObstacleStage& obstacle_stage = solveLocally) {
-  const GstModelTpl<double> model(config.gst);
+  const GstModelTpl<double> model = assembleModel(config);
   const PipelineConfig& p = config.pipeline;
   const fs::path lqr_file = dir / "lqr-samples.kfbd", obstacle_file = dir / "obstacle-samples.kfbd",
                  summary_file = dir / "data.json";
@@ -309,8 +311,20 @@ MultiStageSurrogateTpl<double> trainSurrogate(const Config& config,
   return std::move(trained.surrogate);
 }
 
+Workload pipelineWorkload(const Config& config, bool training, bool closed_loop) {
+  Workload work;
+  work.open_loop = true;
+  work.parallel_solves = config.pipeline.threads > 0
+                             ? config.pipeline.threads
+                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  work.training = training;
+  work.closed_loop = closed_loop;
+  return work;
+}
+
 json runData(const PipelineOptions& options, const ObstacleStage& obstacle_stage) {
   const Config config = configOf(options);
+  checkResources(config, pipelineWorkload(config, false, false));
   const fs::path dir = dataDirectory(options);
   DataSets data = obstacle_stage ? generateData(config, dir, true, obstacle_stage)
                                  : generateData(config, dir, options.force);
@@ -329,6 +343,9 @@ std::string dataDirectory(const PipelineOptions& options) {
 
 json runTrain(const PipelineOptions& options) {
   const Config config = configOf(options);
+  Workload work;
+  work.training = true;
+  checkResources(config, work);
   if (options.data_dir.empty()) throw InvalidArgument("--data DIR is required");
   if (options.out.empty()) throw InvalidArgument("--out FILE is required");
   const fs::path dir(options.data_dir);
@@ -354,7 +371,8 @@ json runTrain(const PipelineOptions& options) {
 json runReproduce(const PipelineOptions& options) {
   const auto t0 = Clock::now();
   const Config config = configOf(options);
-  const GstModelTpl<double> model(config.gst);
+  checkResources(config, pipelineWorkload(config, true, true));
+  const GstModelTpl<double> model = assembleModel(config);
   const fs::path out = options.out.empty() ? fs::path("results") : fs::path(options.out);
   makeDirectory(out);
   DataSets data = generateData(config, out / "data", options.force);

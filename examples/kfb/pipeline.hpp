@@ -16,6 +16,7 @@
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/multi-stage-surrogate.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
+#include "resource-check.hpp"
 
 namespace kfb::cli {
 
@@ -34,6 +35,9 @@ struct PipelineOptions {
 using ObstacleStage =
     std::function<OpenLoopBatchResult(const OpenLoopBatch&, const std::vector<StartSpec>&)>;
 
+/// What the pipeline's commands compute, for checkResources: the training grid's solves on the
+/// configured threads, and optionally the training and the closed loops.
+Workload pipelineWorkload(const Config& config, bool training, bool closed_loop);
 /// kfb data: LQR-stage and obstacle-grid samples into `out` (cached: a rerun with the same
 /// config reuses them). With an `obstacle_stage`, the cache is not consulted and that stage
 /// supplies the obstacle grid's results.

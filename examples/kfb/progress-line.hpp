@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // A progress line on stderr for long work, only when stderr is a terminal (so logs and JSON
-// consumers never see it): "label  k/n  12%  3.4 s, ~25 s left", redrawn in place.
+// consumers never see it): "label  k/n  12%  3.4 s, ~25 s left", redrawn in place. The label
+// also names the current Stage.
 #ifndef KFB_CLI_PROGRESS_LINE_HPP_
 #define KFB_CLI_PROGRESS_LINE_HPP_
 
 #include <chrono>
 #include <string>
+
+#include "stage.hpp"
 
 namespace kfb::cli {
 
@@ -20,10 +23,14 @@ class ProgressLine {
   void update(long long done, long long total);
   /// Starts a new label (e.g. the next stage) on a fresh line.
   void relabel(std::string label);
+  /// Redraws with a free text instead of a count ("sign iteration 3, change 0.12").
+  void status(const std::string& text);
 
  private:
   using Clock = std::chrono::steady_clock;
+  void draw(const std::string& text, bool force);
   std::string label_;
+  Stage stage_;
   bool enabled_, drawn_ = false;
   Clock::time_point start_, last_draw_;
 };

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "commands.hpp"
 #include "config.hpp"
 #include "gnuplot.hpp"
 #include "kfb/data/open-loop-batch.hpp"
@@ -173,6 +174,9 @@ json runRobustness(const RobustnessOptions& options) {
   fs::create_directories(out, ec);
   if (ec) throw FileError("cannot create directory '" + out.string() + "': " + ec.message());
 
+  Workload work = pipelineWorkload(config, options.surrogate.empty(), true);
+  work.lqr = true;
+  checkResources(config, work);
   const std::vector<Plant> plants = makePlants(config);
   const GstModelTpl<double>& nominal = *plants.front().model;
   const std::vector<Scenario> scenarios = makeScenarios(plants);
@@ -186,7 +190,7 @@ json runRobustness(const RobustnessOptions& options) {
           : loadSurrogate(options.surrogate);
   if (options.surrogate.empty()) saveSurrogate(surrogate, (out / "surrogate.kfbs").string());
   const SurrogateFeedbackLaw surrogate_law(surrogate, nominal);
-  const LqrFeedbackLaw lqr_law{Lqr(nominal)};
+  const LqrFeedbackLaw lqr_law{solveLqr(nominal)};
 
   std::vector<ForcePulse> pulses;
   for (const auto& p : r.pulses)

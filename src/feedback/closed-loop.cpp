@@ -20,6 +20,7 @@
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/linalg/klu-solver.hpp"
+#include "kfb/memory-limit.hpp"
 #include "kfb/validation.hpp"
 
 namespace kfb {
@@ -138,6 +139,11 @@ struct ClosedLoopSimulator::Impl {
         n(model.stateDim()) {
     if (options.horizon <= 0) options.horizon = model.parameters().horizon;
     options.validate();
+    requireMemory("the closed-loop simulation of N = " + std::to_string(n) +
+                      " states (dense CVODE Newton matrices, output grid of horizon " +
+                      internal::formatValue(options.horizon) + " / output_step " +
+                      internal::formatValue(options.output_step) + ")",
+                  options.memoryEstimate(n, options.horizon));
     e_lu.compute(model.E());
     a_tilde = Eigen::MatrixXd(a);
     e_lu.solveInPlace(a_tilde);

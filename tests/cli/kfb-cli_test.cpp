@@ -16,6 +16,7 @@
 #include <unsupported/Eigen/SparseExtra>
 #include "kfb_test/cli-runner.hpp"
 
+#include "kfb/bvp/collocation-solver.hpp"
 #include "kfb/data/sample-set-file.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
@@ -500,4 +501,67 @@ TEST_F(KfbCli, FailedTrainingSolvesExitThreeUnlessAllowed) {
   EXPECT_EQ(r.json()["solved"], 2);
   r = run(shard + "--shard 0/1 --allow-failures");
   EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// Requests too large for the machine are refused before any work, naming the config key, the
+// estimate and the limit (exit 2); a limit hit while refining a mesh is a failed solve (exit 3).
+TEST_F(KfbCli, OverLargeRequestsAreRefusedUpFront) {
+  const std::string big =
+      "--config '" + writeConfig(R"({"mesh": {"nx": 2000, "ny": 2000}})").string() + "' ";
+  expectBadInput("lqr " + big + "--x0 8,4,0,0",
+                 "config mesh.nx = 2000, mesh.ny = 2000 (N = 16008004): the LQR (dense Riccati "
+                 "solve) needs about");
+  expectBadInput("open-loop " + big + "--x0 8,4,0,0", "open-loop solves' collocation");
+  expectBadInput("model " + big + "--max-memory 8G",
+                 "the assembly of the model needs about 20 GB, more than the memory limit set "
+                 "(8 GB)");
+  expectBadInput("reproduce " + big + "--out '" + (dir_ / "r").string() + "'", "mesh.nx = 2000");
+  EXPECT_FALSE(fs::exists(dir_ / "r"));
+  const std::string long_horizon =
+      "--config '" + writeConfig(R"({"horizon": 1e9})").string() + "' ";
+  expectBadInput("open-loop " + long_horizon + "--x0 8,4,0,0",
+                 "config horizon = 1000000000: the open-loop results on the output grid");
+  expectBadInput("closed-loop --law lqr " + long_horizon + "--x0 8,4,0,0",
+                 "the closed-loop simulation needs about");
+  expectBadInput("lqr --x0 8,4,0,0 --max-memory 12x", "--max-memory = \"12x\" is invalid");
+  expectBadInput("lqr --x0 8,4,0,0 --max-memory 100k", "more than the memory limit set (100 kB)");
+  // Room for a coarse mesh only: the solve stops refining at the limit, a numerical failure.
+  const CliResult r = run("open-loop --x0 8,4,0,0 --max-memory 10M");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(r.json()["status"], "max_nodes");
+  EXPECT_NE(r.err.find("more than the memory limit set (10 MB)"), std::string::npos) << r.err;
+}
+
+// The estimates the refusals rest on, against the peak resident memory of the real runs (above
+// the baseline of a kfb process that computes nothing): upper bounds to within 10 %, and not
+// more than 1.6 times the measured need. Instrumented builds use far more memory per
+// allocation: there the comparison means nothing and is skipped.
+TEST_F(KfbCli, MemoryEstimatesMatchTheMeasuredPeaks) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory inflates the resident set";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  GTEST_SKIP() << "AddressSanitizer's shadow memory inflates the resident set";
+#endif
+#endif
+  const double baseline = 1024.0 * run("config").max_rss_kb;
+  auto expectNear = [&](const std::string& what, double estimate, const CliResult& r) {
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const double used = 1024.0 * r.max_rss_kb - baseline;
+    EXPECT_GE(estimate, 0.9 * used) << what << ": measured " << used;
+    EXPECT_LE(estimate, 1.6 * used) << what << ": measured " << used;
+  };
+  kfb::GstParameters p;
+  p.mesh.nx = p.mesh.ny = 150;
+  expectNear(
+      "assembly", kfb::GstModel::assemblyMemoryEstimate(p),
+      run("model --config '" + writeConfig(R"({"mesh": {"nx": 150, "ny": 150}})").string() + "'"));
+  expectNear("LQR at N = 420", kfb::Lqr::memoryEstimate(420),
+             run("lqr --x0 8,4,0,0 --config '" +
+                 writeConfig(R"({"mesh": {"nx": 12, "ny": 8}})").string() + "'"));
+  const CliResult ol = run("open-loop --x0 9,0,0,0");
+  ASSERT_EQ(ol.exit_code, 0) << ol.err;
+  kfb::CollocationOptions collocation;
+  expectNear("collocation at x0,2",
+             collocation.memoryEstimate(72, ol.json()["mesh_nodes"].get<int>()), ol);
 }

@@ -3,6 +3,7 @@
 #define KFB_BVP_COLLOCATION_SOLVER_HPP_
 
 #include <functional>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -64,6 +65,20 @@ struct CollocationOptionsTpl {
 
   /// \throws InvalidArgument naming the option.
   void validate() const;
+
+  /// \brief Peak memory of a Newton iteration on a mesh of `nodes` nodes for an ODE of dimension
+  /// n, in bytes: the factorised block rows (2.5 n² per interval, with 0.5 n² for what lives
+  /// beside them: 3 n²; the 4-stage formula adds its condensed stage blocks, 10 n²), the
+  /// elimination window and the split Jacobian's dense blocks (about 7 n²), and the node
+  /// vectors. The solver checks it against the memory limit
+  /// (kfb/memory-limit.hpp) for every mesh: the initial mesh must fit (else MemoryLimitError), a
+  /// refinement that would not fit ends the solve like max_nodes (status kMaxNodes).
+  double memoryEstimate(Eigen::Index n, Eigen::Index nodes) const {
+    const double nn = double(n) * double(n);
+    const double per_interval =
+        3.0 * nn + 10.0 * double(n) + (formula == CollocationFormula::kLobatto4 ? 10.0 * nn : 0.0);
+    return double(sizeof(Scalar)) * (double(nodes - 1) * per_interval + 7.0 * nn);
+  }
 };
 
 /// \brief Global collocation solver for two-point BVPs with a constant mass matrix,
@@ -149,6 +164,9 @@ class CollocationSolver {
   void estimateError(Workspace& w, const VectorXs& z, Solution& out) const;
   void fillSolution(Workspace& w, const VectorXs& z, Solution& out) const;
   VectorXs adaptMesh(const Solution& current, bool allow_removal) const;
+  /// Why a mesh of `nodes` nodes may not be solved on (over max_nodes, or over the memory
+  /// limit), or "" if it may.
+  std::string meshCapExceeded(int n, Eigen::Index nodes) const;
   VectorXs scales(const VectorXs& z, int n) const;
 
   const Problem& problem_;

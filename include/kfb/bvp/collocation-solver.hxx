@@ -10,6 +10,7 @@
 #include <Eigen/SparseLU>
 
 #include "kfb/errors.hpp"
+#include "kfb/memory-limit.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -572,6 +573,18 @@ void CollocationSolver<Problem>::estimateError(Workspace& w,
 }
 
 template <typename Problem>
+std::string CollocationSolver<Problem>::meshCapExceeded(int n, Eigen::Index nodes) const {
+  if (nodes > options_.max_nodes)
+    return "more than max_nodes = " + std::to_string(options_.max_nodes);
+  std::string source;
+  const double limit = memoryLimitBytes(&source), need = options_.memoryEstimate(n, nodes);
+  if (limit > 0 && !(need <= limit))
+    return "whose factorisation needs about " + formatBytes(need) + ", more than " + source + " (" +
+           formatBytes(limit) + ")";
+  return {};
+}
+
+template <typename Problem>
 typename CollocationSolver<Problem>::VectorXs CollocationSolver<Problem>::adaptMesh(
     const Solution& current, bool allow_removal) const {
   const Scalar tol = options_.rel_tol;
@@ -654,6 +667,9 @@ typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solveF
                           std::to_string(guess.cols()) + ", expected n × nodes = " +
                           std::to_string(n) + " × " + std::to_string(nodes));
   requireAllFinite("collocation: guess", guess);
+  requireMemory("collocation on the initial mesh of " + std::to_string(nodes) +
+                    " nodes (ODE dimension " + std::to_string(n) + ")",
+                options_.memoryEstimate(n, nodes));
 
   Workspace w;
   w.n = n;
@@ -698,12 +714,12 @@ typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solveF
       return out;
     }
     const VectorXs next = adaptMesh(out, allow_removal);
-    if (next.size() > options_.max_nodes) {
+    const std::string over_cap = meshCapExceeded(n, next.size());
+    if (!over_cap.empty()) {
       out.status = BvpStatus::kMaxNodes;
       out.message = "meeting rel_tol = " + internal::formatValue(options_.rel_tol) + " needs " +
-                    std::to_string(next.size()) +
-                    " nodes, more than max_nodes = " + std::to_string(options_.max_nodes) +
-                    " (max error estimate " + internal::formatValue(out.max_error_estimate) + ")";
+                    std::to_string(next.size()) + " nodes, " + over_cap + " (max error estimate " +
+                    internal::formatValue(out.max_error_estimate) + ")";
       return out;
     }
     // A mesh size seen before means insertion and removal are cycling: stop removing.

@@ -2,6 +2,7 @@
 #ifndef KFB_FEEDBACK_CLOSED_LOOP_HPP_
 #define KFB_FEEDBACK_CLOSED_LOOP_HPP_
 
+#include <cmath>
 #include <functional>
 #include <memory>
 #include <string>
@@ -40,6 +41,16 @@ struct ClosedLoopOptions {
 
   /// \throws InvalidArgument naming the option.
   void validate() const;
+
+  /// \brief Peak memory of a simulation of N states, in bytes: the dense E⁻¹A and E⁻¹D, CVODE's
+  /// dense Newton matrix, its saved copy and the Jacobian probe (about 5 N²), and x, u on the
+  /// output grid. ClosedLoopSimulator checks it against the memory limit
+  /// (kfb/memory-limit.hpp) on construction.
+  double memoryEstimate(long n, double horizon) const {
+    const double nn = double(n + 1) * double(n + 1);
+    const double points = std::floor(horizon / output_step) + 1;
+    return 8.0 * (5.0 * nn + points * double(n + 3));
+  }
 };
 
 /// \brief The simulated trajectory on the output grid and its metrics (spec section 6).

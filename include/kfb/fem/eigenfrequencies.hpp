@@ -24,10 +24,17 @@ struct ModalSpectrumTpl {
   /// analysis is a diagnostic, O(n³), and the only dense n × n step of the model.
   static constexpr int kMaxDenseSize = 4000;
 
+  /// Peak memory of compute() for n × n matrices, in bytes: dense K and M, the Cholesky factor
+  /// of M, the reduced matrix and its tridiagonal reduction (about 5 n²).
+  static double memoryEstimate(Eigen::Index n) {
+    return 5.0 * double(sizeof(Scalar)) * double(n) * double(n);
+  }
+
   /// \param[in] stiffness K (n × n, symmetric positive semidefinite)
   /// \param[in] mass M (n × n, symmetric positive definite)
   /// \param[in] rigid_tolerance relative threshold on λ for a rigid-body mode (in (0, 1))
-  /// \throws InvalidArgument for mismatched sizes or n > kMaxDenseSize;
+  /// \throws InvalidArgument for mismatched sizes or n > kMaxDenseSize; MemoryLimitError if
+  ///         memoryEstimate(n) exceeds the memory limit;
   ///         NumericalError if M is not positive definite.
   static ModalSpectrumTpl compute(
       const Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& stiffness,

@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "kfb/errors.hpp"
+#include "kfb/memory-limit.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -28,6 +29,8 @@ ModalSpectrumTpl<Scalar> ModalSpectrumTpl<Scalar>::compute(
   if (!(rigid_tolerance > Scalar(0) && rigid_tolerance < Scalar(1)))
     internal::throwOutOfRange("ModalSpectrum: rigid_tolerance", rigid_tolerance,
                               "a number in (0, 1)");
+  requireMemory("the modal analysis (dense generalised eigenproblem) of size " + std::to_string(n),
+                memoryEstimate(n));
   using Dense = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   const Dense k = Dense(stiffness);
   const Dense m = Dense(mass);

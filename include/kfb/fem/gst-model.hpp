@@ -37,8 +37,17 @@ class GstModelTpl {
   using Matrix2Xs = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
   using SparseMatrixXs = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
 
-  /// \brief Assembles the model. \throws InvalidArgument naming the config key out of range.
+  /// \brief Assembles the model. \throws InvalidArgument naming the config key out of range,
+  /// MemoryLimitError if assemblyMemoryEstimate() exceeds the memory limit.
   explicit GstModelTpl(const Parameters& parameters = Parameters());
+
+  /// \brief N of the model these parameters give, without assembling it (nodes off the top edge
+  /// Γ_N are free: N = 2·(2·((nx+1)·ny) + 2)). Validates the mesh parameters.
+  static long stateDim(const Parameters& parameters);
+  /// \brief Peak memory of the constructor, in bytes: the element triplets and the sparse
+  /// matrices built from them, 5 kB per element (measured peaks: 73 MB, 0.29 GB and 1.0 GB
+  /// for 125², 250² and 500² elements).
+  static double assemblyMemoryEstimate(const Parameters& parameters);
 
   const Parameters& parameters() const { return parameters_; }
   const Mesh& mesh() const { return mesh_; }

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "kfb/fem/assembler.hpp"
+#include "kfb/memory-limit.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -33,8 +34,27 @@ Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int> sparseIdentity(int n) {
 }  // namespace internal
 
 template <typename Scalar>
+long GstModelTpl<Scalar>::stateDim(const Parameters& parameters) {
+  parameters.validate();
+  const long free_nodes = long(parameters.mesh.nx + 1) * long(parameters.mesh.ny);
+  return 2 * (2 * free_nodes + 2);
+}
+
+template <typename Scalar>
+double GstModelTpl<Scalar>::assemblyMemoryEstimate(const Parameters& parameters) {
+  parameters.validate();
+  return 5.0e3 * (sizeof(Scalar) / 8.0) * double(parameters.mesh.nx) * double(parameters.mesh.ny);
+}
+
+template <typename Scalar>
 GstModelTpl<Scalar>::GstModelTpl(const Parameters& parameters)
-    : parameters_((parameters.validate(), parameters)),
+    : parameters_((
+          parameters.validate(),
+          requireMemory("the assembly of the GST model on a " + std::to_string(parameters.mesh.nx) +
+                            " x " + std::to_string(parameters.mesh.ny) +
+                            " mesh (N = " + std::to_string(stateDim(parameters)) + ")",
+                        assemblyMemoryEstimate(parameters)),
+          parameters)),
       mesh_(parameters.mesh.Lx, parameters.mesh.Ly, parameters.mesh.nx, parameters.mesh.ny),
       coupling_(mesh_) {
   const Q1ElementTpl<Scalar> element(parameters_.planeStressMaterial());

@@ -2,6 +2,7 @@
 #ifndef KFB_KERNELS_VKOGA_HPP_
 #define KFB_KERNELS_VKOGA_HPP_
 
+#include <algorithm>
 #include <cstddef>
 #include <functional>
 #include <string>
@@ -126,9 +127,20 @@ class VkogaTpl {
   explicit VkogaTpl(Options options = Options());
   const Options& options() const { return options_; }
 
+  /// \brief Working memory of fit() in bytes for N points, q outputs and a budget of
+  /// `max_centers` (at most N are used): the Newton basis N × min(N, max_centers), the residual
+  /// N × q and five vectors over the points.
+  static double memoryEstimate(Eigen::Index points,
+                               Eigen::Index max_centers,
+                               Eigen::Index outputs) {
+    const double centers = double(std::min(points, max_centers));
+    return double(sizeof(Scalar)) * double(points) * (centers + double(outputs) + 5.0) +
+           double(points);
+  }
+
   /// \brief Fits s ≈ Y on X. \param[in] x N × d (N ≥ 1, finite) \param[in] y N × q (finite)
-  /// \throws InvalidArgument for empty, mismatched or non-finite data; std::bad_alloc is turned
-  /// into InvalidArgument with the memory the run needs.
+  /// \throws InvalidArgument for empty, mismatched or non-finite data; MemoryLimitError if
+  /// memoryEstimate() exceeds the memory limit (kfb/memory-limit.hpp).
   Result fit(const Kernel& kernel,
              const Eigen::Ref<const MatrixXs>& x,
              const Eigen::Ref<const MatrixXs>& y) const;

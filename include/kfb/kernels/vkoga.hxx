@@ -18,6 +18,7 @@
 
 #include "kfb/errors.hpp"
 #include "kfb/memory-advice.hpp"
+#include "kfb/memory-limit.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -138,18 +139,14 @@ typename VkogaTpl<Scalar>::Result VkogaTpl<Scalar>::fit(const Kernel& kernel,
 
   const Index n_max = std::min(options_.max_centers, n_points);
   const Scalar lambda = options_.regularization;
+  requireMemory("VKOGA: the Newton basis for " + std::to_string(n_points) +
+                    " points and max_centers = " + std::to_string(n_max) +
+                    " (lower max_centers or the number of points)",
+                memoryEstimate(n_points, n_max, out_dim));
   Workspace ws;
-  try {
-    ws.basis.resize(n_points, n_max);
-    ws.residual = y.transpose();
-    ws.state.assign(static_cast<std::size_t>(n_points), Workspace::kCandidate);
-  } catch (const std::bad_alloc&) {
-    const double gb = 8e-9 * double(n_points) * double(n_max + out_dim);
-    throw InvalidArgument(
-        "VKOGA: cannot allocate the Newton basis for " + std::to_string(n_points) +
-        " points and max_centers = " + std::to_string(n_max) + " (about " +
-        internal::formatValue(gb) + " GB); lower max_centers or the number of points");
-  }
+  ws.basis.resize(n_points, n_max);
+  ws.residual = y.transpose();
+  ws.state.assign(static_cast<std::size_t>(n_points), Workspace::kCandidate);
 #ifdef KFB_EXPLICIT_INSTANTIATION
   internal::adviseHugePages(ws.basis.data(), sizeof(Scalar) * std::size_t(ws.basis.size()));
 #endif

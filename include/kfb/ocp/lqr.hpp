@@ -26,18 +26,29 @@ class LqrTpl {
   using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   using SparseMatrixXs = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
   using Solution = CareSolutionTpl<Scalar>;
+  using CareOptions = typename CareSolverTpl<Scalar>::Options;
+
+  /// \brief Peak memory of the constructor for N states, in bytes: the CARE's (see
+  /// CareSolverTpl::memoryEstimate) and the dense Ã, A, Q and P beside it (measured peaks of the
+  /// whole constructor: 37 n² at N = 420, 33 n² at N = 1264).
+  static double memoryEstimate(Eigen::Index n) {
+    return CareSolverTpl<Scalar>::memoryEstimate(n) +
+           6.0 * double(sizeof(Scalar)) * double(n) * double(n);
+  }
 
   /// \param[in] e E (N × N, nonsingular)  \param[in] a A (N × N)  \param[in] d D (N × m)
   /// \param[in] q Q (N × N, symmetric PSD)  \param[in] r R (m × m, SPD)
-  /// \throws InvalidArgument for bad input (including a singular E), NumericalError for a failed
-  /// CARE.
+  /// \param[in] options of the CARE solve (iteration limits, a progress callback)
+  /// \throws InvalidArgument for bad input (including a singular E), MemoryLimitError if
+  /// memoryEstimate(N) exceeds the memory limit, NumericalError for a failed CARE.
   LqrTpl(const SparseMatrixXs& e,
          const SparseMatrixXs& a,
          const SparseMatrixXs& d,
          const SparseMatrixXs& q,
-         const MatrixXs& r);
+         const MatrixXs& r,
+         const CareOptions& options = CareOptions());
   /// \brief The LQR of the GST model (its E, A, D, Q, R).
-  explicit LqrTpl(const GstModelTpl<Scalar>& model);
+  explicit LqrTpl(const GstModelTpl<Scalar>& model, const CareOptions& options = CareOptions());
 
   int stateDim() const { return static_cast<int>(p().rows()); }
   /// Riccati solution P (N × N) with its diagnostics.

@@ -7,6 +7,7 @@
 #include <Eigen/SparseLU>
 
 #include "kfb/errors.hpp"
+#include "kfb/memory-limit.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -17,11 +18,14 @@ LqrTpl<Scalar>::LqrTpl(const SparseMatrixXs& e,
                        const SparseMatrixXs& a,
                        const SparseMatrixXs& d,
                        const SparseMatrixXs& q,
-                       const MatrixXs& r) {
+                       const MatrixXs& r,
+                       const CareOptions& options) {
   const Eigen::Index n = e.rows();
   if (n < 1 || e.cols() != n || a.rows() != n || a.cols() != n || d.rows() != n)
     throw InvalidArgument(
         "LQR: E and A must be N × N and D must have N rows (N = " + std::to_string(n) + ")");
+  requireMemory("the LQR (dense Riccati solve) for N = " + std::to_string(n) + " states",
+                memoryEstimate(n));
   Eigen::SparseLU<SparseMatrixXs, Eigen::COLAMDOrdering<int>> lu;
   lu.compute(e);
   if (lu.info() != Eigen::Success)
@@ -32,13 +36,13 @@ LqrTpl<Scalar>::LqrTpl(const SparseMatrixXs& e,
   if (!a_tilde_.allFinite() || !b_tilde_.allFinite())
     throw InvalidArgument(
         "LQR: E is numerically singular: E^-1 A has non-finite entries; expected an invertible E");
-  solution_ = CareSolverTpl<Scalar>::solve(a_tilde_, b_tilde_, MatrixXs(q), r);
+  solution_ = CareSolverTpl<Scalar>::solve(a_tilde_, b_tilde_, MatrixXs(q), r, options);
   gain_ = r.llt().solve(b_tilde_.transpose() * solution_.P);
 }
 
 template <typename Scalar>
-LqrTpl<Scalar>::LqrTpl(const GstModelTpl<Scalar>& model)
-    : LqrTpl(model.E(), model.A(), model.D(), model.Q(), MatrixXs(model.R())) {}
+LqrTpl<Scalar>::LqrTpl(const GstModelTpl<Scalar>& model, const CareOptions& options)
+    : LqrTpl(model.E(), model.A(), model.D(), model.Q(), MatrixXs(model.R()), options) {}
 
 template <typename Scalar>
 Scalar LqrTpl<Scalar>::value(const Eigen::Ref<const VectorXs>& x) const {

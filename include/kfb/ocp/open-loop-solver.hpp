@@ -2,6 +2,7 @@
 #ifndef KFB_OCP_OPEN_LOOP_SOLVER_HPP_
 #define KFB_OCP_OPEN_LOOP_SOLVER_HPP_
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,15 @@ struct OpenLoopOptionsTpl {
   Scalar output_step = Scalar(0.01);  ///< equidistant output grid (gst-model.md §6)
 
   void validate() const;
+
+  /// \brief Memory of the result on the output grid for N states and horizon T, in bytes:
+  /// x, p (N each), u (2) and the interpolated w = [x; λ] (2N) at T/output_step + 1 points. The
+  /// solver checks it, and the collocation's initial mesh, against the memory limit before it
+  /// starts (kfb/memory-limit.hpp).
+  double outputMemoryEstimate(Eigen::Index n, Scalar horizon) const {
+    const double points = std::floor(double(horizon) / double(output_step)) + 1;
+    return double(sizeof(Scalar)) * points * (4.0 * double(n) + 2.0);
+  }
 };
 
 /// \brief An optimal open-loop trajectory with its costate and diagnostics.
@@ -80,7 +90,8 @@ class OpenLoopSolverTpl {
 
   OpenLoopSolverTpl(const GstModelTpl<Scalar>& model, Options options = Options());
 
-  /// \brief Solves from x0 (size N). \throws InvalidArgument for a bad x0.
+  /// \brief Solves from x0 (size N). \throws InvalidArgument for a bad x0, MemoryLimitError if
+  /// the output grid or the initial collocation mesh would not fit into the memory limit.
   Result solve(const VectorXs& x0) const;
   /// \brief Solves from x0 warm-started by a neighbouring solution (its mesh and trajectory; the
   /// continuation starts at the neighbour's β if it had the obstacle).
@@ -89,6 +100,8 @@ class OpenLoopSolverTpl {
   const Options& options() const { return options_; }
 
  private:
+  /// x0's size, finiteness, position outside the obstacle and the output grid's memory.
+  void requireStart(const VectorXs& x0) const;
   Result finish(const Problem& problem, BvpSolutionTpl<Scalar> bvp, Result result) const;
   /// The secant predictor in log β (step = log(β_try/β_k), last_step = log(β_k/β_{k−1}) or 0).
   static BvpSolutionTpl<Scalar> predict(const BvpSolutionTpl<Scalar>& current,

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "kfb/memory-limit.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -182,12 +183,24 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
 }
 
 template <typename Scalar>
-typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
-    const VectorXs& x0) const {
-  const auto start = std::chrono::steady_clock::now();
+void OpenLoopSolverTpl<Scalar>::requireStart(const VectorXs& x0) const {
   requireSize("x0", x0, model_.stateDim());
   requireAllFinite("x0", x0);
   if (options_.with_obstacle) model_.obstacle().requireOutside("x0", x0);
+  const Scalar horizon = model_.parameters().horizon;
+  requireMemory("the open-loop result on the output grid (horizon " +
+                    internal::formatValue(horizon) + " / output_step " +
+                    internal::formatValue(options_.output_step) + " = " +
+                    internal::formatValue(std::floor(horizon / options_.output_step)) +
+                    " steps, N = " + std::to_string(model_.stateDim()) + ")",
+                options_.outputMemoryEstimate(model_.stateDim(), horizon));
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
+    const VectorXs& x0) const {
+  const auto start = std::chrono::steady_clock::now();
+  requireStart(x0);
   const VectorXs mesh = gradedMesh(model_.parameters().horizon, options_.initial_nodes);
   // β = 0: the LQ problem is linear, so one Newton step from any guess solves it on a mesh.
   MatrixXs guess = MatrixXs::Zero(2 * model_.stateDim(), mesh.size());
@@ -214,9 +227,7 @@ template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     const VectorXs& x0, const Result& neighbour) const {
   const auto start = std::chrono::steady_clock::now();
-  requireSize("x0", x0, model_.stateDim());
-  requireAllFinite("x0", x0);
-  if (options_.with_obstacle) model_.obstacle().requireOutside("x0", x0);
+  requireStart(x0);
   if (!neighbour.converged() || neighbour.bvp.y.rows() != 2 * model_.stateDim()) return solve(x0);
   Result result;
   if (!options_.with_obstacle) {

@@ -2,6 +2,8 @@
 #ifndef KFB_OCP_RICCATI_HPP_
 #define KFB_OCP_RICCATI_HPP_
 
+#include <functional>
+
 #include <Eigen/Core>
 
 #include "kfb/fwd.hpp"
@@ -41,12 +43,30 @@ class CareSolverTpl {
     int max_sign_iterations = 100;
     Scalar sign_tolerance = Scalar(1e-12);  ///< relative change that ends the sign iteration
     int max_newton_iterations = 20;
+    /// Called after every matrix-sign step (1, 2, …) with its relative change, then after every
+    /// Newton step with the relative residual, `newton` telling which; for progress lines (one
+    /// step is O((2n)³): about 2·10¹² flops at n = 5000).
+    std::function<void(int step, Scalar value, bool newton)> progress;
   };
+
+  /// \brief Peak memory of solve() for an n × n A, in bytes: the 2n × 2n Hamiltonian, its LU,
+  /// the identity its inverse is solved from, the inverse and the next iterate (20 n²) beside
+  /// A, G, Q and Eigen's temporaries: 32 n² in all.
+  static double memoryEstimate(Eigen::Index n) {
+    return 32.0 * double(sizeof(Scalar)) * double(n) * double(n);
+  }
+
+  /// \brief Floating-point operations of one matrix-sign step (LU and inverse of the 2n × 2n
+  /// Hamiltonian, 2·(2n)³); a solve takes 10–20 of them and a few Newton steps of about 25 n³.
+  static double flopsPerSignStep(Eigen::Index n) {
+    return 16.0 * double(n) * double(n) * double(n);
+  }
 
   /// \param[in] a A (n × n)  \param[in] b B (n × m)
   /// \param[in] q Q (n × n, symmetric positive semidefinite)
   /// \param[in] r R (m × m, symmetric positive definite)
   /// \throws InvalidArgument for bad sizes, non-finite or non-symmetric/definite Q, R;
+  ///         MemoryLimitError if memoryEstimate(n) exceeds the memory limit (kfb/memory-limit.hpp);
   ///         NumericalError if no stabilising solution was found (with diagnostics).
   static Solution solve(const MatrixXs& a,
                         const MatrixXs& b,

@@ -12,6 +12,7 @@
 #include <Eigen/QR>
 
 #include "kfb/errors.hpp"
+#include "kfb/memory-limit.hpp"
 #include "kfb/ocp/lyapunov.hpp"
 #include "kfb/validation.hpp"
 
@@ -76,6 +77,9 @@ typename CareSolverTpl<Scalar>::Solution CareSolverTpl<Scalar>::solve(const Matr
     throw InvalidArgument("CARE: Q must be " + std::to_string(n) + " × " + std::to_string(n));
   if (r.rows() != m || r.cols() != m)
     throw InvalidArgument("CARE: R must be " + std::to_string(m) + " × " + std::to_string(m));
+  requireMemory("the dense Riccati (CARE) solve for n = " + std::to_string(n) +
+                    " (matrix sign of the 2n x 2n Hamiltonian)",
+                memoryEstimate(n));
   requireAllFinite("CARE: A", a);
   requireAllFinite("CARE: B", b);
   requireAllFinite("CARE: Q", q);
@@ -119,6 +123,7 @@ typename CareSolverTpl<Scalar>::Solution CareSolverTpl<Scalar>::solve(const Matr
     const Scalar change = (z_next - z).template lpNorm<1>() / z_next.template lpNorm<1>();
     z.swap(z_next);
     sol.sign_iterations = k + 1;
+    if (options.progress) options.progress(k + 1, change, false);
     // Scaling speeds up the early phase; switching it off restores quadratic convergence.
     if (change < Scalar(1e-2)) scaling = false;
     if (change <= options.sign_tolerance) {
@@ -151,6 +156,7 @@ typename CareSolverTpl<Scalar>::Solution CareSolverTpl<Scalar>::solve(const Matr
     p = (Scalar(0.5) * (candidate + candidate.transpose())).eval();
     best = relativeResidual(a, g, q, p);
     sol.newton_iterations = k + 1;
+    if (options.progress) options.progress(k + 1, best, true);
     if (best <= Scalar(4) * std::numeric_limits<Scalar>::epsilon()) break;
   }
   sol.P = p;
