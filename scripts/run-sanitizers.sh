@@ -2,9 +2,11 @@
 # The test suite under AddressSanitizer + UndefinedBehaviorSanitizer (clang), plus the libFuzzer
 # targets' bounded runs (label fuzz), in build-sanitize/. Any sanitizer report fails the run
 # (-fno-sanitize-recover, halt_on_error). Not included: the package tests (an instrumented
-# library cannot link into uninstrumented consumers), the e2e run (the same code paths as the
-# unit and CLI tests, several times slower instrumented) and the mpi test (Open MPI's own
-# allocations would be reported as leaks; the code it drives is covered by the CLI tests).
+# library cannot link into uninstrumented consumers), the e2e run (the full-size pipeline, about
+# ten times slower instrumented; its code — kfb data, train, reproduce, the figures and the
+# report — runs instrumented in cli.KfbCli.PipelineOnAFewStarts on three starts) and the mpi test
+# (Open MPI's own allocations would be reported as leaks; the shard and merge code it drives runs
+# in the CLI tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh

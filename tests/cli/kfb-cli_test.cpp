@@ -565,3 +565,55 @@ TEST_F(KfbCli, MemoryEstimatesMatchTheMeasuredPeaks) {
   expectNear("collocation at x0,2",
              collocation.memoryEstimate(72, ol.json()["mesh_nodes"].get<int>()), ol);
 }
+
+// The pipeline's commands on a few starts (three grid starts, five LQR-stage trajectories, a
+// loose tolerance): small enough for the sanitizer build, so that kfb data, train and reproduce —
+// figures and report included — run instrumented too. Checks that the steps fit together: the
+// surrogate kfb train writes is the one reproduce trains on the same data, and every output says
+// what it claims.
+TEST_F(KfbCli, PipelineOnAFewStarts) {
+  const std::string config =
+      "--config '" +
+      writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
+                                   "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
+                                   "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40}}})")
+          .string() +
+      "' ";
+  const fs::path results = dir_ / "results", data = results / "data";
+  CliResult r = run("data " + config + "--out '" + data.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.json()["obstacle"]["starts"], 3);
+  EXPECT_EQ(r.json()["lqr"]["trajectories"], 5);
+  r = run("train " + config + "--data '" + data.string() + "' --out '" +
+          (dir_ / "s.kfbs").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto train = r.json();
+  EXPECT_EQ(train["stage2"]["centers"], 40);
+  const kfb::MultiStageSurrogate trained = kfb::loadSurrogate((dir_ / "s.kfbs").string());
+  EXPECT_EQ(trained.numStages(), 2);
+
+  r = run("reproduce " + config + "--out '" + results.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["data"]["cache"], "reused");  // kfb data wrote the same data
+  EXPECT_EQ(j["train"]["stage2"]["max_residual"], train["stage2"]["max_residual"]);
+  ASSERT_EQ(j["table1"].size(), 6u);
+  int failed = 0;
+  for (const auto& row : j["table1"]) {
+    EXPECT_EQ(row["success"].get<bool>(),
+              row["reached"].get<bool>() && row["penetration_ok"].get<bool>())
+        << row;
+    failed += row["success"].get<bool>() ? 0 : 1;
+  }
+  EXPECT_EQ(j["table1_failed_rows"], failed);
+  const std::string table = slurp(results / "table1.md");
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 8);
+  EXPECT_EQ(table.find("**FAILED**") != std::string::npos, failed > 0);
+  const std::string report = slurp(results / "report.md");
+  EXPECT_NE(report.find("## Table 1"), std::string::npos);
+  EXPECT_NE(report.find("![Figure 3](fig3.png)"), std::string::npos);
+  for (const char* file : {"fig2.gp", "fig3.gp", "fig3.csv", "summary.json", "surrogate.kfbs"})
+    EXPECT_TRUE(fs::exists(results / file)) << file;
+  // The same surrogate as kfb train's, bit for bit: the steps are one recipe.
+  EXPECT_TRUE(slurp(results / "surrogate.kfbs") == slurp(dir_ / "s.kfbs"));
+}
