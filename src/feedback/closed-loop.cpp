@@ -281,7 +281,57 @@ int jacobianCallback(sunrealtype t,
   return jm.allFinite() ? 0 : 1;
 }
 
+// The right-hand side's data for one law, with the hooks given (empty ones: none).
+RhsData rhsData(const ClosedLoopSimulator::Impl& m,
+                const FeedbackLawTpl<double>& law,
+                const Disturbance& disturbance,
+                const Measurement& measurement) {
+  return RhsData{&m,
+                 &law,
+                 law.makeWorkspace(),
+                 &disturbance,
+                 &measurement,
+                 Eigen::VectorXd(m.n),
+                 Eigen::VectorXd(m.d.cols()),
+                 Eigen::VectorXd(m.n),
+                 Eigen::VectorXd(m.n),
+                 nullptr,
+                 Eigen::MatrixXd(m.d.cols(), m.n)};
+}
+
+void requireLawFits(const ClosedLoopSimulator::Impl& m, const FeedbackLawTpl<double>& law) {
+  if (law.stateDim() != m.n || law.controlDim() != m.d.cols())
+    throw InvalidArgument("closed loop: the feedback law maps R^" + std::to_string(law.stateDim()) +
+                          " -> R^" + std::to_string(law.controlDim()) + ", the model needs R^" +
+                          std::to_string(m.n) + " -> R^" + std::to_string(m.d.cols()));
+}
+
 }  // namespace
+
+Eigen::VectorXd ClosedLoopSimulator::rightHandSide(
+    const FeedbackLawTpl<double>& law, double t, const Eigen::Ref<const Eigen::VectorXd>& y) const {
+  requireLawFits(*impl_, law);
+  requireSize("closed loop: y", y, impl_->n + 1);
+  const Disturbance none;
+  const Measurement exact;
+  RhsData data = rhsData(*impl_, law, none, exact);
+  Eigen::VectorXd ydot(impl_->n + 1);
+  data.evaluate(t, y, ydot);
+  return ydot;
+}
+
+Eigen::MatrixXd ClosedLoopSimulator::rightHandSideJacobian(
+    const FeedbackLawTpl<double>& law, double t, const Eigen::Ref<const Eigen::VectorXd>& y) const {
+  requireLawFits(*impl_, law);
+  requireSize("closed loop: y", y, impl_->n + 1);
+  const Disturbance none;
+  const Measurement exact;
+  RhsData data = rhsData(*impl_, law, none, exact);
+  Eigen::MatrixXd j(impl_->n + 1, impl_->n + 1);
+  if (!data.jacobian(t, y, j))
+    throw InvalidArgument("closed loop: the feedback law has no analytic Jacobian");
+  return j;
+}
 
 ClosedLoopSimulator::ClosedLoopSimulator(const GstModelTpl<double>& model,
                                          ClosedLoopOptions options)
@@ -301,24 +351,11 @@ ClosedLoopResult ClosedLoopSimulator::simulate(const FeedbackLawTpl<double>& law
   requireSize("closed loop: x0", x0, n);
   requireAllFinite("closed loop: x0", x0);
   if (m.options.with_obstacle) m.obstacle.requireOutside("closed loop: x0", x0);
-  if (law.stateDim() != n || law.controlDim() != m.d.cols())
-    throw InvalidArgument("closed loop: the feedback law maps R^" + std::to_string(law.stateDim()) +
-                          " -> R^" + std::to_string(law.controlDim()) + ", the model needs R^" +
-                          std::to_string(n) + " -> R^" + std::to_string(m.d.cols()));
+  requireLawFits(m, law);
   const ClosedLoopOptions& o = m.options;
   const auto start = std::chrono::steady_clock::now();
 
-  RhsData data{&m,
-               &law,
-               law.makeWorkspace(),
-               &disturbance,
-               &measurement,
-               Eigen::VectorXd(n),
-               Eigen::VectorXd(m.d.cols()),
-               Eigen::VectorXd(n),
-               Eigen::VectorXd(n),
-               nullptr,
-               Eigen::MatrixXd()};
+  RhsData data = rhsData(m, law, disturbance, measurement);
 
   SundialsContext context;
   Vector y(n + 1, context.ctx);
@@ -341,7 +378,6 @@ ClosedLoopResult ClosedLoopSimulator::simulate(const FeedbackLawTpl<double>& law
     if (!jacobian.m || !linear.s) throw NumericalError("CVODE: cannot create the dense solver");
     check(mem, "CVodeSetLinearSolver", CVodeSetLinearSolver(mem, linear.s, jacobian.m));
     // The law's analytic Jacobian if it has one; CVODE's difference quotients otherwise.
-    data.du_dx.resize(m.d.cols(), n);
     Eigen::MatrixXd probe(n + 1, n + 1);
     if (data.jacobian(0.0, y.map(), probe))
       check(mem, "CVodeSetJacFn", CVodeSetJacFn(mem, jacobianCallback));

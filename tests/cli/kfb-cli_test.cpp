@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -147,16 +148,36 @@ TEST_F(KfbCli, OpenLoopPrintsSummaryAndWritesTheTrajectoryCsv) {
   const auto j = r.json();
   EXPECT_TRUE(j["converged"].get<bool>());
   EXPECT_NEAR(j["cost"].get<double>(), 1163.784577, 1e-5 * 1163.8);  // the LQR value
-  for (const char* key : {"max_penetration", "mesh_nodes", "newton_iterations", "seconds"})
-    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_GE(j["mesh_nodes"].get<int>(), 61);                         // refined from the initial 61
+  EXPECT_GE(j["newton_iterations"].get<int>(), 1);
+  EXPECT_GE(j["factorizations"].get<int>(), 1);
+  EXPECT_GT(j["seconds"].get<double>(), 0);
   std::istringstream text(slurp(csv));
   std::string header, line;
   std::getline(text, header);
   EXPECT_EQ(header.rfind("t,x0,x1,", 0), 0u);
   EXPECT_NE(header.find(",p35,u0,u1"), std::string::npos);
+  // Penetration from the CSV's states and the spec's geometry (the 8 free nodes of the 3 × 2
+  // mesh of unit squares, the ball at (5, −1.5) with r = 2): the solver's max over the grid, the
+  // mesh and the midpoints is at least the grid's, and close to it.
   int rows = 0;
-  while (std::getline(text, line)) ++rows;
+  double grid_penetration = -1e300;
+  while (std::getline(text, line)) {
+    ++rows;
+    std::istringstream row(line);
+    std::vector<double> v;
+    for (std::string cell; std::getline(row, cell, ',');) v.push_back(std::stod(cell));
+    ASSERT_EQ(v.size(), 1u + 36 + 36 + 2);
+    for (int node = 0; node < 8; ++node) {
+      const double px = node % 4 + v[1 + 2 * node], py = node / 4 + v[2 + 2 * node];
+      grid_penetration =
+          std::max(grid_penetration, 4.0 - (5 - px) * (5 - px) - (-1.5 - py) * (-1.5 - py));
+    }
+  }
   EXPECT_EQ(rows, 2201);  // 0, 0.01, …, 22
+  EXPECT_GE(j["max_penetration"].get<double>(), grid_penetration - 1e-12);
+  EXPECT_LE(j["max_penetration"].get<double>(), grid_penetration + 1e-3);
+  EXPECT_LT(j["max_penetration"].get<double>(), 0);  // x0,1 stays clear of the ball
   expectBadInput("open-loop --x0 8,4,0,0 --tol 0", "--tol");
   expectBadInput("open-loop --x0 8,4", "--x0 has 2 entries");
   expectBadInput("open-loop --x0 8,4,0,0 --order 5", "--order");

@@ -19,7 +19,10 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::checkPivots(
   const Scalar eps = std::numeric_limits<Scalar>::epsilon();
   const auto magnitude = pivots.cwiseAbs();
   const Scalar largest = magnitude.maxCoeff();
-  if (!(magnitude.minCoeff() > Scalar(100) * eps * Scalar(n_) * largest))
+  // Singular to working precision: a pivot below the elimination's backward-error scale
+  // n·eps·max. (100·n·eps, the bound before, is 8.6e-4 in float for n = 72: it flagged the
+  // well-conditioned blocks of the GST problem, pivot ratios ~1e-3, as singular.)
+  if (!(magnitude.minCoeff() > eps * Scalar(n_) * largest))
     throw NumericalError("ABD: singular at block " + std::to_string(i) + " (pivot ratio " +
                          internal::formatValue(magnitude.minCoeff() / largest) + ")");
 }

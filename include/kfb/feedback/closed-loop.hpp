@@ -97,6 +97,18 @@ class ClosedLoopSimulator {
                             const Disturbance& disturbance = {},
                             const Measurement& measurement = {}) const;
 
+  /// \brief The right-hand side CVODE integrates, ẏ for y = [x; c] (size N + 1, c the cost
+  /// accumulated so far), without disturbance and with the exact state measured.
+  Eigen::VectorXd rightHandSide(const FeedbackLawTpl<double>& law,
+                                double t,
+                                const Eigen::Ref<const Eigen::VectorXd>& y) const;
+  /// \brief Its Jacobian ∂ẏ/∂y ((N + 1) × (N + 1)), the matrix handed to CVODE's Newton
+  /// iteration (BDF). \throws InvalidArgument if the law has no analytic Jacobian (CVODE then
+  /// uses difference quotients).
+  Eigen::MatrixXd rightHandSideJacobian(const FeedbackLawTpl<double>& law,
+                                        double t,
+                                        const Eigen::Ref<const Eigen::VectorXd>& y) const;
+
   struct Impl;  ///< implementation (SUNDIALS, KLU): defined in the library only
 
  private:

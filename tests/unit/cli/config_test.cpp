@@ -18,15 +18,28 @@ std::string errorOf(const std::string& text) {
   return "no exception";
 }
 
+// Every default against the benchmark's definition (docs/benchmark.md §1–5), not against the
+// library's own defaults.
 TEST(CliConfig, EmptyObjectGivesTheSpecDefaults) {
   const auto c = parseConfig("{}", "<test>").gst;
-  const kfb::GstParameters d;
+  EXPECT_EQ(c.mesh.Lx, 3);
+  EXPECT_EQ(c.mesh.Ly, 2);
+  EXPECT_EQ(c.mesh.thickness, 1);
   EXPECT_EQ(c.mesh.nx, 3);
   EXPECT_EQ(c.mesh.ny, 2);
   EXPECT_EQ(c.material.young, 100);
+  EXPECT_EQ(c.material.poisson, 0.3);
+  EXPECT_EQ(c.material.density, 1);
+  EXPECT_EQ(c.gripper.mass, 1);
+  EXPECT_EQ(c.damping.alpha, 0.1);
+  EXPECT_EQ(c.damping.beta, 0.05);
+  EXPECT_EQ(c.cost.q_pos, 1);
+  EXPECT_EQ(c.cost.q_vel, 1);
+  EXPECT_EQ(c.cost.r_u, 0.1);
   EXPECT_EQ(c.obstacle.center(0), 5);
   EXPECT_EQ(c.obstacle.center(1), -1.5);
-  EXPECT_EQ(c.obstacle.beta, d.obstacle.beta);
+  EXPECT_EQ(c.obstacle.radius, 2);
+  EXPECT_EQ(c.obstacle.beta, 10);
   EXPECT_EQ(c.horizon, 22);
 }
 

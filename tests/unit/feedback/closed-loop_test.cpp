@@ -14,8 +14,10 @@
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/feedback/trajectory-error.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/kernels/multi-stage-surrogate.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb_test/eigen-matchers.hpp"
+#include "kfb_test/finite-difference.hpp"
 #include "lqr-loop-fixture.hpp"
 
 namespace {
@@ -143,13 +145,51 @@ TEST_F(ClosedLoop, ObstacleMetricsArePenetrationAndPenalisedCost) {
   // (the cost, an extra state, differs).
   EXPECT_LT(kfb::l2Error(with.x, without.x), 1e-6);
   // The LQR path from x0,2 cuts through the ball: positive penetration, and the penalty adds cost.
+  // Penetration from the spec's geometry (gst-model.md §1–4, written out here): the free nodes
+  // (i, j), j < ny, of the 3 × 2 mesh of unit squares in id order, displaced by their q entries,
+  // against the ball at (5, −1.5) with r = 2 — the maximum over the output grid.
   double penetration = -1e300;
-  const auto obstacle = model_->obstacle();
   for (Eigen::Index k = 0; k < with.x.cols(); ++k)
-    penetration = std::max(penetration, obstacle.maxConstraint(with.x.col(k)));
-  EXPECT_DOUBLE_EQ(with.max_penetration, penetration);
+    for (int node = 0; node < 8; ++node) {
+      const Eigen::Vector2d position(node % 4 + with.x(2 * node, k),
+                                     node / 4 + with.x(2 * node + 1, k));
+      penetration =
+          std::max(penetration, 4.0 - (Eigen::Vector2d(5, -1.5) - position).squaredNorm());
+    }
+  EXPECT_NEAR(with.max_penetration, penetration, 1e-12);
   EXPECT_GT(with.max_penetration, 0);
   EXPECT_GT(with.cost, without.cost);
+}
+
+// The Jacobian handed to CVODE's Newton iteration against central differences of the right-hand
+// side it integrates, at a moving state beside the ball (penalty active), for the LQR law and
+// for a surrogate law with a nonlinear (linear×Gaussian) stage.
+TEST_F(ClosedLoop, NewtonJacobianMatchesFiniteDifferencesOfTheRightHandSide) {
+  ClosedLoopOptions o = lqOptions();
+  o.with_obstacle = true;
+  const ClosedLoopSimulator sim(*model_, o);
+  Eigen::VectorXd y(37);
+  y.head(36) = model_->startState(3.0, 0.6, -2, -3) + 0.01 * Eigen::VectorXd::Random(36);
+  y(36) = 3.0;  // the accumulated cost: the right-hand side does not depend on it
+  const double c = model_->obstacle().maxConstraint(y.head(36));
+  ASSERT_TRUE(c > -0.5 && c < 0) << c;  // outside, where the penalty matters
+  kfb::MultiStageSurrogate surrogate(36, 36);
+  surrogate.addStage(kfb::KernelExpansion(kfb::Kernel::linear(), Eigen::MatrixXd::Identity(36, 36),
+                                          2 * lqr_->p()));
+  surrogate.addStage(kfb::KernelExpansion(kfb::Kernel::linearGaussian(0.05),
+                                          y.head(36).transpose() + Eigen::RowVectorXd::Ones(36),
+                                          Eigen::MatrixXd::Random(1, 36)));
+  const kfb::LqrFeedbackLaw lqr_law(*lqr_);
+  const kfb::SurrogateFeedbackLaw surrogate_law(surrogate, *model_);
+  for (const kfb::FeedbackLaw* law : {static_cast<const kfb::FeedbackLaw*>(&lqr_law),
+                                      static_cast<const kfb::FeedbackLaw*>(&surrogate_law)}) {
+    const Eigen::MatrixXd analytic = sim.rightHandSideJacobian(*law, 0.7, y);
+    const Eigen::MatrixXd numeric = kfb_test::numericJacobian(
+        [&](const Eigen::VectorXd& z) { return sim.rightHandSide(*law, 0.7, z); }, y, 1e-6);
+    EXPECT_EIGEN_NEAR(analytic, numeric, 1e-6 * (1 + numeric.cwiseAbs().maxCoeff()));
+    EXPECT_EQ(analytic.col(36).cwiseAbs().maxCoeff(), 0.0);
+  }
+  EXPECT_THROW(sim.rightHandSide(lqr_law, 0, y.head(36)), kfb::InvalidArgument);
 }
 
 TEST_F(ClosedLoop, FailuresAreReportedWithTheirCause) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Cholesky>
 
+#include "kfb/config.hpp"
 #include "kfb/errors.hpp"
 #include "kfb_test/eigen-matchers.hpp"
 
@@ -259,6 +260,10 @@ TEST(Vkoga, DuplicatePointsWithConflictingValuesNeverBlowUp) {
 }
 
 TEST(Vkoga, ResultIsBitIdenticalForAnyThreadCount) {
+#if !KFB_WITH_OPENMP
+  GTEST_SKIP() << "libkfb is built without OpenMP (KFB_WITH_OPENMP=OFF): both runs would use one "
+                  "thread and the comparison would compare a run with itself";
+#endif
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(5000, 4);
   const Eigen::MatrixXd y = smoothValues(x.leftCols(3));
   VkogaOptions one, two;
