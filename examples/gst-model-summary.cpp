@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Teaches: assembling the GST benchmark model and reading its structure.
 //
-// Builds the default 3 × 2 mesh (gst-model.md), prints the state dimension N = 36, the total mass
-// 7 (checked against ρ·t·Lx·Ly + m_s) and the elastic eigenfrequency range 6.089…/40.587…
+// Builds the default 3 × 2 mesh (docs/benchmark.md), prints the state dimension N = 36, the total
+// mass 7 (checked against ρ·t·Lx·Ly + m_s) and the elastic eigenfrequency range 6.089…/40.587…
 //   ./kfb-example-gst-model-summary
 #include <cmath>
 #include <cstdio>

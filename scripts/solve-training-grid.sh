@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Solves the open-loop problem from every start of the training grid (gst-model.md §5) with the
+# Solves the open-loop problem from every start of the training grid (docs/benchmark.md §5) with the
 # kfb CLI and prints one JSON line per start: "dx dy <summary>". Usage:
 #   scripts/solve-training-grid.sh [build/bin/kfb] [extra kfb open-loop flags] > grid.jsonl
 set -euo pipefail

@@ -18,7 +18,7 @@
 
 namespace kfb::cli {
 
-/// The offline/online pipeline (kfb data, train, reproduce); defaults from gst-model.md §5 and
+/// The offline/online pipeline (kfb data, train, reproduce); defaults from docs/benchmark.md §5 and
 /// the paper.
 struct PipelineConfig {
   GridRange grid_dx{2, 11, 0.5}, grid_dy{-1.5, 6, 0.5};  ///< obstacle training grid
@@ -64,7 +64,7 @@ struct RobustnessConfig {
   double penetration_tolerance = 1e-3;
 };
 
-/// Everything a config file can set. Every key is optional and defaults to gst-model.md.
+/// Everything a config file can set. Every key is optional and defaults to docs/benchmark.md.
 struct Config {
   GstParametersTpl<double> gst;
   PipelineConfig pipeline;

@@ -46,7 +46,8 @@ int main(int argc, char** argv) {
 
   kfb::cli::Options options;
   auto add_config = [&](CLI::App* sub) {
-    sub->add_option("--config", options.config_path, "JSON config file (default: gst-model.md)")
+    sub->add_option("--config", options.config_path,
+                    "JSON config file (default: the benchmark of docs/benchmark.md)")
         ->check(CLI::ExistingFile);
   };
 

@@ -221,7 +221,7 @@ Trained train(const Config& config, const DataSets& data) {
   return out;
 }
 
-// The paper's test starts (gst-model.md §5).
+// The paper's test starts (docs/benchmark.md §5).
 const std::vector<std::pair<std::string, StartSpec>>& testStarts() {
   static const std::vector<std::pair<std::string, StartSpec>> starts = {
       {"x0,1", {8, 4, 0, 0}}, {"x0,2", {9, 0, 0, 0}}, {"x0,3", {8, 4, 0, -10}}};

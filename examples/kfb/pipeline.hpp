@@ -44,7 +44,7 @@ Workload pipelineWorkload(const Config& config, bool training, bool closed_loop)
 nlohmann::json runData(const PipelineOptions& options, const ObstacleStage& obstacle_stage = {});
 /// The directory kfb data writes: `out`, default results/data.
 std::string dataDirectory(const PipelineOptions& options);
-/// The obstacle training starts of the config (gst-model.md §5), in their fixed order.
+/// The obstacle training starts of the config (docs/benchmark.md §5), in their fixed order.
 std::vector<StartSpec> obstacleStarts(const Config& config, const GstModelTpl<double>& model);
 /// The batch that solves them (the config's tolerance, sampling and threads).
 OpenLoopBatch obstacleBatch(const Config& config, const GstModelTpl<double>& model);

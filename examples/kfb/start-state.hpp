@@ -17,7 +17,7 @@ namespace kfb::cli {
 /// they overflow. A start that large is a typo, not a problem to solve.
 inline constexpr double kMaxStartMagnitude = 1e6;
 
-/// \brief "dx,dy,vx,vy" (a rigid translation, gst-model.md §5) or all N entries of x0,
+/// \brief "dx,dy,vx,vy" (a rigid translation, docs/benchmark.md §5) or all N entries of x0,
 /// comma-separated, each finite with |value| <= kMaxStartMagnitude.
 /// \throws kfb::InvalidArgument naming `--x0` and what was wrong.
 Eigen::VectorXd parseStartState(const std::string& text, const GstModelTpl<double>& model);

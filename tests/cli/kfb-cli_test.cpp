@@ -68,7 +68,7 @@ TEST_F(KfbCli, ModelReportsTheSpecDimensions) {
   EXPECT_EQ(j["N"], 36);
   EXPECT_EQ(j["n_free_nodes"], 8);
   EXPECT_NEAR(j["total_mass"].get<double>(), 7.0, 1e-12);
-  // shared/spec/reference-values.md
+  // docs/benchmark.md §8
   EXPECT_NEAR(j["omega_min"].get<double>(), 6.089118, 1e-6);
   EXPECT_NEAR(j["omega_max"].get<double>(), 40.587265, 1e-6);
   EXPECT_EQ(j["rigid_modes"], 2);

@@ -11,8 +11,8 @@
 
 namespace kfb {
 
-/// \brief The LQR-stage data (gst-model.md §5): the obstacle-free problem is linear in x0 and a
-/// start [dx dy vx vy] is dx·e₁ + dy·e₂ + vx·e₃ + vy·e₄ in the four unit starts, so four solves
+/// \brief The LQR-stage data (docs/benchmark.md §5): the obstacle-free problem is linear in x0 and
+/// a start [dx dy vx vy] is dx·e₁ + dy·e₂ + vx·e₃ + vy·e₄ in the four unit starts, so four solves
 /// give every trajectory: x(t) = Σ cᵢ xᵢ(t), p(t) = Σ cᵢ pᵢ(t).
 ///
 /// Solves the four unit starts (obstacle-free, `options.with_obstacle` is ignored), then samples

@@ -10,7 +10,7 @@
 
 namespace kfb {
 
-/// \brief A rigid-translation start [dx dy vx vy] (gst-model.md §5).
+/// \brief A rigid-translation start [dx dy vx vy] (docs/benchmark.md §5).
 struct StartSpec {
   double dx = 0, dy = 0, vx = 0, vy = 0;
   std::array<double, 4> array() const { return {dx, dy, vx, vy}; }

@@ -18,7 +18,7 @@ namespace kfb {
 /// Constraint i watches one node with reference position X_i whose displacement d_i(x) is the
 /// pair of state entries x[dof_i], x[dof_i + 1]:
 /// \f[ C_i(x) = r_{ob}^2 - \| c_{ob} - (X_i + d_i(x)) \|^2 , \f]
-/// positive when the node is inside the ball (gst-model.md §4). With w_i = c_ob − X_i − d_i,
+/// positive when the node is inside the ball (docs/benchmark.md §4). With w_i = c_ob − X_i − d_i,
 /// ∇_{d_i} C_i = 2 w_i and ∇²_{d_i} C_i = −2 I₂; all other derivatives vanish.
 template <typename Scalar_>
 class BallObstacleTpl {

@@ -14,10 +14,10 @@ namespace kfb {
 
 /// \brief Rigid coupling of the top edge Γ_N to a translational gripper, by elimination.
 ///
-/// Reduced coordinates q = [q_e; q_s] (gst-model.md §2): q_e holds (u_x, u_y) of every node not on
-/// Γ_N in increasing node id, q_s ∈ R² the gripper displacement; n_q = 2·n_free + 2. The matrix T
-/// (2·numNodes × n_q) maps q to all nodal displacements: free dofs are copied, clamped nodes take
-/// q_s. Reduced operators are Tᵀ K T; the gripper's own mass is added by the model.
+/// Reduced coordinates q = [q_e; q_s] (docs/benchmark.md §2): q_e holds (u_x, u_y) of every node
+/// not on Γ_N in increasing node id, q_s ∈ R² the gripper displacement; n_q = 2·n_free + 2. The
+/// matrix T (2·numNodes × n_q) maps q to all nodal displacements: free dofs are copied, clamped
+/// nodes take q_s. Reduced operators are Tᵀ K T; the gripper's own mass is added by the model.
 template <typename Scalar_>
 class GripperCouplingTpl {
  public:

@@ -21,7 +21,7 @@ namespace kfb {
 ///     A = \begin{bmatrix} 0 & I \\ -K_{GS} & -C_{GS} \end{bmatrix},\quad
 ///     D = \begin{bmatrix} 0 \\ B \end{bmatrix}, \f]
 /// with x = [q; q̇] ∈ R^N, N = 2·n_q, quadratic cost xᵀQx + uᵀRu and the ball obstacle
-/// (gst-model.md §1–4, docs/math/gst-model.md). All matrices are sparse except R (2 × 2).
+/// (docs/benchmark.md §1–4, docs/math/gst-model.md). All matrices are sparse except R (2 × 2).
 /// The model is immutable after construction.
 template <typename Scalar_>
 class GstModelTpl {
@@ -79,8 +79,8 @@ class GstModelTpl {
   /// \brief Body plus gripper mass, measured as r_xᵀ M_GS r_x for the rigid x-translation r_x.
   Scalar totalMass() const;
 
-  /// \brief Start state [dx dy vx vy] (gst-model.md §5): every displacement entry of q equal to
-  /// (dx, dy), every velocity entry (vx, vy) — a rigid translation. \return x0 (size N)
+  /// \brief Start state [dx dy vx vy] (docs/benchmark.md §5): every displacement entry of q equal
+  /// to (dx, dy), every velocity entry (vx, vy) — a rigid translation. \return x0 (size N)
   VectorXs startState(Scalar dx, Scalar dy, Scalar vx, Scalar vy) const;
 
   /// \brief The obstacle constraints of the OCP: one per node not on Γ_N.

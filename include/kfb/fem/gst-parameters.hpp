@@ -10,7 +10,7 @@
 
 namespace kfb {
 
-/// \brief Every number of the gripper–soft-tissue benchmark (gst-model.md), with the spec's
+/// \brief Every number of the gripper–soft-tissue benchmark (docs/benchmark.md), with the spec's
 /// defaults. Member names follow the config keys (docs/config.md): `mesh.nx` is `mesh.nx`.
 template <typename Scalar_>
 struct GstParametersTpl {

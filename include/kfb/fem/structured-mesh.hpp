@@ -14,7 +14,7 @@ namespace kfb {
 /// \brief Structured mesh of nx × ny bilinear quadrilaterals on [0, Lx] × [0, Ly].
 ///
 /// Node (i, j), i = 0..nx, j = 0..ny, sits at X = (i·Lx/nx, j·Ly/ny) and has id i + j·(nx+1)
-/// (gst-model.md §1). Elements are numbered the same way, e = i + j·nx, and list their corners
+/// (docs/benchmark.md §1). Elements are numbered the same way, e = i + j·nx, and list their corners
 /// counter-clockwise from the lower-left one.
 /// \tparam Scalar_ floating-point type.
 template <typename Scalar_>

@@ -36,7 +36,7 @@ struct OpenLoopOptionsTpl {
   AbdElimination elimination = AbdElimination::kPivotedLu;
   /// Collocation formula: 3-stage order 4 (default) or 4-stage order 6.
   CollocationFormula formula = CollocationFormula::kLobatto3;
-  Scalar output_step = Scalar(0.01);  ///< equidistant output grid (gst-model.md §6)
+  Scalar output_step = Scalar(0.01);  ///< equidistant output grid (docs/benchmark.md §6)
 
   void validate() const;
 

@@ -16,8 +16,8 @@
 
 namespace kfb {
 
-/// \brief The Pontryagin two-point BVP of the penalised OCP (paper eqs. 8–12, gst-model.md §4),
-/// written with a mass matrix so that E⁻¹ is never formed.
+/// \brief The Pontryagin two-point BVP of the penalised OCP (paper eqs. 8–12, docs/benchmark.md
+/// §4), written with a mass matrix so that E⁻¹ is never formed.
 ///
 /// H = pᵀE⁻¹(Ax + Du) + xᵀQx + uᵀRu + Π(x). With the scaled costate λ = E⁻ᵀp:
 ///

@@ -145,7 +145,7 @@ TEST_F(ClosedLoop, ObstacleMetricsArePenetrationAndPenalisedCost) {
   // (the cost, an extra state, differs).
   EXPECT_LT(kfb::l2Error(with.x, without.x), 1e-6);
   // The LQR path from x0,2 cuts through the ball: positive penetration, and the penalty adds cost.
-  // Penetration from the spec's geometry (gst-model.md §1–4, written out here): the free nodes
+  // Penetration from the spec's geometry (docs/benchmark.md §1–4, written out here): the free nodes
   // (i, j), j < ny, of the 3 × 2 mesh of unit squares in id order, displaced by their q entries,
   // against the ball at (5, −1.5) with r = 2 — the maximum over the output grid.
   double penetration = -1e300;

@@ -39,7 +39,7 @@ TEST_F(GstLqr, RiccatiResidualAndStability) {
 }
 
 TEST_F(GstLqr, ValuesAgreeWithTheIndependentImplementation) {
-  // shared/spec/reference-values.md (scipy's solve_continuous_are on a dense assembly).
+  // docs/benchmark.md §8 (scipy's solve_continuous_are on a dense assembly).
   EXPECT_NEAR(lqr->value(model->startState(8, 4, 0, 0)), 1163.784577, 1e-6);
   EXPECT_NEAR(lqr->value(model->startState(9, 0, 0, 0)), 1184.367550, 1e-6);
   EXPECT_NEAR(lqr->value(model->startState(8, 4, 0, -10)), 1635.715260, 1e-6);

@@ -58,7 +58,7 @@ TEST(OpenLoop, TestStartsConvergeWithTheObstacleAndTheCostIsTolStable) {
 }
 
 TEST(OpenLoop, AgreesWithTheIndependentImplementationAtX02) {
-  // shared/spec/reference-values.md: scipy solve_bvp at tol 1e-5, cost 1195.2147, max C ≈ 0.197.
+  // docs/benchmark.md §8: scipy solve_bvp at tol 1e-5, cost 1195.2147, max C ≈ 0.197.
   const kfb::GstModel model;
   const auto r = OpenLoopSolver(model).solve(model.startState(9, 0, 0, 0));
   ASSERT_TRUE(r.converged()) << r.message;
