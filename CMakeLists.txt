@@ -15,10 +15,13 @@ option(KFB_WITH_UMFPACK "UMFPACK sparse LU backend (GPL-2+ licensed dependency)"
 option(KFB_CHECK_RUNTIME_MALLOC "Define EIGEN_RUNTIME_NO_MALLOC for allocation checks" OFF)
 option(KFB_NATIVE_ARCH "Compile for this machine's CPU (-march=native); the build is then not portable" OFF)
 option(KFB_WITH_OPENMP "Use both/all cores in VKOGA (OpenMP)" ON)
+option(KFB_PRECOMPILE_HEADERS "Precompile Eigen (and the CLI's JSON and CLI11) headers" ON)
+option(KFB_UNITY_BUILD "Compile related sources of libkfb and the CLI together (faster builds)" ON)
 set(KFB_WITH_MPI "AUTO" CACHE STRING "MPI-distributed kfb data (mpirun): ON, OFF or AUTO (if MPI is found)")
 set_property(CACHE KFB_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
 option(KFB_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(KFB_BUILD_FUZZERS "libFuzzer targets and their bounded ctests (label fuzz; clang)" OFF)
+option(KFB_REQUIRE_FORMAT_CHECK "Fail to configure when clang-format (the format test) is missing" OFF)
 
 if(KFB_SANITIZE OR KFB_BUILD_FUZZERS)
   # This project's targets only (not exported): an instrumented build is for testing.
@@ -143,6 +146,28 @@ if(KFB_WITH_OPENMP)
   target_compile_definitions(kfb PRIVATE EIGEN_DONT_PARALLELIZE)
 endif()
 target_compile_definitions(kfb PUBLIC KFB_EXPLICIT_INSTANTIATION)
+include(cmake/KfbBuildSpeed.cmake)
+# Sources that instantiate the same Eigen kernels (dense LU, GEMM, Schur forms) compile together,
+# in groups of similar cost, so that two cores finish them at about the same time.
+kfb_unity_group(kfb dense src/ocp/riccati.cpp src/ocp/lyapunov.cpp src/ocp/lqr.cpp
+                src/fem/eigenfrequencies.cpp)
+kfb_unity_group(kfb collocation src/ocp/open-loop-solver.cpp src/ocp/penalized-pmp.cpp
+                src/bvp/almost-block-diagonal.cpp src/bvp/boundary-conditions.cpp
+                src/bvp/bvp-solution.cpp src/data/open-loop-batch.cpp src/data/lqr-superposition.cpp)
+kfb_unity_group(kfb kernels src/feedback/surrogate-feedback-law.cpp src/kernels/vkoga.cpp
+                src/kernels/kernel.cpp src/kernels/kernel-expansion.cpp
+                src/kernels/multi-stage-surrogate.cpp src/kernels/gamma-cross-validation.cpp
+                src/kernels/surrogate-file.cpp)
+kfb_unity_group(kfb model src/fem/structured-mesh.cpp src/fem/q1-element.cpp src/fem/assembler.cpp
+                src/fem/gripper-coupling.cpp src/fem/gst-parameters.cpp src/fem/gst-model.cpp
+                src/fem/ball-obstacle.cpp src/fem/exponential-penalty.cpp)
+kfb_unity_group(kfb feedback src/feedback/feedback-law.cpp src/feedback/lqr-feedback-law.cpp
+                src/feedback/box-limited-feedback-law.cpp src/feedback/closed-loop.cpp
+                src/feedback/force-pulses.cpp src/feedback/measurement-noise.cpp
+                src/data/sample-set.cpp src/data/sample-set-file.cpp
+                src/data/start-grid.cpp src/io/atomic-file.cpp src/io/binary-format.cpp
+                src/linalg/klu-solver.cpp src/memory-advice.cpp src/version.cpp)
+kfb_precompile_headers(kfb <Eigen/Dense> <Eigen/Sparse> <string> <vector>)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(kfb PRIVATE -Wall -Wextra -Wpedantic)
   if(KFB_NATIVE_ARCH AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")

@@ -13,10 +13,22 @@ if(KFB_WITH_MPI)
 else()
   target_sources(kfb_cli_core PRIVATE kfb/mpi-data-unavailable.cpp)
 endif()
+# Three units of similar cost (nlohmann::json and Eigen in every one of them).
+kfb_unity_group(kfb_cli_core pipeline kfb/pipeline.cpp kfb/figures.cpp kfb/gnuplot.cpp
+                kfb/fit-command.cpp)
+kfb_unity_group(kfb_cli_core config kfb/robustness.cpp kfb/config.cpp kfb/start-state.cpp
+                kfb/trajectory-csv.cpp kfb/progress-line.cpp kfb/stage.cpp)
+kfb_unity_group(kfb_cli_core commands kfb/commands.cpp kfb/closed-loop-command.cpp
+                kfb/distributed-data.cpp kfb/resource-check.cpp)
+kfb_precompile_headers(kfb_cli_core <nlohmann/json.hpp> <Eigen/Dense> <Eigen/Sparse> <string>
+                       <vector>)
 
 add_executable(kfb_cli kfb/main.cpp)
 set_target_properties(kfb_cli PROPERTIES OUTPUT_NAME kfb RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 target_link_libraries(kfb_cli PRIVATE kfb_cli_core CLI11::CLI11)
+if(KFB_PRECOMPILE_HEADERS)
+  target_precompile_headers(kfb_cli REUSE_FROM kfb_cli_core)
+endif()
 if(KFB_INSTALL)
   install(TARGETS kfb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

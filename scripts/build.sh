@@ -1,8 +1,20 @@
 #!/usr/bin/env bash
 # Configures and builds KernelFeedback in build/ (Release, tuned for this machine's CPU), after
-# installing missing packages. Extra arguments go to cmake (e.g. -DKFB_NATIVE_ARCH=OFF).
+# installing the packages the build needs (scripts/install-deps.sh main).
+#   scripts/build.sh [--target T]... [cmake configure arguments, e.g. -DKFB_NATIVE_ARCH=OFF]
+# With --target only those targets (and what they need) are built; without, everything.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DKFB_NATIVE_ARCH=ON "$@"
-cmake --build build -j "$(nproc)"
+targets=()
+while (($#)) && [[ $1 == --target ]]; do
+  targets+=(--target "$2")
+  shift 2
+done
+bash scripts/install-deps.sh main
+# Ninja for a new build tree: it compiles the CLI and the tests while libkfb's last units still
+# build (make waits for each library target), which matters on two cores. An existing tree keeps
+# its generator.
+generator=()
+[[ -f build/CMakeCache.txt ]] || generator=(-G Ninja)
+cmake -S . -B build "${generator[@]}" -DCMAKE_BUILD_TYPE=Release -DKFB_NATIVE_ARCH=ON "$@"
+cmake --build build -j "$(nproc)" "${targets[@]}"

@@ -1,15 +1,24 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages KernelFeedback needs, if any are missing (run as root).
+#   scripts/install-deps.sh [main|tests|sanitize|all]   (default: all)
+# main:     what the library, kfb and the main job need (compilers, Eigen, SUNDIALS, SuiteSparse,
+#           CLI11, nlohmann-json, gnuplot; GoogleTest so that the build tree configures as is)
+# tests:    + clang-format, Open MPI and python3 (the format and mpi tests), Google Benchmark
+# sanitize: + clang with its sanitizer and OpenMP runtimes (only recommended by clang-14, and
+#           this script installs without recommendations)
 set -euo pipefail
-packages=(
-  cmake g++ make pkg-config
-  libeigen3-dev libsundials-dev libsuitesparse-dev
-  libgtest-dev libbenchmark-dev
-  libcli11-dev nlohmann-json3-dev
-  gnuplot-nox clang-format
-  clang libclang-rt-14-dev
-  libopenmpi-dev openmpi-bin python3
-)
+profile=${1:-all}
+main=(cmake g++ make ninja-build pkg-config
+      libeigen3-dev libsundials-dev libsuitesparse-dev
+      libgtest-dev libcli11-dev nlohmann-json3-dev gnuplot-nox)
+tests=(clang-format libopenmpi-dev openmpi-bin python3 libbenchmark-dev)
+sanitize=(clang libclang-rt-14-dev libomp-14-dev)
+case "$profile" in
+  main) packages=("${main[@]}") ;;
+  tests) packages=("${main[@]}" "${tests[@]}") ;;
+  sanitize | all) packages=("${main[@]}" "${tests[@]}" "${sanitize[@]}") ;;
+  *) echo "usage: $0 [main|tests|sanitize|all]" >&2; exit 2 ;;
+esac
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

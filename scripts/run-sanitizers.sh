@@ -9,7 +9,7 @@
 # in the CLI tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install-deps.sh
+bash scripts/install-deps.sh sanitize
 # -O1 -g1: a fraction of -O2's compile time for Eigen-heavy code, still fast enough to run the
 # suite, and with line numbers in the reports; assertions stay on (no NDEBUG).
 CC=clang CXX=clang++ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DKFB_WITH_MPI=OFF \
@@ -18,4 +18,4 @@ CC=clang CXX=clang++ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DKFB
 cmake --build build-sanitize -j "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir build-sanitize --output-on-failure -j "$(nproc)" -LE "e2e|format|mpi"
+ctest --test-dir build-sanitize --output-on-failure --no-tests=error -j "$(nproc)" -LE "e2e|format|mpi"

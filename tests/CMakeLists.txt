@@ -6,14 +6,20 @@ add_library(kfb_test_support INTERFACE)
 target_include_directories(kfb_test_support INTERFACE support)
 target_link_libraries(kfb_test_support INTERFACE GTest::gtest GTest::gtest_main)
 
-# One executable per module keeps link times low; ctest names are unit.<Suite>.<Test>.
+# One executable per module keeps link times low; ctest names are unit.<Suite>.<Test>. A module's
+# test files compile as one unit (KFB_UNITY_BUILD): GoogleTest and Eigen parsed, and the kernels
+# they share instantiated, once per module.
 function(kfb_add_unit_tests module)
   add_executable(kfb-unit-${module} ${ARGN})
   target_link_libraries(kfb-unit-${module} PRIVATE KernelFeedback::kfb kfb_test_support)
+  if(KFB_UNITY_BUILD)
+    set_target_properties(kfb-unit-${module} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 0)
+  endif()
   gtest_discover_tests(kfb-unit-${module} TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST
                        PROPERTIES LABELS unit)
 endfunction()
 
+kfb_add_unit_tests(support unit/support/eigen-matchers_test.cpp)
 kfb_add_unit_tests(fem
   unit/fem/structured-mesh_test.cpp
   unit/fem/q1-element_test.cpp
@@ -29,7 +35,6 @@ kfb_add_unit_tests(ocp
   unit/ocp/penalized-pmp_test.cpp
   unit/ocp/open-loop-solver_test.cpp)
 kfb_add_unit_tests(linalg unit/linalg/klu-solver_test.cpp)
-kfb_add_unit_tests(support unit/support/eigen-matchers_test.cpp)
 kfb_add_unit_tests(kernels
   unit/kernels/kernel_test.cpp
   unit/kernels/vkoga_test.cpp
@@ -65,6 +70,9 @@ add_subdirectory(package)
 
 # The sources must be formatted with the repository's .clang-format.
 find_program(KFB_CLANG_FORMAT NAMES clang-format clang-format-14)
+if(KFB_REQUIRE_FORMAT_CHECK AND NOT KFB_CLANG_FORMAT)
+  message(FATAL_ERROR "KFB_REQUIRE_FORMAT_CHECK: clang-format not found (apt-get install clang-format)")
+endif()
 if(KFB_CLANG_FORMAT)
   file(GLOB_RECURSE _kfb_format_sources CONFIGURE_DEPENDS
        "${PROJECT_SOURCE_DIR}/include/*.hpp" "${PROJECT_SOURCE_DIR}/include/*.hxx"
