@@ -306,15 +306,22 @@ void requireLawFits(const ClosedLoopSimulator::Impl& m, const FeedbackLawTpl<dou
                           std::to_string(m.n) + " -> R^" + std::to_string(m.d.cols()));
 }
 
+// The right-hand side's data at a probe point y: no disturbance, the exact state measured.
+RhsData probeData(const ClosedLoopSimulator::Impl& m,
+                  const FeedbackLawTpl<double>& law,
+                  const Eigen::Ref<const Eigen::VectorXd>& y) {
+  requireLawFits(m, law);
+  requireSize("closed loop: y", y, m.n + 1);
+  static const Disturbance none;
+  static const Measurement exact;
+  return rhsData(m, law, none, exact);
+}
+
 }  // namespace
 
 Eigen::VectorXd ClosedLoopSimulator::rightHandSide(
     const FeedbackLawTpl<double>& law, double t, const Eigen::Ref<const Eigen::VectorXd>& y) const {
-  requireLawFits(*impl_, law);
-  requireSize("closed loop: y", y, impl_->n + 1);
-  const Disturbance none;
-  const Measurement exact;
-  RhsData data = rhsData(*impl_, law, none, exact);
+  RhsData data = probeData(*impl_, law, y);
   Eigen::VectorXd ydot(impl_->n + 1);
   data.evaluate(t, y, ydot);
   return ydot;
@@ -322,11 +329,7 @@ Eigen::VectorXd ClosedLoopSimulator::rightHandSide(
 
 Eigen::MatrixXd ClosedLoopSimulator::rightHandSideJacobian(
     const FeedbackLawTpl<double>& law, double t, const Eigen::Ref<const Eigen::VectorXd>& y) const {
-  requireLawFits(*impl_, law);
-  requireSize("closed loop: y", y, impl_->n + 1);
-  const Disturbance none;
-  const Measurement exact;
-  RhsData data = rhsData(*impl_, law, none, exact);
+  RhsData data = probeData(*impl_, law, y);
   Eigen::MatrixXd j(impl_->n + 1, impl_->n + 1);
   if (!data.jacobian(t, y, j))
     throw InvalidArgument("closed loop: the feedback law has no analytic Jacobian");

@@ -24,7 +24,6 @@
 #include "kfb/feedback/lqr-feedback-law.hpp"
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/fem/gst-model.hpp"
-#include "kfb/ocp/lqr.hpp"
 
 namespace {
 
@@ -42,10 +41,11 @@ void expectAllocationFree(const Law& law, const Eigen::VectorXd& x) {
 
 TEST(FeedbackEvaluation, IsAllocationFree) {
   const kfb::GstModelTpl<double> model;
-  const kfb::LqrTpl<double> lqr(model);
   const int n = model.stateDim();
   const Eigen::VectorXd x = model.startState(8, 4, 0, -10);
-  expectAllocationFree(kfb::LqrFeedbackLawTpl<double>(lqr), x);
+  // Any 2 × N gain: evaluation does not depend on where it came from, and solving the Riccati
+  // equation here (header-only) would double this file's compile time.
+  expectAllocationFree(kfb::LqrFeedbackLawTpl<double>(Eigen::MatrixXd::Random(2, n)), x);
 
   // The benchmark's shape: 28 linear + 566 linear×Gaussian centres.
   kfb::MultiStageSurrogateTpl<double> s(n, n);
