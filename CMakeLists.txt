@@ -107,6 +107,7 @@ add_library(kfb
   src/kernels/kernel-expansion.cpp
   src/kernels/vkoga.cpp
   src/kernels/multi-stage-surrogate.cpp
+  src/kernels/multi-stage-trainer.cpp
   src/kernels/gamma-cross-validation.cpp
   src/kernels/surrogate-file.cpp
   src/data/sample-set.cpp
@@ -124,6 +125,7 @@ add_library(kfb
   src/io/atomic-file.cpp
   src/io/binary-format.cpp
   src/memory-advice.cpp
+  src/parallel-for.cpp
   src/version.cpp)
 add_library(KernelFeedback::kfb ALIAS kfb)
 set_target_properties(kfb PROPERTIES EXPORT_NAME kfb
@@ -156,7 +158,8 @@ kfb_unity_group(kfb collocation src/ocp/open-loop-solver.cpp src/ocp/penalized-p
                 src/bvp/bvp-solution.cpp src/data/open-loop-batch.cpp src/data/lqr-superposition.cpp)
 kfb_unity_group(kfb kernels src/feedback/surrogate-feedback-law.cpp src/kernels/vkoga.cpp
                 src/kernels/kernel.cpp src/kernels/kernel-expansion.cpp
-                src/kernels/multi-stage-surrogate.cpp src/kernels/gamma-cross-validation.cpp
+                src/kernels/multi-stage-surrogate.cpp src/kernels/multi-stage-trainer.cpp
+                src/kernels/gamma-cross-validation.cpp
                 src/kernels/surrogate-file.cpp)
 kfb_unity_group(kfb model src/fem/structured-mesh.cpp src/fem/q1-element.cpp src/fem/assembler.cpp
                 src/fem/gripper-coupling.cpp src/fem/gst-parameters.cpp src/fem/gst-model.cpp
@@ -166,7 +169,8 @@ kfb_unity_group(kfb feedback src/feedback/feedback-law.cpp src/feedback/lqr-feed
                 src/feedback/force-pulses.cpp src/feedback/measurement-noise.cpp
                 src/data/sample-set.cpp src/data/sample-set-file.cpp
                 src/data/start-grid.cpp src/io/atomic-file.cpp src/io/binary-format.cpp
-                src/linalg/klu-solver.cpp src/memory-advice.cpp src/version.cpp)
+                src/linalg/klu-solver.cpp src/memory-advice.cpp src/parallel-for.cpp
+                src/version.cpp)
 kfb_precompile_headers(kfb <Eigen/Dense> <Eigen/Sparse> <string> <vector>)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(kfb PRIVATE -Wall -Wextra -Wpedantic)

@@ -19,8 +19,8 @@
 #include "kfb/feedback/lqr-feedback-law.hpp"
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/kernels/multi-stage-trainer.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
-#include "kfb/kernels/vkoga.hpp"
 #include "kfb/ocp/lqr.hpp"
 
 namespace {
@@ -47,16 +47,18 @@ kfb::MultiStageSurrogate standIn(const kfb::GstModel& model) {
     for (int k = 0; k < 221; ++k) x.row(221 * i + k) = path.x.col(10 * k).transpose();
   }
   const Eigen::MatrixXd y = x * (2 * lqr.p());
-  kfb::MultiStageSurrogate s(n, n);
-  kfb::VkogaOptions options;
-  options.max_centers = 28;
-  s.addStage(kfb::Vkoga(options).fit(kfb::Kernel::linear(), x, y).expansion);
-  options.max_centers = 566;
-  options.residual_tol = 0;
-  options.power_tol = 0;
-  s.addStage(
-      kfb::Vkoga(options).fit(kfb::Kernel::linearGaussian(0.03), x, s.residual(x, y)).expansion);
-  return s;
+  kfb::StageSpec linear;
+  linear.vkoga.max_centers = 28;
+  kfb::StageSpec residual;
+  residual.kernel = kfb::KernelType::kLinearGaussian;
+  residual.gamma = 0.03;
+  residual.vkoga.max_centers = 566;
+  residual.vkoga.residual_tol = 0;
+  residual.vkoga.power_tol = 0;
+  kfb::MultiStageTrainer trainer(n, n);
+  trainer.addStage(linear, x, y);
+  trainer.addStage(residual, x, y);
+  return trainer.surrogate();
 }
 
 const Setup& setup() {

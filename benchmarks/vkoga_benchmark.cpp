@@ -5,7 +5,7 @@
 // (about 2.6 s + 114 s). Counters: centres, working memory (MB), threads.
 #include <benchmark/benchmark.h>
 
-#include "kfb/kernels/multi-stage-surrogate.hpp"
+#include "kfb/kernels/multi-stage-trainer.hpp"
 #include "kfb/kernels/vkoga.hpp"
 
 namespace {
@@ -21,11 +21,12 @@ const Data& data() {
     out.x = Eigen::MatrixXd::Random(100000, 36);
     const Eigen::MatrixXd w = Eigen::MatrixXd::Random(36, 36);
     out.y = out.x * w.transpose() + 0.3 * out.x.array().sin().matrix();
-    kfb::VkogaOptions options;
-    options.max_centers = 28;
-    kfb::MultiStageSurrogate s(36, 36);
-    s.addStage(kfb::Vkoga(options).fit(kfb::Kernel::linear(), out.x, out.y).expansion);
-    out.residual = s.residual(out.x, out.y);
+    // The residual stage 2 fits: what stage 1 (timed below on its own) leaves.
+    kfb::StageSpec linear;
+    linear.vkoga.max_centers = 28;
+    kfb::MultiStageTrainer trainer(36, 36);
+    trainer.addStage(linear, out.x, out.y);
+    out.residual = trainer.surrogate().residual(out.x, out.y);
     return out;
   }();
   return d;

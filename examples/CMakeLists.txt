@@ -4,7 +4,7 @@ add_library(kfb_cli_core STATIC kfb/config.cpp kfb/commands.cpp kfb/start-state.
                                 kfb/trajectory-csv.cpp kfb/progress-line.cpp kfb/fit-command.cpp
                                 kfb/closed-loop-command.cpp kfb/pipeline.cpp kfb/figures.cpp
                                 kfb/gnuplot.cpp kfb/robustness.cpp kfb/distributed-data.cpp
-                                kfb/resource-check.cpp kfb/stage.cpp)
+                                kfb/resource-check.cpp kfb/stage.cpp kfb/training.cpp)
 target_include_directories(kfb_cli_core PUBLIC kfb)
 target_link_libraries(kfb_cli_core PUBLIC KernelFeedback::kfb nlohmann_json::nlohmann_json)
 if(KFB_WITH_MPI)
@@ -15,7 +15,7 @@ else()
 endif()
 # Three units of similar cost (nlohmann::json and Eigen in every one of them).
 kfb_unity_group(kfb_cli_core pipeline kfb/pipeline.cpp kfb/figures.cpp kfb/gnuplot.cpp
-                kfb/fit-command.cpp)
+                kfb/fit-command.cpp kfb/training.cpp)
 kfb_unity_group(kfb_cli_core config kfb/robustness.cpp kfb/config.cpp kfb/start-state.cpp
                 kfb/trajectory-csv.cpp kfb/progress-line.cpp kfb/stage.cpp)
 kfb_unity_group(kfb_cli_core commands kfb/commands.cpp kfb/closed-loop-command.cpp

@@ -13,7 +13,7 @@
 #include <kfb/feedback/surrogate-feedback-law.hpp>
 #include <kfb/feedback/trajectory-error.hpp>
 #include <kfb/fem/gst-model.hpp>
-#include <kfb/kernels/vkoga.hpp>
+#include <kfb/kernels/multi-stage-trainer.hpp>
 #include <kfb/ocp/lqr.hpp>
 
 int main() {
@@ -33,14 +33,17 @@ int main() {
   }
   const Eigen::MatrixXd grad = x * (2 * lqr.p());
 
-  kfb::MultiStageSurrogate surrogate(n, n);
-  kfb::VkogaOptions vkoga;
-  vkoga.max_centers = 28;
-  surrogate.addStage(kfb::Vkoga(vkoga).fit(kfb::Kernel::linear(), x, grad).expansion);
-  vkoga.max_centers = 200;
-  surrogate.addStage(kfb::Vkoga(vkoga)
-                         .fit(kfb::Kernel::linearGaussian(0.03), x, surrogate.residual(x, grad))
-                         .expansion);
+  // The paper's two stages: a linear kernel, then linear×Gaussian on what it leaves.
+  kfb::StageSpec linear;
+  linear.vkoga.max_centers = 28;
+  kfb::StageSpec residual;
+  residual.kernel = kfb::KernelType::kLinearGaussian;
+  residual.gamma = 0.03;
+  residual.vkoga.max_centers = 200;
+  kfb::MultiStageTrainer trainer(n, n);
+  trainer.addStage(linear, x, grad);
+  trainer.addStage(residual, x, grad);
+  const kfb::MultiStageSurrogate& surrogate = trainer.surrogate();
   const kfb::SurrogateFeedbackLaw law(surrogate, model);
 
   const Eigen::VectorXd x0 = model.startState(8, 4, 0, -10);

@@ -20,6 +20,7 @@ function(kfb_add_unit_tests module)
 endfunction()
 
 kfb_add_unit_tests(support unit/support/eigen-matchers_test.cpp)
+kfb_add_unit_tests(core unit/parallel-for_test.cpp)
 kfb_add_unit_tests(fem
   unit/fem/structured-mesh_test.cpp
   unit/fem/q1-element_test.cpp
@@ -39,7 +40,8 @@ kfb_add_unit_tests(kernels
   unit/kernels/kernel_test.cpp
   unit/kernels/vkoga_test.cpp
   unit/kernels/surrogate_test.cpp
-  unit/kernels/surrogate-file_test.cpp)
+  unit/kernels/surrogate-file_test.cpp
+  unit/kernels/multi-stage-trainer_test.cpp)
 kfb_add_unit_tests(data unit/data/sample-set_test.cpp unit/data/offline-data_test.cpp)
 kfb_add_unit_tests(feedback unit/feedback/feedback-law_test.cpp unit/feedback/closed-loop_test.cpp
                    unit/feedback/perturbations_test.cpp unit/feedback/closed-loop-verdict_test.cpp)

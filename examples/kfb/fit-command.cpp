@@ -6,10 +6,10 @@
 #include "kfb/data/sample-set-file.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
-#include "kfb/kernels/gamma-cross-validation.hpp"
+#include "kfb/kernels/multi-stage-trainer.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
-#include "kfb/kernels/vkoga.hpp"
 #include "progress-line.hpp"
+#include "training.hpp"
 
 namespace kfb::cli {
 namespace {
@@ -36,69 +36,47 @@ void writeHistoryCsv(const std::string& path, const VkogaResult& fit) {
 json runFit(const FitOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (options.out.empty()) throw InvalidArgument("--out is required");
-  const KernelType type = kernelTypeFromString(options.kernel);
-  VkogaOptions vkoga;
-  vkoga.rule = selectionRuleFromString(options.rule);
-  vkoga.max_centers = options.max_centers;
-  vkoga.residual_tol = options.tol;
-  vkoga.power_tol = options.power_tol;
-  vkoga.regularization = options.regularization;
-  vkoga.threads = options.threads;
-  vkoga.validate();
-  if (type == KernelType::kLinear && !options.gamma_cv.empty())
+  StageSpecTpl<double> spec;
+  spec.name = "kfb fit";
+  spec.kernel = kernelTypeFromString(options.kernel);
+  spec.vkoga.rule = selectionRuleFromString(options.rule);
+  spec.vkoga.max_centers = options.max_centers;
+  spec.vkoga.residual_tol = options.tol;
+  spec.vkoga.power_tol = options.power_tol;
+  spec.vkoga.regularization = options.regularization;
+  spec.vkoga.threads = options.threads;
+  spec.vkoga.validate();
+  if (spec.kernel == KernelType::kLinear && !options.gamma_cv.empty())
     throw InvalidArgument("--gamma-cv: the linear kernel has no gamma");
+  spec.gamma_grid = options.gamma_cv;
+  spec.gamma = spec.kernel == KernelType::kLinear || !spec.gamma_grid.empty() ? 0.0 : options.gamma;
+  spec.folds = options.folds;
 
   const SampleSet samples = loadSampleSetAuto(options.data);
   if (samples.size() == 0) throw InvalidArgument("--data '" + options.data + "' has no samples");
-  MultiStageSurrogate surrogate(samples.inputDim(), samples.outputDim());
+  MultiStageSurrogate base(samples.inputDim(), samples.outputDim());
   if (!options.base.empty()) {
-    surrogate = loadSurrogate(options.base);
-    if (surrogate.inputDim() != samples.inputDim() || surrogate.outputDim() != samples.outputDim())
-      throw InvalidArgument("--base surrogate maps R^" + std::to_string(surrogate.inputDim()) +
-                            " -> R^" + std::to_string(surrogate.outputDim()) + " but --data has " +
+    base = loadSurrogate(options.base);
+    if (base.inputDim() != samples.inputDim() || base.outputDim() != samples.outputDim())
+      throw InvalidArgument("--base surrogate maps R^" + std::to_string(base.inputDim()) +
+                            " -> R^" + std::to_string(base.outputDim()) + " but --data has " +
                             std::to_string(samples.inputDim()) + " -> " +
                             std::to_string(samples.outputDim()));
   }
-  const Eigen::MatrixXd target = surrogate.residual(samples.x, samples.y);
-
-  json out;
-  double gamma = type == KernelType::kLinear ? 0.0 : options.gamma;
-  if (!options.gamma_cv.empty()) {
-    ProgressLine progress("cross-validating gamma");
-    const GammaCrossValidation cv(vkoga, options.folds);
-    const auto result =
-        cv.run(type, options.gamma_cv, samples.x, target, samples.trajectory,
-               [&](Eigen::Index done, Eigen::Index all) { progress.update(done, all); });
-    gamma = result.bestGamma();
-    out["cross_validation"] = {{"folds", options.folds},
-                               {"gammas", result.gammas},
-                               {"rms_error", result.rms_error},
-                               {"max_error", result.max_error},
-                               {"mean_centers", result.mean_centers},
-                               {"best_gamma", gamma},
-                               {"seconds", result.seconds}};
-  }
-  const Kernel kernel = Kernel::make(type, gamma);
-
-  ProgressLine progress("VKOGA " + kernel.describe());
-  vkoga.progress = [&](Eigen::Index done, Eigen::Index all) { progress.update(done, all); };
-  const VkogaResult fit = Vkoga(vkoga).fit(kernel, samples.x, target);
-  surrogate.addStage(fit.expansion);
+  MultiStageTrainer trainer(std::move(base));
+  ProgressLine progress("kfb fit");
+  const StageReport stage =
+      trainer.addStage(spec, samples.x, samples.y, samples.trajectory, progressOn(progress));
+  const MultiStageSurrogate& surrogate = trainer.surrogate();
   saveSurrogate(surrogate, options.out);
+  const VkogaResult& fit = stage.fit;
   if (!options.history_csv.empty()) writeHistoryCsv(options.history_csv, fit);
 
-  out["kernel"] = toString(type);
-  out["gamma"] = gamma;
-  out["centers"] = fit.expansion.numCenters();
-  out["trajectories"] = samples.numTrajectoriesAmong(fit.centers);
+  json out = stageJson(stage, samples);
+  if (stage.cross_validation) out["cross_validation"] = crossValidationJson(stage);
+  out["kernel"] = toString(spec.kernel);
+  out["gamma"] = fit.expansion.kernel().gamma();
   out["samples"] = samples.size();
-  out["max_residual"] = fit.max_residual;
-  out["max_residual_before"] = target.rowwise().norm().maxCoeff();
-  out["max_power"] = fit.max_power;
-  out["stop"] = toString(fit.stop);
-  out["stop_message"] = fit.message;
-  out["rejected_points"] = fit.rejected_points;
-  out["memory_bytes"] = fit.memory_bytes;
   out["fit_seconds"] = fit.seconds;
   out["stages"] = surrogate.numStages();
   out["surrogate"] = options.out;

@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
-#include <thread>
 
 #include "commands.hpp"
 #include "config.hpp"
@@ -21,13 +21,13 @@
 #include "kfb/feedback/trajectory-error.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/io/atomic-file.hpp"
-#include "kfb/kernels/gamma-cross-validation.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
-#include "kfb/kernels/vkoga.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
+#include "kfb/parallel-for.hpp"
 #include "kfb/version.hpp"
 #include "progress-line.hpp"
 #include "resource-check.hpp"
+#include "training.hpp"
 
 namespace kfb::cli {
 namespace {
@@ -160,60 +160,25 @@ Trained train(const Config& config, const DataSets& data) {
   if (data.obstacle.size() == 0)
     throw InvalidArgument("train: the obstacle data are empty (every training solve failed?)");
   const Eigen::Index n = data.lqr.inputDim();
+  MultiStageTrainerTpl<double> trainer(n, n);
+  ProgressLine progress("training");
+  trainer.addStage(linearStage(p), data.lqr.x, data.lqr.y, {}, progressOn(progress));
+  trainer.addStage(residualStage(p), data.obstacle.x, data.obstacle.y, data.obstacle.trajectory,
+                   progressOn(progress));
+  const auto& stage1 = trainer.reports()[0];
+  const auto& stage2 = trainer.reports()[1];
+
   Trained out;
-  out.surrogate = MultiStageSurrogateTpl<double>(n, n);
-
-  VkogaOptions linear;
-  linear.max_centers = p.linear_centers;
-  linear.threads = p.threads;
-  ProgressLine progress("stage 1: linear kernel");
-  linear.progress = [&](Eigen::Index k, Eigen::Index all) { progress.update(k, all); };
-  const auto stage1 = Vkoga(linear).fit(Kernel::linear(), data.lqr.x, data.lqr.y);
-  out.surrogate.addStage(stage1.expansion);
-
-  const Eigen::MatrixXd residual = out.surrogate.residual(data.obstacle.x, data.obstacle.y);
-  VkogaOptions second;
-  second.max_centers = p.centers;
-  second.threads = p.threads;
-  progress.relabel("stage 2: cross-validating gamma");
-  const GammaCrossValidation cv(second, p.folds);
-  const auto curve = cv.run(KernelType::kLinearGaussian, p.gamma_grid, data.obstacle.x, residual,
-                            data.obstacle.trajectory,
-                            [&](Eigen::Index k, Eigen::Index all) { progress.update(k, all); });
-  progress.relabel("stage 2: linear x Gaussian kernel, gamma = " +
-                   std::to_string(curve.bestGamma()));
-  second.progress = [&](Eigen::Index k, Eigen::Index all) { progress.update(k, all); };
-  const auto stage2 =
-      Vkoga(second).fit(Kernel::linearGaussian(curve.bestGamma()), data.obstacle.x, residual);
-  out.surrogate.addStage(stage2.expansion);
-
-  auto stageJson = [](const VkogaResult& fit, const SampleSetTpl<double>& samples) {
-    return json{{"kernel", fit.expansion.kernel().describe()},
-                {"centers", fit.expansion.numCenters()},
-                {"trajectories", samples.numTrajectoriesAmong(fit.centers)},
-                {"max_residual", fit.max_residual},
-                {"stop", toString(fit.stop)},
-                {"stop_message", fit.message},
-                {"rejected_points", fit.rejected_points},
-                {"memory_bytes", fit.memory_bytes},
-                {"seconds", fit.seconds}};
-  };
+  out.surrogate = trainer.surrogate();
   out.summary = {{"stage1", stageJson(stage1, data.lqr)},
                  {"stage2", stageJson(stage2, data.obstacle)},
-                 {"cross_validation",
-                  {{"folds", p.folds},
-                   {"gammas", curve.gammas},
-                   {"rms_error", curve.rms_error},
-                   {"max_error", curve.max_error},
-                   {"best_gamma", curve.bestGamma()},
-                   {"seconds", curve.seconds}}},
-                 {"residual_before_stage2", residual.rowwise().norm().maxCoeff()},
+                 {"cross_validation", crossValidationJson(stage2)},
+                 {"residual_before_stage2", stage2.max_residual_before},
                  {"seconds", since(t0)}};
   // For Figure 2: the centres' lower-left corners and speeds.
   json centers = json::array();
-  for (const auto* fit : {&stage1, &stage2}) {
-    const int stage = fit == &stage1 ? 1 : 2;
-    const auto& c = fit->expansion.centers();
+  for (int stage : {1, 2}) {
+    const auto& c = trainer.surrogate().stages()[std::size_t(stage - 1)].centers();
     for (Eigen::Index j = 0; j < c.rows(); ++j)
       centers.push_back({stage, c(j, 0), c(j, 1), std::hypot(c(j, n / 2), c(j, n / 2 + 1))});
   }
@@ -314,9 +279,8 @@ MultiStageSurrogateTpl<double> trainSurrogate(const Config& config,
 Workload pipelineWorkload(const Config& config, bool training, bool closed_loop) {
   Workload work;
   work.open_loop = true;
-  work.parallel_solves = config.pipeline.threads > 0
-                             ? config.pipeline.threads
-                             : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // At most this many solves at a time, whatever the number of starts.
+  work.parallel_solves = workerThreads(config.pipeline.threads, std::numeric_limits<long>::max());
   work.training = training;
   work.closed_loop = closed_loop;
   return work;

@@ -26,6 +26,11 @@ void ProgressLine::relabel(std::string label) {
   start_ = Clock::now();
 }
 
+void ProgressLine::update(const std::string& label, long long done, long long total) {
+  if (label != label_) relabel(label);
+  update(done, total);
+}
+
 void ProgressLine::update(long long done, long long total) {
   if (!enabled_ || total <= 0) return;
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();

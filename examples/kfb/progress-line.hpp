@@ -23,6 +23,8 @@ class ProgressLine {
   void update(long long done, long long total);
   /// Starts a new label (e.g. the next stage) on a fresh line.
   void relabel(std::string label);
+  /// update() under `label`, relabelling first if it differs from the current one.
+  void update(const std::string& label, long long done, long long total);
   /// Redraws with a free text instead of a count ("sign iteration 3, change 0.12").
   void status(const std::string& text);
 

@@ -2,14 +2,12 @@
 #include "robustness.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <memory>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "commands.hpp"
 #include "config.hpp"
@@ -24,6 +22,7 @@
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/ocp/lqr.hpp"
+#include "kfb/parallel-for.hpp"
 #include "pipeline.hpp"
 #include "progress-line.hpp"
 
@@ -221,58 +220,49 @@ json runRobustness(const RobustnessOptions& options) {
     for (std::size_t s = 0; s < scenarios.size(); ++s)
       for (bool sr : {true, false}) runs.push_back({i, s, sr, json()});
   const ClosedLoopVerdictRuleTpl<double> rule = verdictRule(config);
-  std::atomic<std::size_t> next{0}, done{0};
+  std::size_t done = 0;
   std::mutex progress_mutex;
   ProgressLine progress("closed loops");
-  auto worker = [&]() {
-    for (std::size_t k; (k = next.fetch_add(1)) < runs.size();) {
-      Run& run = runs[k];
-      const Scenario& scenario = scenarios[run.scenario];
-      const StartSpec& s = starts[run.start];
-      const OpenLoopRecord& ol = optimum[scenario.plant].records[run.start];
-      const GstModelTpl<double>& plant = *plants[scenario.plant].model;
-      const Eigen::VectorXd x0 = plant.startState(s.dx, s.dy, s.vx, s.vy);
-      json row = {{"start", s.array()},
-                  {"scenario", scenario.name},
-                  {"law", run.surrogate ? "surrogate" : "lqr"},
-                  {"open_loop_converged", ol.converged},
-                  {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
-                  {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
-      try {
-        ClosedLoopOptions settings;
-        if (scenario.pulses) settings.breakpoints = pulseEdges(pulses);
-        if (scenario.noise) settings.breakpoints = heldNoiseBreakpoints(r.noise_hold, horizon);
-        const ClosedLoopSimulator simulator(plant, settings);
-        const FeedbackLaw& law =
-            run.surrogate ? static_cast<const FeedbackLaw&>(surrogate_law) : lqr_law;
-        const ClosedLoopResult cl = simulator.simulate(law, x0, scenario.pulses ? push : nullptr,
-                                                       scenario.noise ? noise : nullptr);
-        const auto verdict = judgeClosedLoop(x0, cl.x.col(cl.x.cols() - 1), cl.max_penetration,
-                                             ol.max_penetration, rule);
-        row["final_state_ratio"] = verdict.final_state_ratio;
-        row["penetration"] = std::max(0.0, cl.max_penetration);
-        row["cost"] = cl.cost;
-        row["cost_ratio"] = nullIfNaN(ol.converged ? cl.cost / ol.cost : std::nan(""));
-        row["reached"] = verdict.reached;
-        row["penetration_ok"] = verdict.penetration_ok;
-        row["success"] = verdict.success();
-        row["seconds"] = cl.seconds;
-      } catch (const NumericalError& e) {  // CVODE gave up: the loop went unstable
-        row["success"] = false;
-        row["message"] = e.what();
-      }
-      run.row = std::move(row);
-      const std::size_t finished = ++done;
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      progress.update(static_cast<long long>(finished), static_cast<long long>(runs.size()));
+  parallelFor(static_cast<long>(runs.size()), config.pipeline.threads, [&](long k) {
+    Run& run = runs[static_cast<std::size_t>(k)];
+    const Scenario& scenario = scenarios[run.scenario];
+    const StartSpec& s = starts[run.start];
+    const OpenLoopRecord& ol = optimum[scenario.plant].records[run.start];
+    const GstModelTpl<double>& plant = *plants[scenario.plant].model;
+    const Eigen::VectorXd x0 = plant.startState(s.dx, s.dy, s.vx, s.vy);
+    json row = {{"start", s.array()},
+                {"scenario", scenario.name},
+                {"law", run.surrogate ? "surrogate" : "lqr"},
+                {"open_loop_converged", ol.converged},
+                {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
+                {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
+    try {
+      ClosedLoopOptions settings;
+      if (scenario.pulses) settings.breakpoints = pulseEdges(pulses);
+      if (scenario.noise) settings.breakpoints = heldNoiseBreakpoints(r.noise_hold, horizon);
+      const ClosedLoopSimulator simulator(plant, settings);
+      const FeedbackLaw& law =
+          run.surrogate ? static_cast<const FeedbackLaw&>(surrogate_law) : lqr_law;
+      const ClosedLoopResult cl = simulator.simulate(law, x0, scenario.pulses ? push : nullptr,
+                                                     scenario.noise ? noise : nullptr);
+      const auto verdict = judgeClosedLoop(x0, cl.x.col(cl.x.cols() - 1), cl.max_penetration,
+                                           ol.max_penetration, rule);
+      row["final_state_ratio"] = verdict.final_state_ratio;
+      row["penetration"] = std::max(0.0, cl.max_penetration);
+      row["cost"] = cl.cost;
+      row["cost_ratio"] = nullIfNaN(ol.converged ? cl.cost / ol.cost : std::nan(""));
+      row["reached"] = verdict.reached;
+      row["penetration_ok"] = verdict.penetration_ok;
+      row["success"] = verdict.success();
+      row["seconds"] = cl.seconds;
+    } catch (const NumericalError& e) {  // CVODE gave up: the loop went unstable
+      row["success"] = false;
+      row["message"] = e.what();
     }
-  };
-  const int threads = config.pipeline.threads > 0
-                          ? config.pipeline.threads
-                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> pool;
-  for (int k = 0; k < threads; ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+    run.row = std::move(row);
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress.update(static_cast<long long>(++done), static_cast<long long>(runs.size()));
+  });
 
   json rows = json::array();
   json summary = json::array();

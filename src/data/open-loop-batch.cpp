@@ -4,12 +4,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <exception>
 #include <mutex>
-#include <thread>
 
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/parallel-for.hpp"
 #include "kfb/validation.hpp"
 
 namespace kfb {
@@ -34,7 +33,7 @@ OpenLoopBatch::OpenLoopBatch(const GstModelTpl<double>& model,
                           " must be a positive multiple of the output step " +
                           internal::formatValue(options_.output_step));
   stride_ = static_cast<Eigen::Index>(std::llround(ratio));
-  if (threads < 0) internal::throwOutOfRange("threads", threads, "an integer >= 0 (0: all)");
+  workerThreads(threads, 1);  // validates the count
 }
 
 void OpenLoopBatch::sample(const OpenLoopResultTpl<double>& result,
@@ -87,35 +86,15 @@ void OpenLoopBatch::runScheduled(const std::vector<StartSpec>& starts,
                                  const std::function<long()>& next,
                                  const std::function<void(long, OpenLoopPart&&)>& done) const {
   const long total = static_cast<long>(starts.size());
-  const int threads = std::max(
-      1, std::min<int>(threads_ > 0 ? threads_ : int(std::thread::hardware_concurrency()), total));
-  std::mutex mutex;
-  std::exception_ptr error;  // the first exception of any thread; the others then stop
-  std::atomic<bool> failed{false};
-  auto fail = [&](std::exception_ptr e) {
+  std::mutex mutex;  // done() is called one at a time
+  parallelSchedule(threads_, total, next, [&](long i) {
+    if (i >= total)
+      throw InvalidArgument("open-loop batch: scheduled start index " + std::to_string(i) +
+                            " >= " + std::to_string(total) + " starts");
+    OpenLoopPart part = solve(starts[static_cast<std::size_t>(i)], i);
     std::lock_guard<std::mutex> lock(mutex);
-    if (!error) error = std::move(e);
-    failed = true;
-  };
-  auto worker = [&]() {
-    try {
-      for (long i; !failed && (i = next()) >= 0;) {
-        if (i >= total)
-          throw InvalidArgument("open-loop batch: scheduled start index " + std::to_string(i) +
-                                " >= " + std::to_string(total) + " starts");
-        OpenLoopPart part = solve(starts[static_cast<std::size_t>(i)], i);
-        std::lock_guard<std::mutex> lock(mutex);
-        if (error) return;
-        done(i, std::move(part));
-      }
-    } catch (...) {
-      fail(std::current_exception());
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 0; k < threads; ++k) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (error) std::rethrow_exception(error);
+    done(i, std::move(part));
+  });
 }
 
 OpenLoopBatchResult OpenLoopBatch::assemble(std::vector<OpenLoopPart> parts,

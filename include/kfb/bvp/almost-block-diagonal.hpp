@@ -8,7 +8,7 @@
 #include <Eigen/LU>
 #include <Eigen/QR>
 
-#include "kfb/fwd.hpp"
+#include "kfb/bvp/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

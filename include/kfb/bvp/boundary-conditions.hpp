@@ -7,7 +7,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#include "kfb/fwd.hpp"
+#include "kfb/bvp/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

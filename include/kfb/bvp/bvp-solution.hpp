@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "kfb/fwd.hpp"
+#include "kfb/bvp/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

@@ -14,7 +14,7 @@
 #include "kfb/bvp/almost-block-diagonal.hpp"
 #include "kfb/bvp/boundary-conditions.hpp"
 #include "kfb/bvp/bvp-solution.hpp"
-#include "kfb/fwd.hpp"
+#include "kfb/bvp/fwd.hpp"
 
 namespace kfb {
 

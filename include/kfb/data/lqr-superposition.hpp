@@ -4,10 +4,10 @@
 
 #include <vector>
 
+#include "kfb/data/fwd.hpp"
 #include "kfb/data/open-loop-batch.hpp"
 #include "kfb/data/sample-set.hpp"
 #include "kfb/data/start-grid.hpp"
-#include "kfb/fwd.hpp"
 
 namespace kfb {
 

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "kfb/data/fwd.hpp"
 #include "kfb/data/sample-set.hpp"
 #include "kfb/data/start-grid.hpp"
-#include "kfb/fwd.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
 
 namespace kfb {

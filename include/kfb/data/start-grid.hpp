@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "kfb/fwd.hpp"
+#include "kfb/data/fwd.hpp"
 
 namespace kfb {
 

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "kfb/fwd.hpp"
+#include "kfb/feedback/fwd.hpp"
 #include "kfb/validation.hpp"
 
 namespace kfb {

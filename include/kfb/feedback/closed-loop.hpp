@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 
 #include "kfb/feedback/feedback-law.hpp"
-#include "kfb/fwd.hpp"
+#include "kfb/feedback/fwd.hpp"
 
 namespace kfb {
 

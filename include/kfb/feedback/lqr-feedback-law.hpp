@@ -5,7 +5,7 @@
 #include <Eigen/Core>
 
 #include "kfb/feedback/feedback-law.hpp"
-#include "kfb/fwd.hpp"
+#include "kfb/feedback/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

@@ -6,7 +6,7 @@
 #include <Eigen/SparseCore>
 
 #include "kfb/feedback/feedback-law.hpp"
-#include "kfb/fwd.hpp"
+#include "kfb/feedback/fwd.hpp"
 #include "kfb/kernels/multi-stage-surrogate.hpp"
 #include "kfb/macros.hpp"
 

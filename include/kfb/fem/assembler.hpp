@@ -4,9 +4,9 @@
 
 #include <Eigen/SparseCore>
 
+#include "kfb/fem/fwd.hpp"
 #include "kfb/fem/q1-element.hpp"
 #include "kfb/fem/structured-mesh.hpp"
-#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#include "kfb/fwd.hpp"
+#include "kfb/fem/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

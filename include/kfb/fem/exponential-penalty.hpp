@@ -6,7 +6,7 @@
 #include <Eigen/SparseCore>
 
 #include "kfb/fem/ball-obstacle.hpp"
-#include "kfb/fwd.hpp"
+#include "kfb/fem/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

@@ -6,8 +6,8 @@
 
 #include <Eigen/SparseCore>
 
+#include "kfb/fem/fwd.hpp"
 #include "kfb/fem/structured-mesh.hpp"
-#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

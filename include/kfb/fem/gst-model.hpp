@@ -7,11 +7,11 @@
 
 #include "kfb/fem/ball-obstacle.hpp"
 #include "kfb/fem/exponential-penalty.hpp"
+#include "kfb/fem/fwd.hpp"
 #include "kfb/fem/gripper-coupling.hpp"
 #include "kfb/fem/gst-parameters.hpp"
 #include "kfb/fem/q1-element.hpp"
 #include "kfb/fem/structured-mesh.hpp"
-#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

@@ -4,8 +4,8 @@
 
 #include <Eigen/Core>
 
+#include "kfb/fem/fwd.hpp"
 #include "kfb/fem/q1-element.hpp"
-#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

@@ -4,7 +4,7 @@
 
 #include <Eigen/Core>
 
-#include "kfb/fwd.hpp"
+#include "kfb/fem/fwd.hpp"
 #include "kfb/macros.hpp"
 
 namespace kfb {

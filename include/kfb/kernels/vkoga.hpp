@@ -11,7 +11,7 @@
 
 #include <Eigen/Core>
 
-#include "kfb/fwd.hpp"
+#include "kfb/kernels/fwd.hpp"
 #include "kfb/kernels/kernel-expansion.hpp"
 #include "kfb/kernels/kernel.hpp"
 #include "kfb/macros.hpp"

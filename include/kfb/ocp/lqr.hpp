@@ -6,8 +6,8 @@
 #include <Eigen/SparseCore>
 
 #include "kfb/fem/gst-model.hpp"
-#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
+#include "kfb/ocp/fwd.hpp"
 #include "kfb/ocp/riccati.hpp"
 
 namespace kfb {

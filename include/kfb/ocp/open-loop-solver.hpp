@@ -11,8 +11,8 @@
 #include "kfb/bvp/bvp-solution.hpp"
 #include "kfb/bvp/collocation-solver.hpp"
 #include "kfb/fem/gst-model.hpp"
-#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
+#include "kfb/ocp/fwd.hpp"
 #include "kfb/ocp/penalized-pmp.hpp"
 
 namespace kfb {

@@ -11,8 +11,8 @@
 #include "kfb/bvp/boundary-conditions.hpp"
 #include "kfb/fem/exponential-penalty.hpp"
 #include "kfb/fem/gst-model.hpp"
-#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
+#include "kfb/ocp/fwd.hpp"
 
 namespace kfb {
 

@@ -6,8 +6,8 @@
 
 #include <Eigen/Core>
 
-#include "kfb/fwd.hpp"
 #include "kfb/macros.hpp"
+#include "kfb/ocp/fwd.hpp"
 
 namespace kfb {
 

@@ -1,0 +1,64 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "training.hpp"
+
+#include "kfb/errors.hpp"
+
+namespace kfb::cli {
+
+using json = nlohmann::json;
+
+StageSpecTpl<double> linearStage(const PipelineConfig& p) {
+  StageSpecTpl<double> spec;
+  spec.name = "stage 1";
+  spec.kernel = KernelType::kLinear;
+  spec.vkoga.max_centers = p.linear_centers;
+  spec.vkoga.threads = p.threads;
+  return spec;
+}
+
+StageSpecTpl<double> residualStage(const PipelineConfig& p) {
+  StageSpecTpl<double> spec;
+  spec.name = "stage 2";
+  spec.kernel = KernelType::kLinearGaussian;
+  spec.gamma_grid = p.gamma_grid;
+  spec.folds = p.folds;
+  spec.vkoga.max_centers = p.centers;
+  spec.vkoga.threads = p.threads;
+  return spec;
+}
+
+MultiStageTrainerTpl<double>::Progress progressOn(ProgressLine& line) {
+  return [&line](const std::string& activity, Eigen::Index done, Eigen::Index total) {
+    line.update(activity, done, total);
+  };
+}
+
+json stageJson(const StageReportTpl<double>& report, const SampleSetTpl<double>& samples) {
+  const VkogaResultTpl<double>& fit = report.fit;
+  return {{"kernel", fit.expansion.kernel().describe()},
+          {"centers", fit.expansion.numCenters()},
+          {"trajectories", samples.numTrajectoriesAmong(fit.centers)},
+          {"max_residual_before", report.max_residual_before},
+          {"max_residual", fit.max_residual},
+          {"max_power", fit.max_power},
+          {"stop", toString(fit.stop)},
+          {"stop_message", fit.message},
+          {"rejected_points", fit.rejected_points},
+          {"memory_bytes", fit.memory_bytes},
+          {"seconds", fit.seconds}};
+}
+
+json crossValidationJson(const StageReportTpl<double>& report) {
+  if (!report.cross_validation)
+    throw InvalidArgument(report.spec.name + ": its gamma was not cross-validated");
+  const auto& curve = *report.cross_validation;
+  return {{"folds", report.spec.folds},
+          {"gammas", curve.gammas},
+          {"rms_error", curve.rms_error},
+          {"max_error", curve.max_error},
+          {"mean_centers", curve.mean_centers},
+          {"best_gamma", curve.bestGamma()},
+          {"seconds", curve.seconds}};
+}
+
+}  // namespace kfb::cli

@@ -1,0 +1,30 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The paper's two training stages from a config, and the JSON of a trained stage, for every
+// command that trains (fit, train, reproduce, robustness).
+#ifndef KFB_CLI_TRAINING_HPP_
+#define KFB_CLI_TRAINING_HPP_
+
+#include <nlohmann/json.hpp>
+
+#include "config.hpp"
+#include "kfb/data/sample-set.hpp"
+#include "kfb/kernels/multi-stage-trainer.hpp"
+#include "progress-line.hpp"
+
+namespace kfb::cli {
+
+/// Stage 1: the linear kernel on the LQR-stage samples (pipeline.vkoga.linear_centers).
+StageSpecTpl<double> linearStage(const PipelineConfig& p);
+/// Stage 2: the linear×Gaussian kernel on the residual of the obstacle samples, γ by
+/// cross-validation over pipeline.vkoga.gamma_grid (centers, folds).
+StageSpecTpl<double> residualStage(const PipelineConfig& p);
+/// The trainer's progress on a progress line: one label per activity.
+MultiStageTrainerTpl<double>::Progress progressOn(ProgressLine& line);
+/// A trained stage: kernel, centres, the trajectories they come from, residuals, stop reason.
+nlohmann::json stageJson(const StageReportTpl<double>& report, const SampleSetTpl<double>& samples);
+/// The cross-validation curve of a stage whose γ was chosen on a grid.
+nlohmann::json crossValidationJson(const StageReportTpl<double>& report);
+
+}  // namespace kfb::cli
+
+#endif  // KFB_CLI_TRAINING_HPP_

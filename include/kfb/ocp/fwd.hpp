@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_OCP_FWD_HPP_
+#define KFB_OCP_FWD_HPP_
+
+/// \file
+/// \brief Forward declarations of ocp/ (the optimal control problem) and their `double` aliases,
+/// with those of the modules it builds on.
+
+#include "kfb/bvp/fwd.hpp"
+#include "kfb/fem/fwd.hpp"
+
+namespace kfb {
+
+template <typename Scalar>
+class LyapunovSolverTpl;
+template <typename Scalar>
+struct CareSolutionTpl;
+template <typename Scalar>
+class CareSolverTpl;
+template <typename Scalar>
+class LqrTpl;
+template <typename Scalar>
+class PenalizedPmpProblemTpl;
+template <typename Scalar>
+struct OpenLoopOptionsTpl;
+template <typename Scalar>
+struct OpenLoopResultTpl;
+template <typename Scalar>
+class OpenLoopSolverTpl;
+
+using LyapunovSolver = LyapunovSolverTpl<double>;
+using CareSolution = CareSolutionTpl<double>;
+using CareSolver = CareSolverTpl<double>;
+using Lqr = LqrTpl<double>;
+using PenalizedPmpProblem = PenalizedPmpProblemTpl<double>;
+using OpenLoopOptions = OpenLoopOptionsTpl<double>;
+using OpenLoopResult = OpenLoopResultTpl<double>;
+using OpenLoopSolver = OpenLoopSolverTpl<double>;
+
+}  // namespace kfb
+
+#endif  // KFB_OCP_FWD_HPP_
