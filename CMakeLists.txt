@@ -8,7 +8,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND PROJECT_IS_TOP_LEV
 endif()
 
 option(KFB_BUILD_TESTS "Unit, integration, CLI and package tests" ${PROJECT_IS_TOP_LEVEL})
-option(KFB_BUILD_EXAMPLES "Examples and the kfb CLI" ${PROJECT_IS_TOP_LEVEL})
+option(KFB_BUILD_CLI "The kfb command-line program (needs CLI11, nlohmann-json)" ${PROJECT_IS_TOP_LEVEL})
+option(KFB_BUILD_EXAMPLES "The example programs (run as tests)" ${PROJECT_IS_TOP_LEVEL})
 option(KFB_BUILD_BENCHMARKS "Google Benchmark programs (not tests)" OFF)
 option(KFB_INSTALL "Install rules" ${PROJECT_IS_TOP_LEVEL})
 option(KFB_WITH_UMFPACK "UMFPACK sparse LU backend (GPL-2+ licensed dependency)" OFF)
@@ -22,6 +23,7 @@ set_property(CACHE KFB_WITH_MPI PROPERTY STRINGS AUTO ON OFF)
 option(KFB_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(KFB_BUILD_FUZZERS "libFuzzer targets and their bounded ctests (label fuzz; clang)" OFF)
 option(KFB_REQUIRE_FORMAT_CHECK "Fail to configure when clang-format (the format test) is missing" OFF)
+option(KFB_REQUIRE_DOCS "Fail to configure when Doxygen (the docs target and test) is missing" OFF)
 
 if(KFB_SANITIZE OR KFB_BUILD_FUZZERS)
   # This project's targets only (not exported): an instrumented build is for testing.
@@ -93,7 +95,7 @@ add_library(kfb
   src/fem/gst-model.cpp
   src/fem/ball-obstacle.cpp
   src/fem/exponential-penalty.cpp
-  src/fem/eigenfrequencies.cpp
+  src/fem/modal-spectrum.cpp
   src/bvp/almost-block-diagonal.cpp
   src/bvp/boundary-conditions.cpp
   src/bvp/bvp-solution.cpp
@@ -152,7 +154,7 @@ include(cmake/KfbBuildSpeed.cmake)
 # Sources that instantiate the same Eigen kernels (dense LU, GEMM, Schur forms) compile together,
 # in groups of similar cost, so that two cores finish them at about the same time.
 kfb_unity_group(kfb dense src/ocp/riccati.cpp src/ocp/lyapunov.cpp src/ocp/lqr.cpp
-                src/fem/eigenfrequencies.cpp)
+                src/fem/modal-spectrum.cpp)
 kfb_unity_group(kfb collocation src/ocp/open-loop-solver.cpp src/ocp/penalized-pmp.cpp
                 src/bvp/almost-block-diagonal.cpp src/bvp/boundary-conditions.cpp
                 src/bvp/bvp-solution.cpp src/data/open-loop-batch.cpp src/data/lqr-superposition.cpp)
@@ -183,10 +185,12 @@ endif()
 if(KFB_BUILD_TESTS)
   enable_testing()  # before examples/, whose programs run as tests too
 endif()
-if(KFB_BUILD_EXAMPLES)
-  # The CLI's dependencies; found here so that the tests of the CLI see the same targets.
-  find_package(CLI11 REQUIRED)
+if(KFB_BUILD_CLI OR KFB_BUILD_FUZZERS)  # the fuzzers drive the CLI's config and file readers
+  # Found here, not in apps/kfb, so that the CLI's tests see the same imported target.
   find_package(nlohmann_json 3.10 REQUIRED)
+  add_subdirectory(apps/kfb)
+endif()
+if(KFB_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
 if(KFB_BUILD_TESTS)
@@ -199,10 +203,30 @@ if(KFB_BUILD_FUZZERS)
   add_subdirectory(fuzz)
 endif()
 
+# --- API reference -----------------------------------------------------------------------------
+find_package(Doxygen QUIET)
+if(KFB_REQUIRE_DOCS AND NOT DOXYGEN_FOUND)
+  message(FATAL_ERROR "KFB_REQUIRE_DOCS: doxygen not found (apt-get install doxygen)")
+endif()
+if(DOXYGEN_FOUND)
+  configure_file(docs/Doxyfile.in "${PROJECT_BINARY_DIR}/Doxyfile" @ONLY)
+  add_custom_target(docs COMMAND Doxygen::doxygen "${PROJECT_BINARY_DIR}/Doxyfile"
+                    WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}"
+                    COMMENT "API reference: ${PROJECT_BINARY_DIR}/docs/html/index.html" VERBATIM)
+  if(KFB_BUILD_TESTS)  # warnings are errors, so CI's test run keeps the reference clean
+    add_test(NAME docs.doxygen COMMAND Doxygen::doxygen "${PROJECT_BINARY_DIR}/Doxyfile"
+             WORKING_DIRECTORY "${PROJECT_SOURCE_DIR}")
+    set_tests_properties(docs.doxygen PROPERTIES LABELS docs)
+  endif()
+endif()
+
 # --- Install and package export ----------------------------------------------------------------
 if(KFB_INSTALL)
   set(KFB_CMAKE_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/KernelFeedback")
-  install(TARGETS kfb_headers kfb EXPORT KernelFeedbackTargets
+  # Two export sets, one per package component: `headers` needs Eigen only, `kfb` (the compiled
+  # library) also SUNDIALS, SuiteSparse and OpenMP.
+  install(TARGETS kfb_headers EXPORT KernelFeedbackHeadersTargets)
+  install(TARGETS kfb EXPORT KernelFeedbackTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -210,6 +234,8 @@ if(KFB_INSTALL)
           FILES_MATCHING PATTERN "*.hpp" PATTERN "*.hxx")
   install(FILES "${PROJECT_BINARY_DIR}/include/kfb/config.hpp"
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/kfb)
+  install(EXPORT KernelFeedbackHeadersTargets NAMESPACE KernelFeedback::
+          DESTINATION ${KFB_CMAKE_DIR})
   install(EXPORT KernelFeedbackTargets NAMESPACE KernelFeedback:: DESTINATION ${KFB_CMAKE_DIR})
   configure_package_config_file(cmake/KernelFeedbackConfig.cmake.in
     "${PROJECT_BINARY_DIR}/KernelFeedbackConfig.cmake" INSTALL_DESTINATION ${KFB_CMAKE_DIR})

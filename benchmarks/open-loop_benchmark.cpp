@@ -23,7 +23,7 @@ void openLoop(benchmark::State& state) {
   options.elimination =
       state.range(2) == 0 ? kfb::AbdElimination::kPivotedLu : kfb::AbdElimination::kHouseholderQr;
   options.formula =
-      state.range(3) == 6 ? kfb::CollocationFormula::kLobatto4 : kfb::CollocationFormula::kLobatto3;
+      state.range(3) == 6 ? kfb::CollocationFormula::kOrder6 : kfb::CollocationFormula::kOrder4;
   const kfb::OpenLoopSolver solver(model, options);
   const auto& s = kStarts[static_cast<std::size_t>(state.range(0))];
   const Eigen::VectorXd x0 = model.startState(s[0], s[1], s[2], s[3]);

@@ -51,14 +51,13 @@ int main() {
   const Eigen::VectorXd mesh = kfb::gradedMesh(2.0, 11);
   bool ok = true;
   Eigen::VectorXd at_one[2];
-  for (const auto formula :
-       {kfb::CollocationFormula::kLobatto3, kfb::CollocationFormula::kLobatto4}) {
+  for (const auto formula : {kfb::CollocationFormula::kOrder4, kfb::CollocationFormula::kOrder6}) {
     kfb::CollocationOptions options;
     options.rel_tol = 1e-8;
     options.formula = formula;
     const kfb::CollocationSolver<Pendulum> solver(problem, bc, options);
     const auto sol = solver.solve(mesh, Eigen::MatrixXd::Zero(2, mesh.size()));
-    const int order = formula == kfb::CollocationFormula::kLobatto3 ? 4 : 6;
+    const int order = formula == kfb::CollocationFormula::kOrder4 ? 4 : 6;
     if (!sol.converged()) {
       std::printf("order %d: %s (%s)\n", order, kfb::toString(sol.status), sol.message.c_str());
       return 1;

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <cstdio>
 
-#include <kfb/fem/eigenfrequencies.hpp>
 #include <kfb/fem/gst-model.hpp>
+#include <kfb/fem/modal-spectrum.hpp>
 
 int main() {
   kfb::GstParameters parameters;  // every number of the spec, as defaults

@@ -3,7 +3,8 @@
 #   scripts/install-deps.sh [main|tests|sanitize|all]   (default: all)
 # main:     what the library, kfb and the main job need (compilers, Eigen, SUNDIALS, SuiteSparse,
 #           CLI11, nlohmann-json, gnuplot; GoogleTest so that the build tree configures as is)
-# tests:    + clang-format, Open MPI and python3 (the format and mpi tests), Google Benchmark
+# tests:    + clang-format, Doxygen, Open MPI and python3 (the format, docs and mpi tests),
+#           Google Benchmark
 # sanitize: + clang with its sanitizer and OpenMP runtimes (only recommended by clang-14, and
 #           this script installs without recommendations)
 set -euo pipefail
@@ -11,7 +12,7 @@ profile=${1:-all}
 main=(cmake g++ make ninja-build pkg-config
       libeigen3-dev libsundials-dev libsuitesparse-dev
       libgtest-dev libcli11-dev nlohmann-json3-dev gnuplot-nox)
-tests=(clang-format libopenmpi-dev openmpi-bin python3 libbenchmark-dev)
+tests=(clang-format doxygen libopenmpi-dev openmpi-bin python3 libbenchmark-dev)
 sanitize=(clang libclang-rt-14-dev libomp-14-dev)
 case "$profile" in
   main) packages=("${main[@]}") ;;

@@ -26,7 +26,7 @@ kfb_add_unit_tests(fem
   unit/fem/q1-element_test.cpp
   unit/fem/assembler_test.cpp
   unit/fem/gst-model_test.cpp
-  unit/fem/eigenfrequencies_test.cpp
+  unit/fem/modal-spectrum_test.cpp
   unit/fem/ball-obstacle_test.cpp
   unit/fem/exponential-penalty_test.cpp)
 kfb_add_unit_tests(ocp
@@ -59,7 +59,7 @@ target_link_libraries(kfb-unit-header-only PRIVATE KernelFeedback::headers kfb_t
 gtest_discover_tests(kfb-unit-header-only TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST
                      PROPERTIES LABELS unit)
 
-if(KFB_BUILD_EXAMPLES)
+if(TARGET kfb_cli)
   add_executable(kfb-unit-cli unit/cli/config_test.cpp unit/cli/start-state_test.cpp)
   target_link_libraries(kfb-unit-cli PRIVATE kfb_cli_core kfb_test_support)
   gtest_discover_tests(kfb-unit-cli TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST
@@ -80,7 +80,8 @@ if(KFB_CLANG_FORMAT)
        "${PROJECT_SOURCE_DIR}/include/*.hpp" "${PROJECT_SOURCE_DIR}/include/*.hxx"
        "${PROJECT_SOURCE_DIR}/src/*.cpp" "${PROJECT_SOURCE_DIR}/tests/*.cpp"
        "${PROJECT_SOURCE_DIR}/tests/*.hpp" "${PROJECT_SOURCE_DIR}/examples/*.cpp"
-       "${PROJECT_SOURCE_DIR}/examples/*.hpp"
+       "${PROJECT_SOURCE_DIR}/examples/*.hpp" "${PROJECT_SOURCE_DIR}/apps/*.cpp"
+       "${PROJECT_SOURCE_DIR}/apps/*.hpp"
        "${PROJECT_SOURCE_DIR}/benchmarks/*.cpp" "${PROJECT_SOURCE_DIR}/fuzz/*.cpp")
   add_test(NAME format.clang-format
            COMMAND ${KFB_CLANG_FORMAT} --dry-run -Werror ${_kfb_format_sources})

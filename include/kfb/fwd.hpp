@@ -4,7 +4,7 @@
 
 /// \file
 /// \brief Forward declarations of every module's class templates and their `double` aliases.
-/// Each module has its own (kfb/<module>/fwd.hpp), which its headers include.
+/// Each module has its own (`kfb/<module>/fwd.hpp`), which its headers include.
 
 #include "kfb/bvp/fwd.hpp"
 #include "kfb/data/fwd.hpp"

@@ -11,11 +11,11 @@
 
 #include "kfb/fem/assembler.hpp"
 #include "kfb/fem/ball-obstacle.hpp"
-#include "kfb/fem/eigenfrequencies.hpp"
 #include "kfb/fem/exponential-penalty.hpp"
 #include "kfb/fem/gripper-coupling.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/fem/gst-parameters.hpp"
+#include "kfb/fem/modal-spectrum.hpp"
 #include "kfb/fem/q1-element.hpp"
 #include "kfb/fem/structured-mesh.hpp"
 

@@ -9,6 +9,10 @@ add_test(NAME package.install
          COMMAND ${CMAKE_COMMAND} --install "${PROJECT_BINARY_DIR}" --prefix "${_stage}" --config $<CONFIG>)
 set_tests_properties(package.install PROPERTIES FIXTURES_SETUP kfb_staged LABELS package)
 
+# The header-only consumer must configure without the compiled library's dependencies.
+set(_without_custom-controller "")
+set(_without_header-only-consumer "-DCMAKE_DISABLE_FIND_PACKAGE_SUNDIALS=ON"
+    "-DCMAKE_DISABLE_FIND_PACKAGE_SuiteSparse=ON" "-DCMAKE_DISABLE_FIND_PACKAGE_OpenMP=ON")
 foreach(consumer custom-controller header-only-consumer)
   add_test(NAME package.${consumer}
            COMMAND ${CMAKE_CTEST_COMMAND} --build-and-test
@@ -17,7 +21,7 @@ foreach(consumer custom-controller header-only-consumer)
                    --build-generator "${CMAKE_GENERATOR}"
                    --build-options "-DCMAKE_PREFIX_PATH=${_stage}"
                                    "-DCMAKE_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
-                                   "-DCMAKE_BUILD_TYPE=Release"
+                                   "-DCMAKE_BUILD_TYPE=Release" ${_without_${consumer}}
                    --test-command ${consumer})
   set_tests_properties(package.${consumer} PROPERTIES FIXTURES_REQUIRED kfb_staged LABELS package)
 endforeach()

@@ -48,7 +48,8 @@ class AlmostBlockDiagonalSolverTpl {
   explicit AlmostBlockDiagonalSolverTpl(AbdElimination method = AbdElimination::kPivotedLu)
       : method_(method) {}
 
-  /// \brief Factorises. \param[in] s S_i and \param[in] r R_i (M each, n × n)
+  /// \brief Factorises. \param[in] left the left boundary block \param[in] s S_i and
+  /// \param[in] r R_i (M each, n × n) \param[in] right the right boundary block
   /// \throws InvalidArgument for inconsistent sizes; NumericalError if the system is singular
   /// (with the block and the ratio of pivots that revealed it).
   void factorize(const MatrixXs& left,

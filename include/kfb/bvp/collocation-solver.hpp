@@ -31,10 +31,11 @@ struct HasSplitJacobian<Problem,
     : std::true_type {};
 }  // namespace internal
 
-/// \brief The Lobatto IIIA collocation formula of CollocationSolver.
+/// \brief The Lobatto IIIA collocation formula of CollocationSolver, named by its order (as the
+/// CLI's `--order 4|6`).
 enum class CollocationFormula {
-  kLobatto3,  ///< 3 stages (Hermite–Simpson), order 4, the midpoint condensed explicitly (bvp4c)
-  kLobatto4   ///< 4 stages, order 6, the two interior stages condensed per interval (bvp5c)
+  kOrder4,  ///< 3 stages (Hermite–Simpson), the midpoint condensed explicitly (as bvp4c)
+  kOrder6   ///< 4 stages, the two interior stages condensed per interval (as bvp5c)
 };
 
 /// \brief Options of the collocation BVP solver (docs/math/bvp-collocation.md).
@@ -57,7 +58,7 @@ struct CollocationOptionsTpl {
   Scalar newton_tol_factor = Scalar(1e-2);
   Scalar min_damping = Scalar(1e-4);  ///< smallest Newton damping factor λ before giving up
   /// The collocation formula: 3-stage order 4 (default) or 4-stage order 6.
-  CollocationFormula formula = CollocationFormula::kLobatto3;
+  CollocationFormula formula = CollocationFormula::kOrder4;
   /// How the almost-block-diagonal Newton matrix is eliminated (row-pivoted block LU or block QR).
   AbdElimination elimination = AbdElimination::kPivotedLu;
   /// Called after each mesh iteration with (nodes, max error estimate); for progress lines.
@@ -76,7 +77,7 @@ struct CollocationOptionsTpl {
   double memoryEstimate(Eigen::Index n, Eigen::Index nodes) const {
     const double nn = double(n) * double(n);
     const double per_interval =
-        3.0 * nn + 10.0 * double(n) + (formula == CollocationFormula::kLobatto4 ? 10.0 * nn : 0.0);
+        3.0 * nn + 10.0 * double(n) + (formula == CollocationFormula::kOrder6 ? 10.0 * nn : 0.0);
     return double(sizeof(Scalar)) * (double(nodes - 1) * per_interval + 7.0 * nn);
   }
 };
@@ -84,7 +85,7 @@ struct CollocationOptionsTpl {
 /// \brief Global collocation solver for two-point BVPs with a constant mass matrix,
 /// \f[ \mathcal M z'(t) = G(t, z), \quad t \in [0, T], \qquad B_a z(0) = g_a,\; B_b z(T) = g_b, \f]
 /// by Lobatto IIIA collocation: the 3-stage formula (Hermite–Simpson, order 4 at the mesh points,
-/// default) or the 4-stage formula (order 6, CollocationFormula::kLobatto4).
+/// default) or the 4-stage formula (order 6, CollocationFormula::kOrder6).
 ///
 /// f = 𝓜⁻¹G and its Jacobian 𝓜⁻¹∂G/∂z are applied through a sparse LU of 𝓜 (never an inverse).
 /// The midpoint stage is condensed as in bvp4c: per interval [t_i, t_{i+1}], h = t_{i+1} − t_i,
@@ -149,7 +150,7 @@ class CollocationSolver {
  private:
   struct Workspace;
   Solution solveFrom(const VectorXs& mesh, const MatrixXs& guess, const Solution* shape) const;
-  bool fourStage() const { return options_.formula == CollocationFormula::kLobatto4; }
+  bool fourStage() const { return options_.formula == CollocationFormula::kOrder6; }
   VectorXs unknownsOn(const VectorXs& mesh, const Solution& interpolant) const;
   bool newton(Workspace& w, VectorXs& z, Solution& out) const;
   void residual(Workspace& w, const VectorXs& z, VectorXs& r) const;

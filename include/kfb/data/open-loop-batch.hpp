@@ -47,6 +47,8 @@ struct OpenLoopPart {
 /// inside the obstacle, std::bad_alloc) ends the batch and is rethrown.
 class OpenLoopBatch {
  public:
+  /// \param[in] model the model (referenced: it must outlive the batch)
+  /// \param[in] options the open-loop solver's options for every solve
   /// \param[in] sample_step time between samples (a multiple of the solver's output step)
   /// \param[in] sample_until last sample time (samples at t ≤ sample_until; ≥ 0)
   /// \param[in] threads 0: all hardware threads
@@ -56,6 +58,7 @@ class OpenLoopBatch {
                 double sample_until,
                 int threads = 0);
 
+  /// \param[in] starts the starts, in the order of their trajectory ids
   /// \param[in] progress optional, called with (done, total), one call at a time
   OpenLoopBatchResult run(const std::vector<StartSpec>& starts,
                           const std::function<void(long, long)>& progress = {}) const;

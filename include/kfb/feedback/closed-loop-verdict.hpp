@@ -32,8 +32,8 @@ struct ClosedLoopVerdictTpl {
 
 /// \brief Judges a closed loop. \param[in] x0, x_final start and final state (same size)
 /// \param[in] penetration max C of the closed loop \param[in] reference_penetration max C* of
-/// the open-loop optimum. A non-finite input gives a failed verdict (a loop that blew up).
-/// \throws InvalidArgument for sizes that differ or a bad rule
+/// the open-loop optimum \param[in] rule the thresholds. A non-finite input gives a failed verdict
+/// (a loop that blew up). \throws InvalidArgument for sizes that differ or a bad rule
 template <typename Scalar, typename D0, typename D1>
 ClosedLoopVerdictTpl<Scalar> judgeClosedLoop(const Eigen::MatrixBase<D0>& x0,
                                              const Eigen::MatrixBase<D1>& x_final,

@@ -40,6 +40,7 @@ class FeedbackLawTpl {
   /// \brief The scratch memory evaluate() needs (allocates; call once per caller).
   virtual Workspace makeWorkspace() const { return {}; }
   /// \brief u = K(x). \param[in] x (stateDim()) \param[out] u (controlDim())
+  /// \param[in,out] workspace scratch from makeWorkspace()
   /// Sizes are the caller's responsibility here (no checks on the hot path); use control()
   /// for a checked, allocating call.
   virtual void evaluate(const Eigen::Ref<const VectorXs>& x,

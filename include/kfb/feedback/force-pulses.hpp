@@ -22,6 +22,7 @@ struct ForcePulse {
 /// \brief The disturbance d(t) = D Σ_k w_k(t) of a sum of pulses entering where the control does
 /// (through D: a push on the gripper), for ClosedLoopSimulator::simulate. Overlapping pulses add.
 /// \param[in] d the input matrix D (N × m) of the plant
+/// \param[in] pulses the pulses (start, duration, force of size m)
 /// \throws InvalidArgument naming the pulse and field (negative start, duration ≤ 0, a force of
 /// the wrong length or not finite).
 /// Put pulseEdges() into ClosedLoopOptions::breakpoints: an adaptive step can otherwise miss a

@@ -49,7 +49,7 @@ class BallObstacleTpl {
   int positionDof(int i) const { return dofs_[i]; }
   const Matrix2Xs& referencePositions() const { return reference_; }
 
-  /// \brief c = (C_1(x), …, C_m(x)) (size m). \param[in] x state (size N)
+  /// \brief c = (C_1(x), …, C_m(x)). \param[in] x state (size N) \param[out] c size m
   void constraints(const Eigen::Ref<const VectorXs>& x, Eigen::Ref<VectorXs> c) const;
   /// \brief max_i C_i(x): the penetration depth measure (≤ 0: no node inside).
   Scalar maxConstraint(const Eigen::Ref<const VectorXs>& x) const;

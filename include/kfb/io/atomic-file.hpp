@@ -12,6 +12,8 @@ namespace kfb {
 /// beside `path`, which is renamed onto `path` only when `body` returned and the stream is good.
 /// On any failure the temporary is removed, `path` is left as it was, and the error propagates
 /// (a write error as FileError naming the file).
+/// \param[in] path the file to write
+/// \param[in] body writes the contents to the stream it is given
 /// \param[in] binary open the temporary in binary mode (else text)
 void writeFileAtomically(const std::string& path,
                          const std::function<void(std::ostream&)>& body,

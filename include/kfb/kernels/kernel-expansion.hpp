@@ -25,6 +25,7 @@ class KernelExpansionTpl {
 
   /// \brief The zero expansion R^d → R^q.
   KernelExpansionTpl(const Kernel& kernel, Eigen::Index input_dim, Eigen::Index output_dim);
+  /// \param[in] kernel the kernel k
   /// \param[in] centers n × d, finite  \param[in] coefficients n × q, finite
   /// \throws InvalidArgument for mismatched sizes or non-finite entries.
   KernelExpansionTpl(const Kernel& kernel, MatrixXs centers, MatrixXs coefficients);

@@ -81,9 +81,14 @@ class MultiStageTrainerTpl {
   /// \brief Starts from `base`: its stages are kept and the next stage fits its residual.
   explicit MultiStageTrainerTpl(Surrogate base);
 
-  /// \brief Fits one more stage to y − s(x) on the points x (N × d), y (N × q) and appends it.
+  /// \brief Fits one more stage to y − s(x) on the points x, y and appends it.
+  /// \param[in] spec the stage's kernel, γ (or γ grid) and VKOGA settings
+  /// \param[in] x N × d \param[in] y N × q
   /// \param[in] groups empty, or one id per point (trajectory ids): the cross-validation's folds
-  /// never split a group \throws InvalidArgument for a bad spec or data that do not fit
+  /// never split a group
+  /// \param[in] progress optional
+  /// \return the stage's report (valid until the next addStage(); reports() keeps them all)
+  /// \throws InvalidArgument for a bad spec or data that do not fit
   const StageReport& addStage(const StageSpec& spec,
                               const Eigen::Ref<const MatrixXs>& x,
                               const Eigen::Ref<const MatrixXs>& y,

@@ -138,7 +138,8 @@ class VkogaTpl {
            double(points);
   }
 
-  /// \brief Fits s ≈ Y on X. \param[in] x N × d (N ≥ 1, finite) \param[in] y N × q (finite)
+  /// \brief Fits s ≈ Y on X. \param[in] kernel the kernel k
+  /// \param[in] x N × d (N ≥ 1, finite) \param[in] y N × q (finite)
   /// \throws InvalidArgument for empty, mismatched or non-finite data; MemoryLimitError if
   /// memoryEstimate() exceeds the memory limit (kfb/memory-limit.hpp).
   Result fit(const Kernel& kernel,

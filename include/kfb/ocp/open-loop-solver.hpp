@@ -35,7 +35,7 @@ struct OpenLoopOptionsTpl {
   /// Elimination of the collocation Newton matrix (block LU with row pivoting, or block QR).
   AbdElimination elimination = AbdElimination::kPivotedLu;
   /// Collocation formula: 3-stage order 4 (default) or 4-stage order 6.
-  CollocationFormula formula = CollocationFormula::kLobatto3;
+  CollocationFormula formula = CollocationFormula::kOrder4;
   Scalar output_step = Scalar(0.01);  ///< equidistant output grid (docs/benchmark.md §6)
 
   void validate() const;

@@ -65,6 +65,7 @@ class CareSolverTpl {
   /// \param[in] a A (n × n)  \param[in] b B (n × m)
   /// \param[in] q Q (n × n, symmetric positive semidefinite)
   /// \param[in] r R (m × m, symmetric positive definite)
+  /// \param[in] options iteration limits, tolerances and progress
   /// \throws InvalidArgument for bad sizes, non-finite or non-symmetric/definite Q, R;
   ///         MemoryLimitError if memoryEstimate(n) exceeds the memory limit (kfb/memory-limit.hpp);
   ///         NumericalError if no stabilising solution was found (with diagnostics).

@@ -131,8 +131,8 @@ TEST_P(CollocationFormula, ObservedOrderAtTheMeshPointsAndOfTheInterpolant) {
 
 INSTANTIATE_TEST_SUITE_P(Lobatto,
                          CollocationFormula,
-                         ::testing::Values(std::tuple{kfb::CollocationFormula::kLobatto3, 4},
-                                           std::tuple{kfb::CollocationFormula::kLobatto4, 6}),
+                         ::testing::Values(std::tuple{kfb::CollocationFormula::kOrder4, 4},
+                                           std::tuple{kfb::CollocationFormula::kOrder6, 6}),
                          [](const auto& info) {
                            return std::get<1>(info.param) == 4 ? "ThreeStage" : "FourStage";
                          });

@@ -71,7 +71,7 @@ TEST(OpenLoop, FourStageFormulaAgreesWithTheThreeStageAndTheLqr) {
   // within the tolerance, on a coarser mesh) and x0,1 without it (the LQR value).
   const kfb::GstModel model;
   OpenLoopOptions four;
-  four.formula = kfb::CollocationFormula::kLobatto4;
+  four.formula = kfb::CollocationFormula::kOrder6;
   const Eigen::VectorXd x02 = model.startState(9, 0, 0, 0);
   const auto a = OpenLoopSolver(model).solve(x02);
   const auto b = OpenLoopSolver(model, four).solve(x02);

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "kfb/fem/eigenfrequencies.hpp"
+#include "kfb/fem/modal-spectrum.hpp"
 
 #include <gtest/gtest.h>
 

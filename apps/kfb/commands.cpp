@@ -13,8 +13,8 @@
 
 #include "config.hpp"
 #include "kfb/errors.hpp"
-#include "kfb/fem/eigenfrequencies.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/fem/modal-spectrum.hpp"
 #include "kfb/io/atomic-file.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
@@ -161,8 +161,7 @@ json runOpenLoop(const Options& options) {
   OpenLoopOptionsTpl<double> settings;
   settings.rel_tol = options.tol;
   settings.with_obstacle = !options.no_obstacle;
-  settings.formula =
-      options.order == 6 ? CollocationFormula::kLobatto4 : CollocationFormula::kLobatto3;
+  settings.formula = options.order == 6 ? CollocationFormula::kOrder6 : CollocationFormula::kOrder4;
   if (options.max_nodes > 0) {
     settings.max_nodes = options.max_nodes;
     settings.initial_nodes = std::min(settings.initial_nodes, options.max_nodes);

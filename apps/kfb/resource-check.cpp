@@ -10,7 +10,7 @@
 #include "kfb/bvp/collocation-solver.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/feedback/closed-loop.hpp"
-#include "kfb/fem/eigenfrequencies.hpp"
+#include "kfb/fem/modal-spectrum.hpp"
 #include "kfb/kernels/vkoga.hpp"
 #include "kfb/memory-limit.hpp"
 #include "kfb/ocp/lqr.hpp"
@@ -61,7 +61,7 @@ void checkResources(const Config& config, const Workload& work) {
     OpenLoopOptionsTpl<double> ol;
     CollocationOptionsTpl<double> collocation;
     collocation.formula =
-        work.order == 6 ? CollocationFormula::kLobatto4 : CollocationFormula::kLobatto3;
+        work.order == 6 ? CollocationFormula::kOrder6 : CollocationFormula::kOrder4;
     const std::string at_once =
         work.parallel_solves > 1 ? " (" + std::to_string(work.parallel_solves) + " at once)" : "";
     requireMemoryFor(mesh, "the open-loop solves' collocation on the initial mesh" + at_once,

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#ifndef KFB_FEM_EIGENFREQUENCIES_HXX_
-#define KFB_FEM_EIGENFREQUENCIES_HXX_
+#ifndef KFB_FEM_MODAL_SPECTRUM_HXX_
+#define KFB_FEM_MODAL_SPECTRUM_HXX_
 
 #include <cmath>
 #include <string>
@@ -55,4 +55,4 @@ ModalSpectrumTpl<Scalar> ModalSpectrumTpl<Scalar>::compute(
 }  // namespace kfb
 /// \endcond
 
-#endif  // KFB_FEM_EIGENFREQUENCIES_HXX_
+#endif  // KFB_FEM_MODAL_SPECTRUM_HXX_

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#ifndef KFB_FEM_EIGENFREQUENCIES_HPP_
-#define KFB_FEM_EIGENFREQUENCIES_HPP_
+#ifndef KFB_FEM_MODAL_SPECTRUM_HPP_
+#define KFB_FEM_MODAL_SPECTRUM_HPP_
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
@@ -44,7 +44,7 @@ struct ModalSpectrumTpl {
 
 }  // namespace kfb
 
-#include "kfb/fem/eigenfrequencies.hxx"
+#include "kfb/fem/modal-spectrum.hxx"
 KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::ModalSpectrumTpl)
 
-#endif  // KFB_FEM_EIGENFREQUENCIES_HPP_
+#endif  // KFB_FEM_MODAL_SPECTRUM_HPP_
