@@ -104,6 +104,7 @@ add_library(kfb
   src/ocp/open-loop-solver.cpp
   src/ocp/riccati.cpp
   src/ocp/lqr.cpp
+  src/ocp/descriptor-ocp.cpp
   src/linalg/klu-solver.cpp
   src/kernels/kernel.cpp
   src/kernels/kernel-expansion.cpp
@@ -156,6 +157,7 @@ include(cmake/KfbBuildSpeed.cmake)
 kfb_unity_group(kfb dense src/ocp/riccati.cpp src/ocp/lyapunov.cpp src/ocp/lqr.cpp
                 src/fem/modal-spectrum.cpp)
 kfb_unity_group(kfb collocation src/ocp/open-loop-solver.cpp src/ocp/penalized-pmp.cpp
+                src/ocp/descriptor-ocp.cpp
                 src/bvp/almost-block-diagonal.cpp src/bvp/boundary-conditions.cpp
                 src/bvp/bvp-solution.cpp src/data/open-loop-batch.cpp src/data/lqr-superposition.cpp)
 kfb_unity_group(kfb kernels src/feedback/surrogate-feedback-law.cpp src/kernels/vkoga.cpp

@@ -34,7 +34,8 @@ kfb_add_unit_tests(ocp
   unit/ocp/riccati_test.cpp
   unit/ocp/lqr_test.cpp
   unit/ocp/penalized-pmp_test.cpp
-  unit/ocp/open-loop-solver_test.cpp)
+  unit/ocp/open-loop-solver_test.cpp
+  unit/ocp/descriptor-ocp_test.cpp)
 kfb_add_unit_tests(linalg unit/linalg/klu-solver_test.cpp)
 kfb_add_unit_tests(kernels
   unit/kernels/kernel_test.cpp

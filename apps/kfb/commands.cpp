@@ -16,6 +16,7 @@
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/fem/modal-spectrum.hpp"
 #include "kfb/io/atomic-file.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
 #include "progress-line.hpp"
@@ -103,8 +104,9 @@ json runModel(const Options& options) {
     exportMatrix(dir, "E", model.E());
     exportMatrix(dir, "A", model.A());
     exportMatrix(dir, "D", model.D());
-    exportMatrix(dir, "Q", model.Q());
-    exportMatrix(dir, "R", Eigen::SparseMatrix<double>(model.R().sparseView()));
+    const DescriptorOcpTpl<double> ocp = makeGstOcp(model);
+    exportMatrix(dir, "Q", ocp.Q());
+    exportMatrix(dir, "R", Eigen::SparseMatrix<double>(ocp.R().sparseView()));
     // The obstacle constraints and the scalars, so that another solver can set up the same
     // penalised problem (benchmarks/scipy/solve-bvp-compare.py does).
     const auto obstacle = model.obstacle();

@@ -24,6 +24,8 @@
 #include "kfb/bvp/bvp-solution.hpp"
 #include "kfb/bvp/collocation-solver.hpp"
 
+#include "kfb/ocp/descriptor-ocp.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/ocp/lyapunov.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"

@@ -3,6 +3,7 @@
 #define KFB_VALIDATION_HPP_
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -63,6 +64,19 @@ template <typename Derived>
 void requireAllFinite(const std::string& name, const Eigen::DenseBase<Derived>& m) {
   if (!m.allFinite()) throw InvalidArgument(name + " contains NaN or Inf entries");
 }
+
+namespace internal {
+/// \brief Requires a (dense) matrix symmetric up to rounding (1000 ε relative to its largest
+/// entry).
+template <typename Matrix>
+void requireSymmetric(const std::string& name, const Matrix& m) {
+  using Scalar = typename Matrix::Scalar;
+  const Scalar scale = m.cwiseAbs().maxCoeff();
+  if ((m - m.transpose()).cwiseAbs().maxCoeff() >
+      Scalar(1e3) * std::numeric_limits<Scalar>::epsilon() * scale)
+    throw InvalidArgument(name + " must be symmetric");
+}
+}  // namespace internal
 
 /// \brief Requires a vector of the given length.
 template <typename Derived>

@@ -8,6 +8,7 @@
 
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/parallel-for.hpp"
 #include "kfb/validation.hpp"
 
@@ -24,7 +25,11 @@ OpenLoopBatch::OpenLoopBatch(const GstModelTpl<double>& model,
                              double sample_step,
                              double sample_until,
                              int threads)
-    : model_(model), options_(std::move(options)), until_(sample_until), threads_(threads) {
+    : model_(model),
+      ocp_(makeGstOcp(model)),
+      options_(std::move(options)),
+      until_(sample_until),
+      threads_(threads) {
   requirePositive("sample_step", sample_step);
   requireNonNegative("sample_until", sample_until);
   const double ratio = sample_step / options_.output_step;
@@ -54,7 +59,7 @@ void OpenLoopBatch::sample(const OpenLoopResultTpl<double>& result,
 }
 
 OpenLoopPart OpenLoopBatch::solve(const StartSpec& start, long long index) const {
-  const OpenLoopSolverTpl<double> solver(model_, options_);
+  const OpenLoopSolverTpl<double> solver(ocp_, options_);
   OpenLoopPart part;
   OpenLoopRecord& record = part.record;
   record.start = start;

@@ -14,13 +14,14 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 #include <sstream>
 #include <utility>
 
 #include "kfb/errors.hpp"
-#include "kfb/fem/gst-model.hpp"
 #include "kfb/linalg/klu-solver.hpp"
 #include "kfb/memory-limit.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/validation.hpp"
 
 namespace kfb {
@@ -120,31 +121,34 @@ void ClosedLoopOptions::validate() const {
 
 struct ClosedLoopSimulator::Impl {
   ClosedLoopOptions options;
-  GstModelTpl<double>::SparseMatrixXs a, d, q;
+  DescriptorOcpTpl<double>::SparseMatrixXs a, d, q;
   Eigen::MatrixXd r;
   KluSolver e_lu;
-  ExponentialPenaltyTpl<double> penalty;
-  BallObstacleTpl<double> obstacle;
+  std::optional<ExponentialPenaltyTpl<double>> penalty;  // of the constraints, if any
   int n;
+
+  double maxConstraint(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    return penalty ? penalty->obstacle().maxConstraint(x) : -HUGE_VAL;
+  }
   Eigen::MatrixXd a_tilde, b_tilde;  // E⁻¹A, E⁻¹D (dense, for the Newton Jacobian only)
 
-  explicit Impl(const GstModelTpl<double>& model, ClosedLoopOptions opts)
+  explicit Impl(const DescriptorOcpTpl<double>& ocp, ClosedLoopOptions opts)
       : options(std::move(opts)),
-        a(model.A()),
-        d(model.D()),
-        q(model.Q()),
-        r(model.R()),
-        penalty(model.penalty()),
-        obstacle(model.obstacle()),
-        n(model.stateDim()) {
-    if (options.horizon <= 0) options.horizon = model.parameters().horizon;
+        a(ocp.A()),
+        d(ocp.D()),
+        q(ocp.Q()),
+        r(ocp.R()),
+        penalty(ocp.hasConstraints() ? std::optional(ocp.penalty()) : std::nullopt),
+        n(static_cast<int>(ocp.stateDim())) {
+    options.with_obstacle = options.with_obstacle && penalty.has_value();
+    if (options.horizon <= 0) options.horizon = ocp.horizon();
     options.validate();
     requireMemory("the closed-loop simulation of N = " + std::to_string(n) +
                       " states (dense CVODE Newton matrices, output grid of horizon " +
                       internal::formatValue(options.horizon) + " / output_step " +
                       internal::formatValue(options.output_step) + ")",
                   options.memoryEstimate(n, options.horizon));
-    e_lu.compute(model.E());
+    e_lu.compute(ocp.E());
     a_tilde = Eigen::MatrixXd(a);
     e_lu.solveInPlace(a_tilde);
     b_tilde = Eigen::MatrixXd(d);
@@ -202,7 +206,7 @@ struct RhsData {
     model->e_lu.solveInPlace(rhs);
     ydot.head(n) = rhs;
     double cost = x.dot(model->q * x) + u.dot(model->r * u);
-    if (model->options.with_obstacle) cost += model->penalty.value(x);
+    if (model->options.with_obstacle) cost += model->penalty->value(x);
     ydot(n) = cost;
   }
 
@@ -235,7 +239,7 @@ struct RhsData {
     cost_gradient.noalias() += 2.0 * du_dx.transpose() * (model->r * u);
     if (model->options.with_obstacle) {
       Eigen::VectorXd penalty_gradient(n);
-      model->penalty.gradient(x, penalty_gradient);
+      model->penalty->gradient(x, penalty_gradient);
       cost_gradient += penalty_gradient;
     }
     j.block(n, 0, 1, n) = cost_gradient.transpose();
@@ -336,9 +340,12 @@ Eigen::MatrixXd ClosedLoopSimulator::rightHandSideJacobian(
   return j;
 }
 
+ClosedLoopSimulator::ClosedLoopSimulator(const DescriptorOcpTpl<double>& ocp,
+                                         ClosedLoopOptions options)
+    : impl_(std::make_unique<Impl>(ocp, std::move(options))) {}
 ClosedLoopSimulator::ClosedLoopSimulator(const GstModelTpl<double>& model,
                                          ClosedLoopOptions options)
-    : impl_(std::make_unique<Impl>(model, std::move(options))) {}
+    : ClosedLoopSimulator(makeGstOcp(model), std::move(options)) {}
 ClosedLoopSimulator::~ClosedLoopSimulator() = default;
 ClosedLoopSimulator::ClosedLoopSimulator(ClosedLoopSimulator&&) noexcept = default;
 ClosedLoopSimulator& ClosedLoopSimulator::operator=(ClosedLoopSimulator&&) noexcept = default;
@@ -353,7 +360,7 @@ ClosedLoopResult ClosedLoopSimulator::simulate(const FeedbackLawTpl<double>& law
   const int n = m.n;
   requireSize("closed loop: x0", x0, n);
   requireAllFinite("closed loop: x0", x0);
-  if (m.options.with_obstacle) m.obstacle.requireOutside("closed loop: x0", x0);
+  if (m.options.with_obstacle) m.penalty->obstacle().requireOutside("closed loop: x0", x0);
   requireLawFits(m, law);
   const ClosedLoopOptions& o = m.options;
   const auto start = std::chrono::steady_clock::now();
@@ -445,7 +452,7 @@ ClosedLoopResult ClosedLoopSimulator::simulate(const FeedbackLawTpl<double>& law
     const auto x = result.x.col(k);
     data.control(result.t(k), x);
     result.u.col(k) = data.u;
-    result.max_penetration = std::max(result.max_penetration, m.obstacle.maxConstraint(x));
+    result.max_penetration = std::max(result.max_penetration, m.maxConstraint(x));
   }
   result.cost = y.map()(n);
   SolverCounters total = before;

@@ -21,6 +21,7 @@
 #include "kfb/data/sample-set-file.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
 
 namespace {
@@ -85,12 +86,12 @@ TEST_F(KfbCli, ModelExportWritesMatrixMarketFiles) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   // Each file, read back, is the matrix the library builds for the default configuration.
   const kfb::GstModel model;
-  const std::map<std::string, Eigen::SparseMatrix<double>> expected = {
-      {"E", model.E()},
-      {"A", model.A()},
-      {"D", model.D()},
-      {"Q", model.Q()},
-      {"R", model.R().sparseView()}};
+  const kfb::DescriptorOcp ocp = kfb::makeGstOcp(model);
+  const std::map<std::string, Eigen::SparseMatrix<double>> expected = {{"E", model.E()},
+                                                                       {"A", model.A()},
+                                                                       {"D", model.D()},
+                                                                       {"Q", ocp.Q()},
+                                                                       {"R", ocp.R().sparseView()}};
   for (const auto& [name, matrix] : expected) {
     const std::string text = slurp(out / (name + ".mtx"));
     EXPECT_EQ(text.rfind("%%MatrixMarket matrix coordinate", 0), 0u) << name;

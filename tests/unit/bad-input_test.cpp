@@ -12,6 +12,7 @@
 #include "kfb/feedback/closed-loop.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/kfb.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb_test/expect-error.hpp"
 
 namespace {
@@ -84,12 +85,12 @@ TEST_F(BadInput, WeightsThatAreNotPositiveDefinite) {
   p.cost.q_vel = -1;
   EXPECT_TRUE(throwsWith<InvalidArgument>([&] { kfb::GstModel{p}; }, {"cost.q_vel = -1"}));
   // ... and as matrices handed to the LQR and the feedback law.
-  const Sparse e = model().E(), a = model().A(), d = model().D(), q = model().Q();
+  const Sparse e = model().E(), a = model().A(), d = model().D(), q = kfb::makeGstOcp(model()).Q();
   const Eigen::MatrixXd indefinite_r = Eigen::Vector2d(1, -1).asDiagonal();
   EXPECT_TRUE(throwsWith<InvalidArgument>([&] { kfb::Lqr(e, a, d, q, indefinite_r); },
                                           {"R", "positive definite"}));
-  EXPECT_TRUE(throwsWith<InvalidArgument>([&] { kfb::Lqr(e, a, d, Sparse(-q), model().R()); },
-                                          {"Q", "semidefinite"}));
+  EXPECT_TRUE(throwsWith<InvalidArgument>(
+      [&] { kfb::Lqr(e, a, d, Sparse(-q), kfb::makeGstOcp(model()).R()); }, {"Q", "semidefinite"}));
   kfb::MultiStageSurrogate s(36, 36);
   EXPECT_TRUE(throwsWith<InvalidArgument>([&] { kfb::SurrogateFeedbackLaw(s, e, d, indefinite_r); },
                                           {"R", "positive definite"}));
@@ -99,11 +100,15 @@ TEST_F(BadInput, SingularMassMatrix) {
   Sparse e = model().E();
   e.prune([](Eigen::Index row, Eigen::Index col, double) { return row != 3 && col != 3; });
   EXPECT_TRUE(throwsWith<InvalidArgument>(
-      [&] { kfb::Lqr(e, model().A(), model().D(), model().Q(), model().R()); },
+      [&] {
+        kfb::Lqr(e, model().A(), model().D(), kfb::makeGstOcp(model()).Q(),
+                 kfb::makeGstOcp(model()).R());
+      },
       {"E is", "singular", "invertible"}));
   kfb::MultiStageSurrogate s(36, 36);
   EXPECT_TRUE(throwsWith<InvalidArgument>(
-      [&] { kfb::SurrogateFeedbackLaw(s, e, model().D(), model().R()); }, {"E is singular"}));
+      [&] { kfb::SurrogateFeedbackLaw(s, e, model().D(), kfb::makeGstOcp(model()).R()); },
+      {"E is singular"}));
 }
 
 TEST_F(BadInput, KernelWidthGammaNotPositive) {

@@ -87,7 +87,8 @@ class OpenLoopBatch {
                      SampleSetTpl<double>& out);
 
  private:
-  const GstModelTpl<double>& model_;
+  const GstModelTpl<double>& model_;  // for the start states
+  DescriptorOcpTpl<double> ocp_;
   OpenLoopOptionsTpl<double> options_;
   Eigen::Index stride_;
   double until_;

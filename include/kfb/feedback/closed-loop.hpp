@@ -18,7 +18,7 @@ namespace kfb {
 /// \brief Options of the closed-loop simulation (defaults: the spec's grid, tight tolerances).
 struct ClosedLoopOptions {
   enum class Method { kBdf, kAdams };
-  /// Final time T (> 0); `ClosedLoopSimulator(model)` uses the model's horizon when this is ≤ 0.
+  /// Final time T (> 0); the simulator uses its OCP's horizon when this is ≤ 0.
   double horizon = 0;
   /// Step of the equidistant output grid (> 0; the spec's 0.01). T must be a multiple of it.
   double output_step = 0.01;
@@ -81,6 +81,12 @@ using Measurement = std::function<void(
 /// an exception thrown by the law or a hook stops the integration and is rethrown as is.
 class ClosedLoopSimulator {
  public:
+  /// \param[in] ocp the plant E ẋ = A x + D u, the running cost (Q, R and, with
+  /// options.with_obstacle, the constraints' penalty) and the default horizon
+  /// \param[in] options tolerances, output grid, horizon (0: the OCP's)
+  explicit ClosedLoopSimulator(const DescriptorOcpTpl<double>& ocp,
+                               ClosedLoopOptions options = ClosedLoopOptions());
+  /// \brief The closed loop of the GST model's OCP (makeGstOcp()).
   explicit ClosedLoopSimulator(const GstModelTpl<double>& model,
                                ClosedLoopOptions options = ClosedLoopOptions());
   ~ClosedLoopSimulator();

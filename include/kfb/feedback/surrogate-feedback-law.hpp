@@ -30,7 +30,9 @@ class SurrogateFeedbackLawTpl : public FeedbackLawTpl<Scalar_> {
   using SparseMatrixXs = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
   using Surrogate = MultiStageSurrogateTpl<Scalar>;
 
-  /// \brief The law of the GST model (its E, D, R) with the surrogate s: R^N → R^N of ∇v.
+  /// \brief The law of an OCP (its E, D, R) with the surrogate s: R^N → R^N of ∇v.
+  SurrogateFeedbackLawTpl(const Surrogate& surrogate, const DescriptorOcpTpl<Scalar>& ocp);
+  /// \brief The law of the GST model's OCP (makeGstOcp()).
   SurrogateFeedbackLawTpl(const Surrogate& surrogate, const GstModelTpl<Scalar>& model);
   /// \brief The law for E ẋ = A x + D u with control cost uᵀRu.
   /// \throws InvalidArgument for mismatched sizes, a non-SPD R or a singular E.

@@ -10,7 +10,7 @@
 #include <cmath>
 
 #include "kfb/errors.hpp"
-#include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -62,8 +62,13 @@ MultiStageSurrogateTpl<Scalar> foldSurrogate(
 
 template <typename Scalar>
 SurrogateFeedbackLawTpl<Scalar>::SurrogateFeedbackLawTpl(const Surrogate& surrogate,
+                                                         const DescriptorOcpTpl<Scalar>& ocp)
+    : SurrogateFeedbackLawTpl(surrogate, ocp.E(), ocp.D(), ocp.R()) {}
+
+template <typename Scalar>
+SurrogateFeedbackLawTpl<Scalar>::SurrogateFeedbackLawTpl(const Surrogate& surrogate,
                                                          const GstModelTpl<Scalar>& model)
-    : SurrogateFeedbackLawTpl(surrogate, model.E(), model.D(), MatrixXs(model.R())) {}
+    : SurrogateFeedbackLawTpl(surrogate, makeGstOcp(model)) {}
 
 template <typename Scalar>
 SurrogateFeedbackLawTpl<Scalar>::SurrogateFeedbackLawTpl(const Surrogate& surrogate,

@@ -6,7 +6,6 @@
 #include <Eigen/SparseCore>
 
 #include "kfb/fem/ball-obstacle.hpp"
-#include "kfb/fem/exponential-penalty.hpp"
 #include "kfb/fem/fwd.hpp"
 #include "kfb/fem/gripper-coupling.hpp"
 #include "kfb/fem/gst-parameters.hpp"
@@ -20,9 +19,10 @@ namespace kfb {
 /// \f[ E\dot x = A x + D u, \quad E = \mathrm{diag}(I, M_{GS}),\quad
 ///     A = \begin{bmatrix} 0 & I \\ -K_{GS} & -C_{GS} \end{bmatrix},\quad
 ///     D = \begin{bmatrix} 0 \\ B \end{bmatrix}, \f]
-/// with x = [q; q̇] ∈ R^N, N = 2·n_q, quadratic cost xᵀQx + uᵀRu and the ball obstacle
-/// (docs/benchmark.md §1–4, docs/math/gst-model.md). All matrices are sparse except R (2 × 2).
-/// The model is immutable after construction.
+/// with x = [q; q̇] ∈ R^N, N = 2·n_q, and the ball obstacle on its nodes (docs/benchmark.md §1–4,
+/// docs/math/gst-model.md): the mechanics. Its optimal control problem — the cost weights, the
+/// horizon and the obstacle's penalty — is makeGstOcp() (kfb/ocp/gst-ocp.hpp). The model is
+/// immutable after construction.
 template <typename Scalar_>
 class GstModelTpl {
  public:
@@ -31,7 +31,6 @@ class GstModelTpl {
   using Mesh = StructuredMeshTpl<Scalar>;
   using Coupling = GripperCouplingTpl<Scalar>;
   using Obstacle = BallObstacleTpl<Scalar>;
-  using Penalty = ExponentialPenaltyTpl<Scalar>;
   using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   using Matrix2s = Eigen::Matrix<Scalar, 2, 2>;
   using Matrix2Xs = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
@@ -60,12 +59,10 @@ class GstModelTpl {
   int numFreeNodes() const { return coupling_.numFreeNodes(); }
   static constexpr int controlDim() { return 2; }
 
-  /// E (N × N), A (N × N), D (N × 2), Q (N × N), R (2 × 2).
+  /// E (N × N), A (N × N), D (N × 2).
   const SparseMatrixXs& E() const { return e_; }
   const SparseMatrixXs& A() const { return a_; }
   const SparseMatrixXs& D() const { return d_; }
-  const SparseMatrixXs& Q() const { return q_; }
-  const Matrix2s& R() const { return r_; }
 
   /// Reduced mass M_GS = TᵀMT + m_s·I₂ (gripper block), stiffness K_GS = TᵀKT, damping
   /// C_GS = α_R M_GS + β_R K_GS (all n_q × n_q).
@@ -88,8 +85,6 @@ class GstModelTpl {
   /// \brief The same ball watching every node of the body, clamped ones included (they move
   /// with the gripper): used to reject start states that touch the ball.
   Obstacle bodyObstacle() const;
-  /// \brief The exponential penalty of obstacle() with β = `obstacle.beta`.
-  Penalty penalty() const;
 
  private:
   Obstacle makeObstacle(bool with_clamped) const;
@@ -98,8 +93,7 @@ class GstModelTpl {
   Mesh mesh_;
   Coupling coupling_;
   SparseMatrixXs k_full_, m_full_, m_gs_, k_gs_, c_gs_;
-  SparseMatrixXs e_, a_, d_, q_;
-  Matrix2s r_;
+  SparseMatrixXs e_, a_, d_;
 };
 
 }  // namespace kfb

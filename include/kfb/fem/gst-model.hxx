@@ -89,12 +89,6 @@ GstModelTpl<Scalar>::GstModelTpl(const Parameters& parameters)
   d_.resize(n, 2);
   d_.insert(nq + gripper, 0) = Scalar(1);
   d_.insert(nq + gripper + 1, 1) = Scalar(1);
-
-  q_.resize(n, n);
-  q_.reserve(Eigen::VectorXi::Constant(n, 1));
-  for (int i = 0; i < n; ++i)
-    q_.insert(i, i) = i < nq ? parameters_.cost.q_pos : parameters_.cost.q_vel;
-  r_ = parameters_.cost.r_u * Matrix2s::Identity();
 }
 
 template <typename Scalar>
@@ -154,11 +148,6 @@ typename GstModelTpl<Scalar>::Obstacle GstModelTpl<Scalar>::obstacle() const {
 template <typename Scalar>
 typename GstModelTpl<Scalar>::Obstacle GstModelTpl<Scalar>::bodyObstacle() const {
   return makeObstacle(true);
-}
-
-template <typename Scalar>
-typename GstModelTpl<Scalar>::Penalty GstModelTpl<Scalar>::penalty() const {
-  return Penalty(obstacle(), parameters_.obstacle.beta);
 }
 
 }  // namespace kfb

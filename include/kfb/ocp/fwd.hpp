@@ -12,6 +12,8 @@
 namespace kfb {
 
 template <typename Scalar>
+class DescriptorOcpTpl;
+template <typename Scalar>
 class LyapunovSolverTpl;
 template <typename Scalar>
 struct CareSolutionTpl;
@@ -28,6 +30,7 @@ struct OpenLoopResultTpl;
 template <typename Scalar>
 class OpenLoopSolverTpl;
 
+using DescriptorOcp = DescriptorOcpTpl<double>;
 using LyapunovSolver = LyapunovSolverTpl<double>;
 using CareSolution = CareSolutionTpl<double>;
 using CareSolver = CareSolverTpl<double>;

@@ -47,7 +47,9 @@ class LqrTpl {
          const SparseMatrixXs& q,
          const MatrixXs& r,
          const CareOptions& options = CareOptions());
-  /// \brief The LQR of the GST model (its E, A, D, Q, R).
+  /// \brief The LQR of an OCP: its E, A, D, Q, R (the constraints and the horizon play no part).
+  explicit LqrTpl(const DescriptorOcpTpl<Scalar>& ocp, const CareOptions& options = CareOptions());
+  /// \brief The LQR of the GST model's OCP (makeGstOcp()).
   explicit LqrTpl(const GstModelTpl<Scalar>& model, const CareOptions& options = CareOptions());
 
   int stateDim() const { return static_cast<int>(p().rows()); }

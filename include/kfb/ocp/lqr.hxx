@@ -8,6 +8,7 @@
 
 #include "kfb/errors.hpp"
 #include "kfb/memory-limit.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -41,8 +42,12 @@ LqrTpl<Scalar>::LqrTpl(const SparseMatrixXs& e,
 }
 
 template <typename Scalar>
+LqrTpl<Scalar>::LqrTpl(const DescriptorOcpTpl<Scalar>& ocp, const CareOptions& options)
+    : LqrTpl(ocp.E(), ocp.A(), ocp.D(), ocp.Q(), ocp.R(), options) {}
+
+template <typename Scalar>
 LqrTpl<Scalar>::LqrTpl(const GstModelTpl<Scalar>& model, const CareOptions& options)
-    : LqrTpl(model.E(), model.A(), model.D(), model.Q(), MatrixXs(model.R()), options) {}
+    : LqrTpl(makeGstOcp(model), options) {}
 
 template <typename Scalar>
 Scalar LqrTpl<Scalar>::value(const Eigen::Ref<const VectorXs>& x) const {

@@ -12,6 +12,7 @@
 #include "kfb/bvp/collocation-solver.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/macros.hpp"
+#include "kfb/ocp/descriptor-ocp.hpp"
 #include "kfb/ocp/fwd.hpp"
 #include "kfb/ocp/penalized-pmp.hpp"
 
@@ -88,7 +89,11 @@ class OpenLoopSolverTpl {
   using Result = OpenLoopResultTpl<Scalar>;
   using Problem = PenalizedPmpProblemTpl<Scalar>;
 
-  OpenLoopSolverTpl(const GstModelTpl<Scalar>& model, Options options = Options());
+  /// \param[in] ocp the problem (copied: the solver does not refer to it afterwards)
+  /// \param[in] options with_obstacle applies to problems with state constraints
+  explicit OpenLoopSolverTpl(DescriptorOcpTpl<Scalar> ocp, Options options = Options());
+  /// \brief The solver of the GST model's OCP (makeGstOcp()).
+  explicit OpenLoopSolverTpl(const GstModelTpl<Scalar>& model, Options options = Options());
 
   /// \brief Solves from x0 (size N). \throws InvalidArgument for a bad x0, MemoryLimitError if
   /// the output grid or the initial collocation mesh would not fit into the memory limit.
@@ -98,6 +103,7 @@ class OpenLoopSolverTpl {
   Result solve(const VectorXs& x0, const Result& neighbour) const;
 
   const Options& options() const { return options_; }
+  const DescriptorOcpTpl<Scalar>& ocp() const { return ocp_; }
 
  private:
   /// x0's size, finiteness, position outside the obstacle and the output grid's memory.
@@ -119,7 +125,7 @@ class OpenLoopSolverTpl {
                       Scalar beta_start,
                       Result result) const;
 
-  const GstModelTpl<Scalar>& model_;
+  DescriptorOcpTpl<Scalar> ocp_;
   Options options_;
   mutable Problem obstacle_problem_;
   Problem free_problem_;

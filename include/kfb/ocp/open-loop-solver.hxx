@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "kfb/memory-limit.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -34,13 +35,18 @@ void OpenLoopOptionsTpl<Scalar>::validate() const {
 }
 
 template <typename Scalar>
-OpenLoopSolverTpl<Scalar>::OpenLoopSolverTpl(const GstModelTpl<Scalar>& model, Options options)
-    : model_(model),
+OpenLoopSolverTpl<Scalar>::OpenLoopSolverTpl(DescriptorOcpTpl<Scalar> ocp, Options options)
+    : ocp_(std::move(ocp)),
       options_(std::move(options)),
-      obstacle_problem_(model, true),
-      free_problem_(model, false) {
+      obstacle_problem_(ocp_, true),
+      free_problem_(ocp_, false) {
   options_.validate();
+  options_.with_obstacle = options_.with_obstacle && ocp_.hasConstraints();
 }
+
+template <typename Scalar>
+OpenLoopSolverTpl<Scalar>::OpenLoopSolverTpl(const GstModelTpl<Scalar>& model, Options options)
+    : OpenLoopSolverTpl(makeGstOcp(model), std::move(options)) {}
 
 template <typename Scalar>
 BvpSolutionTpl<Scalar> OpenLoopSolverTpl<Scalar>::collocate(const Problem& problem,
@@ -70,7 +76,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::finish(
   const MatrixXs w = bvp.evaluate(result.t);
   result.x = w.topRows(n);
   result.p.resize(n, w.cols());
-  result.u.resize(2, w.cols());
+  result.u.resize(problem.controlDim(), w.cols());
   for (Eigen::Index k = 0; k < w.cols(); ++k) {
     result.p.col(k) = problem.costate(w.col(k));
     result.u.col(k) = problem.control(w.col(k));
@@ -81,7 +87,6 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::finish(
     return problem.runningCost(wk.head(n), problem.control(wk));
   };
   Scalar cost = 0;
-  const auto obstacle = model_.obstacle();
   Scalar penetration = -std::numeric_limits<Scalar>::infinity();
   for (Eigen::Index i = 0; i + 1 < bvp.t.size(); ++i) {
     const Scalar h = bvp.t(i + 1) - bvp.t(i);
@@ -97,11 +102,11 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::finish(
       cost +=
           h / Scalar(6) * (r_pen(bvp.y.col(i)) + Scalar(4) * r_pen(mid) + r_pen(bvp.y.col(i + 1)));
     }
-    penetration = std::max(penetration, obstacle.maxConstraint(bvp.y.col(i).head(n)));
-    penetration = std::max(penetration, obstacle.maxConstraint(mid.head(n)));
+    penetration = std::max(penetration, ocp_.maxConstraint(bvp.y.col(i).head(n)));
+    penetration = std::max(penetration, ocp_.maxConstraint(mid.head(n)));
   }
   for (Eigen::Index k = 0; k < result.x.cols(); ++k)
-    penetration = std::max(penetration, obstacle.maxConstraint(result.x.col(k)));
+    penetration = std::max(penetration, ocp_.maxConstraint(result.x.col(k)));
   result.cost = cost;
   result.max_penetration = penetration;
   result.bvp = std::move(bvp);
@@ -132,7 +137,7 @@ BvpSolutionTpl<Scalar> OpenLoopSolverTpl<Scalar>::predict(const BvpSolutionTpl<S
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuation(
     const VectorXs& x0, BvpSolutionTpl<Scalar> accepted, Scalar beta_start, Result result) const {
-  const Scalar target = model_.parameters().obstacle.beta;
+  const Scalar target = ocp_.penalty().beta();
   Scalar beta_ok = 0, beta_prev = 0;
   BvpSolutionTpl<Scalar> previous;  // the accepted solution before `accepted`, for the predictor
   Scalar beta_try = std::min(beta_start, target);
@@ -184,16 +189,16 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
 
 template <typename Scalar>
 void OpenLoopSolverTpl<Scalar>::requireStart(const VectorXs& x0) const {
-  requireSize("x0", x0, model_.stateDim());
+  requireSize("x0", x0, ocp_.stateDim());
   requireAllFinite("x0", x0);
-  if (options_.with_obstacle) model_.obstacle().requireOutside("x0", x0);
-  const Scalar horizon = model_.parameters().horizon;
+  if (options_.with_obstacle) ocp_.requireFeasible("x0", x0);
+  const Scalar horizon = ocp_.horizon();
   requireMemory("the open-loop result on the output grid (horizon " +
                     internal::formatValue(horizon) + " / output_step " +
                     internal::formatValue(options_.output_step) + " = " +
                     internal::formatValue(std::floor(horizon / options_.output_step)) +
-                    " steps, N = " + std::to_string(model_.stateDim()) + ")",
-                options_.outputMemoryEstimate(model_.stateDim(), horizon));
+                    " steps, N = " + std::to_string(ocp_.stateDim()) + ")",
+                options_.outputMemoryEstimate(ocp_.stateDim(), horizon));
 }
 
 template <typename Scalar>
@@ -201,10 +206,10 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     const VectorXs& x0) const {
   const auto start = std::chrono::steady_clock::now();
   requireStart(x0);
-  const VectorXs mesh = gradedMesh(model_.parameters().horizon, options_.initial_nodes);
+  const VectorXs mesh = gradedMesh(ocp_.horizon(), options_.initial_nodes);
   // β = 0: the LQ problem is linear, so one Newton step from any guess solves it on a mesh.
-  MatrixXs guess = MatrixXs::Zero(2 * model_.stateDim(), mesh.size());
-  guess.topRows(model_.stateDim()).colwise() = x0;
+  MatrixXs guess = MatrixXs::Zero(2 * ocp_.stateDim(), mesh.size());
+  guess.topRows(ocp_.stateDim()).colwise() = x0;
   Result result;
   BvpSolutionTpl<Scalar> initial;
   initial.t = mesh;
@@ -228,7 +233,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     const VectorXs& x0, const Result& neighbour) const {
   const auto start = std::chrono::steady_clock::now();
   requireStart(x0);
-  if (!neighbour.converged() || neighbour.bvp.y.rows() != 2 * model_.stateDim()) return solve(x0);
+  if (!neighbour.converged() || neighbour.bvp.y.rows() != 2 * ocp_.stateDim()) return solve(x0);
   Result result;
   if (!options_.with_obstacle) {
     BvpSolutionTpl<Scalar> bvp = collocate(free_problem_, x0, options_.rel_tol, neighbour.bvp);

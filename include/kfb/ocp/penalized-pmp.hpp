@@ -3,6 +3,7 @@
 #define KFB_OCP_PENALIZED_PMP_HPP_
 
 #include <array>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -12,6 +13,7 @@
 #include "kfb/fem/exponential-penalty.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/macros.hpp"
+#include "kfb/ocp/descriptor-ocp.hpp"
 #include "kfb/ocp/fwd.hpp"
 
 namespace kfb {
@@ -40,8 +42,11 @@ class PenalizedPmpProblemTpl {
   using Penalty = ExponentialPenaltyTpl<Scalar>;
   using Conditions = SeparatedBoundaryConditionsTpl<Scalar>;
 
-  /// \param[in] model the GST model (E, A, D, Q, R and the obstacle)
-  /// \param[in] with_obstacle false: the LQ problem without penalty
+  /// \param[in] ocp the problem (E, A, D, Q, R and the constraints' penalty)
+  /// \param[in] with_obstacle false, or a problem without constraints: the LQ problem without
+  /// penalty
+  explicit PenalizedPmpProblemTpl(const DescriptorOcpTpl<Scalar>& ocp, bool with_obstacle = true);
+  /// \brief The problem of the GST model: that of makeGstOcp(model).
   explicit PenalizedPmpProblemTpl(const GstModelTpl<Scalar>& model, bool with_obstacle = true);
 
   /// n = 2N
@@ -49,11 +54,13 @@ class PenalizedPmpProblemTpl {
   int stateDim() const { return n_; }
   const SparseMatrixXs& massMatrix() const { return mass_; }
   bool withObstacle() const { return with_obstacle_; }
-  /// \brief The penalty's β (continuation parameter); ignored without obstacle.
-  /// \throws InvalidArgument for β ≤ 0 or β·r² too large.
+  int controlDim() const { return static_cast<int>(r_.rows()); }
+  /// \brief The penalty's β (continuation parameter). \throws InvalidArgument for β ≤ 0 or
+  /// β·r² too large, or a problem without constraints.
   void setPenaltyBeta(Scalar beta);
-  Scalar penaltyBeta() const { return penalty_.beta(); }
-  const Penalty& penalty() const { return penalty_; }
+  Scalar penaltyBeta() const { return penalty().beta(); }
+  /// \throws InvalidArgument for a problem without constraints
+  const Penalty& penalty() const;
 
   /// \brief G(t, w) (size 2N).
   void rhs(Scalar t, const Eigen::Ref<const VectorXs>& w, Eigen::Ref<VectorXs> g) const;
@@ -84,8 +91,8 @@ class PenalizedPmpProblemTpl {
   SparseMatrixXs e_, a_, at_, q_, d_, mass_;
   MatrixXs r_inv_, half_gain_;  // R⁻¹, ½ R⁻¹ Dᵀ (2 × N, dense: two rows)
   MatrixXs r_;
-  Penalty penalty_;
-  SparseMatrixXs jac_template_;  // constant part, explicit zeros at the penalty blocks
+  std::optional<Penalty> penalty_;  // the constraints' penalty, if the problem has constraints
+  SparseMatrixXs jac_template_;     // constant part, explicit zeros at the penalty blocks
   std::vector<std::array<int, 4>> penalty_slots_;
   std::vector<int> varying_rows_, varying_cols_;
 };

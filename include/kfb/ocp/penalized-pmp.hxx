@@ -7,7 +7,9 @@
 
 #include <Eigen/Cholesky>
 
+#include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -16,15 +18,20 @@ namespace kfb {
 template <typename Scalar>
 PenalizedPmpProblemTpl<Scalar>::PenalizedPmpProblemTpl(const GstModelTpl<Scalar>& model,
                                                        bool with_obstacle)
-    : n_(model.stateDim()),
-      with_obstacle_(with_obstacle),
-      e_(model.E()),
-      a_(model.A()),
-      at_(model.A().transpose()),
-      q_(model.Q()),
-      d_(model.D()),
-      r_(model.R()),
-      penalty_(model.penalty()) {
+    : PenalizedPmpProblemTpl(makeGstOcp(model), with_obstacle) {}
+
+template <typename Scalar>
+PenalizedPmpProblemTpl<Scalar>::PenalizedPmpProblemTpl(const DescriptorOcpTpl<Scalar>& ocp,
+                                                       bool with_obstacle)
+    : n_(static_cast<int>(ocp.stateDim())),
+      with_obstacle_(with_obstacle && ocp.hasConstraints()),
+      e_(ocp.E()),
+      a_(ocp.A()),
+      at_(ocp.A().transpose()),
+      q_(ocp.Q()),
+      d_(ocp.D()),
+      r_(ocp.R()) {
+  if (ocp.hasConstraints()) penalty_ = ocp.penalty();
   r_inv_ = r_.llt().solve(MatrixXs::Identity(r_.rows(), r_.cols()));
   half_gain_ = Scalar(0.5) * r_inv_ * MatrixXs(d_.transpose());
   const int n = n_;
@@ -54,36 +61,45 @@ PenalizedPmpProblemTpl<Scalar>::PenalizedPmpProblemTpl(const GstModelTpl<Scalar>
   for (int c = 0; c < n; ++c)
     for (int r = 0; r < n; ++r)
       if (s(r, c) != Scalar(0)) t.emplace_back(r, n + c, -s(r, c));
-  const auto& obstacle = penalty_.obstacle();
-  for (int i = 0; i < obstacle.numConstraints(); ++i)
+  // The penalty's slots are in the pattern even when it is off (with_obstacle false), so that
+  // both problems of a solver share one sparsity pattern.
+  const int constraints = penalty_ ? penalty_->obstacle().numConstraints() : 0;
+  auto dof = [&](int i) { return penalty_->obstacle().positionDof(i); };
+  for (int i = 0; i < constraints; ++i)
     for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b)
-        t.emplace_back(n + obstacle.positionDof(i) + a, obstacle.positionDof(i) + b, Scalar(0));
+      for (int b = 0; b < 2; ++b) t.emplace_back(n + dof(i) + a, dof(i) + b, Scalar(0));
   jac_template_.resize(2 * n, 2 * n);
   jac_template_.setFromTriplets(t.begin(), t.end());
   jac_template_.makeCompressed();
-  penalty_slots_.resize(obstacle.numConstraints());
-  for (int i = 0; i < obstacle.numConstraints(); ++i)
+  penalty_slots_.resize(constraints);
+  for (int i = 0; i < constraints; ++i)
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < 2; ++b) {
-        const int col = obstacle.positionDof(i) + b;
-        const int row = n + obstacle.positionDof(i) + a;
+        const int col = dof(i) + b;
+        const int row = n + dof(i) + a;
         const int* begin = jac_template_.innerIndexPtr() + jac_template_.outerIndexPtr()[col];
         const int* end = jac_template_.innerIndexPtr() + jac_template_.outerIndexPtr()[col + 1];
         penalty_slots_[i][2 * a + b] =
             static_cast<int>(std::lower_bound(begin, end, row) - jac_template_.innerIndexPtr());
       }
   if (with_obstacle_)
-    for (int i = 0; i < obstacle.numConstraints(); ++i)
+    for (int i = 0; i < constraints; ++i)
       for (int a = 0; a < 2; ++a) {
-        varying_rows_.push_back(n + obstacle.positionDof(i) + a);
-        varying_cols_.push_back(obstacle.positionDof(i) + a);
+        varying_rows_.push_back(n + dof(i) + a);
+        varying_cols_.push_back(dof(i) + a);
       }
 }
 
 template <typename Scalar>
+const typename PenalizedPmpProblemTpl<Scalar>::Penalty& PenalizedPmpProblemTpl<Scalar>::penalty()
+    const {
+  if (!penalty_) throw InvalidArgument("penalised PMP: the problem has no state constraints");
+  return *penalty_;
+}
+
+template <typename Scalar>
 void PenalizedPmpProblemTpl<Scalar>::setPenaltyBeta(Scalar beta) {
-  penalty_ = Penalty(penalty_.obstacle(), beta);
+  penalty_ = Penalty(penalty().obstacle(), beta);
 }
 
 template <typename Scalar>
@@ -93,12 +109,11 @@ void PenalizedPmpProblemTpl<Scalar>::rhs(Scalar,
   const int n = n_;
   const auto x = w.head(n);
   const auto lambda = w.tail(n);
-  const Eigen::Matrix<Scalar, 2, 1> half_u = half_gain_ * lambda;  // = −u*
   g.head(n).noalias() = a_ * x;
-  g.head(n).noalias() -= d_ * half_u;
+  g.head(n).noalias() -= d_ * (half_gain_ * lambda);  // ½ R⁻¹ Dᵀλ = −u*
   auto tail = g.tail(n);
   if (with_obstacle_) {
-    penalty_.gradient(x, tail);
+    penalty_->gradient(x, tail);
     tail = -tail;
   } else {
     tail.setZero();
@@ -123,8 +138,8 @@ void PenalizedPmpProblemTpl<Scalar>::jacobian(Scalar,
   if (!with_obstacle_) return;
   const auto x = w.head(n_);
   Scalar* values = j.valuePtr();
-  for (int i = 0; i < penalty_.obstacle().numConstraints(); ++i) {
-    const auto h = penalty_.hessianBlock(x, i);
+  for (int i = 0; i < penalty_->obstacle().numConstraints(); ++i) {
+    const auto h = penalty_->hessianBlock(x, i);
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < 2; ++b) values[penalty_slots_[i][2 * a + b]] -= h(a, b);
   }
@@ -137,8 +152,8 @@ void PenalizedPmpProblemTpl<Scalar>::varyingJacobian(Scalar,
   h.setZero();
   if (!with_obstacle_) return;
   const auto x = w.head(n_);
-  for (int i = 0; i < penalty_.obstacle().numConstraints(); ++i)
-    h.template block<2, 2>(2 * i, 2 * i) = -penalty_.hessianBlock(x, i);
+  for (int i = 0; i < penalty_->obstacle().numConstraints(); ++i)
+    h.template block<2, 2>(2 * i, 2 * i) = -penalty_->hessianBlock(x, i);
 }
 
 template <typename Scalar>
@@ -168,7 +183,7 @@ template <typename Scalar>
 Scalar PenalizedPmpProblemTpl<Scalar>::runningCost(const Eigen::Ref<const VectorXs>& x,
                                                    const Eigen::Ref<const VectorXs>& u) const {
   Scalar cost = x.dot(q_ * x) + u.dot(r_ * u);
-  if (with_obstacle_) cost += penalty_.value(x);
+  if (with_obstacle_) cost += penalty_->value(x);
   return cost;
 }
 

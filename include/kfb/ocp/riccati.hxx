@@ -21,15 +21,6 @@ namespace kfb {
 namespace internal {
 
 template <typename Matrix>
-void requireSymmetric(const std::string& name, const Matrix& m) {
-  using Scalar = typename Matrix::Scalar;
-  const Scalar scale = m.cwiseAbs().maxCoeff();
-  if ((m - m.transpose()).cwiseAbs().maxCoeff() >
-      Scalar(1e3) * std::numeric_limits<Scalar>::epsilon() * scale)
-    throw InvalidArgument(name + " must be symmetric");
-}
-
-template <typename Matrix>
 typename Matrix::Scalar spectralAbscissa(const Matrix& m) {
   Eigen::EigenSolver<Matrix> eig(m, false);
   if (eig.info() != Eigen::Success) throw NumericalError("eigenvalue computation failed");

@@ -10,6 +10,7 @@
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/vkoga.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb_test/eigen-matchers.hpp"
 #include "kfb_test/finite-difference.hpp"
@@ -31,8 +32,9 @@ TEST(SurrogateFeedbackLaw, MinimisesTheHamiltonian) {
   // b = Dᵀ E⁻ᵀ s = (E⁻¹D)ᵀ s = B̃ᵀ s, with B̃ from the LQR's own factorisation.
   const kfb::Lqr lqr(model);
   const Eigen::VectorXd b = lqr.bTilde().transpose() * sx;
-  auto hamiltonian = [&](const Eigen::VectorXd& v) { return v.dot(model.R() * v) + v.dot(b); };
-  EXPECT_EIGEN_NEAR(2 * model.R() * u + b, Eigen::VectorXd::Zero(2), 1e-10 * b.norm());
+  const Eigen::MatrixXd r = kfb::makeGstOcp(model).R();
+  auto hamiltonian = [&](const Eigen::VectorXd& v) { return v.dot(r * v) + v.dot(b); };
+  EXPECT_EIGEN_NEAR(2 * r * u + b, Eigen::VectorXd::Zero(2), 1e-10 * b.norm());
   for (const Eigen::Vector2d& dv :
        {Eigen::Vector2d(1e-3, 0), Eigen::Vector2d(0, -1e-3), Eigen::Vector2d(-1e-3, 1e-3)})
     EXPECT_GT(hamiltonian(u + dv), hamiltonian(u));

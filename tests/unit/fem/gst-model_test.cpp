@@ -80,8 +80,6 @@ TEST(GstModel, FirstOrderBlocksAreAssembledAsSpecified) {
   Eigen::MatrixXd d_expected = Eigen::MatrixXd::Zero(2 * nq, 2);
   d_expected(nq + nq - 2, 0) = d_expected(nq + nq - 1, 1) = 1;
   EXPECT_EIGEN_NEAR(d, d_expected, 0);
-  EXPECT_EIGEN_NEAR(Eigen::MatrixXd(model.Q()).diagonal(), Eigen::VectorXd::Ones(2 * nq), 0);
-  EXPECT_EIGEN_NEAR(model.R(), (0.1 * Eigen::Matrix2d::Identity()), 1e-16);
   // The gripper row of M_GS = Tᵀ M T + m_s sums the lumped share ρt∫N_n dA of the clamped nodes:
   // on the 1 × 1 cells of the default mesh, two top corners (1/4 each) and two mid-edge nodes
   // (1/2 each) give 1.5, plus the gripper's own mass 1.

@@ -7,6 +7,7 @@
 
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb_test/eigen-matchers.hpp"
 #include "kfb_test/finite-difference.hpp"
 
@@ -50,8 +51,8 @@ TEST_F(GstLqr, ValueEqualsTheClosedLoopCostIntegral) {
   // matrix exponential, composite Simpson quadrature, tail beyond t = 40 below e^{−80}.
   const Eigen::VectorXd x0 = model->startState(8, 4, 0, -10);
   const Eigen::MatrixXd f = lqr->aTilde() - lqr->bTilde() * lqr->gain();
-  const Eigen::MatrixXd w = Eigen::MatrixXd(model->Q()) +
-                            lqr->gain().transpose() * Eigen::MatrixXd(model->R()) * lqr->gain();
+  const Eigen::MatrixXd w = Eigen::MatrixXd(kfb::makeGstOcp(*model).Q()) +
+                            lqr->gain().transpose() * kfb::makeGstOcp(*model).R() * lqr->gain();
   const double h = 1e-3;
   const int steps = 40000;
   const Eigen::MatrixXd step = (f * h).exp();
@@ -74,8 +75,8 @@ TEST_F(GstLqr, GradientAndFeedbackLaw) {
   Eigen::SparseLU<Eigen::SparseMatrix<double, Eigen::ColMajor, int>> lu;
   lu.compute(model->E().transpose());
   const Eigen::VectorXd e_inv_t_grad = lu.solve(lqr->valueGradient(x));
-  const Eigen::Vector2d u_paper =
-      -0.5 * model->R().inverse() * (Eigen::MatrixXd(model->D()).transpose() * e_inv_t_grad);
+  const Eigen::Vector2d u_paper = -0.5 * kfb::makeGstOcp(*model).R().inverse() *
+                                  (Eigen::MatrixXd(model->D()).transpose() * e_inv_t_grad);
   EXPECT_EIGEN_NEAR(lqr->control(x), u_paper, 1e-10);
 }
 
