@@ -5,7 +5,8 @@
 add_library(kfb_cli_core STATIC config.cpp commands.cpp start-state.cpp trajectory-csv.cpp
                                 progress-line.cpp fit-command.cpp closed-loop-command.cpp
                                 pipeline.cpp figures.cpp gnuplot.cpp robustness.cpp
-                                distributed-data.cpp resource-check.cpp stage.cpp training.cpp)
+                                distributed-data.cpp resource-check.cpp stage.cpp training.cpp
+                                plant.cpp matrix-market.cpp)
 target_include_directories(kfb_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kfb_cli_core PUBLIC KernelFeedback::kfb nlohmann_json::nlohmann_json)
 if(KFB_WITH_MPI)
@@ -20,7 +21,7 @@ kfb_unity_group(kfb_cli_core pipeline pipeline.cpp figures.cpp gnuplot.cpp fit-c
 kfb_unity_group(kfb_cli_core config robustness.cpp config.cpp start-state.cpp trajectory-csv.cpp
                 progress-line.cpp stage.cpp)
 kfb_unity_group(kfb_cli_core commands commands.cpp closed-loop-command.cpp distributed-data.cpp
-                resource-check.cpp)
+                resource-check.cpp plant.cpp matrix-market.cpp)
 kfb_precompile_headers(kfb_cli_core <nlohmann/json.hpp> <Eigen/Dense> <Eigen/Sparse> <string>
                        <vector>)
 

@@ -14,6 +14,7 @@
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/ocp/lqr.hpp"
+#include "plant.hpp"
 #include "resource-check.hpp"
 #include "stage.hpp"
 #include "start-state.hpp"
@@ -31,14 +32,14 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   work.closed_loop = true;
   work.lqr = options.law == "lqr";
   checkResources(config, work);
-  const GstModelTpl<double> model = assembleModel(config);
-  const Eigen::VectorXd x0 = parseStartState(options.x0, model);
+  const Plant plant = loadPlant(config);
+  const Eigen::VectorXd x0 = parseStartState(options.x0, plant);
 
   std::unique_ptr<FeedbackLaw> law;
   if (options.law == "lqr")
-    law = std::make_unique<LqrFeedbackLaw>(solveLqr(model));
+    law = std::make_unique<LqrFeedbackLaw>(solveLqr(plant.ocp));
   else
-    law = std::make_unique<SurrogateFeedbackLaw>(loadSurrogate(options.surrogate), model);
+    law = std::make_unique<SurrogateFeedbackLaw>(loadSurrogate(options.surrogate), plant.ocp);
 
   ClosedLoopOptions settings;
   settings.rel_tol = options.rel_tol;
@@ -49,7 +50,7 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   else if (options.method != "bdf")
     throw InvalidArgument("--method = \"" + options.method +
                           "\" is unknown: expected bdf or adams");
-  const ClosedLoopSimulator simulator(model, settings);
+  const ClosedLoopSimulator simulator(plant.ocp, settings);
   const Stage stage("the closed-loop simulation");
   const ClosedLoopResult result = simulator.simulate(*law, x0);
 

@@ -4,12 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
-#include <sstream>
 #include <system_error>
-
-#include <unsupported/Eigen/SparseExtra>
 
 #include "config.hpp"
 #include "kfb/errors.hpp"
@@ -19,6 +15,7 @@
 #include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
+#include "plant.hpp"
 #include "progress-line.hpp"
 #include "resource-check.hpp"
 #include "stage.hpp"
@@ -37,23 +34,14 @@ double secondsSince(Clock::time_point start) {
 
 Config configFrom(const Options& options) { return loadConfigOrDefaults(options.config_path); }
 
-// Writes one matrix in Matrix Market format, atomically: a failed export never leaves a
-// truncated file under the final name.
-template <typename Sparse>
-void exportMatrix(const std::filesystem::path& dir, const std::string& name, const Sparse& m) {
-  writeFileAtomicallyByName((dir / (name + ".mtx")).string(), [&](const std::string& temporary) {
-    if (!Eigen::saveMarket(m, temporary)) throw FileError("cannot write '" + temporary + "'");
-  });
-}
-
 }  // namespace
 
-LqrTpl<double> solveLqr(const GstModelTpl<double>& model) {
-  const double flops = 15 * CareSolverTpl<double>::flopsPerSignStep(model.stateDim());
+LqrTpl<double> solveLqr(const DescriptorOcpTpl<double>& ocp) {
+  const double flops = 15 * CareSolverTpl<double>::flopsPerSignStep(ocp.stateDim());
   if (flops > 1e11)  // beyond a few seconds: say what is coming
-    std::cerr << "kfb: the dense Riccati solve for N = " << model.stateDim() << " takes about "
+    std::cerr << "kfb: the dense Riccati solve for N = " << ocp.stateDim() << " takes about "
               << internal::formatValue(float(flops)) << " flops (O(N^3))\n";
-  ProgressLine progress("LQR: dense Riccati solve, N = " + std::to_string(model.stateDim()));
+  ProgressLine progress("LQR: dense Riccati solve, N = " + std::to_string(ocp.stateDim()));
   typename LqrTpl<double>::CareOptions care;
   care.progress = [&](int step, double value, bool newton) {
     char text[96];
@@ -63,7 +51,7 @@ LqrTpl<double> solveLqr(const GstModelTpl<double>& model) {
                   step, value);
     progress.status(text);
   };
-  return LqrTpl<double>(model, care);
+  return LqrTpl<double>(ocp, care);
 }
 
 json runConfig() { return toJson(Config{}); }
@@ -96,38 +84,8 @@ json runModel(const Options& options) {
                             std::to_string(ModalSpectrumTpl<double>::kMaxDenseSize);
   }
   if (!options.export_dir.empty()) {
-    const std::filesystem::path dir(options.export_dir);
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec)
-      throw FileError("cannot create export directory '" + dir.string() + "': " + ec.message());
-    exportMatrix(dir, "E", model.E());
-    exportMatrix(dir, "A", model.A());
-    exportMatrix(dir, "D", model.D());
-    const DescriptorOcpTpl<double> ocp = makeGstOcp(model);
-    exportMatrix(dir, "Q", ocp.Q());
-    exportMatrix(dir, "R", Eigen::SparseMatrix<double>(ocp.R().sparseView()));
-    // The obstacle constraints and the scalars, so that another solver can set up the same
-    // penalised problem (benchmarks/scipy/solve-bvp-compare.py does).
-    const auto obstacle = model.obstacle();
-    std::ostringstream csv;
-    csv.precision(17);
-    csv << "dof,x,y\n";
-    for (int i = 0; i < obstacle.numConstraints(); ++i)
-      csv << obstacle.positionDof(i) << "," << obstacle.referencePositions()(0, i) << ","
-          << obstacle.referencePositions()(1, i) << "\n";
-    writeFileAtomically((dir / "obstacle.csv").string(), [&](std::ostream& o) { o << csv.str(); },
-                        false);
-    const json problem = {
-        {"N", model.stateDim()},
-        {"horizon", config.gst.horizon},
-        {"obstacle",
-         {{"center", {config.gst.obstacle.center(0), config.gst.obstacle.center(1)}},
-          {"radius", config.gst.obstacle.radius},
-          {"beta", config.gst.obstacle.beta}}}};
-    writeFileAtomically((dir / "problem.json").string(),
-                        [&](std::ostream& o) { o << problem.dump(2) << "\n"; }, false);
-    out["exported"] = dir.string();
+    exportGstPlant(model, options.export_dir);
+    out["exported"] = options.export_dir;
   }
   out["seconds"] = secondsSince(start);
   return out;
@@ -139,11 +97,12 @@ json runLqr(const Options& options) {
   Workload work;
   work.lqr = true;
   checkResources(config, work);
-  const GstModelTpl<double> model = assembleModel(config);
-  const Eigen::VectorXd x0 = parseStartState(options.x0, model);
-  const LqrTpl<double> lqr = solveLqr(model);
+  const Plant plant = loadPlant(config);
+  const Eigen::VectorXd x0 = parseStartState(options.x0, plant);
+  const LqrTpl<double> lqr = solveLqr(plant.ocp);
   const auto& sol = lqr.solution();
-  return {{"N", model.stateDim()},
+  return {{"N", plant.ocp.stateDim()},
+          {"model", plant.source},
           {"value", lqr.value(x0)},
           {"riccati_residual", sol.relative_residual},
           {"closed_loop_spectral_abscissa", sol.spectral_abscissa},
@@ -158,8 +117,8 @@ json runOpenLoop(const Options& options) {
   work.open_loop = true;
   work.order = options.order;
   checkResources(config, work);
-  const GstModelTpl<double> model = assembleModel(config);
-  const Eigen::VectorXd x0 = parseStartState(options.x0, model);
+  const Plant plant = loadPlant(config);
+  const Eigen::VectorXd x0 = parseStartState(options.x0, plant);
   OpenLoopOptionsTpl<double> settings;
   settings.rel_tol = options.tol;
   settings.with_obstacle = !options.no_obstacle;
@@ -168,7 +127,7 @@ json runOpenLoop(const Options& options) {
     settings.max_nodes = options.max_nodes;
     settings.initial_nodes = std::min(settings.initial_nodes, options.max_nodes);
   }
-  const OpenLoopSolverTpl<double> solver(model, settings);
+  const OpenLoopSolverTpl<double> solver(plant.ocp, settings);
   const Stage stage("the open-loop solve");
   const auto result = solver.solve(x0);
   if (!options.out_csv.empty() && (result.converged() || options.write_failed))

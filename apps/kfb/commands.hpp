@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/descriptor-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
 
 namespace kfb::cli {
@@ -30,7 +31,7 @@ struct Options {
 inline constexpr const char* kFailureKey = "failure";
 
 /// The LQR of the model, with a progress line while the dense Riccati solve runs.
-LqrTpl<double> solveLqr(const GstModelTpl<double>& model);
+LqrTpl<double> solveLqr(const DescriptorOcpTpl<double>& ocp);
 
 nlohmann::json runConfig();
 nlohmann::json runModel(const Options& options);

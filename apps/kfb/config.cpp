@@ -70,6 +70,12 @@ void readObject(const json& object,
 Setter number(double& target) {
   return [&target](const json& v, const std::string& key) { target = readNumber(v, key); };
 }
+Setter stringValue(std::string& target) {
+  return [&target](const json& v, const std::string& key) {
+    if (!v.is_string()) wrongType(key, v, "a string");
+    target = v.get<std::string>();
+  };
+}
 Setter integer(int& target) {
   return [&target](const json& v, const std::string& key) { target = readInteger(v, key); };
 }
@@ -197,7 +203,8 @@ Config parseConfig(const std::string& text, const std::string& source) {
   auto& r = config.robustness;
   readObject(
       document, "",
-      {{"mesh", object({{"Lx", number(g.mesh.Lx)},
+      {{"model", object({{"matrix_market", stringValue(config.model.matrix_market)}})},
+       {"mesh", object({{"Lx", number(g.mesh.Lx)},
                         {"Ly", number(g.mesh.Ly)},
                         {"nx", integer(g.mesh.nx)},
                         {"ny", integer(g.mesh.ny)},
@@ -322,7 +329,8 @@ Config loadConfigOrDefaults(const std::string& path) {
 
 json toJson(const Config& config) {
   const auto& g = config.gst;
-  return {{"mesh",
+  return {{"model", {{"matrix_market", config.model.matrix_market}}},
+          {"mesh",
            {{"Lx", g.mesh.Lx},
             {"Ly", g.mesh.Ly},
             {"nx", g.mesh.nx},

@@ -64,8 +64,15 @@ struct RobustnessConfig {
   double penetration_tolerance = 1e-3;
 };
 
+/// Where the system comes from: the GST model of the config's mechanics (the default), or a
+/// directory of Matrix Market files as `kfb model --export` writes them (docs/config.md).
+struct ModelSourceConfig {
+  std::string matrix_market;  ///< empty: the GST model
+};
+
 /// Everything a config file can set. Every key is optional and defaults to docs/benchmark.md.
 struct Config {
+  ModelSourceConfig model;
   GstParametersTpl<double> gst;
   PipelineConfig pipeline;
   RobustnessConfig robustness;

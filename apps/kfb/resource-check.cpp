@@ -48,6 +48,9 @@ double obstacleSamples(const Config& config) {
 }  // namespace
 
 void checkResources(const Config& config, const Workload& work) {
+  // An imported system's size is known only from its files: the library's own estimates, checked
+  // before each large allocation, refuse what does not fit.
+  if (!config.model.matrix_market.empty()) return;
   using Model = GstModelTpl<double>;
   const long n = Model::stateDim(config.gst);
   const std::string mesh = meshKeys(config, n);
@@ -109,6 +112,10 @@ double parseMemorySize(const std::string& text) {
 }
 
 GstModelTpl<double> assembleModel(const Config& config) {
+  if (!config.model.matrix_market.empty())
+    throw InvalidArgument("config model.matrix_market = '" + config.model.matrix_market +
+                          "': this command needs the GST model itself (its start grid, mesh or "
+                          "mechanics); lqr, open-loop and closed-loop run on imported systems");
   const double bytes = GstModelTpl<double>::assemblyMemoryEstimate(config.gst);
   // Below ~100 MB the assembly takes well under a second: no note needed.
   if (bytes > 1e8)

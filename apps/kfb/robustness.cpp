@@ -21,6 +21,7 @@
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/parallel-for.hpp"
 #include "pipeline.hpp"
@@ -189,7 +190,7 @@ json runRobustness(const RobustnessOptions& options) {
           : loadSurrogate(options.surrogate);
   if (options.surrogate.empty()) saveSurrogate(surrogate, (out / "surrogate.kfbs").string());
   const SurrogateFeedbackLaw surrogate_law(surrogate, nominal);
-  const LqrFeedbackLaw lqr_law{solveLqr(nominal)};
+  const LqrFeedbackLaw lqr_law{solveLqr(makeGstOcp(nominal))};
 
   std::vector<ForcePulse> pulses;
   for (const auto& p : r.pulses)

@@ -10,7 +10,9 @@
 
 namespace kfb::cli {
 
-Eigen::VectorXd parseStartState(const std::string& text, const GstModelTpl<double>& model) {
+namespace {
+
+std::vector<double> parseEntries(const std::string& text) {
   std::vector<double> values;
   std::size_t begin = 0;
   while (true) {
@@ -28,14 +30,51 @@ Eigen::VectorXd parseStartState(const std::string& text, const GstModelTpl<doubl
       throw InvalidArgument("--x0: entry " + std::to_string(values.size() + 1) + " = " + item +
                             " is out of range: expected |value| <= 1e6");
     values.push_back(v);
-    if (end == std::string::npos) break;
+    if (end == std::string::npos) return values;
     begin = end + 1;
   }
-  const auto n = static_cast<std::size_t>(model.stateDim());
-  if (values.size() == 4) return model.startState(values[0], values[1], values[2], values[3]);
-  if (values.size() == n) return Eigen::Map<const Eigen::VectorXd>(values.data(), n);
-  throw InvalidArgument("--x0 has " + std::to_string(values.size()) +
-                        " entries: expected 4 (dx,dy,vx,vy) or N = " + std::to_string(n));
+}
+
+}  // namespace
+
+Eigen::VectorXd StartShorthand::apply(const std::array<double, 4>& values, Eigen::Index n) const {
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  for (std::size_t k = 0; k < 4; ++k)
+    for (int i : entries[k]) {
+      if (i < 0 || i >= n)
+        throw InvalidArgument("start shorthand: state entry " + std::to_string(i) +
+                              " outside [0, " + std::to_string(n) + ")");
+      x(i) = values[k];
+    }
+  return x;
+}
+
+StartShorthand gstStartShorthand(const GstModelTpl<double>& model) {
+  StartShorthand s;
+  const int nq = model.numReducedDofs();
+  for (int k = 0; k < nq; k += 2) {
+    s.entries[0].push_back(k);
+    s.entries[1].push_back(k + 1);
+    s.entries[2].push_back(nq + k);
+    s.entries[3].push_back(nq + k + 1);
+  }
+  return s;
+}
+
+Eigen::VectorXd parseStartState(const std::string& text,
+                                Eigen::Index n,
+                                const std::optional<StartShorthand>& shorthand) {
+  const std::vector<double> values = parseEntries(text);
+  if (shorthand && values.size() == 4)
+    return shorthand->apply({values[0], values[1], values[2], values[3]}, n);
+  if (values.size() == static_cast<std::size_t>(n))
+    return Eigen::Map<const Eigen::VectorXd>(values.data(), n);
+  throw InvalidArgument("--x0 has " + std::to_string(values.size()) + " entries: expected " +
+                        (shorthand ? "4 (dx,dy,vx,vy) or " : "") + "N = " + std::to_string(n));
+}
+
+Eigen::VectorXd parseStartState(const std::string& text, const GstModelTpl<double>& model) {
+  return parseStartState(text, model.stateDim(), gstStartShorthand(model));
 }
 
 }  // namespace kfb::cli

@@ -3,7 +3,10 @@
 #ifndef KFB_CLI_START_STATE_HPP_
 #define KFB_CLI_START_STATE_HPP_
 
+#include <array>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -17,9 +20,25 @@ namespace kfb::cli {
 /// they overflow. A start that large is a typo, not a problem to solve.
 inline constexpr double kMaxStartMagnitude = 1e6;
 
-/// \brief "dx,dy,vx,vy" (a rigid translation, docs/benchmark.md §5) or all N entries of x0,
-/// comma-separated, each finite with |value| <= kMaxStartMagnitude.
-/// \throws kfb::InvalidArgument naming `--x0` and what was wrong.
+/// \brief The start shorthand dx,dy,vx,vy of a rigid translation: the state entries each of the
+/// four values goes to (every other entry is 0). For the GST model: every x, every y
+/// displacement, every x, every y velocity (docs/benchmark.md §5).
+struct StartShorthand {
+  std::array<std::vector<int>, 4> entries;
+  /// \brief x0 of size n. \throws InvalidArgument for an entry index outside [0, n)
+  Eigen::VectorXd apply(const std::array<double, 4>& values, Eigen::Index n) const;
+};
+
+/// The GST model's shorthand (GstModel::startState()).
+StartShorthand gstStartShorthand(const GstModelTpl<double>& model);
+
+/// \brief "dx,dy,vx,vy" (with a shorthand) or all n entries of x0, comma-separated, each finite
+/// with |value| <= kMaxStartMagnitude. \throws kfb::InvalidArgument naming `--x0` and what was
+/// wrong.
+Eigen::VectorXd parseStartState(const std::string& text,
+                                Eigen::Index n,
+                                const std::optional<StartShorthand>& shorthand);
+/// \brief The same for the GST model (a rigid translation, docs/benchmark.md §5).
 Eigen::VectorXd parseStartState(const std::string& text, const GstModelTpl<double>& model);
 
 }  // namespace kfb::cli

@@ -276,6 +276,54 @@ kfb::SampleSet syntheticSamples() {
 
 }  // namespace
 
+// Bring your own model: the exported default GST problem, imported through the config, is the
+// same problem — the LQR value and the open-loop costs agree to 1e-12 relative — and bad files
+// are named.
+TEST_F(KfbCli, ExportedModelImportedThroughTheConfigIsTheSameProblem) {
+  const fs::path dir = dir_ / "exported", config = dir_ / "imported.json";
+  ASSERT_EQ(run("model --export '" + dir.string() + "'").exit_code, 0);
+  std::ofstream(config) << nlohmann::json{{"model", {{"matrix_market", dir.string()}}}}.dump();
+  const std::string imported = "--config '" + config.string() + "' ";
+  auto relativeGap = [](const nlohmann::json& a, const nlohmann::json& b, const char* key) {
+    const double x = a[key].get<double>(), y = b[key].get<double>();
+    return std::abs(x - y) / std::abs(x);
+  };
+  for (const std::string& x0 : {std::string("8,4,0,-10"), std::string("9,0,0,0")}) {
+    const CliResult own = run("lqr --x0 " + x0), other = run("lqr " + imported + "--x0 " + x0);
+    ASSERT_EQ(other.exit_code, 0) << other.err;
+    EXPECT_LE(relativeGap(own.json(), other.json(), "value"), 1e-12) << x0;
+    EXPECT_NE(other.json()["model"].get<std::string>().find("matrix_market"), std::string::npos);
+    for (const std::string& obstacle : {std::string(), std::string(" --no-obstacle")}) {
+      const CliResult a = run("open-loop --x0 " + x0 + obstacle),
+                      b = run("open-loop " + imported + "--x0 " + x0 + obstacle);
+      ASSERT_EQ(b.exit_code, 0) << b.err;
+      EXPECT_LE(relativeGap(a.json(), b.json(), "cost"), 1e-12) << x0 << obstacle;
+    }
+  }
+  // All N entries work as well as the shorthand (problem.json's start_shorthand).
+  const kfb::GstModel model;
+  const Eigen::VectorXd x = model.startState(8, 4, 0, -10);
+  std::string full;
+  for (Eigen::Index i = 0; i < x.size(); ++i) full += (i ? "," : "") + std::to_string(x(i));
+  const CliResult shorthand = run("closed-loop " + imported + "--law lqr --x0 8,4,0,-10"),
+                  entries = run("closed-loop " + imported + "--law lqr --x0 " + full);
+  ASSERT_EQ(entries.exit_code, 0) << entries.err;
+  EXPECT_LE(relativeGap(shorthand.json(), entries.json(), "cost"), 1e-12);
+  EXPECT_LE(relativeGap(run("closed-loop --law lqr --x0 8,4,0,-10").json(), entries.json(), "cost"),
+            1e-12);
+
+  // What needs the GST model itself says so; broken files are named with their line.
+  expectBadInput("data " + imported, "model.matrix_market");
+  const std::string a_text = slurp(dir / "A.mtx");
+  std::ofstream(dir / "A.mtx") << a_text.substr(0, a_text.size() / 2);
+  expectBadInput("lqr " + imported + "--x0 8,4,0,0", "A.mtx' line");
+  std::ofstream(dir / "A.mtx") << a_text;
+  std::ofstream(dir / "problem.json") << R"({"N": 35, "horizon": 22})";
+  expectBadInput("lqr " + imported + "--x0 8,4,0,0", "problem.json says N = 35");
+  std::ofstream(dir / "problem.json") << R"({"N": 36, "horizon": 22})";
+  expectBadInput("lqr " + imported + "--x0 8,4,0,0", "expected N = 36");  // no shorthand now
+}
+
 TEST_F(KfbCli, FitTwoStagesFromCsvWithCrossValidatedGamma) {
   const kfb::SampleSet samples = syntheticSamples();
   const fs::path data = dir_ / "samples.csv", s1 = dir_ / "s1.kfbs", s2 = dir_ / "s2.kfbs",

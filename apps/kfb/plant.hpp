@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The system a kfb command runs on: the GST model the config describes, or a descriptor system
+// the user brings as a directory of Matrix Market files (config model.matrix_market), in the
+// layout `kfb model --export DIR` writes.
+#ifndef KFB_CLI_PLANT_HPP_
+#define KFB_CLI_PLANT_HPP_
+
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "config.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/descriptor-ocp.hpp"
+#include "start-state.hpp"
+
+namespace kfb::cli {
+
+/// \brief A problem and how its start states may be written.
+struct Plant {
+  DescriptorOcpTpl<double> ocp;
+  std::optional<StartShorthand> shorthand;  ///< none: starts are given in full (N entries)
+  std::string source;                       ///< "the GST model" or "matrix_market 'DIR'"
+};
+
+/// \brief The plant of the config: the imported system if model.matrix_market is set, else the
+/// GST model (assembled with the notes and stage of assembleModel()).
+/// \throws FileError, InvalidArgument naming the file and what is wrong
+Plant loadPlant(const Config& config);
+/// \brief Reads DIR/{E,A,D,Q,R}.mtx, DIR/problem.json (N, horizon, optional obstacle and
+/// start_shorthand) and, with an obstacle, DIR/obstacle.csv.
+Plant importPlant(const std::string& dir);
+/// \brief Writes the GST model's problem into `dir` in the layout importPlant() reads.
+void exportGstPlant(const GstModelTpl<double>& model, const std::string& dir);
+/// \brief The start state `--x0` of a plant: its shorthand dx,dy,vx,vy (if it has one) or all N
+/// entries. \throws InvalidArgument naming `--x0`
+Eigen::VectorXd parseStartState(const std::string& text, const Plant& plant);
+
+}  // namespace kfb::cli
+
+#endif  // KFB_CLI_PLANT_HPP_
