@@ -78,7 +78,8 @@ struct OpenLoopResultTpl {
 /// initial mesh), then β_k grows geometrically to the configured β with an adaptive ratio: a
 /// Newton failure retries from the last accepted solution with the square root of the ratio,
 /// fast convergence squares it. Intermediate steps use `continuation_tol`, the final one
-/// `rel_tol`. Not thread-safe per instance (it owns one problem); use one solver per thread.
+/// `rel_tol`. solve() keeps its state (the continuation's β, the meshes) per call, so one solver
+/// may serve many threads at once.
 template <typename Scalar_>
 class OpenLoopSolverTpl {
  public:
@@ -120,15 +121,15 @@ class OpenLoopSolverTpl {
                                    Scalar tol,
                                    const BvpSolutionTpl<Scalar>& start,
                                    int max_newton = 0) const;
-  Result continuation(const VectorXs& x0,
+  Result continuation(Problem& penalised,
+                      const VectorXs& x0,
                       BvpSolutionTpl<Scalar> start,
                       Scalar beta_start,
                       Result result) const;
 
   DescriptorOcpTpl<Scalar> ocp_;
   Options options_;
-  mutable Problem obstacle_problem_;
-  Problem free_problem_;
+  Problem free_problem_;  // β-independent; the penalised problem is per solve (its β changes)
 };
 
 }  // namespace kfb

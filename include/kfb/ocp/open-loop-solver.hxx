@@ -36,10 +36,7 @@ void OpenLoopOptionsTpl<Scalar>::validate() const {
 
 template <typename Scalar>
 OpenLoopSolverTpl<Scalar>::OpenLoopSolverTpl(DescriptorOcpTpl<Scalar> ocp, Options options)
-    : ocp_(std::move(ocp)),
-      options_(std::move(options)),
-      obstacle_problem_(ocp_, true),
-      free_problem_(ocp_, false) {
+    : ocp_(std::move(ocp)), options_(std::move(options)), free_problem_(ocp_, false) {
   options_.validate();
   options_.with_obstacle = options_.with_obstacle && ocp_.hasConstraints();
 }
@@ -136,7 +133,11 @@ BvpSolutionTpl<Scalar> OpenLoopSolverTpl<Scalar>::predict(const BvpSolutionTpl<S
 
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuation(
-    const VectorXs& x0, BvpSolutionTpl<Scalar> accepted, Scalar beta_start, Result result) const {
+    Problem& penalised,
+    const VectorXs& x0,
+    BvpSolutionTpl<Scalar> accepted,
+    Scalar beta_start,
+    Result result) const {
   const Scalar target = ocp_.penalty().beta();
   Scalar beta_ok = 0, beta_prev = 0;
   BvpSolutionTpl<Scalar> previous;  // the accepted solution before `accepted`, for the predictor
@@ -144,21 +145,21 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
   Scalar growth = options_.beta_growth;
   for (int step = 0; step < options_.max_continuation_steps; ++step) {
     const bool final_step = beta_try >= target;
-    obstacle_problem_.setPenaltyBeta(beta_try);
+    penalised.setPenaltyBeta(beta_try);
     BvpSolutionTpl<Scalar> trial =
-        collocate(obstacle_problem_, x0, final_step ? options_.rel_tol : options_.continuation_tol,
+        collocate(penalised, x0, final_step ? options_.rel_tol : options_.continuation_tol,
                   predict(accepted, previous, std::log(beta_try / beta_ok),
                           beta_prev > 0 ? std::log(beta_ok / beta_prev) : Scalar(0)),
                   final_step ? 0 : options_.continuation_max_newton);
     result.newton_iterations += trial.newton_iterations;
     result.factorizations += trial.factorizations;
     if (trial.status == BvpStatus::kMaxNodes) {
-      return finish(obstacle_problem_, std::move(trial), std::move(result));
+      return finish(penalised, std::move(trial), std::move(result));
     }
     if (trial.converged()) {
       result.betas.push_back(beta_try);
       if (final_step) {
-        return finish(obstacle_problem_, std::move(trial), std::move(result));
+        return finish(penalised, std::move(trial), std::move(result));
       }
       // Few Newton iterations: the step was easy, take a bigger one next.
       if (trial.newton_iterations <= 4) growth = std::min(growth * growth, Scalar(1e4));
@@ -173,7 +174,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
       if (growth < Scalar(1.01)) {
         result.message = "continuation stalled at beta = " + internal::formatValue(beta_ok) + ": " +
                          trial.message;
-        Result failed = finish(obstacle_problem_, std::move(trial), std::move(result));
+        Result failed = finish(penalised, std::move(trial), std::move(result));
         failed.status = BvpStatus::kNotConverged;
         return failed;
       }
@@ -182,7 +183,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
   }
   result.message =
       "continuation needed more than " + std::to_string(options_.max_continuation_steps) + " steps";
-  Result failed = finish(obstacle_problem_, std::move(accepted), std::move(result));
+  Result failed = finish(penalised, std::move(accepted), std::move(result));
   failed.status = BvpStatus::kNotConverged;
   return failed;
 }
@@ -222,7 +223,8 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   if (!options_.with_obstacle || !lq.converged()) {
     result = finish(free_problem_, std::move(lq), std::move(result));
   } else {
-    result = continuation(x0, std::move(lq), options_.beta_start, std::move(result));
+    Problem penalised(ocp_, true);
+    result = continuation(penalised, x0, std::move(lq), options_.beta_start, std::move(result));
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -242,7 +244,8 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     result = finish(free_problem_, std::move(bvp), std::move(result));
   } else {
     const Scalar beta = neighbour.betas.empty() ? options_.beta_start : neighbour.betas.back();
-    result = continuation(x0, neighbour.bvp, beta, std::move(result));
+    Problem penalised(ocp_, true);
+    result = continuation(penalised, x0, neighbour.bvp, beta, std::move(result));
     if (!result.converged()) {
       Result cold = solve(x0);
       cold.rejected_steps += result.rejected_steps;

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <thread>
+
 #include "kfb/ocp/lqr.hpp"
 #include "kfb_test/eigen-matchers.hpp"
 
@@ -109,6 +111,29 @@ TEST(OpenLoop, BadStartIsRejected) {
   OpenLoopOptions o;
   o.rel_tol = -1;
   EXPECT_THROW(OpenLoopSolver(model, o), kfb::InvalidArgument);
+}
+
+}  // namespace
+
+namespace {
+
+// One solver, two threads solving with the obstacle at once: the same results, bit for bit, as
+// one after the other (the continuation's state lives in each call, not in the solver).
+TEST(OpenLoop, OneSolverServesConcurrentSolves) {
+  const kfb::GstModel model;
+  const OpenLoopSolver solver(model, OpenLoopOptions());
+  const Eigen::VectorXd a = model.startState(8, 4, 0, 0), b = model.startState(9, 0, 0, 0);
+  const auto alone_a = solver.solve(a), alone_b = solver.solve(b);
+  ASSERT_TRUE(alone_a.converged() && alone_b.converged());
+  kfb::OpenLoopResult together_a, together_b;
+  std::thread other([&] { together_b = solver.solve(b); });
+  together_a = solver.solve(a);
+  other.join();
+  EXPECT_EQ(together_a.cost, alone_a.cost);
+  EXPECT_EQ(together_b.cost, alone_b.cost);
+  EXPECT_EQ(together_a.x, alone_a.x);
+  EXPECT_EQ(together_b.p, alone_b.p);
+  EXPECT_EQ(together_b.betas, alone_b.betas);
 }
 
 }  // namespace
