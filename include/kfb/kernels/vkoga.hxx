@@ -118,59 +118,97 @@ struct VkogaScan {
 /// do not depend on the thread count. 2048 rows keep a block's residual (q × 2048) in L2.
 inline constexpr Eigen::Index kVkogaBlockRows = 2048;
 
-}  // namespace internal
-
+/// One VkogaTpl::fit(): the workspace and the greedy loop's state, and the steps of a greedy
+/// iteration — select (the merged block scans, or a stop), form the new direction, reject it by
+/// the pivot guard or accept it (update the residual and the power function) — and finish (the
+/// coefficients α from the Newton basis).
 template <typename Scalar>
-typename VkogaTpl<Scalar>::Result VkogaTpl<Scalar>::fit(const Kernel& kernel,
-                                                        const Eigen::Ref<const MatrixXs>& x,
-                                                        const Eigen::Ref<const MatrixXs>& y) const {
+class VkogaRun {
+ public:
   using Index = Eigen::Index;
-  using Workspace = internal::VkogaWorkspace<Scalar>;
-  using Scan = internal::VkogaScan<Scalar>;
-  const auto start = std::chrono::steady_clock::now();
-  const Index n_points = x.rows(), dim = x.cols(), out_dim = y.cols();
-  if (n_points < 1) throw InvalidArgument("VKOGA: the data set is empty (0 points)");
-  if (dim < 1 || out_dim < 1) throw InvalidArgument("VKOGA: points or values of dimension 0");
-  if (y.rows() != n_points)
-    throw InvalidArgument("VKOGA: " + std::to_string(n_points) + " points but " +
-                          std::to_string(y.rows()) + " values");
-  requireAllFinite("VKOGA: X", x);
-  requireAllFinite("VKOGA: Y", y);
+  using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using Workspace = VkogaWorkspace<Scalar>;
+  using Scan = VkogaScan<Scalar>;
+  using Result = VkogaResultTpl<Scalar>;
 
-  const Index n_max = std::min(options_.max_centers, n_points);
-  const Scalar lambda = options_.regularization;
-  requireMemory("VKOGA: the Newton basis for " + std::to_string(n_points) +
-                    " points and max_centers = " + std::to_string(n_max) +
-                    " (lower max_centers or the number of points)",
-                memoryEstimate(n_points, n_max, out_dim));
-  Workspace ws;
-  ws.basis.resize(n_points, n_max);
-  ws.residual = y.transpose();
-  ws.state.assign(static_cast<std::size_t>(n_points), Workspace::kCandidate);
-#ifdef KFB_EXPLICIT_INSTANTIATION
-  internal::adviseHugePages(ws.basis.data(), sizeof(Scalar) * std::size_t(ws.basis.size()));
+  VkogaRun(const VkogaOptionsTpl<Scalar>& options,
+           const KernelTpl<Scalar>& kernel,
+           const Eigen::Ref<const MatrixXs>& x,
+           const Eigen::Ref<const MatrixXs>& y)
+      : options_(options), kernel_(kernel), x_(x), n_points_(x.rows()) {
+    requireData(y);
+    n_max_ = std::min(options_.max_centers, n_points_);
+    requireMemory("VKOGA: the Newton basis for " + std::to_string(n_points_) +
+                      " points and max_centers = " + std::to_string(n_max_) +
+                      " (lower max_centers or the number of points)",
+                  VkogaTpl<Scalar>::memoryEstimate(n_points_, n_max_, y.cols()));
+    allocate(y);
+    n_blocks_ = (n_points_ + kVkogaBlockRows - 1) / kVkogaBlockRows;
+    scans_.resize(static_cast<std::size_t>(n_blocks_));
+    for (Index b = 0; b < n_blocks_; ++b) scanBlock(b);
+    newton_.resize(n_max_, y.cols());
+    centers_.reserve(static_cast<std::size_t>(n_max_));
+    message_.precision(6);
+#ifdef _OPENMP
+    threads_ = options_.threads > 0 ? options_.threads : omp_get_max_threads();
 #endif
-  ws.squared_norms = x.rowwise().squaredNorm();
-  ws.diagonal = kernel.diagonal(x);
-  ws.power2 = ws.diagonal.array() + lambda;
-  ws.residual2 = ws.residual.colwise().squaredNorm().transpose();
-  const Scalar max_diagonal = ws.diagonal.maxCoeff();
+  }
 
-  const Index block_rows = internal::kVkogaBlockRows;
-  const Index n_blocks = (n_points + block_rows - 1) / block_rows;
-  std::vector<Scan> scans(static_cast<std::size_t>(n_blocks));
+  Result run() {
+    for (Index best; (best = select()) >= 0;) {
+      const Scan all = merged();
+      newDirection(best);
+      if (!passesPivotGuard(best)) continue;
+      accept(best, all);
+      if (options_.progress) options_.progress(n_, n_max_);
+    }
+    return finish();
+  }
+
+ private:
+  void requireData(const Eigen::Ref<const MatrixXs>& y) const {
+    if (n_points_ < 1) throw InvalidArgument("VKOGA: the data set is empty (0 points)");
+    if (x_.cols() < 1 || y.cols() < 1)
+      throw InvalidArgument("VKOGA: points or values of dimension 0");
+    if (y.rows() != n_points_)
+      throw InvalidArgument("VKOGA: " + std::to_string(n_points_) + " points but " +
+                            std::to_string(y.rows()) + " values");
+    requireAllFinite("VKOGA: X", x_);
+    requireAllFinite("VKOGA: Y", y);
+  }
+
+  void allocate(const Eigen::Ref<const MatrixXs>& y) {
+    ws_.basis.resize(n_points_, n_max_);
+    ws_.residual = y.transpose();
+    ws_.state.assign(static_cast<std::size_t>(n_points_), Workspace::kCandidate);
+#ifdef KFB_EXPLICIT_INSTANTIATION
+    adviseHugePages(ws_.basis.data(), sizeof(Scalar) * std::size_t(ws_.basis.size()));
+#endif
+    ws_.squared_norms = x_.rowwise().squaredNorm();
+    ws_.diagonal = kernel_.diagonal(x_);
+    ws_.power2 = ws_.diagonal.array() + options_.regularization;
+    ws_.residual2 = ws_.residual.colwise().squaredNorm().transpose();
+    max_diagonal_ = ws_.diagonal.maxCoeff();
+  }
+
+  Index blockBegin(Index block) const { return block * kVkogaBlockRows; }
+  Index blockRows(Index block) const {
+    return std::min(kVkogaBlockRows, n_points_ - blockBegin(block));
+  }
+
   // The scan of one block: maxima over its non-centres, and its best candidate by the rule
   // among the points that pass the pivot guard on the cumulative power function.
-  auto scanBlock = [&](Index block) {
+  void scanBlock(Index block) {
     Scan scan;
-    const Index end = std::min(n_points, (block + 1) * block_rows);
-    for (Index i = block * block_rows; i < end; ++i) {
-      const unsigned char state = ws.state[static_cast<std::size_t>(i)];
+    const Index end = blockBegin(block) + blockRows(block);
+    for (Index i = blockBegin(block); i < end; ++i) {
+      const unsigned char state = ws_.state[static_cast<std::size_t>(i)];
       if (state == Workspace::kCenter) continue;
-      const Scalar r2 = ws.residual2(i), p2 = ws.power2(i);
+      const Scalar r2 = ws_.residual2(i), p2 = ws_.power2(i);
       scan.f_max = std::max(scan.f_max, r2);
       scan.p_max = std::max(scan.p_max, p2);
-      if (state != Workspace::kCandidate || !(p2 > options_.pivot_tol * ws.diagonal(i)) ||
+      if (state != Workspace::kCandidate || !(p2 > options_.pivot_tol * ws_.diagonal(i)) ||
           !(p2 > Scalar(0)))
         continue;
       const Scalar value = options_.rule == SelectionRule::kF   ? r2
@@ -178,164 +216,186 @@ typename VkogaTpl<Scalar>::Result VkogaTpl<Scalar>::fit(const Kernel& kernel,
                                                                 : r2 / p2;
       if (value > scan.best_value) scan.best_value = value, scan.best = i;
     }
-    scans[static_cast<std::size_t>(block)] = scan;
-  };
-  for (Index b = 0; b < n_blocks; ++b) scanBlock(b);
+    scans_[static_cast<std::size_t>(block)] = scan;
+  }
 
-  MatrixXs newton(n_max, out_dim);
-  VectorXs selected_basis, selected_point(dim), c(out_dim);
-  std::vector<Index> centers;
-  std::vector<VkogaStepTpl<Scalar>> history;
-  centers.reserve(static_cast<std::size_t>(n_max));
-  Index n = 0, rejected = 0, reorthogonalized = 0;
-  VkogaStop stop = VkogaStop::kMaxCenters;
-  std::ostringstream message;
-  message.precision(6);
-#ifdef _OPENMP
-  const int threads = options_.threads > 0 ? options_.threads : omp_get_max_threads();
-#endif
-
-  for (;;) {
+  Scan merged() const {
     Scan all;
-    for (const Scan& scan : scans) all.merge(scan);
+    for (const Scan& scan : scans_) all.merge(scan);
+    return all;
+  }
+
+  // The next point by the rule, or −1 once a stop criterion holds (recorded with its reason).
+  Index select() {
     using std::sqrt;
-    if (n == n_max) {
-      stop = VkogaStop::kMaxCenters;
-      message << "reached max_centers = " << n_max;
-      break;
+    const Scan all = merged();
+    if (n_ == n_max_) {
+      stop_ = VkogaStop::kMaxCenters;
+      message_ << "reached max_centers = " << n_max_;
+    } else if (all.f_max <= options_.residual_tol * options_.residual_tol) {
+      stop_ = VkogaStop::kResidualTol;
+      message_ << "max residual " << sqrt(all.f_max)
+               << " <= residual_tol = " << options_.residual_tol;
+    } else if (all.p_max <= options_.power_tol * max_diagonal_) {
+      stop_ = VkogaStop::kPowerTol;
+      message_ << "max power function squared " << all.p_max
+               << " <= power_tol * max k(x,x) = " << options_.power_tol * max_diagonal_;
+    } else if (all.best < 0) {
+      stop_ = VkogaStop::kNoCandidates;
+      message_ << "no point left whose power function passes the pivot guard (pivot_tol = "
+               << options_.pivot_tol << "); " << rejected_ << " rejected";
+    } else {
+      return all.best;
     }
-    if (all.f_max <= options_.residual_tol * options_.residual_tol) {
-      stop = VkogaStop::kResidualTol;
-      message << "max residual " << sqrt(all.f_max)
-              << " <= residual_tol = " << options_.residual_tol;
-      break;
-    }
-    if (all.p_max <= options_.power_tol * max_diagonal) {
-      stop = VkogaStop::kPowerTol;
-      message << "max power function squared " << all.p_max
-              << " <= power_tol * max k(x,x) = " << options_.power_tol * max_diagonal;
-      break;
-    }
-    if (all.best < 0) {
-      stop = VkogaStop::kNoCandidates;
-      message << "no point left whose power function passes the pivot guard (pivot_tol = "
-              << options_.pivot_tol << "); " << rejected << " rejected";
-      break;
-    }
-    const Index best = all.best;
+    return -1;
+  }
 
-    // Pass 1: u = k(X, x*) − V V(x*)ᵀ, the new direction on all points (into V's column n).
-    selected_basis = ws.basis.row(best).head(n).transpose();
-    selected_point = x.row(best).transpose();
-    auto u = ws.basis.col(n);
+  // Pass 1: u = k(X, x*) − V V(x*)ᵀ, the new direction on all points (into V's column n).
+  void newDirection(Index best) {
+    const VectorXs selected_basis = ws_.basis.row(best).head(n_).transpose();
+    const VectorXs selected_point = x_.row(best).transpose();
+    auto u = ws_.basis.col(n_);
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads_)
 #endif
-    for (Index block = 0; block < n_blocks; ++block) {
-      const Index begin = block * block_rows, rows = std::min(block_rows, n_points - begin);
+    for (Index block = 0; block < n_blocks_; ++block) {
+      const Index begin = blockBegin(block), rows = blockRows(block);
       auto ub = u.segment(begin, rows);
-      kernel.column(x.middleRows(begin, rows), ws.squared_norms.segment(begin, rows),
-                    selected_point, ub);
-      if (n > 0) ub.noalias() -= ws.basis.block(begin, 0, rows, n) * selected_basis;
+      kernel_.column(x_.middleRows(begin, rows), ws_.squared_norms.segment(begin, rows),
+                     selected_point, ub);
+      if (n_ > 0) ub.noalias() -= ws_.basis.block(begin, 0, rows, n_) * selected_basis;
     }
-    // A small new direction (P(x*)² ≪ k(x*, x*)) is the difference of nearly equal numbers and
-    // keeps round-off components along the earlier vⱼ, which then spoil every later step (the
-    // linear kernel near its rank, clustered trajectory data). One more Gram–Schmidt pass in the
-    // native space removes them: u's Newton coefficients are δ = L⁻¹ u(X_n), u ← u − V δ.
-    if (n > 0 && u(best) < options_.reorthogonalization_tol * ws.diagonal(best)) {
-      MatrixXs lower(n, n);
-      VectorXs at_centers(n);
-      for (Index j = 0; j < n; ++j) {
-        const Index cj = centers[static_cast<std::size_t>(j)];
-        lower.row(j) = ws.basis.row(cj).head(n);
-        at_centers(j) = u(cj);
-      }
-      lower.template triangularView<Eigen::Lower>().solveInPlace(at_centers);
-#ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(threads)
-#endif
-      for (Index block = 0; block < n_blocks; ++block) {
-        const Index begin = block * block_rows, rows = std::min(block_rows, n_points - begin);
-        u.segment(begin, rows).noalias() -= ws.basis.block(begin, 0, rows, n) * at_centers;
-      }
-      ++reorthogonalized;
-    }
-    // Pivot guard on the freshly computed P(x*)² = u(x*), not the cumulative update (which loses
-    // accuracy by cancellation once P² is small).
-    const Scalar fresh_p2 = u(best);
-    if (!(fresh_p2 > options_.pivot_tol * ws.diagonal(best)) || !(fresh_p2 > Scalar(0))) {
-      ws.state[static_cast<std::size_t>(best)] = Workspace::kRejected;
-      ws.power2(best) = std::max(Scalar(0), fresh_p2);
-      ++rejected;
-      scanBlock(best / block_rows);
-      continue;
-    }
-    const Scalar pivot = sqrt(fresh_p2 + lambda);
-    history.push_back({best, sqrt(all.f_max), sqrt(all.p_max), sqrt(fresh_p2)});
-    c = ws.residual.col(best) / pivot;
-    newton.row(n) = c.transpose();
-    ws.state[static_cast<std::size_t>(best)] = Workspace::kCenter;
-    u(best) = fresh_p2 + lambda;  // so that v(x*) = P(x*) exactly: V(X_n)'s diagonal is the pivot
+    if (n_ > 0 && u(best) < options_.reorthogonalization_tol * ws_.diagonal(best))
+      reorthogonalize();
+  }
 
-    // Pass 2, per block: v = u/P(x*), R ← R − c vᵀ, ‖R‖², P² ← P² − v², and the block's scan
-    // for the next step (the residual block stays in cache).
+  // A small new direction (P(x*)² ≪ k(x*, x*)) is the difference of nearly equal numbers and
+  // keeps round-off components along the earlier vⱼ, which then spoil every later step (the
+  // linear kernel near its rank, clustered trajectory data). One more Gram–Schmidt pass in the
+  // native space removes them: u's Newton coefficients are δ = L⁻¹ u(X_n), u ← u − V δ.
+  void reorthogonalize() {
+    auto u = ws_.basis.col(n_);
+    VectorXs at_centers(n_);
+    for (Index j = 0; j < n_; ++j) at_centers(j) = u(centers_[static_cast<std::size_t>(j)]);
+    basisAtCenters().template triangularView<Eigen::Lower>().solveInPlace(at_centers);
 #ifdef _OPENMP
-#pragma omp parallel for schedule(static) num_threads(threads)
+#pragma omp parallel for schedule(static) num_threads(threads_)
 #endif
-    for (Index block = 0; block < n_blocks; ++block) {
-      const Index begin = block * block_rows, rows = std::min(block_rows, n_points - begin);
+    for (Index block = 0; block < n_blocks_; ++block) {
+      const Index begin = blockBegin(block), rows = blockRows(block);
+      u.segment(begin, rows).noalias() -= ws_.basis.block(begin, 0, rows, n_) * at_centers;
+    }
+    ++reorthogonalized_;
+  }
+
+  // Pivot guard on the freshly computed P(x*)² = u(x*), not the cumulative update (which loses
+  // accuracy by cancellation once P² is small): a point that fails is excluded for good.
+  bool passesPivotGuard(Index best) {
+    const Scalar fresh_p2 = ws_.basis(best, n_);
+    if (fresh_p2 > options_.pivot_tol * ws_.diagonal(best) && fresh_p2 > Scalar(0)) return true;
+    ws_.state[static_cast<std::size_t>(best)] = Workspace::kRejected;
+    ws_.power2(best) = std::max(Scalar(0), fresh_p2);
+    ++rejected_;
+    scanBlock(best / kVkogaBlockRows);
+    return false;
+  }
+
+  // Pass 2, per block: v = u/P(x*), R ← R − c vᵀ, ‖R‖², P² ← P² − v², and the block's scan for
+  // the next step (the residual block stays in cache).
+  void accept(Index best, const Scan& all) {
+    using std::sqrt;
+    auto u = ws_.basis.col(n_);
+    const Scalar fresh_p2 = u(best);
+    const Scalar pivot = sqrt(fresh_p2 + options_.regularization);
+    history_.push_back({best, sqrt(all.f_max), sqrt(all.p_max), sqrt(fresh_p2)});
+    const VectorXs c = ws_.residual.col(best) / pivot;
+    newton_.row(n_) = c.transpose();
+    ws_.state[static_cast<std::size_t>(best)] = Workspace::kCenter;
+    u(best) = fresh_p2 + options_.regularization;  // v(x*) = P(x*): V(X_n)'s diagonal, the pivot
+#ifdef _OPENMP
+#pragma omp parallel for schedule(static) num_threads(threads_)
+#endif
+    for (Index block = 0; block < n_blocks_; ++block) {
+      const Index begin = blockBegin(block), rows = blockRows(block);
       auto v = u.segment(begin, rows);
       v /= pivot;
-      auto r = ws.residual.middleCols(begin, rows);
+      auto r = ws_.residual.middleCols(begin, rows);
       r.noalias() -= c * v.transpose();
-      ws.residual2.segment(begin, rows) = r.colwise().squaredNorm().transpose();
-      ws.power2.segment(begin, rows).array() -= v.array().square();
+      ws_.residual2.segment(begin, rows) = r.colwise().squaredNorm().transpose();
+      ws_.power2.segment(begin, rows).array() -= v.array().square();
       scanBlock(block);
     }
-    ws.power2(best) = 0;
-    centers.push_back(best);
-    ++n;
-    if (!c.allFinite() || !ws.basis.col(n - 1).allFinite())
-      throw NumericalError("VKOGA: non-finite Newton basis at step " + std::to_string(n) +
-                           " (pivot P(x*)^2 = " + internal::formatValue(fresh_p2) + ")");
-    if (options_.progress) options_.progress(n, n_max);
+    ws_.power2(best) = 0;
+    centers_.push_back(best);
+    ++n_;
+    if (!c.allFinite() || !ws_.basis.col(n_ - 1).allFinite())
+      throw NumericalError("VKOGA: non-finite Newton basis at step " + std::to_string(n_) +
+                           " (pivot P(x*)^2 = " + formatValue(fresh_p2) + ")");
   }
 
-  // α = L⁻ᵀ c with L = V(X_n) (n × n, lower triangular).
-  MatrixXs lower(n, n), centres(n, dim);
-  for (Index j = 0; j < n; ++j) {
-    lower.row(j) = ws.basis.row(centers[static_cast<std::size_t>(j)]).head(n);
-    centres.row(j) = x.row(centers[static_cast<std::size_t>(j)]);
+  // L = V(X_n) (n × n): the Newton basis at the centres, lower triangular up to rounding.
+  MatrixXs basisAtCenters() const {
+    MatrixXs lower(n_, n_);
+    for (Index j = 0; j < n_; ++j)
+      lower.row(j) = ws_.basis.row(centers_[static_cast<std::size_t>(j)]).head(n_);
+    return lower;
   }
-  MatrixXs alpha = newton.topRows(n);
-  if (n > 0) lower.template triangularView<Eigen::Lower>().transpose().solveInPlace(alpha);
-  if (!alpha.allFinite())
-    throw NumericalError(
-        "VKOGA: the coefficients overflow (" + std::to_string(n) +
-        " centres, smallest pivot P(x*) = " + internal::formatValue(lower.diagonal().minCoeff()) +
-        "); raise pivot_tol (now " + internal::formatValue(options_.pivot_tol) +
-        ") or regularization");
 
-  Result result(n > 0 ? KernelExpansionTpl<Scalar>(kernel, std::move(centres), std::move(alpha))
-                      : KernelExpansionTpl<Scalar>(kernel, dim, out_dim));
-  result.centers = std::move(centers);
-  result.history = std::move(history);
-  result.stop = stop;
-  result.message = message.str();
-  result.newton_coefficients = newton.topRows(n);
-  result.basis_at_centers = std::move(lower);
-  result.rejected_points = rejected;
-  result.reorthogonalized_steps = reorthogonalized;
-  result.memory_bytes = ws.bytes();
-  {
+  // α = L⁻ᵀ c, and the result with its diagnostics.
+  Result finish() {
     using std::sqrt;
-    Scan all;
-    for (const Scan& scan : scans) all.merge(scan);
-    result.max_residual = sqrt(ws.residual2.maxCoeff());
-    result.max_power = sqrt(std::max(Scalar(0), all.p_max));
+    MatrixXs lower = basisAtCenters(), centres(n_, x_.cols());
+    for (Index j = 0; j < n_; ++j) centres.row(j) = x_.row(centers_[static_cast<std::size_t>(j)]);
+    MatrixXs alpha = newton_.topRows(n_);
+    if (n_ > 0) lower.template triangularView<Eigen::Lower>().transpose().solveInPlace(alpha);
+    if (!alpha.allFinite())
+      throw NumericalError(
+          "VKOGA: the coefficients overflow (" + std::to_string(n_) +
+          " centres, smallest pivot P(x*) = " + formatValue(lower.diagonal().minCoeff()) +
+          "); raise pivot_tol (now " + formatValue(options_.pivot_tol) + ") or regularization");
+    Result result(n_ > 0 ? KernelExpansionTpl<Scalar>(kernel_, std::move(centres), std::move(alpha))
+                         : KernelExpansionTpl<Scalar>(kernel_, x_.cols(), newton_.cols()));
+    result.centers = std::move(centers_);
+    result.history = std::move(history_);
+    result.stop = stop_;
+    result.message = message_.str();
+    result.newton_coefficients = newton_.topRows(n_);
+    result.basis_at_centers = std::move(lower);
+    result.rejected_points = rejected_;
+    result.reorthogonalized_steps = reorthogonalized_;
+    result.memory_bytes = ws_.bytes();
+    result.max_residual = sqrt(ws_.residual2.maxCoeff());
+    result.max_power = sqrt(std::max(Scalar(0), merged().p_max));
+    result.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    return result;
   }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return result;
+
+  const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  const VkogaOptionsTpl<Scalar>& options_;
+  const KernelTpl<Scalar>& kernel_;
+  const Eigen::Ref<const MatrixXs>& x_;
+  const Index n_points_;
+  Index n_max_ = 0, n_blocks_ = 0;
+  Scalar max_diagonal_ = 0;
+  Workspace ws_;
+  std::vector<Scan> scans_;
+  MatrixXs newton_;  // c (n_max × q): the coefficients in the Newton basis
+  std::vector<Index> centers_;
+  std::vector<VkogaStepTpl<Scalar>> history_;
+  Index n_ = 0, rejected_ = 0, reorthogonalized_ = 0;
+  VkogaStop stop_ = VkogaStop::kMaxCenters;
+  std::ostringstream message_;
+  int threads_ = 1;
+};
+
+}  // namespace internal
+
+template <typename Scalar>
+typename VkogaTpl<Scalar>::Result VkogaTpl<Scalar>::fit(const Kernel& kernel,
+                                                        const Eigen::Ref<const MatrixXs>& x,
+                                                        const Eigen::Ref<const MatrixXs>& y) const {
+  return internal::VkogaRun<Scalar>(options_, kernel, x, y).run();
 }
 
 }  // namespace kfb
