@@ -321,6 +321,117 @@ RhsData probeData(const ClosedLoopSimulator::Impl& m,
   return rhsData(m, law, none, exact);
 }
 
+// One CVODE integration of y = [x; cost] from (x0, 0): the context, the state, the integrator
+// and its solvers — BDF with Newton on a dense matrix (the law's analytic Jacobian if it has one,
+// CVODE's difference quotients otherwise), or Adams with fixed-point iteration — freed together.
+struct CvodeSession {
+  SundialsContext context;
+  Vector y;
+  CvodeMemory cvode;
+  Matrix jacobian;
+  LinearSolver linear;
+  NonlinearSolver fixed_point;
+  std::string message;  // CVODE's last error text
+
+  CvodeSession(const ClosedLoopSimulator::Impl& m,
+               RhsData& data,
+               const Eigen::Ref<const Eigen::VectorXd>& x0)
+      : y(m.n + 1, context.ctx),
+        cvode(m.options.method == ClosedLoopOptions::Method::kBdf ? CV_BDF : CV_ADAMS,
+              context.ctx) {
+    const ClosedLoopOptions& o = m.options;
+    y.map().head(m.n) = x0;
+    y.map()(m.n) = 0;  // the accumulated cost
+    void* mem = cvode.mem;
+    check(mem, "CVodeSetErrHandlerFn", CVodeSetErrHandlerFn(mem, collectError, &message));
+    check(mem, "CVodeInit", CVodeInit(mem, rhsCallback, 0.0, y.v));
+    check(mem, "CVodeSStolerances", CVodeSStolerances(mem, o.rel_tol, o.abs_tol));
+    check(mem, "CVodeSetUserData", CVodeSetUserData(mem, &data));
+    if (o.method == ClosedLoopOptions::Method::kBdf) {
+      // Newton on a dense matrix: N + 1 ≤ a few hundred unknowns.
+      jacobian.m = SUNDenseMatrix(m.n + 1, m.n + 1, context.ctx);
+      linear.s = SUNLinSol_Dense(y.v, jacobian.m, context.ctx);
+      if (!jacobian.m || !linear.s) throw NumericalError("CVODE: cannot create the dense solver");
+      check(mem, "CVodeSetLinearSolver", CVodeSetLinearSolver(mem, linear.s, jacobian.m));
+      Eigen::MatrixXd probe(m.n + 1, m.n + 1);
+      if (data.jacobian(0.0, y.map(), probe))
+        check(mem, "CVodeSetJacFn", CVodeSetJacFn(mem, jacobianCallback));
+    } else {
+      fixed_point.s = SUNNonlinSol_FixedPoint(y.v, 0, context.ctx);
+      if (!fixed_point.s) throw NumericalError("CVODE: cannot create the fixed-point solver");
+      check(mem, "CVodeSetNonlinearSolver", CVodeSetNonlinearSolver(mem, fixed_point.s));
+    }
+  }
+};
+
+// Where the integration stops and restarts: the breakpoints inside (0, T), sorted, then T.
+std::vector<double> stopTimes(const ClosedLoopOptions& o) {
+  std::vector<double> stops;
+  for (double b : o.breakpoints)
+    if (b > 0 && b < o.horizon) stops.push_back(b);
+  std::sort(stops.begin(), stops.end());
+  stops.erase(std::unique(stops.begin(), stops.end()), stops.end());
+  stops.push_back(o.horizon);
+  return stops;
+}
+
+// The states on the output grid and CVODE's work. One internal step at a time; the grid points
+// it passes are interpolated by CVODE's own dense output (CVodeGetDky), which costs no
+// right-hand side evaluations. At a breakpoint the integration stops exactly there and restarts
+// (CVodeReInit keeps the solvers), so no jump of d(t) or of the measurement falls inside a step.
+ClosedLoopResult integrateOnGrid(CvodeSession& session,
+                                 const RhsData& data,
+                                 const ClosedLoopOptions& o,
+                                 const Eigen::Ref<const Eigen::VectorXd>& x0) {
+  const Eigen::Index n = x0.size();
+  const auto intervals = static_cast<Eigen::Index>(std::llround(o.horizon / o.output_step));
+  ClosedLoopResult result;
+  result.t = Eigen::VectorXd::LinSpaced(intervals + 1, 0.0, o.horizon);
+  result.x.resize(n, intervals + 1);
+  result.x.col(0) = x0;
+  void* mem = session.cvode.mem;
+  const std::vector<double> stops = stopTimes(o);
+  std::size_t stop = 0;
+  check(mem, "CVodeSetStopTime", CVodeSetStopTime(mem, stops[stop]));
+  SolverCounters before;  // CVodeReInit zeroes CVODE's counters: they are summed over the pieces
+  Vector grid_state(n + 1, session.context.ctx);
+  Eigen::Index next = 1;
+  sunrealtype reached = 0;
+  while (next <= intervals) {
+    const int flag = CVode(mem, o.horizon, session.y.v, &reached, CV_ONE_STEP);
+    if (data.error) std::rethrow_exception(data.error);
+    if (flag < 0) throwCvode(mem, "CVode", flag, session.message);
+    long steps = 0;
+    CVodeGetNumSteps(mem, &steps);
+    if (before.steps + steps >= o.max_steps)
+      throw NumericalError("CVODE: closed_loop.max_steps = " + std::to_string(o.max_steps) +
+                           " steps taken before t = " + internal::formatValue(o.horizon) +
+                           " (reached t = " + internal::formatValue(double(reached)) +
+                           "); the closed loop is too stiff or unstable for these tolerances");
+    const bool at_stop = flag == CV_TSTOP_RETURN;
+    const bool at_end = at_stop && stop + 1 == stops.size();
+    for (; next <= intervals && (result.t(next) <= reached || (next == intervals && at_end));
+         ++next) {
+      check(mem, "CVodeGetDky",
+            CVodeGetDky(mem, std::min<double>(result.t(next), reached), 0, grid_state.v));
+      result.x.col(next) = grid_state.map().head(n);
+    }
+    if (at_stop && !at_end) {
+      before += SolverCounters::of(mem, o.method);
+      check(mem, "CVodeReInit", CVodeReInit(mem, reached, session.y.v));
+      check(mem, "CVodeSetStopTime", CVodeSetStopTime(mem, stops[++stop]));
+    }
+  }
+  SolverCounters total = before;
+  total += SolverCounters::of(mem, o.method);
+  result.steps = total.steps;
+  // The difference-quotient Jacobian's evaluations count too.
+  result.rhs_evaluations = total.rhs + total.linear_rhs;
+  result.jacobian_evaluations = total.jacobians;
+  result.linear_solver_setups = total.setups;
+  return result;
+}
+
 }  // namespace
 
 Eigen::VectorXd ClosedLoopSimulator::rightHandSide(
@@ -357,111 +468,25 @@ ClosedLoopResult ClosedLoopSimulator::simulate(const FeedbackLawTpl<double>& law
                                                const Disturbance& disturbance,
                                                const Measurement& measurement) const {
   const Impl& m = *impl_;
-  const int n = m.n;
-  requireSize("closed loop: x0", x0, n);
+  requireSize("closed loop: x0", x0, m.n);
   requireAllFinite("closed loop: x0", x0);
   if (m.options.with_obstacle) m.penalty->obstacle().requireOutside("closed loop: x0", x0);
   requireLawFits(m, law);
-  const ClosedLoopOptions& o = m.options;
   const auto start = std::chrono::steady_clock::now();
-
   RhsData data = rhsData(m, law, disturbance, measurement);
-
-  SundialsContext context;
-  Vector y(n + 1, context.ctx);
-  y.map().head(n) = x0;
-  y.map()(n) = 0;  // the accumulated cost
-  CvodeMemory cvode(o.method == ClosedLoopOptions::Method::kBdf ? CV_BDF : CV_ADAMS, context.ctx);
-  void* mem = cvode.mem;
-  std::string cvode_message;
-  check(mem, "CVodeSetErrHandlerFn", CVodeSetErrHandlerFn(mem, collectError, &cvode_message));
-  check(mem, "CVodeInit", CVodeInit(mem, rhsCallback, 0.0, y.v));
-  check(mem, "CVodeSStolerances", CVodeSStolerances(mem, o.rel_tol, o.abs_tol));
-  check(mem, "CVodeSetUserData", CVodeSetUserData(mem, &data));
-  Matrix jacobian;
-  LinearSolver linear;
-  NonlinearSolver fixed_point;
-  if (o.method == ClosedLoopOptions::Method::kBdf) {
-    // Newton with a dense difference-quotient Jacobian: N + 1 ≤ a few hundred unknowns.
-    jacobian.m = SUNDenseMatrix(n + 1, n + 1, context.ctx);
-    linear.s = SUNLinSol_Dense(y.v, jacobian.m, context.ctx);
-    if (!jacobian.m || !linear.s) throw NumericalError("CVODE: cannot create the dense solver");
-    check(mem, "CVodeSetLinearSolver", CVodeSetLinearSolver(mem, linear.s, jacobian.m));
-    // The law's analytic Jacobian if it has one; CVODE's difference quotients otherwise.
-    Eigen::MatrixXd probe(n + 1, n + 1);
-    if (data.jacobian(0.0, y.map(), probe))
-      check(mem, "CVodeSetJacFn", CVodeSetJacFn(mem, jacobianCallback));
-  } else {
-    fixed_point.s = SUNNonlinSol_FixedPoint(y.v, 0, context.ctx);
-    if (!fixed_point.s) throw NumericalError("CVODE: cannot create the fixed-point solver");
-    check(mem, "CVodeSetNonlinearSolver", CVodeSetNonlinearSolver(mem, fixed_point.s));
-  }
-
-  const auto intervals = static_cast<Eigen::Index>(std::llround(o.horizon / o.output_step));
-  ClosedLoopResult result;
-  result.t = Eigen::VectorXd::LinSpaced(intervals + 1, 0.0, o.horizon);
-  result.x.resize(n, intervals + 1);
-  result.u.resize(m.d.cols(), intervals + 1);
-  result.x.col(0) = x0;
-  // One internal step at a time; the grid points it passes are interpolated by CVODE's own
-  // dense output (CVodeGetDky), which costs no right-hand side evaluations. At a breakpoint the
-  // integration stops exactly there and restarts (CVodeReInit keeps the solvers), so no jump of
-  // d(t) or of the measurement falls inside a step.
-  std::vector<double> stops;
-  for (double b : o.breakpoints)
-    if (b > 0 && b < o.horizon) stops.push_back(b);
-  std::sort(stops.begin(), stops.end());
-  stops.erase(std::unique(stops.begin(), stops.end()), stops.end());
-  stops.push_back(o.horizon);
-  std::size_t stop = 0;
-  check(mem, "CVodeSetStopTime", CVodeSetStopTime(mem, stops[stop]));
-  // CVodeReInit zeroes CVODE's counters: they are summed over the pieces.
-  SolverCounters before;
-  Vector grid_state(n + 1, context.ctx);
-  Eigen::Index next = 1;
-  sunrealtype reached = 0;
-  while (next <= intervals) {
-    const int flag = CVode(mem, o.horizon, y.v, &reached, CV_ONE_STEP);
-    if (data.error) std::rethrow_exception(data.error);
-    if (flag < 0) throwCvode(mem, "CVode", flag, cvode_message);
-    long steps = 0;
-    CVodeGetNumSteps(mem, &steps);
-    if (before.steps + steps >= o.max_steps)
-      throw NumericalError("CVODE: closed_loop.max_steps = " + std::to_string(o.max_steps) +
-                           " steps taken before t = " + internal::formatValue(o.horizon) +
-                           " (reached t = " + internal::formatValue(double(reached)) +
-                           "); the closed loop is too stiff or unstable for these tolerances");
-    const bool at_stop = flag == CV_TSTOP_RETURN;
-    const bool at_end = at_stop && stop + 1 == stops.size();
-    for (; next <= intervals && (result.t(next) <= reached || (next == intervals && at_end));
-         ++next) {
-      check(mem, "CVodeGetDky",
-            CVodeGetDky(mem, std::min<double>(result.t(next), reached), 0, grid_state.v));
-      result.x.col(next) = grid_state.map().head(n);
-    }
-    if (at_stop && !at_end) {
-      before += SolverCounters::of(mem, o.method);
-      check(mem, "CVodeReInit", CVodeReInit(mem, reached, y.v));
-      check(mem, "CVodeSetStopTime", CVodeSetStopTime(mem, stops[++stop]));
-    }
-  }
+  CvodeSession session(m, data, x0);
+  ClosedLoopResult result = integrateOnGrid(session, data, m.options, x0);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   // Post-processing on the grid (not part of the ODE solve time): applied controls, penetration.
+  result.u.resize(m.d.cols(), result.t.size());
   result.max_penetration = -std::numeric_limits<double>::infinity();
-  for (Eigen::Index k = 0; k <= intervals; ++k) {
+  for (Eigen::Index k = 0; k < result.t.size(); ++k) {
     const auto x = result.x.col(k);
     data.control(result.t(k), x);
     result.u.col(k) = data.u;
     result.max_penetration = std::max(result.max_penetration, m.maxConstraint(x));
   }
-  result.cost = y.map()(n);
-  SolverCounters total = before;
-  total += SolverCounters::of(mem, o.method);
-  result.steps = total.steps;
-  // The difference-quotient Jacobian's evaluations count too.
-  result.rhs_evaluations = total.rhs + total.linear_rhs;
-  result.jacobian_evaluations = total.jacobians;
-  result.linear_solver_setups = total.setups;
+  result.cost = session.y.map()(m.n);
   result.total_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
