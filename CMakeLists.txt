@@ -12,7 +12,6 @@ option(KFB_BUILD_CLI "The kfb command-line program (needs CLI11, nlohmann-json)"
 option(KFB_BUILD_EXAMPLES "The example programs (run as tests)" ${PROJECT_IS_TOP_LEVEL})
 option(KFB_BUILD_BENCHMARKS "Google Benchmark programs (not tests)" OFF)
 option(KFB_INSTALL "Install rules" ${PROJECT_IS_TOP_LEVEL})
-option(KFB_WITH_UMFPACK "UMFPACK sparse LU backend (GPL-2+ licensed dependency)" OFF)
 option(KFB_CHECK_RUNTIME_MALLOC "Define EIGEN_RUNTIME_NO_MALLOC for allocation checks" OFF)
 option(KFB_NATIVE_ARCH "Compile for this machine's CPU (-march=native); the build is then not portable" OFF)
 option(KFB_WITH_OPENMP "Use both/all cores in VKOGA (OpenMP)" ON)
@@ -57,9 +56,6 @@ message(STATUS "KernelFeedback: MPI-distributed kfb data: ${KFB_WITH_MPI}")
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
              sunnonlinsolfixedpoint)
 set(KFB_SUITESPARSE_COMPONENTS KLU)
-if(KFB_WITH_UMFPACK)
-  list(APPEND KFB_SUITESPARSE_COMPONENTS UMFPACK)
-endif()
 find_package(SuiteSparse REQUIRED COMPONENTS ${KFB_SUITESPARSE_COMPONENTS})
 
 configure_file(include/kfb/config.hpp.in "${PROJECT_BINARY_DIR}/include/kfb/config.hpp" @ONLY)
@@ -139,9 +135,6 @@ target_link_libraries(kfb
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
           SUNDIALS::sunnonlinsolfixedpoint
           SuiteSparse::KLU)
-if(KFB_WITH_UMFPACK)
-  target_link_libraries(kfb PRIVATE SuiteSparse::UMFPACK)
-endif()
 if(KFB_WITH_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
   target_link_libraries(kfb PRIVATE OpenMP::OpenMP_CXX)

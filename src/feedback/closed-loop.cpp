@@ -277,7 +277,10 @@ int jacobianCallback(sunrealtype t,
   Eigen::Map<Eigen::MatrixXd> jm(SUNDenseMatrix_Data(j), SUNDenseMatrix_Rows(j),
                                  SUNDenseMatrix_Columns(j));
   try {
-    data->jacobian(t, yv, jm);
+    if (!data->jacobian(t, yv, jm))
+      throw InvalidArgument(
+          "closed loop: the feedback law says it has a Jacobian (hasJacobian()) but jacobian() "
+          "gave none");
   } catch (...) {
     data->error = std::current_exception();
     return -1;
@@ -353,8 +356,7 @@ struct CvodeSession {
       linear.s = SUNLinSol_Dense(y.v, jacobian.m, context.ctx);
       if (!jacobian.m || !linear.s) throw NumericalError("CVODE: cannot create the dense solver");
       check(mem, "CVodeSetLinearSolver", CVodeSetLinearSolver(mem, linear.s, jacobian.m));
-      Eigen::MatrixXd probe(m.n + 1, m.n + 1);
-      if (data.jacobian(0.0, y.map(), probe))
+      if (data.law->hasJacobian())
         check(mem, "CVodeSetJacFn", CVodeSetJacFn(mem, jacobianCallback));
     } else {
       fixed_point.s = SUNNonlinSol_FixedPoint(y.v, 0, context.ctx);

@@ -47,8 +47,11 @@ class FeedbackLawTpl {
                         Eigen::Ref<VectorXs> u,
                         Workspace& workspace) const = 0;
 
-  /// \brief The Jacobian ∂K/∂x (m × N) at x, if the law knows it; the closed-loop integrator
-  /// then uses it in its Newton iteration instead of N difference quotients. The default
+  /// \brief Whether jacobian() gives ∂K/∂x. The closed-loop integrator asks once per simulation
+  /// and then uses it in its Newton iteration instead of N difference quotients. A law that
+  /// implements jacobian() says so here (the default: no).
+  virtual bool hasJacobian() const { return false; }
+  /// \brief The Jacobian ∂K/∂x (m × N) at x, if the law knows it (hasJacobian()); the default
   /// returns false (not available).
   virtual bool jacobian(const Eigen::Ref<const VectorXs>& x,
                         Eigen::Ref<MatrixXs> du_dx,

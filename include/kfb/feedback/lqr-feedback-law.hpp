@@ -31,6 +31,7 @@ class LqrFeedbackLawTpl : public FeedbackLawTpl<Scalar_> {
   void evaluate(const Eigen::Ref<const VectorXs>& x,
                 Eigen::Ref<VectorXs> u,
                 Workspace& workspace) const override;
+  bool hasJacobian() const override { return true; }
   /// ∂u/∂x = −G.
   bool jacobian(const Eigen::Ref<const VectorXs>& x,
                 Eigen::Ref<MatrixXs> du_dx,

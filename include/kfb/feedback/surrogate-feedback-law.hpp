@@ -47,6 +47,7 @@ class SurrogateFeedbackLawTpl : public FeedbackLawTpl<Scalar_> {
   void evaluate(const Eigen::Ref<const VectorXs>& x,
                 Eigen::Ref<VectorXs> u,
                 Workspace& workspace) const override;
+  bool hasJacobian() const override { return true; }
   /// ∂u/∂x = Σ_stages Σⱼ aⱼ ∇ₓk(x, cⱼ)ᵀ (aⱼ the folded coefficients), by matrix products.
   bool jacobian(const Eigen::Ref<const VectorXs>& x,
                 Eigen::Ref<MatrixXs> du_dx,

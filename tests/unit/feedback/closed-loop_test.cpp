@@ -227,6 +227,20 @@ TEST_F(ClosedLoop, FailuresAreReportedWithTheirCause) {
     EXPECT_NE(std::string(e.what()).find("CV_"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("at t = "), std::string::npos) << e.what();
   }
+  // A law that claims a Jacobian it does not give is an error, not a zero Newton matrix.
+  struct ClaimsAJacobian : kfb::FunctionFeedbackLaw {
+    using kfb::FunctionFeedbackLaw::FunctionFeedbackLaw;
+    bool hasJacobian() const override { return true; }
+  };
+  const ClaimsAJacobian liar(model_->stateDim(), 2,
+                             [&](const Eigen::Ref<const Eigen::VectorXd>& x,
+                                 Eigen::Ref<Eigen::VectorXd> u) { u = -lqr_->gain() * x; });
+  try {
+    ClosedLoopSimulator(*model_, lqOptions()).simulate(liar, x0);
+    FAIL() << "a law without the Jacobian it claims did not fail";
+  } catch (const kfb::InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("hasJacobian()"), std::string::npos) << e.what();
+  }
   // Bad input.
   EXPECT_THROW(ClosedLoopSimulator(*model_, lqOptions()).simulate(law, Eigen::VectorXd::Ones(3)),
                kfb::InvalidArgument);
