@@ -156,8 +156,9 @@ class VkogaRun {
   }
 
   Result run() {
-    for (Index best; (best = select()) >= 0;) {
-      const Scan all = merged();
+    // Each step selects the best point of the merged block scans, unless a stop criterion holds.
+    for (Scan all = merged(); !stopped(all); all = merged()) {
+      const Index best = all.best;
       newDirection(best);
       if (!passesPivotGuard(best)) continue;
       accept(best, all);
@@ -225,10 +226,10 @@ class VkogaRun {
     return all;
   }
 
-  // The next point by the rule, or −1 once a stop criterion holds (recorded with its reason).
-  Index select() {
+  // Whether a stop criterion holds for the scan `all` (recorded with its reason); if not,
+  // all.best is the next point by the rule.
+  bool stopped(const Scan& all) {
     using std::sqrt;
-    const Scan all = merged();
     if (n_ == n_max_) {
       stop_ = VkogaStop::kMaxCenters;
       message_ << "reached max_centers = " << n_max_;
@@ -245,9 +246,9 @@ class VkogaRun {
       message_ << "no point left whose power function passes the pivot guard (pivot_tol = "
                << options_.pivot_tol << "); " << rejected_ << " rejected";
     } else {
-      return all.best;
+      return false;
     }
-    return -1;
+    return true;
   }
 
   // Pass 1: u = k(X, x*) − V V(x*)ᵀ, the new direction on all points (into V's column n).
