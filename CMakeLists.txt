@@ -89,8 +89,6 @@ add_library(kfb
   src/fem/gripper-coupling.cpp
   src/fem/gst-parameters.cpp
   src/fem/gst-model.cpp
-  src/fem/ball-obstacle.cpp
-  src/fem/exponential-penalty.cpp
   src/fem/modal-spectrum.cpp
   src/bvp/almost-block-diagonal.cpp
   src/bvp/boundary-conditions.cpp
@@ -101,6 +99,10 @@ add_library(kfb
   src/ocp/riccati.cpp
   src/ocp/lqr.cpp
   src/ocp/descriptor-ocp.cpp
+  src/ocp/state-constraints.cpp
+  src/ocp/ball-obstacle.cpp
+  src/ocp/bound-constraints.cpp
+  src/ocp/exponential-penalty.cpp
   src/linalg/klu-solver.cpp
   src/kernels/kernel.cpp
   src/kernels/kernel-expansion.cpp
@@ -119,6 +121,7 @@ add_library(kfb
   src/feedback/measurement-noise.cpp
   src/data/sample-set-file.cpp
   src/data/start-grid.cpp
+  src/data/start-shorthand.cpp
   src/data/open-loop-batch.cpp
   src/data/lqr-superposition.cpp
   src/io/atomic-file.cpp
@@ -160,12 +163,14 @@ kfb_unity_group(kfb kernels src/feedback/surrogate-feedback-law.cpp src/kernels/
                 src/kernels/surrogate-file.cpp)
 kfb_unity_group(kfb model src/fem/structured-mesh.cpp src/fem/q1-element.cpp src/fem/assembler.cpp
                 src/fem/gripper-coupling.cpp src/fem/gst-parameters.cpp src/fem/gst-model.cpp
-                src/fem/ball-obstacle.cpp src/fem/exponential-penalty.cpp)
+                src/ocp/state-constraints.cpp src/ocp/ball-obstacle.cpp
+                src/ocp/bound-constraints.cpp src/ocp/exponential-penalty.cpp)
 kfb_unity_group(kfb feedback src/feedback/feedback-law.cpp src/feedback/lqr-feedback-law.cpp
                 src/feedback/box-limited-feedback-law.cpp src/feedback/closed-loop.cpp
                 src/feedback/force-pulses.cpp src/feedback/measurement-noise.cpp
                 src/data/sample-set.cpp src/data/sample-set-file.cpp
-                src/data/start-grid.cpp src/io/atomic-file.cpp src/io/binary-format.cpp
+                src/data/start-grid.cpp src/data/start-shorthand.cpp src/io/atomic-file.cpp
+                src/io/binary-format.cpp
                 src/linalg/klu-solver.cpp src/memory-advice.cpp src/parallel-for.cpp
                 src/version.cpp)
 kfb_precompile_headers(kfb <Eigen/Dense> <Eigen/Sparse> <string> <vector>)

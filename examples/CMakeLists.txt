@@ -15,3 +15,14 @@ kfb_add_example(lqr-value-function)
 kfb_add_example(fit-lqr-surrogate)
 kfb_add_example(closed-loop-surrogate)
 kfb_add_example(custom-bvp)
+
+# Bring your own model: the chain writes itself as a Matrix Market directory for kfb (the e2e
+# test CustomModel takes it through kfb data → train → closed-loop).
+add_executable(kfb-example-custom-model custom-model/mass-spring-chain.cpp)
+target_link_libraries(kfb-example-custom-model PRIVATE KernelFeedback::kfb)
+set_target_properties(kfb-example-custom-model PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+if(KFB_BUILD_TESTS)
+  add_test(NAME example.custom-model COMMAND kfb-example-custom-model chain-model
+           WORKING_DIRECTORY "${PROJECT_BINARY_DIR}")
+  set_tests_properties(example.custom-model PROPERTIES LABELS example)
+endif()

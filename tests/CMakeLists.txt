@@ -26,16 +26,17 @@ kfb_add_unit_tests(fem
   unit/fem/q1-element_test.cpp
   unit/fem/assembler_test.cpp
   unit/fem/gst-model_test.cpp
-  unit/fem/modal-spectrum_test.cpp
-  unit/fem/ball-obstacle_test.cpp
-  unit/fem/exponential-penalty_test.cpp)
+  unit/fem/modal-spectrum_test.cpp)
 kfb_add_unit_tests(ocp
   unit/ocp/lyapunov_test.cpp
   unit/ocp/riccati_test.cpp
   unit/ocp/lqr_test.cpp
   unit/ocp/penalized-pmp_test.cpp
   unit/ocp/open-loop-solver_test.cpp
-  unit/ocp/descriptor-ocp_test.cpp)
+  unit/ocp/descriptor-ocp_test.cpp
+  unit/ocp/ball-obstacle_test.cpp
+  unit/ocp/bound-constraints_test.cpp
+  unit/ocp/exponential-penalty_test.cpp)
 kfb_add_unit_tests(linalg unit/linalg/klu-solver_test.cpp)
 kfb_add_unit_tests(kernels
   unit/kernels/kernel_test.cpp

@@ -67,7 +67,7 @@ json runModel(const Options& options) {
               {"n_q", model.numReducedDofs()},
               {"n_nodes", model.mesh().numNodes()},
               {"n_free_nodes", model.numFreeNodes()},
-              {"n_constraints", model.obstacle().numConstraints()},
+              {"n_constraints", kfb::makeGstObstacle(model).numConstraints()},
               {"total_mass", model.totalMass()},
               {"nnz", {{"E", model.E().nonZeros()}, {"A", model.A().nonZeros()}}}};
   if (model.numReducedDofs() <= ModalSpectrumTpl<double>::kMaxDenseSize) {

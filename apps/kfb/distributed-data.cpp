@@ -175,9 +175,9 @@ void deserializeParts(const std::string& bytes, std::vector<std::optional<OpenLo
 json runDataShard(const PipelineOptions& options, const Shard& shard) {
   const Config config = loadConfigOrDefaults(options.config_path);
   checkResources(config, pipelineWorkload(config, false, false));
-  const GstModelTpl<double> model = assembleModel(config);
+  const Plant plant = loadPlant(config);
   const fs::path dir = dataDirectory(options);
-  const auto starts = obstacleStarts(config, model);
+  const auto starts = obstacleStarts(config, plant);
   preparePartsDirectory(dir, config, options.force);
   std::vector<long> todo;
   long existing = 0;
@@ -187,7 +187,7 @@ json runDataShard(const PipelineOptions& options, const Shard& shard) {
     else
       todo.push_back(i);
   }
-  const OpenLoopBatch batch = obstacleBatch(config, model);
+  const OpenLoopBatch batch = obstacleBatch(config, plant);
   std::atomic<std::size_t> cursor{0};
   long failed = 0, solved = 0;
   ProgressLine progress("shard " + std::to_string(shard.index) + "/" + std::to_string(shard.count) +

@@ -62,9 +62,9 @@ void dispatch(int ranks, const std::function<long()>& next) {
 json runOnRanks(const PipelineOptions& options, int rank, int ranks) {
   const Config config = loadConfigOrDefaults(options.config_path);
   checkResources(config, pipelineWorkload(config, false, false));
-  const GstModelTpl<double> model = assembleModel(config);
+  const Plant plant = loadPlant(config);
   const fs::path dir = dataDirectory(options);
-  const auto starts = obstacleStarts(config, model);
+  const auto starts = obstacleStarts(config, plant);
   const long total = static_cast<long>(starts.size());
   if (rank == 0) preparePartsDirectory(dir, config, options.force);
   check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier");
@@ -83,7 +83,7 @@ json runOnRanks(const PipelineOptions& options, int rank, int ranks) {
   check(MPI_Bcast(&todo_count, 1, MPI_LONG, 0, MPI_COMM_WORLD), "MPI_Bcast");
   const long resumed = total - todo_count;
 
-  const OpenLoopBatch batch = obstacleBatch(config, model);
+  const OpenLoopBatch batch = obstacleBatch(config, plant);
   std::atomic<long> cursor{0};
   auto local_next = [&]() -> long {
     const long c = cursor.fetch_add(1);
@@ -169,7 +169,7 @@ json runOnRanks(const PipelineOptions& options, int rank, int ranks) {
       if (!parts[i]) throw NumericalError("MPI: start " + std::to_string(i) + " was never solved");
       ordered.push_back(std::move(*parts[i]));
     }
-    return OpenLoopBatch::assemble(std::move(ordered), model.stateDim());
+    return OpenLoopBatch::assemble(std::move(ordered), plant.ocp.stateDim());
   };
   json out = runData(options, from_ranks);
   out["mpi"] = {{"ranks", ranks},

@@ -19,12 +19,12 @@
 #include "kfb/feedback/closed-loop.hpp"
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/feedback/trajectory-error.hpp"
-#include "kfb/fem/gst-model.hpp"
 #include "kfb/io/atomic-file.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
 #include "kfb/parallel-for.hpp"
 #include "kfb/version.hpp"
+#include "plant.hpp"
 #include "progress-line.hpp"
 #include "resource-check.hpp"
 #include "training.hpp"
@@ -71,13 +71,13 @@ DataSets generateData(const Config& config,
                       const fs::path& dir,
                       bool force,
                       const ObstacleStage& obstacle_stage = solveLocally) {
-  const GstModelTpl<double> model = assembleModel(config);
+  const Plant plant = loadPlant(config);
   const PipelineConfig& p = config.pipeline;
   const fs::path lqr_file = dir / "lqr-samples.kfbd", obstacle_file = dir / "obstacle-samples.kfbd",
                  summary_file = dir / "data.json";
   const std::string key = dataKey(config);
   DataSets data;
-  data.obstacle_starts = obstacleStarts(config, model);
+  data.obstacle_starts = obstacleStarts(config, plant);
   if (!force && fs::exists(summary_file) && fs::exists(lqr_file) && fs::exists(obstacle_file)) {
     std::ifstream in(summary_file);
     json cached;
@@ -98,14 +98,15 @@ DataSets generateData(const Config& config,
   const auto t0 = Clock::now();
   // The obstacle grid first: it is the expensive stage, and the one that can fail for want of
   // input (a merge with parts missing) — then no LQR stage is computed in vain.
-  const auto grid = obstacle_stage(obstacleBatch(config, model), data.obstacle_starts);
+  const auto grid = obstacle_stage(obstacleBatch(config, plant), data.obstacle_starts);
   data.obstacle = grid.samples;
   // LQR stage: four obstacle-free solves superposed (§5).
   const auto t_lqr = Clock::now();
   std::vector<OpenLoopRecord> basis;
   const auto lqr_starts = uniformStarts(std::size_t(p.lqr_trajectories), p.lqr_seed, p.lqr_dx,
                                         p.lqr_dy, p.lqr_vx, p.lqr_vy);
-  data.lqr = lqrSuperposedSamples(model, openLoopOptions(config, false), lqr_starts, p.sample_step,
+  data.lqr = lqrSuperposedSamples(plant.ocp, plant.requireShorthand("the LQR stage"),
+                                  openLoopOptions(config, false), lqr_starts, p.sample_step,
                                   p.sample_until, &basis);
   const double lqr_seconds = since(t_lqr);
   saveSampleSet(data.lqr, lqr_file.string());
@@ -186,10 +187,16 @@ Trained train(const Config& config, const DataSets& data) {
   return out;
 }
 
-// The paper's test starts (docs/benchmark.md §5).
-const std::vector<std::pair<std::string, StartSpec>>& testStarts() {
-  static const std::vector<std::pair<std::string, StartSpec>> starts = {
-      {"x0,1", {8, 4, 0, 0}}, {"x0,2", {9, 0, 0, 0}}, {"x0,3", {8, 4, 0, -10}}};
+// The paper's test starts (docs/benchmark.md §5); for an imported model those of the config
+// (robustness.starts), named the same way.
+std::vector<std::pair<std::string, StartSpec>> testStarts(const Config& config,
+                                                          const Plant& plant) {
+  plant.requireShorthand("kfb reproduce (its test starts)");
+  if (plant.isGst())
+    return {{"x0,1", {8, 4, 0, 0}}, {"x0,2", {9, 0, 0, 0}}, {"x0,3", {8, 4, 0, -10}}};
+  std::vector<std::pair<std::string, StartSpec>> starts;
+  for (const auto& s : config.robustness.starts)
+    starts.push_back({"x0," + std::to_string(starts.size() + 1), {s[0], s[1], s[2], s[3]}});
   return starts;
 }
 
@@ -241,14 +248,16 @@ json recordJson(const OpenLoopRecord& r) {
           {"message", r.message}};
 }
 
-OpenLoopBatch obstacleBatch(const Config& config, const GstModelTpl<double>& model) {
+OpenLoopBatch obstacleBatch(const Config& config, const Plant& plant) {
   const PipelineConfig& p = config.pipeline;
-  return OpenLoopBatch(model, openLoopOptions(config, true), p.sample_step, p.sample_until,
-                       p.threads);
+  return OpenLoopBatch(plant.ocp, plant.requireShorthand("the training grid"),
+                       openLoopOptions(config, true), p.sample_step, p.sample_until, p.threads);
 }
 
-std::vector<StartSpec> obstacleStarts(const Config& config, const GstModelTpl<double>& model) {
-  return obstacleTrainingStarts(model, config.pipeline.grid_dx, config.pipeline.grid_dy);
+std::vector<StartSpec> obstacleStarts(const Config& config, const Plant& plant) {
+  return feasibleGridStarts(plant.requireShorthand("the training grid"), plant.ocp.stateDim(),
+                            plant.start_constraints.get(), config.pipeline.grid_dx,
+                            config.pipeline.grid_dy);
 }
 
 OpenLoopOptionsTpl<double> openLoopOptions(const Config& config, bool with_obstacle) {
@@ -336,7 +345,8 @@ json runReproduce(const PipelineOptions& options) {
   const auto t0 = Clock::now();
   const Config config = configOf(options);
   checkResources(config, pipelineWorkload(config, true, true));
-  const GstModelTpl<double> model = assembleModel(config);
+  const Plant plant = loadPlant(config);
+  const DescriptorOcpTpl<double>& ocp = plant.ocp;
   const fs::path out = options.out.empty() ? fs::path("results") : fs::path(options.out);
   makeDirectory(out);
   DataSets data = generateData(config, out / "data", options.force);
@@ -346,10 +356,10 @@ json runReproduce(const PipelineOptions& options) {
   saveSurrogate(trained.surrogate, (out / "surrogate.kfbs").string());
 
   // Stage 1 alone is the obstacle-free surrogate.
-  MultiStageSurrogateTpl<double> linear_only(model.stateDim(), model.stateDim());
+  MultiStageSurrogateTpl<double> linear_only(ocp.stateDim(), ocp.stateDim());
   linear_only.addStage(trained.surrogate.stages().front());
-  const SurrogateFeedbackLaw full_law(trained.surrogate, model);
-  const SurrogateFeedbackLaw linear_law(linear_only, model);
+  const SurrogateFeedbackLaw full_law(trained.surrogate, ocp);
+  const SurrogateFeedbackLaw linear_law(linear_only, ocp);
 
   json table = json::array();
   const ClosedLoopVerdictRuleTpl<double> rule = verdictRule(config);
@@ -357,17 +367,18 @@ json runReproduce(const PipelineOptions& options) {
   std::vector<TrajectoryPair> corners;
   ProgressLine progress("online tests");
   int done = 0;
-  for (const auto& [name, s] : testStarts()) {
-    const Eigen::VectorXd x0 = model.startState(s.dx, s.dy, s.vx, s.vy);
+  const auto starts = testStarts(config, plant);
+  for (const auto& [name, s] : starts) {
+    const Eigen::VectorXd x0 = plant.shorthand->apply(s, ocp.stateDim());
     for (bool obstacle : {false, true}) {
-      const OpenLoopSolverTpl<double> solver(model, openLoopOptions(config, obstacle));
+      const OpenLoopSolverTpl<double> solver(ocp, openLoopOptions(config, obstacle));
       const auto ol = solver.solve(x0);
       if (!ol.converged())
         throw NumericalError("reproduce: the open-loop solve from " + name +
                              " failed: " + ol.message);
       ClosedLoopOptions cl_options;
       cl_options.with_obstacle = obstacle;
-      const ClosedLoopSimulator simulator(model, cl_options);
+      const ClosedLoopSimulator simulator(ocp, cl_options);
       const auto sr = simulator.simulate(obstacle ? full_law : linear_law, x0);
       const auto verdict = judgeClosedLoop(x0, sr.x.col(sr.x.cols() - 1), sr.max_penetration,
                                            ol.max_penetration, rule);
@@ -391,11 +402,14 @@ json runReproduce(const PipelineOptions& options) {
                        {"rhs_evaluations", sr.rhs_evaluations}});
       if (!verdict.success()) ++failed_rows;
       if (obstacle) corners.push_back({name, ol.t, ol.x.topRows(2), sr.x.topRows(2)});
-      progress.update(++done, 6);
+      progress.update(++done, 2 * long(starts.size()));
     }
   }
-  const json figures =
-      writeFigures(out, config, data.obstacle_starts, trained.summary["center_corners"], corners);
+  // Figures 2 and 3 draw the GST's lower-left corner and its ball.
+  const json figures = plant.isGst()
+                           ? writeFigures(out, config, data.obstacle_starts,
+                                          trained.summary["center_corners"], corners)
+                           : json("none: Figures 2 and 3 are drawn for the GST model only");
   trained.summary.erase("center_corners");
   const json summary = {{"table1", table},
                         {"table1_failed_rows", failed_rows},

@@ -13,9 +13,9 @@
 #include "config.hpp"
 #include "kfb/data/open-loop-batch.hpp"
 #include "kfb/data/start-grid.hpp"
-#include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/multi-stage-surrogate.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
+#include "plant.hpp"
 #include "resource-check.hpp"
 
 namespace kfb::cli {
@@ -44,10 +44,11 @@ Workload pipelineWorkload(const Config& config, bool training, bool closed_loop)
 nlohmann::json runData(const PipelineOptions& options, const ObstacleStage& obstacle_stage = {});
 /// The directory kfb data writes: `out`, default results/data.
 std::string dataDirectory(const PipelineOptions& options);
-/// The obstacle training starts of the config (docs/benchmark.md §5), in their fixed order.
-std::vector<StartSpec> obstacleStarts(const Config& config, const GstModelTpl<double>& model);
+/// The obstacle training starts of the config (docs/benchmark.md §5), in their fixed order: the
+/// grid's starts that satisfy the plant's start constraints.
+std::vector<StartSpec> obstacleStarts(const Config& config, const Plant& plant);
 /// The batch that solves them (the config's tolerance, sampling and threads).
-OpenLoopBatch obstacleBatch(const Config& config, const GstModelTpl<double>& model);
+OpenLoopBatch obstacleBatch(const Config& config, const Plant& plant);
 /// Everything the data depend on (config minus training and robustness settings, library
 /// version), hashed: equal keys mean cached data and parts are valid.
 std::string dataKey(const Config& config);

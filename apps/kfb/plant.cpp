@@ -9,6 +9,7 @@
 
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
+#include "kfb/ocp/bound-constraints.hpp"
 #include "kfb/ocp/gst-ocp.hpp"
 #include "matrix-market.hpp"
 #include "resource-check.hpp"
@@ -75,6 +76,44 @@ BallObstacleTpl<double> readObstacle(const fs::path& dir, const json& obstacle, 
                                  std::move(dofs), static_cast<int>(n));
 }
 
+// problem.json "bounds": {"beta": β, "upper": [[entry, value], …], "lower": [[entry, value], …]}.
+BoundConstraintsTpl<double> readBounds(const json& bounds, const fs::path& file, Eigen::Index n) {
+  std::vector<BoundConstraintsTpl<double>::Bound> list;
+  for (const bool upper : {true, false}) {
+    const char* key = upper ? "upper" : "lower";
+    if (!bounds.contains(key)) continue;
+    for (const auto& pair : field<std::vector<std::pair<long long, double>>>(bounds, key, file)) {
+      if (pair.first < 0 || pair.first >= n)
+        throw FileError("'" + file.string() + "': bounds." + key + " entry " +
+                        std::to_string(pair.first) + " outside [0, N = " + std::to_string(n) + ")");
+      list.push_back({static_cast<int>(pair.first), pair.second, upper});
+    }
+  }
+  if (list.empty())
+    throw FileError("'" + file.string() + "': bounds has neither 'upper' nor 'lower' entries");
+  return BoundConstraintsTpl<double>(static_cast<int>(n), list);
+}
+
+// The penalised constraints of problem.json: a ball obstacle or entry bounds (one kind).
+std::optional<ExponentialPenaltyTpl<double>> readPenalty(const fs::path& root,
+                                                         const json& problem,
+                                                         Eigen::Index n) {
+  const fs::path file = root / "problem.json";
+  if (problem.contains("obstacle") && problem.contains("bounds"))
+    throw FileError("'" + file.string() + "': give either 'obstacle' or 'bounds', not both");
+  if (problem.contains("obstacle")) {
+    const json& obstacle = problem.at("obstacle");
+    return ExponentialPenaltyTpl<double>(readObstacle(root, obstacle, n),
+                                         field<double>(obstacle, "beta", file));
+  }
+  if (problem.contains("bounds")) {
+    const json& bounds = problem.at("bounds");
+    return ExponentialPenaltyTpl<double>(readBounds(bounds, file, n),
+                                         field<double>(bounds, "beta", file));
+  }
+  return std::nullopt;
+}
+
 std::optional<StartShorthand> readShorthand(const json& problem, const fs::path& file) {
   if (!problem.contains("start_shorthand")) return std::nullopt;
   StartShorthand s;
@@ -88,8 +127,19 @@ std::optional<StartShorthand> readShorthand(const json& problem, const fs::path&
 
 Plant loadPlant(const Config& config) {
   if (!config.model.matrix_market.empty()) return importPlant(config.model.matrix_market);
-  const GstModelTpl<double> model = assembleModel(config);
-  return {makeGstOcp(model), gstStartShorthand(model), "the GST model"};
+  return gstPlant(assembleModel(config));
+}
+
+Plant gstPlant(const GstModelTpl<double>& model) {
+  return {makeGstOcp(model), gstStartShorthand(model), Plant::kGstSource,
+          std::make_shared<const BallObstacleTpl<double>>(makeGstBodyObstacle(model))};
+}
+
+const StartShorthand& Plant::requireShorthand(const std::string& what) const {
+  if (!shorthand)
+    throw InvalidArgument(what + " needs starts [dx dy vx vy], but " + source +
+                          " has no start_shorthand in its problem.json");
+  return *shorthand;
 }
 
 Plant importPlant(const std::string& dir) {
@@ -107,16 +157,13 @@ Plant importPlant(const std::string& dir) {
     throw InvalidArgument("model.matrix_market '" + dir +
                           "': problem.json says N = " + std::to_string(n) + " but E.mtx is " +
                           std::to_string(e.rows()) + " × " + std::to_string(e.cols()));
-  std::optional<ExponentialPenaltyTpl<double>> penalty;
-  if (problem.contains("obstacle")) {
-    const json& obstacle = problem.at("obstacle");
-    penalty.emplace(readObstacle(root, obstacle, e.rows()),
-                    field<double>(obstacle, "beta", problem_file));
-  }
   try {
-    return {DescriptorOcpTpl<double>(e, a, d, q, r, field<double>(problem, "horizon", problem_file),
-                                     std::move(penalty)),
-            readShorthand(problem, problem_file), "matrix_market '" + dir + "'"};
+    DescriptorOcpTpl<double> ocp(e, a, d, q, r, field<double>(problem, "horizon", problem_file),
+                                 readPenalty(root, problem, e.rows()));
+    SharedStateConstraints<double> constraints;
+    if (ocp.hasConstraints()) constraints = ocp.penalty().sharedConstraints();
+    return {std::move(ocp), readShorthand(problem, problem_file), "matrix_market '" + dir + "'",
+            std::move(constraints)};
   } catch (const InvalidArgument& error) {
     throw InvalidArgument("model.matrix_market '" + dir + "': " + error.what());
   }
@@ -138,7 +185,7 @@ void exportGstPlant(const GstModelTpl<double>& model, const std::string& dir) {
   write("R", ocp.R().sparseView());
   // The obstacle constraints, so that kfb (config model.matrix_market) and other solvers
   // (benchmarks/scipy/solve-bvp-compare.py) set up the same penalised problem.
-  const auto& obstacle = ocp.penalty().obstacle();
+  const BallObstacleTpl<double> obstacle = makeGstObstacle(model);
   std::ostringstream csv;
   csv.precision(17);
   csv << "dof,x,y\n";

@@ -13,6 +13,7 @@
 #include "config.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/ocp/descriptor-ocp.hpp"
+#include "kfb/ocp/state-constraints.hpp"
 #include "start-state.hpp"
 
 namespace kfb::cli {
@@ -22,12 +23,25 @@ struct Plant {
   DescriptorOcpTpl<double> ocp;
   std::optional<StartShorthand> shorthand;  ///< none: starts are given in full (N entries)
   std::string source;                       ///< "the GST model" or "matrix_market 'DIR'"
+  /// What a training start must satisfy strictly: for the GST the ball on every node of the body
+  /// (clamped ones too), for an imported model its own constraints; null: nothing.
+  SharedStateConstraints<double> start_constraints;
+  /// Whether this is the GST model of the config (its figures and test starts apply).
+  bool isGst() const { return source == kGstSource; }
+  /// \brief The shorthand, which the training grid and the named test starts need.
+  /// \throws InvalidArgument naming `what` and problem.json's `start_shorthand` if there is none
+  const StartShorthand& requireShorthand(const std::string& what) const;
+
+  static constexpr const char* kGstSource = "the GST model";
 };
 
 /// \brief The plant of the config: the imported system if model.matrix_market is set, else the
 /// GST model (assembled with the notes and stage of assembleModel()).
 /// \throws FileError, InvalidArgument naming the file and what is wrong
 Plant loadPlant(const Config& config);
+/// \brief The plant of a GST model: makeGstOcp(), its rigid-translation shorthand, its body
+/// obstacle as the start constraints.
+Plant gstPlant(const GstModelTpl<double>& model);
 /// \brief Reads DIR/{E,A,D,Q,R}.mtx, DIR/problem.json (N, horizon, optional obstacle and
 /// start_shorthand) and, with an obstacle, DIR/obstacle.csv.
 Plant importPlant(const std::string& dir);

@@ -113,9 +113,11 @@ double parseMemorySize(const std::string& text) {
 
 GstModelTpl<double> assembleModel(const Config& config) {
   if (!config.model.matrix_market.empty())
-    throw InvalidArgument("config model.matrix_market = '" + config.model.matrix_market +
-                          "': this command needs the GST model itself (its start grid, mesh or "
-                          "mechanics); lqr, open-loop and closed-loop run on imported systems");
+    throw InvalidArgument(
+        "config model.matrix_market = '" + config.model.matrix_market +
+        "': this command needs the GST model itself (its start grid, mesh or "
+        "mechanics); lqr, open-loop, closed-loop, data, train and reproduce run on "
+        "imported systems");
   const double bytes = GstModelTpl<double>::assemblyMemoryEstimate(config.gst);
   // Below ~100 MB the assembly takes well under a second: no note needed.
   if (bytes > 1e8)

@@ -25,6 +25,7 @@
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/parallel-for.hpp"
 #include "pipeline.hpp"
+#include "plant.hpp"
 #include "progress-line.hpp"
 
 namespace kfb::cli {
@@ -34,9 +35,9 @@ using json = nlohmann::json;
 namespace fs = std::filesystem;
 
 // A plant the closed loop runs on; the laws always know only the nominal one.
-struct Plant {
+struct PlantVariant {
   std::string name;
-  std::unique_ptr<GstModelTpl<double>> model;
+  Plant plant;
 };
 
 struct Scenario {
@@ -45,13 +46,15 @@ struct Scenario {
   bool pulses, noise;
 };
 
-std::vector<Plant> makePlants(const Config& config) {
+// The nominal plant, and for the GST model the mismatched ones (Young's modulus, both masses).
+std::vector<PlantVariant> makePlants(const Config& config) {
+  std::vector<PlantVariant> plants;
+  plants.push_back({"nominal", loadPlant(config)});
+  if (!plants.front().plant.isGst()) return plants;
   const double m = config.robustness.mismatch;
-  std::vector<Plant> plants;
   auto add = [&](std::string name, const GstParametersTpl<double>& p) {
-    plants.push_back({std::move(name), std::make_unique<GstModelTpl<double>>(p)});
+    plants.push_back({std::move(name), gstPlant(GstModelTpl<double>(p))});
   };
-  add("nominal", config.gst);
   for (double factor : {1 - m, 1 + m}) {
     GstParametersTpl<double> young = config.gst;
     young.material.young *= factor;
@@ -66,18 +69,30 @@ std::vector<Plant> makePlants(const Config& config) {
   return plants;
 }
 
-std::vector<Scenario> makeScenarios(const std::vector<Plant>& plants) {
-  std::vector<Scenario> s = {{"nominal", "the plant the surrogate was trained on", 0, false, false},
-                             {"pulses", "force pulses on the gripper", 0, true, false}};
+std::vector<Scenario> makeScenarios(const std::vector<PlantVariant>& plants, bool pulses) {
+  std::vector<Scenario> s = {
+      {"nominal", "the plant the surrogate was trained on", 0, false, false}};
+  if (pulses) s.push_back({"pulses", "force pulses on the gripper", 0, true, false});
   for (std::size_t k = 1; k < plants.size(); ++k)
     s.push_back({plants[k].name, "plant with " + plants[k].name, k, false, false});
   s.push_back({"noise", "state-measurement noise", 0, false, true});
   return s;
 }
 
-std::vector<StartSpec> testStarts(const RobustnessConfig& r,
-                                  const GstModelTpl<double>& model,
-                                  json& skipped) {
+// What the config asks for that the plant cannot have, e.g. force pulses of two components on a
+// plant with one input, or material mismatch of an imported system.
+json scenariosNotRun(const Plant& nominal, bool pulses) {
+  json not_run = json::object();
+  if (!pulses)
+    not_run["pulses"] = "the pulses' forces have 2 components, the plant " +
+                        std::to_string(nominal.ocp.controlDim()) + " inputs";
+  if (!nominal.isGst())
+    not_run["mismatch"] = "the mismatched plants vary the GST model's material and masses";
+  return not_run;
+}
+
+std::vector<StartSpec> testStarts(const RobustnessConfig& r, const Plant& nominal, json& skipped) {
+  const StartShorthand& shorthand = nominal.requireShorthand("kfb robustness (its test starts)");
   std::vector<StartSpec> candidates;
   for (const auto& s : r.starts) candidates.push_back({s[0], s[1], s[2], s[3]});
   for (double dx : r.dx.values("robustness.grid.dx"))
@@ -87,7 +102,7 @@ std::vector<StartSpec> testStarts(const RobustnessConfig& r,
   std::vector<StartSpec> starts;
   skipped = json::array();
   for (const auto& s : candidates) {
-    if (model.obstacle().maxConstraint(model.startState(s.dx, s.dy, s.vx, s.vy)) > 0)
+    if (nominal.ocp.maxConstraint(shorthand.apply(s, nominal.ocp.stateDim())) > 0)
       skipped.push_back(s.array());
     else
       starts.push_back(s);
@@ -112,6 +127,148 @@ struct Run {
   bool surrogate;
   json row;
 };
+
+// The perturbations of the scenarios, built once on the nominal plant.
+struct Perturbations {
+  std::vector<ForcePulse> pulses;
+  Disturbance push;
+  Measurement noise;
+  double noise_hold, horizon;
+  bool pulses_fit;  // the pulses are forces on the plant's inputs (for the GST the gripper's two)
+  Perturbations(const RobustnessConfig& r, const DescriptorOcpTpl<double>& ocp)
+      : noise_hold(r.noise_hold), horizon(ocp.horizon()), pulses_fit(ocp.controlDim() == 2) {
+    for (const auto& p : r.pulses)
+      pulses.push_back({p.start, p.duration, Eigen::Vector2d(p.force[0], p.force[1])});
+    if (pulses_fit) push = forcePulses(ocp.D(), pulses);
+    noise = heldGaussianNoise(ocp.stateDim(), r.noise_sigma, r.noise_hold, horizon, r.noise_seed);
+  }
+};
+
+struct Laws {
+  const FeedbackLaw& surrogate;
+  const FeedbackLaw& lqr;
+};
+
+// The reference: the open-loop optimum of every plant from every start.
+std::vector<OpenLoopBatchResult> openLoopOptima(const Config& config,
+                                                const std::vector<PlantVariant>& plants,
+                                                const std::vector<StartSpec>& starts) {
+  std::vector<OpenLoopBatchResult> optimum;
+  ProgressLine progress("open-loop optima (" + std::to_string(plants.size()) + " plants)");
+  for (std::size_t k = 0; k < plants.size(); ++k) {
+    const Plant& plant = plants[k].plant;
+    const OpenLoopBatch batch(plant.ocp, *plant.shorthand, openLoopOptions(config, true), 0.01, 0.0,
+                              config.pipeline.threads);
+    optimum.push_back(batch.run(starts, [&](long done, long total) {
+      progress.update(static_cast<long long>(k * total + done),
+                      static_cast<long long>(plants.size() * total));
+    }));
+  }
+  return optimum;
+}
+
+// The closed loop of one run against the open-loop optimum `ol` of its plant.
+json closedLoopRow(const Plant& plant,
+                   const Scenario& scenario,
+                   const StartSpec& s,
+                   const OpenLoopRecord& ol,
+                   const FeedbackLaw& law,
+                   const Perturbations& perturbations,
+                   const ClosedLoopVerdictRuleTpl<double>& rule) {
+  const Eigen::VectorXd x0 = plant.shorthand->apply(s, plant.ocp.stateDim());
+  json row = {{"start", s.array()},
+              {"scenario", scenario.name},
+              {"open_loop_converged", ol.converged},
+              {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
+              {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
+  try {
+    ClosedLoopOptions settings;
+    if (scenario.pulses) settings.breakpoints = pulseEdges(perturbations.pulses);
+    if (scenario.noise)
+      settings.breakpoints = heldNoiseBreakpoints(perturbations.noise_hold, perturbations.horizon);
+    const ClosedLoopSimulator simulator(plant.ocp, settings);
+    const ClosedLoopResult cl =
+        simulator.simulate(law, x0, scenario.pulses ? perturbations.push : nullptr,
+                           scenario.noise ? perturbations.noise : nullptr);
+    const auto verdict = judgeClosedLoop(x0, cl.x.col(cl.x.cols() - 1), cl.max_penetration,
+                                         ol.max_penetration, rule);
+    row["final_state_ratio"] = verdict.final_state_ratio;
+    row["penetration"] = std::max(0.0, cl.max_penetration);
+    row["cost"] = cl.cost;
+    row["cost_ratio"] = nullIfNaN(ol.converged ? cl.cost / ol.cost : std::nan(""));
+    row["reached"] = verdict.reached;
+    row["penetration_ok"] = verdict.penetration_ok;
+    row["success"] = verdict.success();
+    row["seconds"] = cl.seconds;
+  } catch (const NumericalError& e) {  // CVODE gave up: the loop went unstable
+    row["success"] = false;
+    row["message"] = e.what();
+  }
+  return row;
+}
+
+// The closed loops, shared out to threads (each run owns its simulator: CVODE and KLU keep
+// per-solve state).
+void runClosedLoops(const Config& config,
+                    const std::vector<PlantVariant>& plants,
+                    const std::vector<Scenario>& scenarios,
+                    const std::vector<StartSpec>& starts,
+                    const std::vector<OpenLoopBatchResult>& optimum,
+                    const Perturbations& perturbations,
+                    const Laws& laws,
+                    std::vector<Run>& runs) {
+  const ClosedLoopVerdictRuleTpl<double> rule = verdictRule(config);
+  std::size_t done = 0;
+  std::mutex progress_mutex;
+  ProgressLine progress("closed loops");
+  parallelFor(static_cast<long>(runs.size()), config.pipeline.threads, [&](long k) {
+    Run& run = runs[static_cast<std::size_t>(k)];
+    const Scenario& scenario = scenarios[run.scenario];
+    json row = closedLoopRow(plants[scenario.plant].plant, scenario, starts[run.start],
+                             optimum[scenario.plant].records[run.start],
+                             run.surrogate ? laws.surrogate : laws.lqr, perturbations, rule);
+    row["law"] = run.surrogate ? "surrogate" : "lqr";
+    run.row = std::move(row);
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress.update(static_cast<long long>(++done), static_cast<long long>(runs.size()));
+  });
+}
+
+// Per scenario and law: successes, failed integrations, cost ratios, the worst penetration.
+json summarize(const std::vector<Scenario>& scenarios, const std::vector<Run>& runs) {
+  json summary = json::array();
+  for (std::size_t s = 0; s < scenarios.size(); ++s) {
+    json entry = {{"scenario", scenarios[s].name}, {"description", scenarios[s].description}};
+    for (bool sr : {true, false}) {
+      int successes = 0, runs_here = 0, failed_integrations = 0;
+      std::vector<double> ratios;
+      double worst_penetration = 0, worst_ratio = 0;
+      for (const Run& run : runs) {
+        if (run.scenario != s || run.surrogate != sr) continue;
+        ++runs_here;
+        successes += run.row["success"].get<bool>() ? 1 : 0;
+        if (run.row.contains("message")) {
+          ++failed_integrations;
+          continue;
+        }
+        worst_penetration = std::max(worst_penetration, run.row["penetration"].get<double>());
+        if (!run.row["cost_ratio"].is_null()) {
+          ratios.push_back(run.row["cost_ratio"].get<double>());
+          worst_ratio = std::max(worst_ratio, ratios.back());
+        }
+      }
+      entry[sr ? "surrogate" : "lqr"] = {
+          {"runs", runs_here},
+          {"successes", successes},
+          {"failed_integrations", failed_integrations},
+          {"median_cost_ratio", nullIfNaN(median(ratios))},
+          {"max_cost_ratio", nullIfNaN(ratios.empty() ? NAN : worst_ratio)},
+          {"max_penetration", worst_penetration}};
+    }
+    summary.push_back(entry);
+  }
+  return summary;
+}
 
 void writePlot(const fs::path& dir, const json& summary, json& out) {
   std::ostringstream csv;
@@ -168,7 +325,6 @@ void writePlot(const fs::path& dir, const json& summary, json& out) {
 json runRobustness(const RobustnessOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const Config config = loadConfigOrDefaults(options.config_path);
-  const RobustnessConfig& r = config.robustness;
   const fs::path out(options.out);
   std::error_code ec;
   fs::create_directories(out, ec);
@@ -177,11 +333,12 @@ json runRobustness(const RobustnessOptions& options) {
   Workload work = pipelineWorkload(config, options.surrogate.empty(), true);
   work.lqr = true;
   checkResources(config, work);
-  const std::vector<Plant> plants = makePlants(config);
-  const GstModelTpl<double>& nominal = *plants.front().model;
-  const std::vector<Scenario> scenarios = makeScenarios(plants);
+  const std::vector<PlantVariant> plants = makePlants(config);
+  const Plant& nominal = plants.front().plant;
+  const Perturbations perturbations(config.robustness, nominal.ocp);
+  const std::vector<Scenario> scenarios = makeScenarios(plants, perturbations.pulses_fit);
   json skipped;
-  const std::vector<StartSpec> starts = testStarts(r, nominal, skipped);
+  const std::vector<StartSpec> starts = testStarts(config.robustness, nominal, skipped);
 
   json training;
   const MultiStageSurrogateTpl<double> surrogate =
@@ -189,128 +346,35 @@ json runRobustness(const RobustnessOptions& options) {
           ? trainSurrogate(config, options.data_dir, false, options.allow_failures, &training)
           : loadSurrogate(options.surrogate);
   if (options.surrogate.empty()) saveSurrogate(surrogate, (out / "surrogate.kfbs").string());
-  const SurrogateFeedbackLaw surrogate_law(surrogate, nominal);
-  const LqrFeedbackLaw lqr_law{solveLqr(makeGstOcp(nominal))};
+  const SurrogateFeedbackLaw surrogate_law(surrogate, nominal.ocp);
+  const LqrFeedbackLaw lqr_law{solveLqr(nominal.ocp)};
 
-  std::vector<ForcePulse> pulses;
-  for (const auto& p : r.pulses)
-    pulses.push_back({p.start, p.duration, Eigen::Vector2d(p.force[0], p.force[1])});
-  const Disturbance push = forcePulses(nominal.D(), pulses);
-  const double horizon = config.gst.horizon;
-  const Measurement noise =
-      heldGaussianNoise(nominal.stateDim(), r.noise_sigma, r.noise_hold, horizon, r.noise_seed);
-
-  // The reference: the open-loop optimum of every plant from every start.
-  std::vector<OpenLoopBatchResult> optimum;
-  {
-    ProgressLine progress("open-loop optima (" + std::to_string(plants.size()) + " plants)");
-    for (std::size_t k = 0; k < plants.size(); ++k) {
-      const OpenLoopBatch batch(*plants[k].model, openLoopOptions(config, true), 0.01, 0.0,
-                                config.pipeline.threads);
-      optimum.push_back(batch.run(starts, [&](long done, long total) {
-        progress.update(static_cast<long long>(k * total + done),
-                        static_cast<long long>(plants.size() * total));
-      }));
-    }
-  }
-
-  // The closed loops, shared out to threads (each run owns its simulator: CVODE and KLU keep
-  // per-solve state).
+  const std::vector<OpenLoopBatchResult> optimum = openLoopOptima(config, plants, starts);
   std::vector<Run> runs;
   for (std::size_t i = 0; i < starts.size(); ++i)
     for (std::size_t s = 0; s < scenarios.size(); ++s)
       for (bool sr : {true, false}) runs.push_back({i, s, sr, json()});
-  const ClosedLoopVerdictRuleTpl<double> rule = verdictRule(config);
-  std::size_t done = 0;
-  std::mutex progress_mutex;
-  ProgressLine progress("closed loops");
-  parallelFor(static_cast<long>(runs.size()), config.pipeline.threads, [&](long k) {
-    Run& run = runs[static_cast<std::size_t>(k)];
-    const Scenario& scenario = scenarios[run.scenario];
-    const StartSpec& s = starts[run.start];
-    const OpenLoopRecord& ol = optimum[scenario.plant].records[run.start];
-    const GstModelTpl<double>& plant = *plants[scenario.plant].model;
-    const Eigen::VectorXd x0 = plant.startState(s.dx, s.dy, s.vx, s.vy);
-    json row = {{"start", s.array()},
-                {"scenario", scenario.name},
-                {"law", run.surrogate ? "surrogate" : "lqr"},
-                {"open_loop_converged", ol.converged},
-                {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
-                {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
-    try {
-      ClosedLoopOptions settings;
-      if (scenario.pulses) settings.breakpoints = pulseEdges(pulses);
-      if (scenario.noise) settings.breakpoints = heldNoiseBreakpoints(r.noise_hold, horizon);
-      const ClosedLoopSimulator simulator(plant, settings);
-      const FeedbackLaw& law =
-          run.surrogate ? static_cast<const FeedbackLaw&>(surrogate_law) : lqr_law;
-      const ClosedLoopResult cl = simulator.simulate(law, x0, scenario.pulses ? push : nullptr,
-                                                     scenario.noise ? noise : nullptr);
-      const auto verdict = judgeClosedLoop(x0, cl.x.col(cl.x.cols() - 1), cl.max_penetration,
-                                           ol.max_penetration, rule);
-      row["final_state_ratio"] = verdict.final_state_ratio;
-      row["penetration"] = std::max(0.0, cl.max_penetration);
-      row["cost"] = cl.cost;
-      row["cost_ratio"] = nullIfNaN(ol.converged ? cl.cost / ol.cost : std::nan(""));
-      row["reached"] = verdict.reached;
-      row["penetration_ok"] = verdict.penetration_ok;
-      row["success"] = verdict.success();
-      row["seconds"] = cl.seconds;
-    } catch (const NumericalError& e) {  // CVODE gave up: the loop went unstable
-      row["success"] = false;
-      row["message"] = e.what();
-    }
-    run.row = std::move(row);
-    std::lock_guard<std::mutex> lock(progress_mutex);
-    progress.update(static_cast<long long>(++done), static_cast<long long>(runs.size()));
-  });
+  const Laws laws{surrogate_law, lqr_law};
+  runClosedLoops(config, plants, scenarios, starts, optimum, perturbations, laws, runs);
 
   json rows = json::array();
-  json summary = json::array();
-  for (std::size_t s = 0; s < scenarios.size(); ++s) {
-    json entry = {{"scenario", scenarios[s].name}, {"description", scenarios[s].description}};
-    for (bool sr : {true, false}) {
-      int successes = 0, runs_here = 0, failed_integrations = 0;
-      std::vector<double> ratios;
-      double worst_penetration = 0, worst_ratio = 0;
-      for (const Run& run : runs) {
-        if (run.scenario != s || run.surrogate != sr) continue;
-        ++runs_here;
-        successes += run.row["success"].get<bool>() ? 1 : 0;
-        if (run.row.contains("message")) {
-          ++failed_integrations;
-          continue;
-        }
-        worst_penetration = std::max(worst_penetration, run.row["penetration"].get<double>());
-        if (!run.row["cost_ratio"].is_null()) {
-          ratios.push_back(run.row["cost_ratio"].get<double>());
-          worst_ratio = std::max(worst_ratio, ratios.back());
-        }
-      }
-      entry[sr ? "surrogate" : "lqr"] = {
-          {"runs", runs_here},
-          {"successes", successes},
-          {"failed_integrations", failed_integrations},
-          {"median_cost_ratio", nullIfNaN(median(ratios))},
-          {"max_cost_ratio", nullIfNaN(ratios.empty() ? NAN : worst_ratio)},
-          {"max_penetration", worst_penetration}};
-    }
-    summary.push_back(entry);
-  }
   for (const Run& run : runs) rows.push_back(run.row);
   json open_loop = json::array();
   for (std::size_t k = 0; k < plants.size(); ++k)
     open_loop.push_back({{"plant", plants[k].name},
                          {"failed", optimum[k].numFailed()},
                          {"seconds", optimum[k].seconds}});
-
+  const json summary = summarize(scenarios, runs);
   json result = {
       {"summary", summary},
+      {"model", nominal.source},
       {"starts", starts.size()},
       {"skipped_inside_obstacle", skipped},
       {"open_loop", open_loop},
       {"surrogate", options.surrogate.empty() ? json("trained") : json(options.surrogate)},
       {"settings", toJson(config)["robustness"]}};
+  const json not_run = scenariosNotRun(nominal, perturbations.pulses_fit);
+  if (!not_run.empty()) result["scenarios_not_run"] = not_run;
   if (!training.is_null()) result["training"] = training;
   writePlot(out, summary, result);
   result["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

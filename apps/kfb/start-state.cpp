@@ -37,30 +37,6 @@ std::vector<double> parseEntries(const std::string& text) {
 
 }  // namespace
 
-Eigen::VectorXd StartShorthand::apply(const std::array<double, 4>& values, Eigen::Index n) const {
-  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
-  for (std::size_t k = 0; k < 4; ++k)
-    for (int i : entries[k]) {
-      if (i < 0 || i >= n)
-        throw InvalidArgument("start shorthand: state entry " + std::to_string(i) +
-                              " outside [0, " + std::to_string(n) + ")");
-      x(i) = values[k];
-    }
-  return x;
-}
-
-StartShorthand gstStartShorthand(const GstModelTpl<double>& model) {
-  StartShorthand s;
-  const int nq = model.numReducedDofs();
-  for (int k = 0; k < nq; k += 2) {
-    s.entries[0].push_back(k);
-    s.entries[1].push_back(k + 1);
-    s.entries[2].push_back(nq + k);
-    s.entries[3].push_back(nq + k + 1);
-  }
-  return s;
-}
-
 Eigen::VectorXd parseStartState(const std::string& text,
                                 Eigen::Index n,
                                 const std::optional<StartShorthand>& shorthand) {

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 
+#include "kfb/data/start-shorthand.hpp"
 #include "kfb/fem/gst-model.hpp"
 
 namespace kfb::cli {
@@ -19,18 +20,6 @@ namespace kfb::cli {
 /// (x'Qx ~ 1e12·N) leave the range where a tolerance of 1e-6 means anything, and near 1e154
 /// they overflow. A start that large is a typo, not a problem to solve.
 inline constexpr double kMaxStartMagnitude = 1e6;
-
-/// \brief The start shorthand dx,dy,vx,vy of a rigid translation: the state entries each of the
-/// four values goes to (every other entry is 0). For the GST model: every x, every y
-/// displacement, every x, every y velocity (docs/benchmark.md §5).
-struct StartShorthand {
-  std::array<std::vector<int>, 4> entries;
-  /// \brief x0 of size n. \throws InvalidArgument for an entry index outside [0, n)
-  Eigen::VectorXd apply(const std::array<double, 4>& values, Eigen::Index n) const;
-};
-
-/// The GST model's shorthand (GstModel::startState()).
-StartShorthand gstStartShorthand(const GstModelTpl<double>& model);
 
 /// \brief "dx,dy,vx,vy" (with a shorthand) or all n entries of x0, comma-separated, each finite
 /// with |value| <= kMaxStartMagnitude. \throws kfb::InvalidArgument naming `--x0` and what was

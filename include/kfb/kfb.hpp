@@ -10,8 +10,6 @@
 #include "kfb/fwd.hpp"
 
 #include "kfb/fem/assembler.hpp"
-#include "kfb/fem/ball-obstacle.hpp"
-#include "kfb/fem/exponential-penalty.hpp"
 #include "kfb/fem/gripper-coupling.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/fem/gst-parameters.hpp"
@@ -24,13 +22,17 @@
 #include "kfb/bvp/bvp-solution.hpp"
 #include "kfb/bvp/collocation-solver.hpp"
 
+#include "kfb/ocp/ball-obstacle.hpp"
+#include "kfb/ocp/bound-constraints.hpp"
 #include "kfb/ocp/descriptor-ocp.hpp"
+#include "kfb/ocp/exponential-penalty.hpp"
 #include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/ocp/lyapunov.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
 #include "kfb/ocp/penalized-pmp.hpp"
 #include "kfb/ocp/riccati.hpp"
+#include "kfb/ocp/state-constraints.hpp"
 
 #include "kfb/kernels/gamma-cross-validation.hpp"
 #include "kfb/kernels/kernel-expansion.hpp"

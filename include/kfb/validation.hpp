@@ -65,6 +65,20 @@ void requireAllFinite(const std::string& name, const Eigen::DenseBase<Derived>& 
   if (!m.allFinite()) throw InvalidArgument(name + " contains NaN or Inf entries");
 }
 
+/// Largest admitted exponent β·sup C of an exponential penalty e^{βC} (paper eq. 4): its Hessian
+/// grows like β² e^{βC}, which must stay far from overflow (e^300 ≈ 2·10^130).
+inline constexpr double kMaxPenaltyExponent = 300.0;
+
+/// \brief Requires a penalty exponent β·sup C ≤ kMaxPenaltyExponent; `name` names the product
+/// (e.g. "obstacle.beta * obstacle.radius^2").
+template <typename Scalar>
+void requirePenaltyExponent(const std::string& name, Scalar exponent) {
+  if (!(exponent <= Scalar(kMaxPenaltyExponent)))
+    internal::throwOutOfRange(name, exponent,
+                              "at most " + internal::formatValue(kMaxPenaltyExponent) +
+                                  " (the penalty e^(beta*C) would overflow)");
+}
+
 namespace internal {
 /// \brief Requires a (dense) matrix symmetric up to rounding (1000 ε relative to its largest
 /// entry).

@@ -7,6 +7,7 @@
 
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/validation.hpp"
 
 namespace kfb {
@@ -17,6 +18,18 @@ SampleSetTpl<double> lqrSuperposedSamples(const GstModelTpl<double>& model,
                                           double sample_step,
                                           double sample_until,
                                           std::vector<OpenLoopRecord>* basis) {
+  return lqrSuperposedSamples(makeGstOcp(model), gstStartShorthand(model), std::move(options),
+                              starts, sample_step, sample_until, basis);
+}
+
+SampleSetTpl<double> lqrSuperposedSamples(const DescriptorOcpTpl<double>& ocp,
+                                          const StartShorthand& shorthand,
+                                          OpenLoopOptionsTpl<double> options,
+                                          const std::vector<StartSpec>& starts,
+                                          double sample_step,
+                                          double sample_until,
+                                          std::vector<OpenLoopRecord>* basis) {
+  const Eigen::Index n = ocp.stateDim();
   requireNonNegative("lqr.sample_until", sample_until);
   options.with_obstacle = false;
   requirePositive("lqr.sample_step", sample_step);
@@ -24,14 +37,13 @@ SampleSetTpl<double> lqrSuperposedSamples(const GstModelTpl<double>& model,
   if (stride < 1 || std::abs(double(stride) * options.output_step - sample_step) > 1e-9)
     throw InvalidArgument("lqr.sample_step = " + internal::formatValue(sample_step) +
                           " must be a positive multiple of the output step");
-  const OpenLoopSolverTpl<double> solver(model, options);
+  const OpenLoopSolverTpl<double> solver(ocp, options);
   const std::array<StartSpec, 4> units = {{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}};
   std::array<Eigen::MatrixXd, 4> x, p;
   Eigen::VectorXd t;
   for (std::size_t i = 0; i < 4; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
-    const auto r =
-        solver.solve(model.startState(units[i].dx, units[i].dy, units[i].vx, units[i].vy));
+    const auto r = solver.solve(shorthand.apply(units[i], n));
     if (!r.converged())
       throw NumericalError("LQR stage: the obstacle-free solve from unit start " +
                            std::to_string(i + 1) + " failed: " + r.message);
@@ -48,7 +60,7 @@ SampleSetTpl<double> lqrSuperposedSamples(const GstModelTpl<double>& model,
   Eigen::VectorXd ts(count);
   for (Eigen::Index k = 0; k < count; ++k) ts(k) = t(k * stride);
   std::vector<SampleSetTpl<double>> parts(starts.size());
-  Eigen::MatrixXd xs(count, model.stateDim()), ps(count, model.stateDim());
+  Eigen::MatrixXd xs(count, n), ps(count, n);
   for (std::size_t j = 0; j < starts.size(); ++j) {
     const auto c = starts[j].array();
     xs.setZero();
@@ -58,10 +70,10 @@ SampleSetTpl<double> lqrSuperposedSamples(const GstModelTpl<double>& model,
         xs.row(k) += c[i] * x[i].col(k * stride).transpose();
         ps.row(k) += c[i] * p[i].col(k * stride).transpose();
       }
-    parts[j] = SampleSetTpl<double>::empty(model.stateDim(), model.stateDim());
+    parts[j] = SampleSetTpl<double>::empty(n, n);
     parts[j].appendTrajectory(static_cast<long long>(j), ts, xs, ps);
   }
-  return SampleSetTpl<double>::concatenate(parts, model.stateDim(), model.stateDim());
+  return SampleSetTpl<double>::concatenate(parts, n, n);
 }
 
 }  // namespace kfb

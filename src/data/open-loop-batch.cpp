@@ -25,8 +25,21 @@ OpenLoopBatch::OpenLoopBatch(const GstModelTpl<double>& model,
                              double sample_step,
                              double sample_until,
                              int threads)
-    : model_(model),
-      ocp_(makeGstOcp(model)),
+    : OpenLoopBatch(makeGstOcp(model),
+                    gstStartShorthand(model),
+                    std::move(options),
+                    sample_step,
+                    sample_until,
+                    threads) {}
+
+OpenLoopBatch::OpenLoopBatch(DescriptorOcpTpl<double> ocp,
+                             StartShorthand shorthand,
+                             OpenLoopOptionsTpl<double> options,
+                             double sample_step,
+                             double sample_until,
+                             int threads)
+    : ocp_(std::move(ocp)),
+      shorthand_(std::move(shorthand)),
       options_(std::move(options)),
       until_(sample_until),
       threads_(threads) {
@@ -63,10 +76,11 @@ OpenLoopPart OpenLoopBatch::solve(const StartSpec& start, long long index) const
   OpenLoopPart part;
   OpenLoopRecord& record = part.record;
   record.start = start;
-  part.samples = SampleSetTpl<double>::empty(model_.stateDim(), model_.stateDim());
+  const Eigen::Index n = ocp_.stateDim();
+  part.samples = SampleSetTpl<double>::empty(n, n);
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    const auto result = solver.solve(model_.startState(start.dx, start.dy, start.vx, start.vy));
+    const auto result = solver.solve(shorthand_.apply(start, n));
     record.converged = result.converged();
     record.status = toString(result.status);
     record.message = result.message;
@@ -126,8 +140,7 @@ OpenLoopBatchResult OpenLoopBatch::run(const std::vector<StartSpec>& starts,
   const auto begin = std::chrono::steady_clock::now();
   const long total = static_cast<long>(starts.size());
   std::vector<OpenLoopPart> parts(starts.size());
-  for (auto& p : parts)
-    p.samples = SampleSetTpl<double>::empty(model_.stateDim(), model_.stateDim());
+  for (auto& p : parts) p.samples = SampleSetTpl<double>::empty(ocp_.stateDim(), ocp_.stateDim());
   std::atomic<long> next{0};
   long done = 0;
   if (progress) progress(0, total);
@@ -141,7 +154,7 @@ OpenLoopBatchResult OpenLoopBatch::run(const std::vector<StartSpec>& starts,
         parts[static_cast<std::size_t>(i)] = std::move(part);
         if (progress) progress(++done, total);
       });
-  OpenLoopBatchResult result = assemble(std::move(parts), model_.stateDim());
+  OpenLoopBatchResult result = assemble(std::move(parts), ocp_.stateDim());
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return result;
 }

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <string>
 
+#include "kfb/data/start-shorthand.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/split-mix64.hpp"
 #include "kfb/validation.hpp"
 
@@ -32,11 +34,22 @@ std::vector<double> GridRange::values(const char* name) const {
 std::vector<StartSpec> obstacleTrainingStarts(const GstModelTpl<double>& model,
                                               const GridRange& dx,
                                               const GridRange& dy) {
-  const auto obstacle = model.bodyObstacle();
+  const auto body = makeGstBodyObstacle(model);
+  return feasibleGridStarts(gstStartShorthand(model), model.stateDim(), &body, dx, dy);
+}
+
+std::vector<StartSpec> feasibleGridStarts(const StartShorthand& shorthand,
+                                          Eigen::Index n,
+                                          const StateConstraintsTpl<double>* constraints,
+                                          const GridRange& dx,
+                                          const GridRange& dy) {
   std::vector<StartSpec> starts;
   for (double x : dx.values("grid.dx"))
-    for (double y : dy.values("grid.dy"))
-      if (obstacle.maxConstraint(model.startState(x, y, 0, 0)) < 0) starts.push_back({x, y, 0, 0});
+    for (double y : dy.values("grid.dy")) {
+      const StartSpec start{x, y, 0, 0};
+      if (!constraints || constraints->maxConstraint(shorthand.apply(start, n)) < 0)
+        starts.push_back(start);
+    }
   return starts;
 }
 

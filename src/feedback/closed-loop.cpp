@@ -128,7 +128,7 @@ struct ClosedLoopSimulator::Impl {
   int n;
 
   double maxConstraint(const Eigen::Ref<const Eigen::VectorXd>& x) const {
-    return penalty ? penalty->obstacle().maxConstraint(x) : -HUGE_VAL;
+    return penalty ? penalty->constraints().maxConstraint(x) : -HUGE_VAL;
   }
   Eigen::MatrixXd a_tilde, b_tilde;  // E⁻¹A, E⁻¹D (dense, for the Newton Jacobian only)
 
@@ -472,7 +472,7 @@ ClosedLoopResult ClosedLoopSimulator::simulate(const FeedbackLawTpl<double>& law
   const Impl& m = *impl_;
   requireSize("closed loop: x0", x0, m.n);
   requireAllFinite("closed loop: x0", x0);
-  if (m.options.with_obstacle) m.penalty->obstacle().requireOutside("closed loop: x0", x0);
+  if (m.options.with_obstacle) m.penalty->constraints().requireFeasible("closed loop: x0", x0);
   requireLawFits(m, law);
   const auto start = std::chrono::steady_clock::now();
   RhsData data = rhsData(m, law, disturbance, measurement);

@@ -6,4 +6,6 @@
 namespace kfb {
 template class DescriptorOcpTpl<double>;
 template DescriptorOcpTpl<double> makeGstOcp(const GstModelTpl<double>&);
+template BallObstacleTpl<double> makeGstObstacle(const GstModelTpl<double>&);
+template BallObstacleTpl<double> makeGstBodyObstacle(const GstModelTpl<double>&);
 }  // namespace kfb

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <unsupported/Eigen/SparseExtra>
 #include "kfb_test/cli-runner.hpp"
+#include "kfb_test/eigen-matchers.hpp"
 
 #include "kfb/bvp/collocation-solver.hpp"
 #include "kfb/data/sample-set-file.hpp"
@@ -109,7 +110,7 @@ TEST_F(KfbCli, ModelExportWritesMatrixMarketFiles) {
   std::string line;
   std::getline(csv, line);
   EXPECT_EQ(line, "dof,x,y");
-  const auto obstacle = model.obstacle();
+  const auto obstacle = kfb::makeGstObstacle(model);
   const Eigen::VectorXd x = model.startState(4, -1, 0, 0);
   double worst = -1e300;
   int rows = 0;
@@ -312,8 +313,31 @@ TEST_F(KfbCli, ExportedModelImportedThroughTheConfigIsTheSameProblem) {
   EXPECT_LE(relativeGap(run("closed-loop --law lqr --x0 8,4,0,-10").json(), entries.json(), "cost"),
             1e-12);
 
-  // What needs the GST model itself says so; broken files are named with their line.
-  expectBadInput("data " + imported, "model.matrix_market");
+  // The training data of the imported system are those of the GST model (two grid starts, ten
+  // LQR-stage trajectories), and what needs the GST model itself says so.
+  const nlohmann::json small = {
+      {"pipeline",
+       {{"grid", {{"dx", {8, 9, 1}}, {"dy", {4, 4, 1}}}}, {"lqr", {{"trajectories", 10}}}}}};
+  nlohmann::json small_imported = small;
+  small_imported["model"]["matrix_market"] = dir.string();
+  std::ofstream(dir_ / "small.json") << small.dump();
+  std::ofstream(dir_ / "small-imported.json") << small_imported.dump();
+  for (const char* name : {"small", "small-imported"})
+    ASSERT_EQ(run(std::string("data --config '") + (dir_ / name).string() + ".json' --out '" +
+                  (dir_ / name).string() + "-data'")
+                  .exit_code,
+              0)
+        << name;
+  for (const char* file : {"lqr-samples.kfbd", "obstacle-samples.kfbd"}) {
+    const auto own = kfb::loadSampleSet((dir_ / "small-data" / file).string());
+    const auto other = kfb::loadSampleSet((dir_ / "small-imported-data" / file).string());
+    ASSERT_EQ(own.size(), other.size()) << file;
+    EXPECT_EQ(own.trajectory, other.trajectory) << file;
+    EXPECT_EIGEN_NEAR(other.x, own.x, 1e-12 * own.x.cwiseAbs().maxCoeff()) << file;
+    EXPECT_EIGEN_NEAR(other.y, own.y, 1e-12 * own.y.cwiseAbs().maxCoeff()) << file;
+  }
+  expectBadInput("model " + imported, "model.matrix_market");
+  // Broken files are named with their line.
   const std::string a_text = slurp(dir / "A.mtx");
   std::ofstream(dir / "A.mtx") << a_text.substr(0, a_text.size() / 2);
   expectBadInput("lqr " + imported + "--x0 8,4,0,0", "A.mtx' line");

@@ -154,7 +154,7 @@ TEST_F(BadInput, StartStateInsideTheObstacle) {
   // Shifted by (4, −2), the body's corner node (0, 0) sits at (4, −2): 1.12 from the centre
   // (5, −1.5) of the ball of radius 2.
   const Eigen::VectorXd inside = model().startState(4, -2, 0, 0);
-  ASSERT_GT(model().obstacle().maxConstraint(inside), 0);
+  ASSERT_GT(kfb::makeGstObstacle(model()).maxConstraint(inside), 0);
   const kfb::OpenLoopSolver solver(model(), kfb::OpenLoopOptions());
   EXPECT_TRUE(throwsWith<InvalidArgument>([&] { solver.solve(inside); },
                                           {"x0 starts inside the obstacle", "C = ", "> 0"}));
@@ -166,7 +166,8 @@ TEST_F(BadInput, StartStateInsideTheObstacle) {
   kfb::OpenLoopOptions free;
   free.with_obstacle = false;
   EXPECT_TRUE(kfb::OpenLoopSolver(model(), free).solve(inside).converged());
-  EXPECT_NO_THROW(model().obstacle().requireOutside("x0", model().startState(9, 0, 0, 0)));
+  EXPECT_NO_THROW(
+      kfb::makeGstObstacle(model()).requireFeasible("x0", model().startState(9, 0, 0, 0)));
 }
 
 }  // namespace

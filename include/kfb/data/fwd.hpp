@@ -12,6 +12,9 @@ namespace kfb {
 
 template <typename Scalar>
 struct SampleSetTpl;
+struct StartSpec;
+struct StartShorthand;
+class OpenLoopBatch;
 
 using SampleSet = SampleSetTpl<double>;
 

@@ -9,6 +9,8 @@
 #include "kfb/data/fwd.hpp"
 #include "kfb/data/sample-set.hpp"
 #include "kfb/data/start-grid.hpp"
+#include "kfb/data/start-shorthand.hpp"
+#include "kfb/ocp/descriptor-ocp.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
 
 namespace kfb {
@@ -47,16 +49,27 @@ struct OpenLoopPart {
 /// inside the obstacle, std::bad_alloc) ends the batch and is rethrown.
 class OpenLoopBatch {
  public:
-  /// \param[in] model the model (referenced: it must outlive the batch)
+  /// \param[in] ocp the problem (copied)
+  /// \param[in] shorthand how a start [dx dy vx vy] becomes a state of the problem
   /// \param[in] options the open-loop solver's options for every solve
   /// \param[in] sample_step time between samples (a multiple of the solver's output step)
   /// \param[in] sample_until last sample time (samples at t ≤ sample_until; ≥ 0)
   /// \param[in] threads 0: all hardware threads
+  OpenLoopBatch(DescriptorOcpTpl<double> ocp,
+                StartShorthand shorthand,
+                OpenLoopOptionsTpl<double> options,
+                double sample_step,
+                double sample_until,
+                int threads = 0);
+  /// \brief The batch of the GST model: its problem makeGstOcp(model), its rigid-translation
+  /// starts gstStartShorthand(model).
   OpenLoopBatch(const GstModelTpl<double>& model,
                 OpenLoopOptionsTpl<double> options,
                 double sample_step,
                 double sample_until,
                 int threads = 0);
+
+  const DescriptorOcpTpl<double>& ocp() const { return ocp_; }
 
   /// \param[in] starts the starts, in the order of their trajectory ids
   /// \param[in] progress optional, called with (done, total), one call at a time
@@ -87,8 +100,8 @@ class OpenLoopBatch {
                      SampleSetTpl<double>& out);
 
  private:
-  const GstModelTpl<double>& model_;  // for the start states
   DescriptorOcpTpl<double> ocp_;
+  StartShorthand shorthand_;
   OpenLoopOptionsTpl<double> options_;
   Eigen::Index stride_;
   double until_;

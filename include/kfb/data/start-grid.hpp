@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "kfb/data/fwd.hpp"
 
 namespace kfb {
@@ -29,6 +31,14 @@ struct GridRange {
 std::vector<StartSpec> obstacleTrainingStarts(const GstModelTpl<double>& model,
                                               const GridRange& dx,
                                               const GridRange& dy);
+/// \brief The same grid for any problem: all (dx, dy) at zero velocity whose state
+/// shorthand.apply(start, n) satisfies every constraint strictly (max C < 0); all of them without
+/// constraints (null).
+std::vector<StartSpec> feasibleGridStarts(const StartShorthand& shorthand,
+                                          Eigen::Index n,
+                                          const StateConstraintsTpl<double>* constraints,
+                                          const GridRange& dx,
+                                          const GridRange& dy);
 
 /// \brief `count` starts drawn uniformly from the box [dx] × [dy] × [vx] × [vy] (each a
 /// [min, max] pair) by SplitMix64 from `seed`: the same sequence on every platform (unlike

@@ -22,11 +22,9 @@ struct GstParametersTpl;
 template <typename Scalar>
 class GstModelTpl;
 template <typename Scalar>
-class BallObstacleTpl;
-template <typename Scalar>
-class ExponentialPenaltyTpl;
-template <typename Scalar>
 struct ModalSpectrumTpl;
+template <typename Scalar>
+struct WatchedPointsTpl;
 
 using StructuredMesh = StructuredMeshTpl<double>;
 using PlaneStressMaterial = PlaneStressMaterialTpl<double>;
@@ -35,9 +33,8 @@ using FemAssembler = FemAssemblerTpl<double>;
 using GripperCoupling = GripperCouplingTpl<double>;
 using GstParameters = GstParametersTpl<double>;
 using GstModel = GstModelTpl<double>;
-using BallObstacle = BallObstacleTpl<double>;
-using ExponentialPenalty = ExponentialPenaltyTpl<double>;
 using ModalSpectrum = ModalSpectrumTpl<double>;
+using WatchedPoints = WatchedPointsTpl<double>;
 
 }  // namespace kfb
 

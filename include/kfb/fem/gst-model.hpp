@@ -2,10 +2,11 @@
 #ifndef KFB_FEM_GST_MODEL_HPP_
 #define KFB_FEM_GST_MODEL_HPP_
 
+#include <vector>
+
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#include "kfb/fem/ball-obstacle.hpp"
 #include "kfb/fem/fwd.hpp"
 #include "kfb/fem/gripper-coupling.hpp"
 #include "kfb/fem/gst-parameters.hpp"
@@ -14,6 +15,14 @@
 #include "kfb/macros.hpp"
 
 namespace kfb {
+
+/// \brief Points of the body an obstacle watches: their reference positions X_i and the state
+/// entry dof_i of their x displacement (the y displacement is entry dof_i + 1).
+template <typename Scalar>
+struct WatchedPointsTpl {
+  Eigen::Matrix<Scalar, 2, Eigen::Dynamic> reference_positions;
+  std::vector<int> dofs;
+};
 
 /// \brief The gripper–soft-tissue benchmark as a first-order linear descriptor system
 /// \f[ E\dot x = A x + D u, \quad E = \mathrm{diag}(I, M_{GS}),\quad
@@ -30,7 +39,7 @@ class GstModelTpl {
   using Parameters = GstParametersTpl<Scalar>;
   using Mesh = StructuredMeshTpl<Scalar>;
   using Coupling = GripperCouplingTpl<Scalar>;
-  using Obstacle = BallObstacleTpl<Scalar>;
+  using WatchedPoints = WatchedPointsTpl<Scalar>;
   using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   using Matrix2s = Eigen::Matrix<Scalar, 2, 2>;
   using Matrix2Xs = Eigen::Matrix<Scalar, 2, Eigen::Dynamic>;
@@ -80,14 +89,14 @@ class GstModelTpl {
   /// to (dx, dy), every velocity entry (vx, vy) — a rigid translation. \return x0 (size N)
   VectorXs startState(Scalar dx, Scalar dy, Scalar vx, Scalar vy) const;
 
-  /// \brief The obstacle constraints of the OCP: one per node not on Γ_N.
-  Obstacle obstacle() const;
-  /// \brief The same ball watching every node of the body, clamped ones included (they move
-  /// with the gripper): used to reject start states that touch the ball.
-  Obstacle bodyObstacle() const;
+  /// \brief The nodes the OCP's obstacle watches: every node not on Γ_N (makeGstObstacle()).
+  WatchedPoints obstacleNodes() const { return watchedNodes(false); }
+  /// \brief Every node of the body, clamped ones included (they move with the gripper, so their
+  /// dof is the gripper's): to reject start states that touch the ball (makeGstBodyObstacle()).
+  WatchedPoints bodyNodes() const { return watchedNodes(true); }
 
  private:
-  Obstacle makeObstacle(bool with_clamped) const;
+  WatchedPoints watchedNodes(bool with_clamped) const;
 
   Parameters parameters_;
   Mesh mesh_;

@@ -119,35 +119,24 @@ typename GstModelTpl<Scalar>::VectorXs GstModelTpl<Scalar>::startState(Scalar dx
 }
 
 template <typename Scalar>
-typename GstModelTpl<Scalar>::Obstacle GstModelTpl<Scalar>::makeObstacle(bool with_clamped) const {
+typename GstModelTpl<Scalar>::WatchedPoints GstModelTpl<Scalar>::watchedNodes(
+    bool with_clamped) const {
   const auto& free = coupling_.freeNodes();
   const auto& clamped = coupling_.clampedNodes();
   const int count = static_cast<int>(free.size() + (with_clamped ? clamped.size() : 0));
-  Matrix2Xs positions(2, count);
-  std::vector<int> dofs;
-  dofs.reserve(count);
+  WatchedPoints points{Matrix2Xs(2, count), {}};
+  points.dofs.reserve(count);
   int column = 0;
   for (int k = 0; k < coupling_.numFreeNodes(); ++k) {
-    positions.col(column++) = mesh_.nodePosition(free[k]);
-    dofs.push_back(2 * k);
+    points.reference_positions.col(column++) = mesh_.nodePosition(free[k]);
+    points.dofs.push_back(2 * k);
   }
   if (with_clamped)
     for (const int id : clamped) {
-      positions.col(column++) = mesh_.nodePosition(id);
-      dofs.push_back(coupling_.gripperDof());
+      points.reference_positions.col(column++) = mesh_.nodePosition(id);
+      points.dofs.push_back(coupling_.gripperDof());
     }
-  return Obstacle(parameters_.obstacle.center, parameters_.obstacle.radius, positions,
-                  std::move(dofs), stateDim());
-}
-
-template <typename Scalar>
-typename GstModelTpl<Scalar>::Obstacle GstModelTpl<Scalar>::obstacle() const {
-  return makeObstacle(false);
-}
-
-template <typename Scalar>
-typename GstModelTpl<Scalar>::Obstacle GstModelTpl<Scalar>::bodyObstacle() const {
-  return makeObstacle(true);
+  return points;
 }
 
 }  // namespace kfb

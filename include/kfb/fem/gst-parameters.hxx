@@ -2,8 +2,6 @@
 #ifndef KFB_FEM_GST_PARAMETERS_HXX_
 #define KFB_FEM_GST_PARAMETERS_HXX_
 
-#include "kfb/fem/ball-obstacle.hpp"
-#include "kfb/fem/exponential-penalty.hpp"
 #include "kfb/fem/structured-mesh.hpp"
 #include "kfb/validation.hpp"
 
@@ -21,10 +19,13 @@ void GstParametersTpl<Scalar>::validate() const {
   requirePositive("cost.q_pos", cost.q_pos);
   requirePositive("cost.q_vel", cost.q_vel);
   requirePositive("cost.r_u", cost.r_u);
-  using Obstacle = BallObstacleTpl<Scalar>;
-  ExponentialPenaltyTpl<Scalar>(
-      Obstacle(obstacle.center, obstacle.radius, typename Obstacle::Matrix2Xs(2, 0), {}, 2),
-      obstacle.beta);
+  // The same checks as BallObstacleTpl and its penalty make (ocp/), so that a model is refused
+  // before it is assembled.
+  requireAllFinite("obstacle.center", obstacle.center);
+  requirePositive("obstacle.radius", obstacle.radius);
+  requirePositive("obstacle.beta", obstacle.beta);
+  requirePenaltyExponent("obstacle.beta * obstacle.radius^2",
+                         obstacle.beta * obstacle.radius * obstacle.radius);
   requirePositive("horizon", horizon);
 }
 

@@ -8,8 +8,8 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#include "kfb/fem/exponential-penalty.hpp"
 #include "kfb/macros.hpp"
+#include "kfb/ocp/exponential-penalty.hpp"
 #include "kfb/ocp/fwd.hpp"
 
 namespace kfb {
@@ -18,8 +18,9 @@ namespace kfb {
 /// system, knowing nothing of meshes:
 /// \f[ \min_u \int_0^T x^\top Q x + u^\top R u + \Pi(x)\,dt \quad\text{s.t.}\quad
 ///     E\dot x = A x + D u,\; x(0) = x_0, \f]
-/// where Π is the exterior exponential penalty (eq. 4) of the state constraints C_i(x) ≤ 0, if
-/// the problem has any. E must be invertible (an ODE in descriptor form), Q symmetric positive
+/// where Π is the exterior exponential penalty (eq. 4) of the state constraints C_i(x) ≤ 0
+/// (StateConstraintsTpl: a BallObstacleTpl, BoundConstraintsTpl or your own), if the problem
+/// has any. E must be invertible (an ODE in descriptor form), Q symmetric positive
 /// semidefinite, R symmetric positive definite. Its solvers: LqrTpl (the problem without
 /// constraints on [0, ∞)), OpenLoopSolverTpl (the penalised problem on [0, T] by the maximum
 /// principle), and the closed loop of ClosedLoopSimulator.
@@ -33,7 +34,7 @@ class DescriptorOcpTpl {
   using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   using SparseMatrixXs = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
   using Penalty = ExponentialPenaltyTpl<Scalar>;
-  using Constraints = typename Penalty::Obstacle;
+  using Constraints = StateConstraintsTpl<Scalar>;
 
   /// \param[in] e E (N × N)  \param[in] a A (N × N)  \param[in] d D (N × m)
   /// \param[in] q Q (N × N, symmetric)  \param[in] r R (m × m, symmetric positive definite)
@@ -62,6 +63,8 @@ class DescriptorOcpTpl {
   /// \brief The penalty Π of the constraints, at its target sharpness β.
   /// \throws InvalidArgument if the problem has no constraints
   const Penalty& penalty() const;
+  /// \brief The state constraints (those of penalty()). \throws InvalidArgument without any
+  const Constraints& constraints() const { return penalty().constraints(); }
   /// \brief max_i C_i(x) (≤ 0: every constraint holds); −∞ without constraints.
   Scalar maxConstraint(const Eigen::Ref<const VectorXs>& x) const;
   /// \brief Requires a start that satisfies every constraint. \throws InvalidArgument naming

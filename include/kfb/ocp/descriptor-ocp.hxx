@@ -66,9 +66,9 @@ DescriptorOcpTpl<Scalar>::DescriptorOcpTpl(SparseMatrixXs e,
   if (r_.llt().info() != Eigen::Success)
     throw InvalidArgument("descriptor OCP: R must be symmetric positive definite");
   requirePositive("horizon", horizon_);
-  if (penalty_ && penalty_->obstacle().stateDim() != n)
+  if (penalty_ && penalty_->constraints().stateDim() != n)
     throw InvalidArgument("descriptor OCP: the constraints watch a state of size " +
-                          std::to_string(penalty_->obstacle().stateDim()) +
+                          std::to_string(penalty_->constraints().stateDim()) +
                           ", expected N = " + std::to_string(n));
 }
 
@@ -80,7 +80,7 @@ const typename DescriptorOcpTpl<Scalar>::Penalty& DescriptorOcpTpl<Scalar>::pena
 
 template <typename Scalar>
 Scalar DescriptorOcpTpl<Scalar>::maxConstraint(const Eigen::Ref<const VectorXs>& x) const {
-  return penalty_ ? penalty_->obstacle().maxConstraint(x)
+  return penalty_ ? penalty_->constraints().maxConstraint(x)
                   : -std::numeric_limits<Scalar>::infinity();
 }
 
@@ -89,7 +89,7 @@ void DescriptorOcpTpl<Scalar>::requireFeasible(const std::string& name,
                                                const Eigen::Ref<const VectorXs>& x) const {
   requireSize(name, x, stateDim());
   requireAllFinite(name, x);
-  if (penalty_) penalty_->obstacle().requireOutside(name, x);
+  if (penalty_) penalty_->constraints().requireFeasible(name, x);
 }
 
 }  // namespace kfb

@@ -12,6 +12,14 @@
 namespace kfb {
 
 template <typename Scalar>
+class StateConstraintsTpl;
+template <typename Scalar>
+class BallObstacleTpl;
+template <typename Scalar>
+class BoundConstraintsTpl;
+template <typename Scalar>
+class ExponentialPenaltyTpl;
+template <typename Scalar>
 class DescriptorOcpTpl;
 template <typename Scalar>
 class LyapunovSolverTpl;
@@ -30,6 +38,10 @@ struct OpenLoopResultTpl;
 template <typename Scalar>
 class OpenLoopSolverTpl;
 
+using StateConstraints = StateConstraintsTpl<double>;
+using BallObstacle = BallObstacleTpl<double>;
+using BoundConstraints = BoundConstraintsTpl<double>;
+using ExponentialPenalty = ExponentialPenaltyTpl<double>;
 using DescriptorOcp = DescriptorOcpTpl<double>;
 using LyapunovSolver = LyapunovSolverTpl<double>;
 using CareSolution = CareSolutionTpl<double>;

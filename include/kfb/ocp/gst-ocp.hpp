@@ -4,6 +4,7 @@
 
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/macros.hpp"
+#include "kfb/ocp/ball-obstacle.hpp"
 #include "kfb/ocp/descriptor-ocp.hpp"
 #include "kfb/ocp/fwd.hpp"
 
@@ -15,6 +16,13 @@ namespace kfb {
 /// with the exponential penalty of sharpness β (`obstacle.beta`).
 template <typename Scalar>
 DescriptorOcpTpl<Scalar> makeGstOcp(const GstModelTpl<Scalar>& model);
+/// \brief The obstacle of the OCP: the ball of config `obstacle` watching every node not on Γ_N.
+template <typename Scalar>
+BallObstacleTpl<Scalar> makeGstObstacle(const GstModelTpl<Scalar>& model);
+/// \brief The same ball watching every node of the body, clamped ones included (they move with
+/// the gripper): to reject start states that touch the ball.
+template <typename Scalar>
+BallObstacleTpl<Scalar> makeGstBodyObstacle(const GstModelTpl<Scalar>& model);
 
 }  // namespace kfb
 
@@ -23,6 +31,8 @@ DescriptorOcpTpl<Scalar> makeGstOcp(const GstModelTpl<Scalar>& model);
 #ifdef KFB_EXPLICIT_INSTANTIATION
 namespace kfb {
 extern template DescriptorOcpTpl<double> makeGstOcp(const GstModelTpl<double>&);
+extern template BallObstacleTpl<double> makeGstObstacle(const GstModelTpl<double>&);
+extern template BallObstacleTpl<double> makeGstBodyObstacle(const GstModelTpl<double>&);
 }  // namespace kfb
 #endif
 

@@ -4,6 +4,27 @@
 
 /// \cond INTERNAL
 namespace kfb {
+namespace internal {
+
+template <typename Scalar>
+BallObstacleTpl<Scalar> gstBall(const GstModelTpl<Scalar>& model,
+                                const WatchedPointsTpl<Scalar>& points) {
+  const auto& obstacle = model.parameters().obstacle;
+  return BallObstacleTpl<Scalar>(obstacle.center, obstacle.radius, points.reference_positions,
+                                 points.dofs, model.stateDim());
+}
+
+}  // namespace internal
+
+template <typename Scalar>
+BallObstacleTpl<Scalar> makeGstObstacle(const GstModelTpl<Scalar>& model) {
+  return internal::gstBall(model, model.obstacleNodes());
+}
+
+template <typename Scalar>
+BallObstacleTpl<Scalar> makeGstBodyObstacle(const GstModelTpl<Scalar>& model) {
+  return internal::gstBall(model, model.bodyNodes());
+}
 
 template <typename Scalar>
 DescriptorOcpTpl<Scalar> makeGstOcp(const GstModelTpl<Scalar>& model) {
@@ -15,8 +36,9 @@ DescriptorOcpTpl<Scalar> makeGstOcp(const GstModelTpl<Scalar>& model) {
   q.reserve(Eigen::VectorXi::Constant(n, 1));
   for (int i = 0; i < n; ++i) q.insert(i, i) = i < nq ? p.cost.q_pos : p.cost.q_vel;
   const MatrixXs r = p.cost.r_u * MatrixXs::Identity(model.controlDim(), model.controlDim());
-  return DescriptorOcpTpl<Scalar>(model.E(), model.A(), model.D(), std::move(q), r, p.horizon,
-                                  ExponentialPenaltyTpl<Scalar>(model.obstacle(), p.obstacle.beta));
+  return DescriptorOcpTpl<Scalar>(
+      model.E(), model.A(), model.D(), std::move(q), r, p.horizon,
+      ExponentialPenaltyTpl<Scalar>(makeGstObstacle(model), p.obstacle.beta));
 }
 
 }  // namespace kfb

@@ -2,7 +2,6 @@
 #ifndef KFB_OCP_PENALIZED_PMP_HPP_
 #define KFB_OCP_PENALIZED_PMP_HPP_
 
-#include <array>
 #include <optional>
 #include <vector>
 
@@ -10,10 +9,10 @@
 #include <Eigen/SparseCore>
 
 #include "kfb/bvp/boundary-conditions.hpp"
-#include "kfb/fem/exponential-penalty.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/macros.hpp"
 #include "kfb/ocp/descriptor-ocp.hpp"
+#include "kfb/ocp/exponential-penalty.hpp"
 #include "kfb/ocp/fwd.hpp"
 
 namespace kfb {
@@ -31,7 +30,7 @@ namespace kfb {
 /// ∂G/∂w = [[A, −½DR⁻¹Dᵀ], [−2Q − ∇²Π(x), −Aᵀ]]. The costate p = Eᵀλ is ∇ₓv along the optimal
 /// trajectory. Satisfies the Problem concept of CollocationSolver, with the split Jacobian:
 /// G₀ = [[A, −½DR⁻¹Dᵀ], [−2Q, −Aᵀ]] is constant and only −∇²Π(x) varies, on the rows λ_c and
-/// columns x_c of the constrained position dofs c (none without the obstacle).
+/// columns x_c of the constrained state entries c (none without the obstacle).
 template <typename Scalar_>
 class PenalizedPmpProblemTpl {
  public:
@@ -55,8 +54,9 @@ class PenalizedPmpProblemTpl {
   const SparseMatrixXs& massMatrix() const { return mass_; }
   bool withObstacle() const { return with_obstacle_; }
   int controlDim() const { return static_cast<int>(r_.rows()); }
-  /// \brief The penalty's β (continuation parameter). \throws InvalidArgument for β ≤ 0 or
-  /// β·r² too large, or a problem without constraints.
+  /// \brief The penalty's β (continuation parameter). \throws InvalidArgument for a β the
+  /// constraints refuse (StateConstraintsTpl::requirePenaltySharpness()), or a problem without
+  /// constraints.
   void setPenaltyBeta(Scalar beta);
   Scalar penaltyBeta() const { return penalty().beta(); }
   /// \throws InvalidArgument for a problem without constraints
@@ -68,11 +68,11 @@ class PenalizedPmpProblemTpl {
   void jacobian(Scalar t, const Eigen::Ref<const VectorXs>& w, SparseMatrixXs& j) const;
   /// \brief The constant part G₀ of ∂G/∂w (explicit zeros at the penalty blocks).
   const SparseMatrixXs& constantJacobian() const { return jac_template_; }
-  /// \brief Rows N + c of the varying block (the λ components of the constrained dofs c).
+  /// \brief Rows N + c of the varying block (the λ components of the constrained entries c).
   const std::vector<int>& varyingJacobianRows() const { return varying_rows_; }
-  /// \brief Columns c of the varying block (the constrained position dofs).
+  /// \brief Columns c of the varying block (the constrained state entries).
   const std::vector<int>& varyingJacobianCols() const { return varying_cols_; }
-  /// \brief The varying block −∇²Π(x) on (rows, cols) (block diagonal, 2 × 2 per constraint).
+  /// \brief The varying block −∇²Π(x) on (rows, cols) (block diagonal, k × k per constraint).
   void varyingJacobian(Scalar t, const Eigen::Ref<const VectorXs>& w, Eigen::Ref<MatrixXs> h) const;
 
   /// \brief x(0) = x0 on the first N components, λ(T) = 0 on the last N.
@@ -93,7 +93,7 @@ class PenalizedPmpProblemTpl {
   MatrixXs r_;
   std::optional<Penalty> penalty_;  // the constraints' penalty, if the problem has constraints
   SparseMatrixXs jac_template_;     // constant part, explicit zeros at the penalty blocks
-  std::vector<std::array<int, 4>> penalty_slots_;
+  std::vector<int> penalty_slots_;  // value index of each (i, a, b) entry of constraint i's block
   std::vector<int> varying_rows_, varying_cols_;
 };
 

@@ -63,30 +63,31 @@ PenalizedPmpProblemTpl<Scalar>::PenalizedPmpProblemTpl(const DescriptorOcpTpl<Sc
       if (s(r, c) != Scalar(0)) t.emplace_back(r, n + c, -s(r, c));
   // The penalty's slots are in the pattern even when it is off (with_obstacle false), so that
   // both problems of a solver share one sparsity pattern.
-  const int constraints = penalty_ ? penalty_->obstacle().numConstraints() : 0;
-  auto dof = [&](int i) { return penalty_->obstacle().positionDof(i); };
+  const int constraints = penalty_ ? penalty_->constraints().numConstraints() : 0;
+  const int k = penalty_ ? penalty_->constraints().localDim() : 0;
+  auto dof = [&](int i, int a) { return penalty_->constraints().dof(i, a); };
   for (int i = 0; i < constraints; ++i)
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) t.emplace_back(n + dof(i) + a, dof(i) + b, Scalar(0));
+    for (int a = 0; a < k; ++a)
+      for (int b = 0; b < k; ++b) t.emplace_back(n + dof(i, a), dof(i, b), Scalar(0));
   jac_template_.resize(2 * n, 2 * n);
   jac_template_.setFromTriplets(t.begin(), t.end());
   jac_template_.makeCompressed();
-  penalty_slots_.resize(constraints);
+  penalty_slots_.clear();
   for (int i = 0; i < constraints; ++i)
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) {
-        const int col = dof(i) + b;
-        const int row = n + dof(i) + a;
+    for (int a = 0; a < k; ++a)
+      for (int b = 0; b < k; ++b) {
+        const int col = dof(i, b);
+        const int row = n + dof(i, a);
         const int* begin = jac_template_.innerIndexPtr() + jac_template_.outerIndexPtr()[col];
         const int* end = jac_template_.innerIndexPtr() + jac_template_.outerIndexPtr()[col + 1];
-        penalty_slots_[i][2 * a + b] =
-            static_cast<int>(std::lower_bound(begin, end, row) - jac_template_.innerIndexPtr());
+        penalty_slots_.push_back(
+            static_cast<int>(std::lower_bound(begin, end, row) - jac_template_.innerIndexPtr()));
       }
   if (with_obstacle_)
     for (int i = 0; i < constraints; ++i)
-      for (int a = 0; a < 2; ++a) {
-        varying_rows_.push_back(n + dof(i) + a);
-        varying_cols_.push_back(dof(i) + a);
+      for (int a = 0; a < k; ++a) {
+        varying_rows_.push_back(n + dof(i, a));
+        varying_cols_.push_back(dof(i, a));
       }
 }
 
@@ -99,7 +100,7 @@ const typename PenalizedPmpProblemTpl<Scalar>::Penalty& PenalizedPmpProblemTpl<S
 
 template <typename Scalar>
 void PenalizedPmpProblemTpl<Scalar>::setPenaltyBeta(Scalar beta) {
-  penalty_ = Penalty(penalty().obstacle(), beta);
+  penalty_ = penalty().withBeta(beta);
 }
 
 template <typename Scalar>
@@ -138,10 +139,12 @@ void PenalizedPmpProblemTpl<Scalar>::jacobian(Scalar,
   if (!with_obstacle_) return;
   const auto x = w.head(n_);
   Scalar* values = j.valuePtr();
-  for (int i = 0; i < penalty_->obstacle().numConstraints(); ++i) {
-    const auto h = penalty_->hessianBlock(x, i);
-    for (int a = 0; a < 2; ++a)
-      for (int b = 0; b < 2; ++b) values[penalty_slots_[i][2 * a + b]] -= h(a, b);
+  const int k = penalty_->constraints().localDim();
+  const int* slot = penalty_slots_.data();
+  for (int i = 0; i < penalty_->constraints().numConstraints(); ++i) {
+    const typename Penalty::LocalMatrix h = penalty_->hessianBlock(x, i);
+    for (int a = 0; a < k; ++a)
+      for (int b = 0; b < k; ++b) values[*slot++] -= h(a, b);
   }
 }
 
@@ -152,8 +155,9 @@ void PenalizedPmpProblemTpl<Scalar>::varyingJacobian(Scalar,
   h.setZero();
   if (!with_obstacle_) return;
   const auto x = w.head(n_);
-  for (int i = 0; i < penalty_->obstacle().numConstraints(); ++i)
-    h.template block<2, 2>(2 * i, 2 * i) = -penalty_->hessianBlock(x, i);
+  const int k = penalty_->constraints().localDim();
+  for (int i = 0; i < penalty_->constraints().numConstraints(); ++i)
+    h.block(k * i, k * i, k, k) = -penalty_->hessianBlock(x, i);
 }
 
 template <typename Scalar>

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "kfb/feedback/closed-loop.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 
 #include <cmath>
 #include <memory>
@@ -171,7 +172,7 @@ TEST_F(ClosedLoop, NewtonJacobianMatchesFiniteDifferencesOfTheRightHandSide) {
   Eigen::VectorXd y(37);
   y.head(36) = model_->startState(3.0, 0.6, -2, -3) + 0.01 * Eigen::VectorXd::Random(36);
   y(36) = 3.0;  // the accumulated cost: the right-hand side does not depend on it
-  const double c = model_->obstacle().maxConstraint(y.head(36));
+  const double c = kfb::makeGstObstacle(*model_).maxConstraint(y.head(36));
   ASSERT_TRUE(c > -0.5 && c < 0) << c;  // outside, where the penalty matters
   kfb::MultiStageSurrogate surrogate(36, 36);
   surrogate.addStage(kfb::KernelExpansion(kfb::Kernel::linear(), Eigen::MatrixXd::Identity(36, 36),

@@ -26,8 +26,8 @@ TEST(GstModel, DimensionsFollowTheSpec) {
     EXPECT_EQ(model.stateDim(), n) << nx << " × " << ny;
     EXPECT_EQ(model.numFreeNodes(), (nx + 1) * ny);
     EXPECT_EQ(model.numReducedDofs(), 2 * model.numFreeNodes() + 2);
-    EXPECT_EQ(model.obstacle().numConstraints(), model.numFreeNodes());
-    EXPECT_EQ(model.bodyObstacle().numConstraints(), model.mesh().numNodes());
+    EXPECT_EQ(model.obstacleNodes().dofs.size(), std::size_t(model.numFreeNodes()));
+    EXPECT_EQ(model.bodyNodes().dofs.size(), std::size_t(model.mesh().numNodes()));
   }
 }
 

@@ -38,13 +38,13 @@ TEST(GstOcp, HasTheBenchmarksCostWeightsHorizonAndPenalty) {
   EXPECT_EQ(ocp.horizon(), 22);
   ASSERT_TRUE(ocp.hasConstraints());
   EXPECT_EQ(ocp.penalty().beta(), 10);
-  EXPECT_EQ(ocp.penalty().obstacle().numConstraints(), model.numFreeNodes());
+  EXPECT_EQ(ocp.constraints().numConstraints(), model.numFreeNodes());
   EXPECT_EIGEN_NEAR(Eigen::MatrixXd(ocp.E()), Eigen::MatrixXd(model.E()), 0);
   EXPECT_EIGEN_NEAR(Eigen::MatrixXd(ocp.A()), Eigen::MatrixXd(model.A()), 0);
   EXPECT_EIGEN_NEAR(Eigen::MatrixXd(ocp.D()), Eigen::MatrixXd(model.D()), 0);
   // The start x0,3 is outside the ball; a rigid shift of a watched node onto its centre is not.
   EXPECT_LT(ocp.maxConstraint(model.startState(8, 4, 0, -10)), 0);
-  const auto& ball = ocp.penalty().obstacle();
+  const kfb::BallObstacle ball = kfb::makeGstObstacle(model);
   const Eigen::Vector2d shift = ball.center() - ball.referencePositions().col(0);
   const Eigen::VectorXd inside = model.startState(shift(0), shift(1), 0, 0);
   EXPECT_NEAR(ocp.maxConstraint(inside), ball.radius() * ball.radius(), 1e-12);

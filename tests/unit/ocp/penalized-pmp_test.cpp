@@ -5,6 +5,7 @@
 #include <Eigen/SparseLU>
 
 #include "kfb/bvp/collocation-solver.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb_test/eigen-matchers.hpp"
 #include "kfb_test/finite-difference.hpp"
@@ -45,7 +46,7 @@ TEST(PenalizedPmp, SplitJacobianAddsUpToTheFullJacobian) {
   w.tail(model.stateDim()) = Eigen::VectorXd::Random(model.stateDim());
   const auto& rows = problem.varyingJacobianRows();
   const auto& cols = problem.varyingJacobianCols();
-  ASSERT_EQ(rows.size(), 2u * model.obstacle().numConstraints());
+  ASSERT_EQ(rows.size(), 2u * kfb::makeGstObstacle(model).numConstraints());
   ASSERT_EQ(cols.size(), rows.size());
   Eigen::MatrixXd h(rows.size(), cols.size());
   problem.varyingJacobian(0.0, w, h);

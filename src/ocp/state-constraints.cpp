@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Explicit instantiations for double (declared extern in the header).
-#include "kfb/fem/exponential-penalty.hpp"
+#include "kfb/ocp/state-constraints.hpp"
 
 namespace kfb {
-template class ExponentialPenaltyTpl<double>;
+template class StateConstraintsTpl<double>;
 }  // namespace kfb

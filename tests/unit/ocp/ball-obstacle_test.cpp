@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "kfb/fem/ball-obstacle.hpp"
+#include "kfb/ocp/ball-obstacle.hpp"
 
 #include <gtest/gtest.h>
 
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb_test/eigen-matchers.hpp"
 #include "kfb_test/finite-difference.hpp"
 
@@ -14,14 +15,14 @@ using kfb::BallObstacle;
 
 TEST(BallObstacle, ConstraintValuesAreSignedSquaredDistances) {
   const kfb::GstModel model;
-  const auto obstacle = model.obstacle();
+  const auto obstacle = kfb::makeGstObstacle(model);
   // At the target (x = 0) the lower-left corner (0, 0) is at distance √(25 + 2.25) from c_ob.
   Eigen::VectorXd c(obstacle.numConstraints());
-  obstacle.constraints(Eigen::VectorXd::Zero(model.stateDim()), c);
+  obstacle.values(Eigen::VectorXd::Zero(model.stateDim()), c);
   EXPECT_NEAR(c(0), 4.0 - (25.0 + 2.25), 1e-14);
   // Translate the body so that the lower-left node sits exactly at the centre: C = r² there.
   const Eigen::VectorXd x = model.startState(5.0, -1.5, 0, 0);
-  obstacle.constraints(x, c);
+  obstacle.values(x, c);
   EXPECT_NEAR(c(0), 4.0, 1e-14);
   EXPECT_NEAR(obstacle.maxConstraint(x), 4.0, 1e-14);
   // Node 1 at reference (1, 0) is then 1 away from the centre.
@@ -30,12 +31,13 @@ TEST(BallObstacle, ConstraintValuesAreSignedSquaredDistances) {
 
 TEST(BallObstacle, GradientJacobianAndHessianMatchFiniteDifferences) {
   const kfb::GstModel model;
-  const auto obstacle = model.bodyObstacle();  // includes clamped nodes sharing gripper dofs
+  const auto obstacle =
+      kfb::makeGstBodyObstacle(model);  // includes clamped nodes sharing gripper dofs
   Eigen::VectorXd x = Eigen::VectorXd::Random(model.stateDim());
   x.head(model.numReducedDofs()).array() += 3.0;
   auto c_of = [&](const Eigen::VectorXd& y) {
     Eigen::VectorXd c(obstacle.numConstraints());
-    obstacle.constraints(y, c);
+    obstacle.values(y, c);
     return c;
   };
   const Eigen::MatrixXd jac_fd = kfb_test::numericJacobian(c_of, x);
@@ -61,7 +63,7 @@ TEST(BallObstacle, RejectsBadGeometry) {
   EXPECT_THROW(BallObstacle({0, 0}, 1.0, positions, {0, 2}, 4), kfb::InvalidArgument);
   const BallObstacle ok({0, 0}, 1.0, positions, {0}, 4);
   Eigen::VectorXd c(1);
-  EXPECT_THROW(ok.constraints(Eigen::VectorXd::Zero(5), c), kfb::InvalidArgument);
+  EXPECT_THROW(ok.values(Eigen::VectorXd::Zero(5), c), kfb::InvalidArgument);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: BSD-3-Clause
-#include "kfb/fem/exponential-penalty.hpp"
+#include "kfb/ocp/exponential-penalty.hpp"
 
 #include <cmath>
 
@@ -7,6 +7,7 @@
 
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb_test/eigen-matchers.hpp"
 #include "kfb_test/finite-difference.hpp"
 
@@ -29,7 +30,8 @@ TEST(ExponentialPenalty, GradientAndHessianMatchFiniteDifferences) {
   // the lower-left node above the ball, and (body obstacle, whose clamped nodes share the gripper
   // dofs) the clamped top-right node at the ball's left-most point.
   for (const bool body : {false, true}) {
-    const ExponentialPenalty penalty(body ? model.bodyObstacle() : model.obstacle(), 10.0);
+    const ExponentialPenalty penalty(
+        body ? kfb::makeGstBodyObstacle(model) : kfb::makeGstObstacle(model), 10.0);
     Eigen::VectorXd x =
         body ? model.startState(0.05, -3.5, 0, 0) : model.startState(5.0, 0.45, 0, 0);
     x.head(model.numReducedDofs()) += 0.05 * Eigen::VectorXd::Random(model.numReducedDofs());
@@ -52,10 +54,10 @@ TEST(ExponentialPenalty, GradientAndHessianMatchFiniteDifferences) {
 
 TEST(ExponentialPenalty, RejectsBetaOutOfRange) {
   const kfb::GstModel model;
-  EXPECT_THROW(ExponentialPenalty(model.obstacle(), 0.0), kfb::InvalidArgument);
-  EXPECT_THROW(ExponentialPenalty(model.obstacle(), NAN), kfb::InvalidArgument);
+  EXPECT_THROW(ExponentialPenalty(kfb::makeGstObstacle(model), 0.0), kfb::InvalidArgument);
+  EXPECT_THROW(ExponentialPenalty(kfb::makeGstObstacle(model), NAN), kfb::InvalidArgument);
   try {
-    ExponentialPenalty(model.obstacle(), 100.0);  // β r² = 400 > 300
+    ExponentialPenalty(kfb::makeGstObstacle(model), 100.0);  // β r² = 400 > 300
     FAIL() << "no exception";
   } catch (const kfb::InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("obstacle.beta"), std::string::npos) << e.what();
