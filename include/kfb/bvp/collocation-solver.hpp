@@ -19,6 +19,13 @@
 namespace kfb {
 
 namespace internal {
+template <typename Scalar>
+struct CollocationState;
+template <typename Scalar>
+struct NewtonIterate;
+template <typename Problem>
+class CollocationJacobians;
+
 /// Whether a BVP problem offers the split Jacobian ∂G/∂z = G₀ + varying block (see
 /// CollocationSolver).
 template <typename Problem, typename = void>
@@ -148,27 +155,51 @@ class CollocationSolver {
   const Options& options() const { return options_; }
 
  private:
-  struct Workspace;
-  Solution solveFrom(const VectorXs& mesh, const MatrixXs& guess, const Solution* shape) const;
+  using State = internal::CollocationState<Scalar>;
+  using Iterate = internal::NewtonIterate<Scalar>;
+  enum class DampedStep { kAccepted, kFullStepAtFloor, kFailed };
+
   bool fourStage() const { return options_.formula == CollocationFormula::kOrder6; }
+  Scalar newtonTolerance() const { return options_.newton_tol_factor * options_.rel_tol; }
+  void requireValidStart(const VectorXs& mesh, const MatrixXs& guess) const;
+  Solution solveFrom(const VectorXs& mesh, const MatrixXs& guess, const Solution* shape) const;
+  // The driver, for one formula (internal::LobattoThreeStage or internal::LobattoFourStage):
+  // Newton on each mesh, the error estimate, the next mesh.
+  template <typename Formula>
+  Solution solveWith(const VectorXs& mesh, const MatrixXs& guess, const Solution* shape) const;
+  template <typename Formula>
+  Solution adaptMeshAndSolve(Formula& formula,
+                             State& w,
+                             internal::CollocationJacobians<Problem>& jacobians,
+                             const VectorXs& mesh,
+                             VectorXs z) const;
+  template <typename Formula>
+  bool newton(Formula& formula, State& w, VectorXs& z, Solution& out) const;
+  /// Factorises the Newton matrix at z; false (with the status) if it is singular.
+  template <typename Formula>
+  bool factorizeNewtonMatrix(Formula& formula, State& w, const VectorXs& z, Solution& out) const;
+  /// The damped step from z along it.delta: it.lambda halved until the monotonicity test holds.
+  template <typename Formula>
+  DampedStep dampedStep(
+      Formula& formula, State& w, const VectorXs& z, Scalar norm_delta, Iterate& it) const;
+  template <typename Formula>
+  void estimateError(Formula& formula,
+                     State& w,
+                     internal::CollocationJacobians<Problem>& jacobians,
+                     const VectorXs& z,
+                     Solution& out) const;
+  template <typename Formula>
+  void fillSolution(Formula& formula, State& w, const VectorXs& z, Solution& out) const;
+  template <typename Formula>
   VectorXs unknownsOn(const VectorXs& mesh, const Solution& interpolant) const;
-  bool newton(Workspace& w, VectorXs& z, Solution& out) const;
-  void residual(Workspace& w, const VectorXs& z, VectorXs& r) const;
-  void residualFourStage(Workspace& w, const VectorXs& z, VectorXs& r) const;
-  void factorizeJacobian(Workspace& w, const VectorXs& z) const;
-  void factorizeFourStage(Workspace& w, const VectorXs& z) const;
-  void solveNewtonSystem(const Workspace& w, VectorXs& b) const;
-  MatrixXs pointJacobian(Workspace& w, Scalar t, const Eigen::Ref<const VectorXs>& y) const;
-  void prepareSplitJacobian(Workspace& w) const;
-  void assembleSplitBlocks(Workspace& w, const VectorXs& z) const;
-  MatrixXs denseJacobian(Workspace& w, Scalar t, const Eigen::Ref<const VectorXs>& y) const;
-  void estimateError(Workspace& w, const VectorXs& z, Solution& out) const;
-  void fillSolution(Workspace& w, const VectorXs& z, Solution& out) const;
-  VectorXs adaptMesh(const Solution& current, bool allow_removal) const;
+  /// The next mesh from the error estimates, for an interpolant of the given order.
+  VectorXs adaptMesh(const Solution& current, bool allow_removal, Scalar order) const;
   /// Why a mesh of `nodes` nodes may not be solved on (over max_nodes, or over the memory
   /// limit), or "" if it may.
   std::string meshCapExceeded(int n, Eigen::Index nodes) const;
   VectorXs scales(const VectorXs& z, int n) const;
+  /// max_k |v_k| / scale_k over the points of v.
+  static Scalar scaledNorm(const VectorXs& v, const VectorXs& scale);
 
   const Problem& problem_;
   Conditions conditions_;
