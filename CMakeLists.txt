@@ -99,6 +99,7 @@ add_library(kfb
   src/ocp/riccati.cpp
   src/ocp/lqr.cpp
   src/ocp/descriptor-ocp.cpp
+  src/ocp/descriptor-lu.cpp
   src/ocp/state-constraints.cpp
   src/ocp/ball-obstacle.cpp
   src/ocp/bound-constraints.cpp
@@ -151,6 +152,7 @@ include(cmake/KfbBuildSpeed.cmake)
 # Sources that instantiate the same Eigen kernels (dense LU, GEMM, Schur forms) compile together,
 # in groups of similar cost, so that two cores finish them at about the same time.
 kfb_unity_group(kfb dense src/ocp/riccati.cpp src/ocp/lyapunov.cpp src/ocp/lqr.cpp
+                src/ocp/descriptor-lu.cpp
                 src/fem/modal-spectrum.cpp)
 kfb_unity_group(kfb collocation src/ocp/open-loop-solver.cpp src/ocp/penalized-pmp.cpp
                 src/ocp/descriptor-ocp.cpp

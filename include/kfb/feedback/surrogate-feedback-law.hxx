@@ -5,7 +5,6 @@
 #include <string>
 
 #include <Eigen/Cholesky>
-#include <Eigen/SparseLU>
 
 #include <cmath>
 
@@ -17,16 +16,16 @@
 namespace kfb {
 namespace internal {
 
-/// M = −½ R⁻¹ (E⁻¹ D)ᵀ, with E factorised sparse.
+/// M = −½ R⁻¹ (E⁻¹ D)ᵀ, with E factorised sparse (e_lu).
 template <typename Scalar>
 Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> surrogateControlMap(
-    const Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& e,
+    const DescriptorLuTpl<Scalar>& e_lu,
     const Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& d,
     const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>& r) {
   using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
-  if (e.rows() != e.cols() || d.rows() != e.rows() || r.rows() != d.cols() || r.cols() != d.cols())
-    throw InvalidArgument("surrogate feedback law: E is " + std::to_string(e.rows()) + " x " +
-                          std::to_string(e.cols()) + ", D " + std::to_string(d.rows()) + " x " +
+  if (d.rows() != e_lu.size() || r.rows() != d.cols() || r.cols() != d.cols())
+    throw InvalidArgument("surrogate feedback law: E is " + std::to_string(e_lu.size()) + " x " +
+                          std::to_string(e_lu.size()) + ", D " + std::to_string(d.rows()) + " x " +
                           std::to_string(d.cols()) + ", R " + std::to_string(r.rows()) + " x " +
                           std::to_string(r.cols()) + "; expected N x N, N x m, m x m");
   requireAllFinite("surrogate feedback law: R", r);
@@ -34,13 +33,7 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> surrogateControlMap(
   if (r_llt.info() != Eigen::Success ||
       (r - r.transpose()).cwiseAbs().maxCoeff() > Scalar(1e-12) * r.cwiseAbs().maxCoeff())
     throw InvalidArgument("surrogate feedback law: R must be symmetric positive definite");
-  Eigen::SparseLU<Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>> lu(e);
-  if (lu.info() != Eigen::Success)
-    throw InvalidArgument(
-        "surrogate feedback law: E is singular: expected an invertible N x N "
-        "matrix (sparse LU: " +
-        lu.lastErrorMessage() + ")");
-  const MatrixXs b_tilde = lu.solve(MatrixXs(d));
+  const MatrixXs b_tilde = e_lu.solve(MatrixXs(d));
   return Scalar(-0.5) * r_llt.solve(b_tilde.transpose());
 }
 
@@ -63,7 +56,8 @@ MultiStageSurrogateTpl<Scalar> foldSurrogate(
 template <typename Scalar>
 SurrogateFeedbackLawTpl<Scalar>::SurrogateFeedbackLawTpl(const Surrogate& surrogate,
                                                          const DescriptorOcpTpl<Scalar>& ocp)
-    : SurrogateFeedbackLawTpl(surrogate, ocp.E(), ocp.D(), ocp.R()) {}
+    : control_map_(internal::surrogateControlMap(ocp.eLu(), ocp.D(), ocp.R())),
+      folded_(internal::foldSurrogate(surrogate, control_map_)) {}
 
 template <typename Scalar>
 SurrogateFeedbackLawTpl<Scalar>::SurrogateFeedbackLawTpl(const Surrogate& surrogate,
@@ -75,7 +69,8 @@ SurrogateFeedbackLawTpl<Scalar>::SurrogateFeedbackLawTpl(const Surrogate& surrog
                                                          const SparseMatrixXs& e,
                                                          const SparseMatrixXs& d,
                                                          const MatrixXs& r)
-    : control_map_(internal::surrogateControlMap(e, d, r)),
+    : control_map_(internal::surrogateControlMap(
+          DescriptorLuTpl<Scalar>(e, "surrogate feedback law"), d, r)),
       folded_(internal::foldSurrogate(surrogate, control_map_)) {}
 
 template <typename Scalar>

@@ -9,6 +9,7 @@
 #include <Eigen/SparseCore>
 
 #include "kfb/macros.hpp"
+#include "kfb/ocp/descriptor-lu.hpp"
 #include "kfb/ocp/exponential-penalty.hpp"
 #include "kfb/ocp/fwd.hpp"
 
@@ -40,7 +41,7 @@ class DescriptorOcpTpl {
   /// \param[in] q Q (N × N, symmetric)  \param[in] r R (m × m, symmetric positive definite)
   /// \param[in] horizon T (> 0) of the finite-horizon problem
   /// \param[in] penalty the state constraints with their penalty (on N states), or none
-  /// \throws InvalidArgument naming the matrix whose size or entries do not fit.
+  /// \throws InvalidArgument naming the matrix whose size or entries do not fit, or a singular E.
   DescriptorOcpTpl(SparseMatrixXs e,
                    SparseMatrixXs a,
                    SparseMatrixXs d,
@@ -57,6 +58,8 @@ class DescriptorOcpTpl {
   const SparseMatrixXs& Q() const { return q_; }
   const MatrixXs& R() const { return r_; }
   Scalar horizon() const { return horizon_; }
+  /// \brief The sparse LU of E, factorised when the problem was built (shared by copies).
+  const DescriptorLuTpl<Scalar>& eLu() const { return e_lu_; }
 
   /// Whether the problem has state constraints (and so a penalty).
   bool hasConstraints() const { return penalty_.has_value(); }
@@ -76,6 +79,7 @@ class DescriptorOcpTpl {
   MatrixXs r_;
   Scalar horizon_;
   std::optional<Penalty> penalty_;
+  DescriptorLuTpl<Scalar> e_lu_;
 };
 
 }  // namespace kfb

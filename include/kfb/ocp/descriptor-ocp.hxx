@@ -31,6 +31,20 @@ void requireFiniteEntries(const char* name,
   requireAllFinite(std::string("descriptor OCP: ") + name, values);
 }
 
+// E after the checks that must come before its factorisation: sizes and finite entries.
+template <typename Scalar>
+const Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& checkedE(
+    Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& e,
+    const Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>& d) {
+  if (e.rows() < 1) throw InvalidArgument("descriptor OCP: E is empty; expected N × N with N >= 1");
+  if (d.cols() < 1)
+    throw InvalidArgument("descriptor OCP: D has no columns; expected N × m, m >= 1");
+  requireShape("E", e, e.rows(), e.rows());
+  e.makeCompressed();
+  requireFiniteEntries("E", e);
+  return e;
+}
+
 }  // namespace internal
 
 template <typename Scalar>
@@ -47,17 +61,14 @@ DescriptorOcpTpl<Scalar>::DescriptorOcpTpl(SparseMatrixXs e,
       q_(std::move(q)),
       r_(std::move(r)),
       horizon_(horizon),
-      penalty_(std::move(penalty)) {
+      penalty_(std::move(penalty)),
+      e_lu_(internal::checkedE(e_, d_), "descriptor OCP") {
   const Eigen::Index n = e_.rows(), m = d_.cols();
-  if (n < 1) throw InvalidArgument("descriptor OCP: E is empty; expected N × N with N >= 1");
-  if (m < 1) throw InvalidArgument("descriptor OCP: D has no columns; expected N × m, m >= 1");
-  internal::requireShape("E", e_, n, n);
   internal::requireShape("A", a_, n, n);
   internal::requireShape("D", d_, n, m);
   internal::requireShape("Q", q_, n, n);
   internal::requireShape("R", r_, m, m);
   for (auto* matrix : {&e_, &a_, &d_, &q_}) matrix->makeCompressed();
-  internal::requireFiniteEntries("E", e_);
   internal::requireFiniteEntries("A", a_);
   internal::requireFiniteEntries("D", d_);
   internal::requireFiniteEntries("Q", q_);

@@ -61,7 +61,14 @@ typename ExponentialPenaltyTpl<Scalar>::LocalMatrix ExponentialPenaltyTpl<Scalar
   LocalVector grad_c;
   LocalMatrix hess_c;
   const Scalar c = constraints_->evaluate(x, i, &grad_c, &hess_c);
-  return termWeight(c) * (beta_ * grad_c * grad_c.transpose() + hess_c);
+  const Scalar weight = termWeight(c);
+  const Eigen::Index k = grad_c.size();
+  // Entry by entry: for k ≤ 6 Eigen's run-time-sized outer product costs more than the sum.
+  LocalMatrix h(k, k);
+  for (Eigen::Index b = 0; b < k; ++b)
+    for (Eigen::Index a = 0; a < k; ++a)
+      h(a, b) = weight * (beta_ * grad_c(a) * grad_c(b) + hess_c(a, b));
+  return h;
 }
 
 template <typename Scalar>

@@ -20,6 +20,8 @@ class BoundConstraintsTpl;
 template <typename Scalar>
 class ExponentialPenaltyTpl;
 template <typename Scalar>
+class DescriptorLuTpl;
+template <typename Scalar>
 class DescriptorOcpTpl;
 template <typename Scalar>
 class LyapunovSolverTpl;
@@ -42,6 +44,7 @@ using StateConstraints = StateConstraintsTpl<double>;
 using BallObstacle = BallObstacleTpl<double>;
 using BoundConstraints = BoundConstraintsTpl<double>;
 using ExponentialPenalty = ExponentialPenaltyTpl<double>;
+using DescriptorLu = DescriptorLuTpl<double>;
 using DescriptorOcp = DescriptorOcpTpl<double>;
 using LyapunovSolver = LyapunovSolverTpl<double>;
 using CareSolution = CareSolutionTpl<double>;

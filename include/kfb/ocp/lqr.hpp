@@ -7,6 +7,7 @@
 
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/macros.hpp"
+#include "kfb/ocp/descriptor-lu.hpp"
 #include "kfb/ocp/fwd.hpp"
 #include "kfb/ocp/riccati.hpp"
 
@@ -47,7 +48,8 @@ class LqrTpl {
          const SparseMatrixXs& q,
          const MatrixXs& r,
          const CareOptions& options = CareOptions());
-  /// \brief The LQR of an OCP: its E, A, D, Q, R (the constraints and the horizon play no part).
+  /// \brief The LQR of an OCP: its E (through its eLu()), A, D, Q, R (the constraints and the
+  /// horizon play no part).
   explicit LqrTpl(const DescriptorOcpTpl<Scalar>& ocp, const CareOptions& options = CareOptions());
   /// \brief The LQR of the GST model's OCP (makeGstOcp()).
   explicit LqrTpl(const GstModelTpl<Scalar>& model, const CareOptions& options = CareOptions());
@@ -70,6 +72,13 @@ class LqrTpl {
   VectorXs control(const Eigen::Ref<const VectorXs>& x) const;
 
  private:
+  LqrTpl(const DescriptorLuTpl<Scalar>& e_lu,
+         const SparseMatrixXs& a,
+         const SparseMatrixXs& d,
+         const SparseMatrixXs& q,
+         const MatrixXs& r,
+         const CareOptions& options);
+
   MatrixXs a_tilde_, b_tilde_, gain_;
   Solution solution_;
 };

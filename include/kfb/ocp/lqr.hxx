@@ -4,8 +4,6 @@
 
 #include <string>
 
-#include <Eigen/SparseLU>
-
 #include "kfb/errors.hpp"
 #include "kfb/memory-limit.hpp"
 #include "kfb/ocp/gst-ocp.hpp"
@@ -20,30 +18,31 @@ LqrTpl<Scalar>::LqrTpl(const SparseMatrixXs& e,
                        const SparseMatrixXs& d,
                        const SparseMatrixXs& q,
                        const MatrixXs& r,
+                       const CareOptions& options)
+    : LqrTpl(DescriptorLuTpl<Scalar>(e, "LQR"), a, d, q, r, options) {}
+
+template <typename Scalar>
+LqrTpl<Scalar>::LqrTpl(const DescriptorOcpTpl<Scalar>& ocp, const CareOptions& options)
+    : LqrTpl(ocp.eLu(), ocp.A(), ocp.D(), ocp.Q(), ocp.R(), options) {}
+
+template <typename Scalar>
+LqrTpl<Scalar>::LqrTpl(const DescriptorLuTpl<Scalar>& e_lu,
+                       const SparseMatrixXs& a,
+                       const SparseMatrixXs& d,
+                       const SparseMatrixXs& q,
+                       const MatrixXs& r,
                        const CareOptions& options) {
-  const Eigen::Index n = e.rows();
-  if (n < 1 || e.cols() != n || a.rows() != n || a.cols() != n || d.rows() != n)
+  const Eigen::Index n = e_lu.size();
+  if (a.rows() != n || a.cols() != n || d.rows() != n)
     throw InvalidArgument(
         "LQR: E and A must be N × N and D must have N rows (N = " + std::to_string(n) + ")");
   requireMemory("the LQR (dense Riccati solve) for N = " + std::to_string(n) + " states",
                 memoryEstimate(n));
-  Eigen::SparseLU<SparseMatrixXs, Eigen::COLAMDOrdering<int>> lu;
-  lu.compute(e);
-  if (lu.info() != Eigen::Success)
-    throw InvalidArgument("LQR: E is singular: expected an invertible N x N matrix (sparse LU: " +
-                          lu.lastErrorMessage() + ")");
-  a_tilde_ = lu.solve(MatrixXs(a));
-  b_tilde_ = lu.solve(MatrixXs(d));
-  if (!a_tilde_.allFinite() || !b_tilde_.allFinite())
-    throw InvalidArgument(
-        "LQR: E is numerically singular: E^-1 A has non-finite entries; expected an invertible E");
+  a_tilde_ = e_lu.solve(MatrixXs(a));
+  b_tilde_ = e_lu.solve(MatrixXs(d));
   solution_ = CareSolverTpl<Scalar>::solve(a_tilde_, b_tilde_, MatrixXs(q), r, options);
   gain_ = r.llt().solve(b_tilde_.transpose() * solution_.P);
 }
-
-template <typename Scalar>
-LqrTpl<Scalar>::LqrTpl(const DescriptorOcpTpl<Scalar>& ocp, const CareOptions& options)
-    : LqrTpl(ocp.E(), ocp.A(), ocp.D(), ocp.Q(), ocp.R(), options) {}
 
 template <typename Scalar>
 LqrTpl<Scalar>::LqrTpl(const GstModelTpl<Scalar>& model, const CareOptions& options)
