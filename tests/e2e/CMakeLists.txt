@@ -12,6 +12,7 @@ gtest_discover_tests(kfb-e2e-test TEST_PREFIX "e2e." DISCOVERY_MODE PRE_TEST
 if(TARGET kfb-example-custom-model)
   add_executable(kfb-e2e-custom-model custom-model_test.cpp)
   target_link_libraries(kfb-e2e-custom-model PRIVATE kfb_test_support nlohmann_json::nlohmann_json)
+  target_compile_features(kfb-e2e-custom-model PRIVATE cxx_std_17)
   target_compile_definitions(kfb-e2e-custom-model PRIVATE KFB_CLI_PATH="$<TARGET_FILE:kfb_cli>"
                              KFB_EXAMPLE_CUSTOM_MODEL="$<TARGET_FILE:kfb-example-custom-model>")
   add_dependencies(kfb-e2e-custom-model kfb_cli kfb-example-custom-model)
