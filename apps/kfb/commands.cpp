@@ -34,6 +34,25 @@ double secondsSince(Clock::time_point start) {
 
 Config configFrom(const Options& options) { return loadConfigOrDefaults(options.config_path); }
 
+// Every strategy the solve tried: the local optima (converged) and why the others failed.
+json attemptsJson(const std::vector<OpenLoopAttemptTpl<double>>& attempts) {
+  json out = json::array();
+  for (const auto& a : attempts) {
+    json j = {{"strategy", a.strategy},
+              {"status", toString(a.status)},
+              {"factorizations", a.factorizations},
+              {"seconds", a.seconds}};
+    if (a.converged()) {
+      j["cost"] = a.cost;
+      j["max_penetration"] = a.max_penetration;
+    } else {
+      j["message"] = a.message;
+    }
+    out.push_back(j);
+  }
+  return out;
+}
+
 }  // namespace
 
 LqrTpl<double> solveLqr(const DescriptorOcpTpl<double>& ocp) {
@@ -127,9 +146,13 @@ json runOpenLoop(const Options& options) {
     settings.max_nodes = options.max_nodes;
     settings.initial_nodes = std::min(settings.initial_nodes, options.max_nodes);
   }
+  settings.try_all_strategies = options.all_strategies;
   const OpenLoopSolverTpl<double> solver(plant.ocp, settings);
   const Stage stage("the open-loop solve");
-  const auto result = solver.solve(x0);
+  // Where the β continuation stalls, the homotopy from the same configuration at rest.
+  std::vector<Eigen::VectorXd> anchors;
+  if (plant.shorthand) anchors.push_back(plant.shorthand->atRest(x0));
+  const auto result = solver.solve(x0, anchors);
   if (!options.out_csv.empty() && (result.converged() || options.write_failed))
     writeTrajectoryCsv(options.out_csv, result.t, result.x, result.p, result.u);
   json out = {{"converged", result.converged()},
@@ -144,6 +167,8 @@ json runOpenLoop(const Options& options) {
               {"rejected_steps", result.rejected_steps},
               {"tol", options.tol},
               {"order", options.order},
+              {"strategy", result.strategy},
+              {"local_optima", attemptsJson(result.attempts)},
               {"seconds", result.seconds}};
   if (!result.converged()) {
     out["message"] = result.message;

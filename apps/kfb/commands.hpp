@@ -14,15 +14,16 @@
 namespace kfb::cli {
 
 struct Options {
-  std::string config_path;    ///< empty: the default config
-  std::string export_dir;     ///< empty: no export
-  std::string x0;             ///< "dx,dy,vx,vy" or N comma-separated numbers
-  bool no_obstacle = false;   ///< open-loop: the LQ problem without penalty
-  double tol = 1e-6;          ///< open-loop: collocation relative tolerance
-  int order = 4;              ///< open-loop: 4 (3-stage Lobatto IIIA) or 6 (4-stage)
-  std::string out_csv;        ///< open-loop: trajectory CSV (empty: none)
-  int max_nodes = 0;          ///< open-loop: collocation mesh cap (0: the solver's default)
-  bool write_failed = false;  ///< open-loop: write the CSV of a solve that did not converge too
+  std::string config_path;      ///< empty: the default config
+  std::string export_dir;       ///< empty: no export
+  std::string x0;               ///< "dx,dy,vx,vy" or N comma-separated numbers
+  bool no_obstacle = false;     ///< open-loop: the LQ problem without penalty
+  double tol = 1e-6;            ///< open-loop: collocation relative tolerance
+  int order = 4;                ///< open-loop: 4 (3-stage Lobatto IIIA) or 6 (4-stage)
+  std::string out_csv;          ///< open-loop: trajectory CSV (empty: none)
+  int max_nodes = 0;            ///< open-loop: collocation mesh cap (0: the solver's default)
+  bool write_failed = false;    ///< open-loop: write the CSV of a solve that did not converge too
+  bool all_strategies = false;  ///< open-loop: try every strategy, keep the cheapest
 };
 
 /// A command whose result failed numerically (an open loop that did not converge, training

@@ -73,6 +73,9 @@ void addOpenLoopOptions(CLI::App& sub, Options& o) {
   sub.add_option("--max-nodes", o.max_nodes,
                  "Collocation mesh cap (default 5000); reaching it is a failure (exit 3)")
       ->check(CLI::Range(3, 10000000));
+  sub.add_flag("--all-strategies", o.all_strategies,
+               "Try every strategy (beta continuation, start homotopy from the start at rest) and "
+               "keep the cheapest; the JSON lists each as a local optimum");
 }
 
 void addFitOptions(CLI::App& sub, FitOptions& fit) {

@@ -80,7 +80,9 @@ OpenLoopPart OpenLoopBatch::solve(const StartSpec& start, long long index) const
   part.samples = SampleSetTpl<double>::empty(n, n);
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    const auto result = solver.solve(shorthand_.apply(start, n));
+    // A start whose β continuation stalls gets the homotopy from the same position at rest.
+    const Eigen::VectorXd x0 = shorthand_.apply(start, n);
+    const auto result = solver.solve(x0, {shorthand_.atRest(x0)});
     record.converged = result.converged();
     record.status = toString(result.status);
     record.message = result.message;

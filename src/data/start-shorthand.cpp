@@ -25,6 +25,18 @@ Eigen::VectorXd StartShorthand::apply(const StartSpec& start, Eigen::Index n) co
   return x;
 }
 
+Eigen::VectorXd StartShorthand::atRest(const Eigen::VectorXd& x) const {
+  Eigen::VectorXd rest = x;
+  for (std::size_t k = 2; k < 4; ++k)
+    for (const int i : entries[k]) {
+      if (i < 0 || i >= x.size())
+        throw InvalidArgument("start shorthand: state entry " + std::to_string(i) +
+                              " outside [0, " + std::to_string(x.size()) + ")");
+      rest(i) = 0;
+    }
+  return rest;
+}
+
 StartShorthand gstStartShorthand(const GstModelTpl<double>& model) {
   StartShorthand s;
   const int nq = model.numReducedDofs();

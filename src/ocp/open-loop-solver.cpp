@@ -4,6 +4,7 @@
 
 namespace kfb {
 template struct OpenLoopOptionsTpl<double>;
+template struct OpenLoopAttemptTpl<double>;
 template struct OpenLoopResultTpl<double>;
 template class OpenLoopSolverTpl<double>;
 }  // namespace kfb

@@ -26,6 +26,10 @@ struct StartShorthand {
   /// \brief The state x0 of size n. \throws InvalidArgument for an entry outside [0, n) or a
   /// start that is not finite
   Eigen::VectorXd apply(const StartSpec& start, Eigen::Index n) const;
+  /// \brief x with the entries of the velocity directions (vx, vy) set to 0: the same
+  /// configuration at rest, whose optimum a start homotopy continues to x
+  /// (OpenLoopSolverTpl::solve(x0, anchors)). \throws InvalidArgument for an entry outside x
+  Eigen::VectorXd atRest(const Eigen::VectorXd& x) const;
 };
 
 /// \brief The GST model's shorthand: apply() gives GstModel::startState().

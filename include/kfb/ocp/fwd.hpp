@@ -36,6 +36,8 @@ class PenalizedPmpProblemTpl;
 template <typename Scalar>
 struct OpenLoopOptionsTpl;
 template <typename Scalar>
+struct OpenLoopAttemptTpl;
+template <typename Scalar>
 struct OpenLoopResultTpl;
 template <typename Scalar>
 class OpenLoopSolverTpl;
@@ -52,6 +54,7 @@ using CareSolver = CareSolverTpl<double>;
 using Lqr = LqrTpl<double>;
 using PenalizedPmpProblem = PenalizedPmpProblemTpl<double>;
 using OpenLoopOptions = OpenLoopOptionsTpl<double>;
+using OpenLoopAttempt = OpenLoopAttemptTpl<double>;
 using OpenLoopResult = OpenLoopResultTpl<double>;
 using OpenLoopSolver = OpenLoopSolverTpl<double>;
 

@@ -3,6 +3,7 @@
 #define KFB_OCP_OPEN_LOOP_SOLVER_HPP_
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,14 @@ struct OpenLoopOptionsTpl {
   /// Collocation formula: 3-stage order 4 (default) or 4-stage order 6.
   CollocationFormula formula = CollocationFormula::kOrder4;
   Scalar output_step = Scalar(0.01);  ///< equidistant output grid (docs/benchmark.md §6)
+  /// Start homotopy (solve(x0, anchors)): steps allowed from an anchor to x0.
+  int max_homotopy_steps = 40;
+  /// Bounded effort: the strategies of one solve stop trying once they have factorised the
+  /// collocation Newton matrix this often together.
+  int max_factorizations = 4000;
+  /// solve(x0, anchors): false stops at the first strategy that converges; true tries them all
+  /// and returns the cheapest (the others are reported in Result::attempts).
+  bool try_all_strategies = false;
 
   void validate() const;
 
@@ -49,6 +58,19 @@ struct OpenLoopOptionsTpl {
     const double points = std::floor(double(horizon) / double(output_step)) + 1;
     return double(sizeof(Scalar)) * points * (4.0 * double(n) + 2.0);
   }
+};
+
+/// \brief One strategy's try at an open-loop solve (a local optimum if it converged).
+template <typename Scalar>
+struct OpenLoopAttemptTpl {
+  std::string strategy;  ///< "beta continuation" or "start homotopy from anchor k"
+  BvpStatus status = BvpStatus::kNotConverged;
+  std::string message;         ///< why it failed (stalled β or s, Newton damping, mesh cap, …)
+  Scalar cost = 0;             ///< of its solution (if converged)
+  Scalar max_penetration = 0;  ///< of its solution
+  int factorizations = 0;
+  double seconds = 0;
+  bool converged() const { return status == BvpStatus::kConverged; }
 };
 
 /// \brief An optimal open-loop trajectory with its costate and diagnostics.
@@ -69,6 +91,10 @@ struct OpenLoopResultTpl {
   int rejected_steps = 0;      ///< continuation steps that failed and were retried smaller
   int newton_iterations = 0, factorizations = 0;
   double seconds = 0;
+  /// solve(x0, anchors): the strategy this solution is from, and every strategy tried in order
+  /// (the local optima among them); empty for solve(x0).
+  std::string strategy;
+  std::vector<OpenLoopAttemptTpl<Scalar>> attempts;
 
   bool converged() const { return status == BvpStatus::kConverged; }
 };
@@ -102,6 +128,15 @@ class OpenLoopSolverTpl {
   /// \brief Solves from x0 warm-started by a neighbouring solution (its mesh and trajectory; the
   /// continuation starts at the neighbour's β if it had the obstacle).
   Result solve(const VectorXs& x0, const Result& neighbour) const;
+  /// \brief Solves from x0 by several strategies, for starts where the β continuation alone
+  /// stalls (a path through the obstacle at small β cannot move around it as β grows): first the
+  /// β continuation of solve(x0); then, for each anchor a_k (a start whose optimum is easy, e.g.
+  /// x0 at rest), a homotopy in the start state: a_k is solved, and its optimum is continued at
+  /// the target β along x0(s) = a_k + s (x0 − a_k), s: 0 → 1 with adaptive steps. It keeps the
+  /// homotopy class of a_k's optimum (around the obstacle). Without try_all_strategies it stops
+  /// at the first converged strategy; with it, it returns the cheapest. Every strategy tried is
+  /// in Result::attempts; the effort is bounded by max_factorizations. Deterministic.
+  Result solve(const VectorXs& x0, const std::vector<VectorXs>& anchors) const;
 
   const Options& options() const { return options_; }
   const DescriptorOcpTpl<Scalar>& ocp() const { return ocp_; }
@@ -121,11 +156,20 @@ class OpenLoopSolverTpl {
                                    Scalar tol,
                                    const BvpSolutionTpl<Scalar>& start,
                                    int max_newton = 0) const;
+  /// Rejected β steps after which solve(x0, anchors) gives up the β continuation for the next
+  /// strategy: on the hard-start box every β continuation that converged needed at most 2, and a
+  /// stalling one goes on for 8 more (about 1 s).
+  static constexpr int kRejectionsBeforeAnotherStrategy = 3;
+  /// The homotopy from `anchor` to x0 at the target β (see solve(x0, anchors)).
+  Result startHomotopy(const VectorXs& x0, const VectorXs& anchor, int budget) const;
+  /// solve(x0) with at most `max_rejections` rejected β steps.
+  Result solveByBeta(const VectorXs& x0, int max_rejections) const;
   Result continuation(Problem& penalised,
                       const VectorXs& x0,
                       BvpSolutionTpl<Scalar> start,
                       Scalar beta_start,
-                      Result result) const;
+                      Result result,
+                      int max_rejections = std::numeric_limits<int>::max()) const;
 
   DescriptorOcpTpl<Scalar> ocp_;
   Options options_;
@@ -136,6 +180,7 @@ class OpenLoopSolverTpl {
 
 #include "kfb/ocp/open-loop-solver.hxx"
 KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::OpenLoopOptionsTpl)
+KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::OpenLoopAttemptTpl)
 KFB_DECLARE_EXTERN_TEMPLATE_STRUCT(kfb::OpenLoopResultTpl)
 KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::OpenLoopSolverTpl)
 

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
+#include <string>
+#include <vector>
 
 #include "kfb/memory-limit.hpp"
 #include "kfb/ocp/gst-ocp.hpp"
@@ -32,6 +35,10 @@ void OpenLoopOptionsTpl<Scalar>::validate() const {
     internal::throwOutOfRange("continuation_max_newton", continuation_max_newton,
                               "an integer >= 1");
   requirePositive("output_step", output_step);
+  if (max_homotopy_steps < 1)
+    internal::throwOutOfRange("max_homotopy_steps", max_homotopy_steps, "an integer >= 1");
+  if (max_factorizations < 1)
+    internal::throwOutOfRange("max_factorizations", max_factorizations, "an integer >= 1");
 }
 
 template <typename Scalar>
@@ -137,7 +144,8 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
     const VectorXs& x0,
     BvpSolutionTpl<Scalar> accepted,
     Scalar beta_start,
-    Result result) const {
+    Result result,
+    int max_rejections) const {
   const Scalar target = ocp_.penalty().beta();
   Scalar beta_ok = 0, beta_prev = 0;
   BvpSolutionTpl<Scalar> previous;  // the accepted solution before `accepted`, for the predictor
@@ -171,7 +179,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
     } else {
       ++result.rejected_steps;
       growth = std::sqrt(growth);
-      if (growth < Scalar(1.01)) {
+      if (growth < Scalar(1.01) || result.rejected_steps > max_rejections) {
         result.message = "continuation stalled at beta = " + internal::formatValue(beta_ok) + ": " +
                          trial.message;
         Result failed = finish(penalised, std::move(trial), std::move(result));
@@ -205,6 +213,12 @@ void OpenLoopSolverTpl<Scalar>::requireStart(const VectorXs& x0) const {
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     const VectorXs& x0) const {
+  return solveByBeta(x0, std::numeric_limits<int>::max());
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByBeta(
+    const VectorXs& x0, int max_rejections) const {
   const auto start = std::chrono::steady_clock::now();
   requireStart(x0);
   const VectorXs mesh = gradedMesh(ocp_.horizon(), options_.initial_nodes);
@@ -224,7 +238,8 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     result = finish(free_problem_, std::move(lq), std::move(result));
   } else {
     Problem penalised(ocp_, true);
-    result = continuation(penalised, x0, std::move(lq), options_.beta_start, std::move(result));
+    result = continuation(penalised, x0, std::move(lq), options_.beta_start, std::move(result),
+                          max_rejections);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -252,6 +267,117 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
       result = std::move(cold);
     }
   }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::startHomotopy(
+    const VectorXs& x0, const VectorXs& anchor, int budget) const {
+  Result result = solve(anchor);
+  if (!result.converged()) {
+    result.message = "the anchor's own solve failed: " + result.message;
+    return result;
+  }
+  Problem penalised(ocp_, true);
+  BvpSolutionTpl<Scalar> accepted = std::move(result.bvp);
+  Scalar s_ok = 0, ds = Scalar(0.25);
+  for (int step = 0; step < options_.max_homotopy_steps; ++step) {
+    const Scalar s_try = std::min(Scalar(1), s_ok + ds);
+    const bool final_step = s_try >= Scalar(1);
+    const VectorXs x_s = final_step ? x0 : VectorXs(anchor + s_try * (x0 - anchor));
+    if (ocp_.maxConstraint(x_s) >= 0) {
+      result.status = BvpStatus::kNotConverged;
+      result.message = "the straight path from the anchor to x0 enters the obstacle at s = " +
+                       internal::formatValue(s_try);
+      return result;
+    }
+    BvpSolutionTpl<Scalar> trial =
+        collocate(penalised, x_s, final_step ? options_.rel_tol : options_.continuation_tol,
+                  accepted, final_step ? 0 : options_.continuation_max_newton);
+    result.newton_iterations += trial.newton_iterations;
+    result.factorizations += trial.factorizations;
+    if (trial.status == BvpStatus::kMaxNodes || (final_step && trial.converged()))
+      return finish(penalised, std::move(trial), std::move(result));
+    if (trial.converged()) {
+      s_ok = s_try;
+      accepted = std::move(trial);
+      if (accepted.newton_iterations <= 4) ds *= Scalar(2);  // an easy step: a bigger one next
+    } else {
+      ds *= Scalar(0.5);
+      ++result.rejected_steps;
+    }
+    const char* stop = ds < Scalar(1e-3)                ? "stalled"
+                       : result.factorizations > budget ? "reached the effort bound"
+                                                        : nullptr;
+    if (stop) {
+      Result failed = finish(penalised, std::move(accepted), std::move(result));
+      failed.status = BvpStatus::kNotConverged;
+      failed.message = std::string("start homotopy ") + stop +
+                       " at s = " + internal::formatValue(s_ok) + " (" + trial.message + ")";
+      return failed;
+    }
+  }
+  Result failed = finish(penalised, std::move(accepted), std::move(result));
+  failed.status = BvpStatus::kNotConverged;
+  failed.message = "start homotopy needed more than " +
+                   std::to_string(options_.max_homotopy_steps) +
+                   " steps (at s = " + internal::formatValue(s_ok) + ")";
+  return failed;
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
+    const VectorXs& x0, const std::vector<VectorXs>& anchors) const {
+  const auto start = std::chrono::steady_clock::now();
+  requireStart(x0);
+  for (const VectorXs& anchor : anchors) {
+    requireSize("anchor", anchor, ocp_.stateDim());
+    requireAllFinite("anchor", anchor);
+  }
+  std::optional<Result> best;
+  std::vector<OpenLoopAttemptTpl<Scalar>> attempts;
+  int spent = 0;
+  auto attempt = [&](const std::string& strategy, Result r) {
+    spent += r.factorizations;
+    attempts.push_back(
+        {strategy, r.status, r.message, r.cost, r.max_penetration, r.factorizations, r.seconds});
+    if (r.converged() && (!best || !best->converged() || r.cost < best->cost)) {
+      r.strategy = strategy;
+      best = std::move(r);
+    } else if (!best && !r.converged() && attempts.size() == 1) {
+      r.strategy = strategy;
+      best = std::move(r);  // the first failure stands until a strategy converges
+    }
+  };
+  // With another strategy to come, a stalling β continuation is given up early.
+  const bool alternatives =
+      options_.with_obstacle && std::any_of(anchors.begin(), anchors.end(), [&](const VectorXs& a) {
+        return (a - x0).cwiseAbs().maxCoeff() > 0;
+      });
+  attempt("beta continuation", solveByBeta(x0, alternatives ? kRejectionsBeforeAnotherStrategy
+                                                            : std::numeric_limits<int>::max()));
+  for (std::size_t k = 0; k < anchors.size(); ++k) {
+    if (best->converged() && !options_.try_all_strategies) break;
+    if (spent >= options_.max_factorizations) break;
+    if (!options_.with_obstacle || (anchors[k] - x0).cwiseAbs().maxCoeff() == 0) continue;
+    const std::string name = "start homotopy from anchor " + std::to_string(k + 1);
+    if (ocp_.maxConstraint(anchors[k]) >= 0) {
+      attempts.push_back({name, BvpStatus::kNotConverged, "the anchor violates a constraint"});
+      continue;
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    Result homotopy = startHomotopy(x0, anchors[k], options_.max_factorizations - spent);
+    homotopy.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    attempt(name, std::move(homotopy));
+  }
+  Result result = std::move(*best);
+  if (!result.converged()) {
+    std::string why;
+    for (const auto& a : attempts) why += (why.empty() ? "" : "; ") + a.strategy + ": " + a.message;
+    result.message = why;
+  }
+  result.attempts = std::move(attempts);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

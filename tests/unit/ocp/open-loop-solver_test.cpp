@@ -5,7 +5,10 @@
 
 #include <thread>
 
+#include "kfb/feedback/closed-loop.hpp"
+#include "kfb/feedback/lqr-feedback-law.hpp"
 #include "kfb/ocp/lqr.hpp"
+#include "kfb/ocp/penalized-pmp.hpp"
 #include "kfb_test/eigen-matchers.hpp"
 
 namespace {
@@ -134,6 +137,81 @@ TEST(OpenLoop, OneSolverServesConcurrentSolves) {
   EXPECT_EQ(together_a.x, alone_a.x);
   EXPECT_EQ(together_b.p, alone_b.p);
   EXPECT_EQ(together_b.betas, alone_b.betas);
+}
+
+}  // namespace
+
+namespace {
+
+// ∫ xᵀQx + uᵀRu + Π_β(x) dt of a trajectory on its output grid (trapezoid), at the problem's β.
+double penalisedCost(const kfb::PenalizedPmpProblem& problem, const kfb::OpenLoopResult& r) {
+  double cost = 0;
+  for (Eigen::Index k = 0; k + 1 < r.t.size(); ++k)
+    cost += 0.5 * (r.t(k + 1) - r.t(k)) *
+            (problem.runningCost(r.x.col(k), r.u.col(k)) +
+             problem.runningCost(r.x.col(k + 1), r.u.col(k + 1)));
+  return cost;
+}
+
+TEST(OpenLoop, StartMovingFastTowardsTheBallConvergesAroundItFromTheStartAtRest) {
+  // One of the starts of the hard-start box (dx ∈ [7, 10.5], dy ∈ [−1.5, 1], vx ∈ [0, 9],
+  // vy ∈ [−10, −7]) on which the β continuation alone stalls with the body through the ball.
+  const kfb::GstModel model;
+  const OpenLoopSolver solver(model);
+  const Eigen::VectorXd x0 = model.startState(9.00, 0.34, 1.20, -8.30);
+  const Eigen::VectorXd rest = model.startState(9.00, 0.34, 0, 0);
+  const auto r = solver.solve(x0, {rest});
+  ASSERT_TRUE(r.converged()) << r.message;
+  ASSERT_EQ(r.attempts.size(), 2u);
+  EXPECT_EQ(r.attempts[0].strategy, "beta continuation");
+  EXPECT_EQ(r.strategy, r.attempts.back().strategy);
+  EXPECT_DOUBLE_EQ(r.attempts.back().cost, r.cost);
+  // Around the ball, not through it (C ≤ r² = 4 everywhere, 4 at the centre).
+  EXPECT_LT(r.max_penetration, 1.0);
+  // A truly better path than through the ball: the β continuation's last path (or, if it
+  // converged, its solution) costs more at the target β.
+  const kfb::OpenLoopResult through = solver.solve(x0);
+  const kfb::PenalizedPmpProblem problem(model);
+  if (!through.converged()) {
+    EXPECT_GT(through.max_penetration, 2.0) << "the stalled path goes through the ball";
+    EXPECT_LT(r.cost, penalisedCost(problem, through));
+  } else {
+    EXPECT_LE(r.cost, through.cost * (1 + 1e-9));
+  }
+  // And better than a feasible control law from the same start: the LQR law's closed loop.
+  EXPECT_LT(r.cost, penalisedCost(problem, [&] {
+              kfb::OpenLoopResult lqr_path;
+              const kfb::ClosedLoopResult cl = kfb::ClosedLoopSimulator(model).simulate(
+                  kfb::LqrFeedbackLaw(kfb::Lqr(model)), x0);
+              lqr_path.t = cl.t;
+              lqr_path.x = cl.x;
+              lqr_path.u = cl.u;
+              return lqr_path;
+            }()));
+}
+
+TEST(OpenLoop, TryingAllStrategiesReportsEachLocalOptimumAndReturnsTheCheapest) {
+  const kfb::GstModel model;
+  OpenLoopOptions options;
+  options.try_all_strategies = true;
+  const OpenLoopSolver solver(model, options);
+  const Eigen::VectorXd x0 = model.startState(8, 4, 0, -10);  // x0,3: both strategies converge
+  const auto r = solver.solve(x0, {model.startState(8, 4, 0, 0)});
+  ASSERT_TRUE(r.converged()) << r.message;
+  ASSERT_EQ(r.attempts.size(), 2u);
+  double cheapest = 1e300;
+  for (const auto& a : r.attempts) {
+    ASSERT_TRUE(a.converged()) << a.strategy << ": " << a.message;
+    EXPECT_GT(a.factorizations, 0);
+    cheapest = std::min(cheapest, a.cost);
+  }
+  EXPECT_EQ(r.cost, cheapest);
+  // The same optimum from both (its homotopy class is unique here), to the collocation tolerance.
+  EXPECT_NEAR(r.attempts[0].cost, r.attempts[1].cost, 1e-6 * r.cost);
+  // Without try_all_strategies the first converged strategy is the answer: today's solve.
+  const auto first = OpenLoopSolver(model).solve(x0, {model.startState(8, 4, 0, 0)});
+  EXPECT_EQ(first.attempts.size(), 1u);
+  EXPECT_EQ(first.cost, OpenLoopSolver(model).solve(x0).cost);
 }
 
 }  // namespace
