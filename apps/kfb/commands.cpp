@@ -149,12 +149,25 @@ json runOpenLoop(const Options& options) {
   settings.try_all_strategies = options.all_strategies;
   const OpenLoopSolverTpl<double> solver(plant.ocp, settings);
   const Stage stage("the open-loop solve");
-  // Where the β continuation stalls, the homotopy from the same configuration at rest.
+  // Where the β continuation stalls, the homotopy from the same configuration at rest, then from
+  // the user's anchors.
   std::vector<Eigen::VectorXd> anchors;
   if (plant.shorthand) anchors.push_back(plant.shorthand->atRest(x0));
+  for (const std::string& text : options.anchors)
+    anchors.push_back(parseStartState(text, plant, "--anchor"));
   const auto result = solver.solve(x0, anchors);
   if (!options.out_csv.empty() && (result.converged() || options.write_failed))
     writeTrajectoryCsv(options.out_csv, result.t, result.x, result.p, result.u);
+  json local_optima = attemptsJson(result.attempts);
+  if (!options.out_csv.empty() && options.all_strategies) {
+    for (std::size_t k = 0; k < result.attempts.size(); ++k) {
+      const auto& a = result.attempts[k];
+      if (!a.converged()) continue;
+      const std::string path = options.out_csv + ".optimum-" + std::to_string(k + 1) + ".csv";
+      writeTrajectoryCsv(path, result.t, a.x, a.p, a.u);
+      local_optima[k]["csv"] = path;
+    }
+  }
   json out = {{"converged", result.converged()},
               {"status", toString(result.status)},
               {"cost", result.cost},
@@ -168,7 +181,7 @@ json runOpenLoop(const Options& options) {
               {"tol", options.tol},
               {"order", options.order},
               {"strategy", result.strategy},
-              {"local_optima", attemptsJson(result.attempts)},
+              {"local_optima", local_optima},
               {"seconds", result.seconds}};
   if (!result.converged()) {
     out["message"] = result.message;

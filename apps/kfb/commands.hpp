@@ -4,6 +4,7 @@
 #define KFB_CLI_COMMANDS_HPP_
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +25,7 @@ struct Options {
   int max_nodes = 0;            ///< open-loop: collocation mesh cap (0: the solver's default)
   bool write_failed = false;    ///< open-loop: write the CSV of a solve that did not converge too
   bool all_strategies = false;  ///< open-loop: try every strategy, keep the cheapest
+  std::vector<std::string> anchors;  ///< open-loop: further anchors of the start homotopy
 };
 
 /// A command whose result failed numerically (an open loop that did not converge, training

@@ -74,8 +74,12 @@ void addOpenLoopOptions(CLI::App& sub, Options& o) {
                  "Collocation mesh cap (default 5000); reaching it is a failure (exit 3)")
       ->check(CLI::Range(3, 10000000));
   sub.add_flag("--all-strategies", o.all_strategies,
-               "Try every strategy (beta continuation, start homotopy from the start at rest) and "
-               "keep the cheapest; the JSON lists each as a local optimum");
+               "Try every strategy (beta continuation, start homotopy from the start at rest and "
+               "from each --anchor) and keep the cheapest; the JSON lists each as a local "
+               "optimum, and with --out each converged one is written to <out>.optimum-<k>.csv");
+  sub.add_option("--anchor", o.anchors,
+                 "A further anchor of the start homotopy (as --x0; repeatable): a start whose "
+                 "optimum is in the homotopy class wanted, e.g. below the ball");
 }
 
 void addFitOptions(CLI::App& sub, FitOptions& fit) {

@@ -207,8 +207,10 @@ void exportGstPlant(const GstModelTpl<double>& model, const std::string& dir) {
                       [&](std::ostream& o) { o << problem.dump(2) << "\n"; }, false);
 }
 
-Eigen::VectorXd parseStartState(const std::string& text, const Plant& plant) {
-  return parseStartState(text, plant.ocp.stateDim(), plant.shorthand);
+Eigen::VectorXd parseStartState(const std::string& text,
+                                const Plant& plant,
+                                const std::string& option) {
+  return parseStartState(text, plant.ocp.stateDim(), plant.shorthand, option);
 }
 
 }  // namespace kfb::cli

@@ -48,8 +48,10 @@ Plant importPlant(const std::string& dir);
 /// \brief Writes the GST model's problem into `dir` in the layout importPlant() reads.
 void exportGstPlant(const GstModelTpl<double>& model, const std::string& dir);
 /// \brief The start state `--x0` of a plant: its shorthand dx,dy,vx,vy (if it has one) or all N
-/// entries. \throws InvalidArgument naming `--x0`
-Eigen::VectorXd parseStartState(const std::string& text, const Plant& plant);
+/// entries. \throws InvalidArgument naming `option`
+Eigen::VectorXd parseStartState(const std::string& text,
+                                const Plant& plant,
+                                const std::string& option = "--x0");
 
 }  // namespace kfb::cli
 

@@ -12,7 +12,7 @@ namespace kfb::cli {
 
 namespace {
 
-std::vector<double> parseEntries(const std::string& text) {
+std::vector<double> parseEntries(const std::string& text, const std::string& option) {
   std::vector<double> values;
   std::size_t begin = 0;
   while (true) {
@@ -24,10 +24,10 @@ std::vector<double> parseEntries(const std::string& text) {
     const double v = std::strtod(first, &last);
     // The whole item must be one finite number (strtod accepts leading blanks only).
     if (item.empty() || last == first || *last != '\0' || errno == ERANGE || !std::isfinite(v))
-      throw InvalidArgument("--x0: entry " + std::to_string(values.size() + 1) + " '" + item +
+      throw InvalidArgument(option + ": entry " + std::to_string(values.size() + 1) + " '" + item +
                             "' is not a finite number (expected dx,dy,vx,vy)");
     if (std::abs(v) > kMaxStartMagnitude)
-      throw InvalidArgument("--x0: entry " + std::to_string(values.size() + 1) + " = " + item +
+      throw InvalidArgument(option + ": entry " + std::to_string(values.size() + 1) + " = " + item +
                             " is out of range: expected |value| <= 1e6");
     values.push_back(v);
     if (end == std::string::npos) return values;
@@ -39,13 +39,14 @@ std::vector<double> parseEntries(const std::string& text) {
 
 Eigen::VectorXd parseStartState(const std::string& text,
                                 Eigen::Index n,
-                                const std::optional<StartShorthand>& shorthand) {
-  const std::vector<double> values = parseEntries(text);
+                                const std::optional<StartShorthand>& shorthand,
+                                const std::string& option) {
+  const std::vector<double> values = parseEntries(text, option);
   if (shorthand && values.size() == 4)
     return shorthand->apply({values[0], values[1], values[2], values[3]}, n);
   if (values.size() == static_cast<std::size_t>(n))
     return Eigen::Map<const Eigen::VectorXd>(values.data(), n);
-  throw InvalidArgument("--x0 has " + std::to_string(values.size()) + " entries: expected " +
+  throw InvalidArgument(option + " has " + std::to_string(values.size()) + " entries: expected " +
                         (shorthand ? "4 (dx,dy,vx,vy) or " : "") + "N = " + std::to_string(n));
 }
 

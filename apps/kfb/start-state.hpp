@@ -22,11 +22,12 @@ namespace kfb::cli {
 inline constexpr double kMaxStartMagnitude = 1e6;
 
 /// \brief "dx,dy,vx,vy" (with a shorthand) or all n entries of x0, comma-separated, each finite
-/// with |value| <= kMaxStartMagnitude. \throws kfb::InvalidArgument naming `--x0` and what was
+/// with |value| <= kMaxStartMagnitude. \throws kfb::InvalidArgument naming `option` and what was
 /// wrong.
 Eigen::VectorXd parseStartState(const std::string& text,
                                 Eigen::Index n,
-                                const std::optional<StartShorthand>& shorthand);
+                                const std::optional<StartShorthand>& shorthand,
+                                const std::string& option = "--x0");
 /// \brief The same for the GST model (a rigid translation, docs/benchmark.md §5).
 Eigen::VectorXd parseStartState(const std::string& text, const GstModelTpl<double>& model);
 

@@ -191,6 +191,42 @@ TEST_F(KfbCli, OpenLoopPrintsSummaryAndWritesTheTrajectoryCsv) {
   EXPECT_LT(six.json()["mesh_nodes"].get<int>(), j["mesh_nodes"].get<int>());
 }
 
+// A hard start with a further anchor below the ball: both local optima are reported, each
+// converged one in its own CSV, and the answer is the cheaper one.
+TEST_F(KfbCli, OpenLoopWithAllStrategiesWritesEachLocalOptimum) {
+  const fs::path csv = dir_ / "hard.csv";
+  const CliResult r =
+      run("open-loop --x0 9,0.34,1.2,-8.3 --all-strategies --anchor 9,-7,0,0 "
+          "--anchor 5,-1.5,0,0 --out '" +
+          csv.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  const auto& optima = j["local_optima"];
+  ASSERT_EQ(optima.size(), 4u);  // β, from rest, from below the ball, from inside the ball
+  EXPECT_EQ(optima[3]["status"], "not_converged");
+  EXPECT_EQ(optima[3]["message"], "the anchor violates a constraint");
+  double cheapest = 1e300;
+  std::string cheapest_csv;
+  int converged = 0;
+  for (const auto& o : optima) {
+    if (o["status"] != "converged") {
+      EXPECT_FALSE(o.contains("csv"));
+      continue;
+    }
+    ++converged;
+    ASSERT_TRUE(fs::exists(o["csv"].get<std::string>())) << o;
+    if (o["cost"].get<double>() < cheapest) {
+      cheapest = o["cost"].get<double>();
+      cheapest_csv = o["csv"].get<std::string>();
+    }
+  }
+  EXPECT_GE(converged, 2);
+  EXPECT_EQ(j["cost"].get<double>(), cheapest);
+  EXPECT_EQ(slurp(csv), slurp(cheapest_csv));
+  expectBadInput("open-loop --x0 9,0,0,0 --anchor 9,0", "--anchor has 2 entries");
+  expectBadInput("open-loop --x0 9,0,0,0 --anchor 9,x,0,0", "--anchor: entry 2 'x'");
+}
+
 // A solve that fails is a numerical failure: exit 3, the JSON still on stdout (saying why), one
 // line on stderr, and no trajectory CSV unless asked for.
 TEST_F(KfbCli, OpenLoopThatDoesNotConvergeExitsThree) {

@@ -41,6 +41,8 @@ struct OpenLoopOptionsTpl {
   Scalar output_step = Scalar(0.01);  ///< equidistant output grid (docs/benchmark.md §6)
   /// Start homotopy (solve(x0, anchors)): steps allowed from an anchor to x0.
   int max_homotopy_steps = 40;
+  /// Its first step in s ∈ [0, 1] (then doubled after an easy step, halved after a failed one).
+  Scalar homotopy_first_step = Scalar(0.25);
   /// Bounded effort: the strategies of one solve stop trying once they have factorised the
   /// collocation Newton matrix this often together.
   int max_factorizations = 4000;
@@ -63,6 +65,7 @@ struct OpenLoopOptionsTpl {
 /// \brief One strategy's try at an open-loop solve (a local optimum if it converged).
 template <typename Scalar>
 struct OpenLoopAttemptTpl {
+  using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
   std::string strategy;  ///< "beta continuation" or "start homotopy from anchor k"
   BvpStatus status = BvpStatus::kNotConverged;
   std::string message;         ///< why it failed (stalled β or s, Newton damping, mesh cap, …)
@@ -70,6 +73,9 @@ struct OpenLoopAttemptTpl {
   Scalar max_penetration = 0;  ///< of its solution
   int factorizations = 0;
   double seconds = 0;
+  /// A converged attempt's x, p, u on the result's output grid (empty otherwise): the local
+  /// optima side by side, for reports and plots.
+  MatrixXs x, p, u;
   bool converged() const { return status == BvpStatus::kConverged; }
 };
 
@@ -162,14 +168,15 @@ class OpenLoopSolverTpl {
   static constexpr int kRejectionsBeforeAnotherStrategy = 3;
   /// The homotopy from `anchor` to x0 at the target β (see solve(x0, anchors)).
   Result startHomotopy(const VectorXs& x0, const VectorXs& anchor, int budget) const;
-  /// solve(x0) with at most `max_rejections` rejected β steps.
-  Result solveByBeta(const VectorXs& x0, int max_rejections) const;
+  /// solve(x0) with at most `max_rejections` rejected β steps, to `final_tol` at the target β.
+  Result solveByBeta(const VectorXs& x0, int max_rejections, Scalar final_tol) const;
   Result continuation(Problem& penalised,
                       const VectorXs& x0,
                       BvpSolutionTpl<Scalar> start,
                       Scalar beta_start,
                       Result result,
-                      int max_rejections = std::numeric_limits<int>::max()) const;
+                      int max_rejections,
+                      Scalar final_tol) const;
 
   DescriptorOcpTpl<Scalar> ocp_;
   Options options_;

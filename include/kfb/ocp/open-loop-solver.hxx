@@ -35,6 +35,8 @@ void OpenLoopOptionsTpl<Scalar>::validate() const {
     internal::throwOutOfRange("continuation_max_newton", continuation_max_newton,
                               "an integer >= 1");
   requirePositive("output_step", output_step);
+  if (!(homotopy_first_step > Scalar(0) && homotopy_first_step <= Scalar(1)))
+    internal::throwOutOfRange("homotopy_first_step", homotopy_first_step, "a number in (0, 1]");
   if (max_homotopy_steps < 1)
     internal::throwOutOfRange("max_homotopy_steps", max_homotopy_steps, "an integer >= 1");
   if (max_factorizations < 1)
@@ -145,7 +147,8 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
     BvpSolutionTpl<Scalar> accepted,
     Scalar beta_start,
     Result result,
-    int max_rejections) const {
+    int max_rejections,
+    Scalar final_tol) const {
   const Scalar target = ocp_.penalty().beta();
   Scalar beta_ok = 0, beta_prev = 0;
   BvpSolutionTpl<Scalar> previous;  // the accepted solution before `accepted`, for the predictor
@@ -155,7 +158,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
     const bool final_step = beta_try >= target;
     penalised.setPenaltyBeta(beta_try);
     BvpSolutionTpl<Scalar> trial =
-        collocate(penalised, x0, final_step ? options_.rel_tol : options_.continuation_tol,
+        collocate(penalised, x0, final_step ? final_tol : options_.continuation_tol,
                   predict(accepted, previous, std::log(beta_try / beta_ok),
                           beta_prev > 0 ? std::log(beta_ok / beta_prev) : Scalar(0)),
                   final_step ? 0 : options_.continuation_max_newton);
@@ -213,12 +216,12 @@ void OpenLoopSolverTpl<Scalar>::requireStart(const VectorXs& x0) const {
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     const VectorXs& x0) const {
-  return solveByBeta(x0, std::numeric_limits<int>::max());
+  return solveByBeta(x0, std::numeric_limits<int>::max(), options_.rel_tol);
 }
 
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByBeta(
-    const VectorXs& x0, int max_rejections) const {
+    const VectorXs& x0, int max_rejections, Scalar final_tol) const {
   const auto start = std::chrono::steady_clock::now();
   requireStart(x0);
   const VectorXs mesh = gradedMesh(ocp_.horizon(), options_.initial_nodes);
@@ -229,9 +232,8 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByBet
   BvpSolutionTpl<Scalar> initial;
   initial.t = mesh;
   initial.y = guess;  // values only: the 4-stage formula interpolates its stages linearly
-  BvpSolutionTpl<Scalar> lq =
-      collocate(free_problem_, x0,
-                options_.with_obstacle ? options_.continuation_tol : options_.rel_tol, initial);
+  BvpSolutionTpl<Scalar> lq = collocate(
+      free_problem_, x0, options_.with_obstacle ? options_.continuation_tol : final_tol, initial);
   result.newton_iterations += lq.newton_iterations;
   result.factorizations += lq.factorizations;
   if (!options_.with_obstacle || !lq.converged()) {
@@ -239,7 +241,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByBet
   } else {
     Problem penalised(ocp_, true);
     result = continuation(penalised, x0, std::move(lq), options_.beta_start, std::move(result),
-                          max_rejections);
+                          max_rejections, final_tol);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -260,7 +262,8 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   } else {
     const Scalar beta = neighbour.betas.empty() ? options_.beta_start : neighbour.betas.back();
     Problem penalised(ocp_, true);
-    result = continuation(penalised, x0, neighbour.bvp, beta, std::move(result));
+    result = continuation(penalised, x0, neighbour.bvp, beta, std::move(result),
+                          std::numeric_limits<int>::max(), options_.rel_tol);
     if (!result.converged()) {
       Result cold = solve(x0);
       cold.rejected_steps += result.rejected_steps;
@@ -274,14 +277,16 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::startHomotopy(
     const VectorXs& x0, const VectorXs& anchor, int budget) const {
-  Result result = solve(anchor);
+  // The anchor to the continuation's tolerance only: the homotopy steps need no more, and its
+  // mesh stays as coarse as theirs.
+  Result result = solveByBeta(anchor, std::numeric_limits<int>::max(), options_.continuation_tol);
   if (!result.converged()) {
     result.message = "the anchor's own solve failed: " + result.message;
     return result;
   }
   Problem penalised(ocp_, true);
   BvpSolutionTpl<Scalar> accepted = std::move(result.bvp);
-  Scalar s_ok = 0, ds = Scalar(0.25);
+  Scalar s_ok = 0, ds = options_.homotopy_first_step;
   for (int step = 0; step < options_.max_homotopy_steps; ++step) {
     const Scalar s_try = std::min(Scalar(1), s_ok + ds);
     const bool final_step = s_try >= Scalar(1);
@@ -340,30 +345,44 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   int spent = 0;
   auto attempt = [&](const std::string& strategy, Result r) {
     spent += r.factorizations;
-    attempts.push_back(
-        {strategy, r.status, r.message, r.cost, r.max_penetration, r.factorizations, r.seconds});
-    if (r.converged() && (!best || !best->converged() || r.cost < best->cost)) {
+    OpenLoopAttemptTpl<Scalar>& a = attempts.emplace_back();
+    a.strategy = strategy;
+    a.status = r.status;
+    a.message = r.message;
+    a.cost = r.cost;
+    a.max_penetration = r.max_penetration;
+    a.factorizations = r.factorizations;
+    a.seconds = r.seconds;
+    if (r.converged()) {
+      a.x = r.x;
+      a.p = r.p;
+      a.u = r.u;
+    }
+    // The cheapest converged result wins; the first failure stands until a strategy converges.
+    if (!best || (r.converged() && (!best->converged() || r.cost < best->cost))) {
       r.strategy = strategy;
       best = std::move(r);
-    } else if (!best && !r.converged() && attempts.size() == 1) {
-      r.strategy = strategy;
-      best = std::move(r);  // the first failure stands until a strategy converges
     }
   };
+  // An anchor equal to x0 is the β continuation again; the homotopy needs the obstacle.
+  auto usable = [&](const VectorXs& a) {
+    return options_.with_obstacle && (a - x0).cwiseAbs().maxCoeff() > 0;
+  };
   // With another strategy to come, a stalling β continuation is given up early.
-  const bool alternatives =
-      options_.with_obstacle && std::any_of(anchors.begin(), anchors.end(), [&](const VectorXs& a) {
-        return (a - x0).cwiseAbs().maxCoeff() > 0;
-      });
-  attempt("beta continuation", solveByBeta(x0, alternatives ? kRejectionsBeforeAnotherStrategy
-                                                            : std::numeric_limits<int>::max()));
+  const bool alternatives = std::any_of(anchors.begin(), anchors.end(), usable);
+  attempt("beta continuation",
+          solveByBeta(
+              x0, alternatives ? kRejectionsBeforeAnotherStrategy : std::numeric_limits<int>::max(),
+              options_.rel_tol));
   for (std::size_t k = 0; k < anchors.size(); ++k) {
     if (best->converged() && !options_.try_all_strategies) break;
     if (spent >= options_.max_factorizations) break;
-    if (!options_.with_obstacle || (anchors[k] - x0).cwiseAbs().maxCoeff() == 0) continue;
+    if (!usable(anchors[k])) continue;
     const std::string name = "start homotopy from anchor " + std::to_string(k + 1);
     if (ocp_.maxConstraint(anchors[k]) >= 0) {
-      attempts.push_back({name, BvpStatus::kNotConverged, "the anchor violates a constraint"});
+      OpenLoopAttemptTpl<Scalar>& refused = attempts.emplace_back();
+      refused.strategy = name;
+      refused.message = "the anchor violates a constraint";
       continue;
     }
     const auto t0 = std::chrono::steady_clock::now();

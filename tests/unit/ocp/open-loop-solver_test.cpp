@@ -214,4 +214,49 @@ TEST(OpenLoop, TryingAllStrategiesReportsEachLocalOptimumAndReturnsTheCheapest) 
   EXPECT_EQ(first.cost, OpenLoopSolver(model).solve(x0).cost);
 }
 
+TEST(OpenLoop, AStartWithTwoHomotopyClassesReportsBothLocalOptimaAndReturnsTheCheaper) {
+  // A hard start (it falls towards the ball): from the same configuration at rest the homotopy
+  // finds the path over the ball, from an anchor at rest below the ball the path under it.
+  const kfb::GstModel model;
+  OpenLoopOptions options;
+  options.try_all_strategies = true;
+  const OpenLoopSolver solver(model, options);
+  const Eigen::VectorXd x0 = model.startState(9.00, 0.34, 1.20, -8.30);
+  const auto r = solver.solve(x0, {model.startState(9, 0.34, 0, 0), model.startState(9, -7, 0, 0)});
+  ASSERT_TRUE(r.converged()) << r.message;
+  ASSERT_EQ(r.attempts.size(), 3u);
+  const auto& over = r.attempts[1];
+  const auto& under = r.attempts[2];
+  ASSERT_TRUE(over.converged()) << over.message;
+  ASSERT_TRUE(under.converged()) << under.message;
+  // Which side of the ball each path passes: the height of the body's bottom-left node (entries
+  // 0, 1: its displacement; reference position (0, 0), the watched rows y = 0 and 1) while the
+  // body is above or below the ball's middle (centre (5, −1.5), radius 2: dx ∈ (1, 6)).
+  auto heights = [&](const Eigen::MatrixXd& x) {
+    double low = 1e300, high = -1e300;
+    for (Eigen::Index k = 0; k < x.cols(); ++k)
+      if (x(0, k) > 1 && x(0, k) < 6) {
+        low = std::min(low, x(1, k));
+        high = std::max(high, x(1, k));
+      }
+    return std::make_pair(low, high);
+  };
+  ASSERT_EQ(over.x.cols(), r.t.size());
+  ASSERT_EQ(under.x.cols(), r.t.size());
+  EXPECT_GT(heights(over.x).first, -1.5) << "the whole body above the ball's centre";
+  EXPECT_LT(heights(under.x).second + 1, -1.5) << "both watched rows below it";
+  // Two local optima, not one found twice: costs apart by far more than the tolerance.
+  EXPECT_GT(std::abs(over.cost - under.cost), 1e-3 * std::min(over.cost, under.cost));
+  EXPECT_EQ(r.cost, std::min(over.cost, under.cost));
+  EXPECT_EQ(r.strategy, over.cost < under.cost ? over.strategy : under.strategy);
+  for (const auto* a : {&over, &under}) EXPECT_LT(a->max_penetration, 1.0) << a->strategy;
+  // Each reported optimum is the solution it claims: its cost from its own trajectory.
+  const kfb::PenalizedPmpProblem problem(model);
+  kfb::OpenLoopResult path;
+  path.t = r.t;
+  path.x = under.x;
+  path.u = under.u;
+  EXPECT_NEAR(penalisedCost(problem, path), under.cost, 1e-3 * under.cost);
+}
+
 }  // namespace
