@@ -6,7 +6,7 @@ add_library(kfb_cli_core STATIC config.cpp commands.cpp start-state.cpp trajecto
                                 progress-line.cpp fit-command.cpp closed-loop-command.cpp
                                 pipeline.cpp figures.cpp gnuplot.cpp robustness.cpp
                                 distributed-data.cpp resource-check.cpp stage.cpp training.cpp
-                                plant.cpp matrix-market.cpp)
+                                plant.cpp matrix-market.cpp coverage.cpp judged-closed-loop.cpp)
 target_include_directories(kfb_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kfb_cli_core PUBLIC KernelFeedback::kfb nlohmann_json::nlohmann_json)
 if(KFB_WITH_MPI)
@@ -19,9 +19,9 @@ endif()
 kfb_unity_group(kfb_cli_core pipeline pipeline.cpp figures.cpp gnuplot.cpp fit-command.cpp
                 training.cpp)
 kfb_unity_group(kfb_cli_core config robustness.cpp config.cpp start-state.cpp trajectory-csv.cpp
-                progress-line.cpp stage.cpp)
+                progress-line.cpp stage.cpp judged-closed-loop.cpp)
 kfb_unity_group(kfb_cli_core commands commands.cpp closed-loop-command.cpp distributed-data.cpp
-                resource-check.cpp plant.cpp matrix-market.cpp)
+                resource-check.cpp plant.cpp matrix-market.cpp coverage.cpp)
 kfb_precompile_headers(kfb_cli_core <nlohmann/json.hpp> <Eigen/Dense> <Eigen/Sparse> <string>
                        <vector>)
 

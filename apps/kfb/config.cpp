@@ -201,6 +201,7 @@ Config parseConfig(const std::string& text, const std::string& source) {
   Config config;
   auto& g = config.gst;
   auto& r = config.robustness;
+  auto& c = config.coverage;
   readObject(
       document, "",
       {{"model", object({{"matrix_market", stringValue(config.model.matrix_market)}})},
@@ -252,7 +253,19 @@ Config parseConfig(const std::string& text, const std::string& source) {
                                                 {"hold", positive(r.noise_hold)},
                                                 {"seed", seed(r.noise_seed)}})},
                               {"success_factor", positive(r.success_factor)},
-                              {"penetration_tolerance", nonNegative(r.penetration_tolerance)}})}});
+                              {"penetration_tolerance", nonNegative(r.penetration_tolerance)}})},
+       {"coverage", object({{"starts", count(c.starts, 1, 1000000)},
+                            {"seed", seed(c.seed)},
+                            {"box", object({{"dx", interval(c.dx)},
+                                            {"dy", interval(c.dy)},
+                                            {"vx", interval(c.vx)},
+                                            {"vy", interval(c.vy)}})},
+                            {"success_factor", positive(c.success_factor)},
+                            {"penetration_tolerance", nonNegative(c.penetration_tolerance)},
+                            {"cost_factor", positive(c.cost_factor)}})}});
+  if (!(c.cost_factor >= 1))
+    throw InvalidArgument("config key 'coverage.cost_factor' = " + json(c.cost_factor).dump() +
+                          " is out of range: expected a number >= 1");
   if (!(r.mismatch < 1))
     throw InvalidArgument("config key 'robustness.mismatch' = " + json(r.mismatch).dump() +
                           " is out of range: expected a number in [0, 1)");
@@ -294,6 +307,15 @@ json robustnessJson(const RobustnessConfig& r) {
           {"penetration_tolerance", r.penetration_tolerance}};
 }
 
+json coverageJson(const CoverageConfig& c) {
+  return {{"starts", c.starts},
+          {"seed", c.seed},
+          {"box", {{"dx", c.dx}, {"dy", c.dy}, {"vx", c.vx}, {"vy", c.vy}}},
+          {"success_factor", c.success_factor},
+          {"penetration_tolerance", c.penetration_tolerance},
+          {"cost_factor", c.cost_factor}};
+}
+
 json pipelineJson(const PipelineConfig& p) {
   auto r = [](const GridRange& g) { return json::array({g.first, g.last, g.step}); };
   return {{"grid", {{"dx", r(p.grid_dx)}, {"dy", r(p.grid_dy)}}},
@@ -320,7 +342,19 @@ json pipelineJson(const PipelineConfig& p) {
 
 ClosedLoopVerdictRuleTpl<double> verdictRule(const Config& config) {
   const double r_ob = config.gst.obstacle.radius;
-  return {config.robustness.success_factor, config.robustness.penetration_tolerance * r_ob * r_ob};
+  ClosedLoopVerdictRuleTpl<double> rule;
+  rule.success_factor = config.robustness.success_factor;
+  rule.penetration_allowance = config.robustness.penetration_tolerance * r_ob * r_ob;
+  return rule;
+}
+
+ClosedLoopVerdictRuleTpl<double> coverageRule(const Config& config) {
+  const double r_ob = config.gst.obstacle.radius;
+  ClosedLoopVerdictRuleTpl<double> rule;
+  rule.success_factor = config.coverage.success_factor;
+  rule.penetration_allowance = config.coverage.penetration_tolerance * r_ob * r_ob;
+  rule.cost_factor = config.coverage.cost_factor;
+  return rule;
 }
 
 Config loadConfigOrDefaults(const std::string& path) {
@@ -349,7 +383,8 @@ json toJson(const Config& config) {
             {"beta", g.obstacle.beta}}},
           {"horizon", g.horizon},
           {"pipeline", pipelineJson(config.pipeline)},
-          {"robustness", robustnessJson(config.robustness)}};
+          {"robustness", robustnessJson(config.robustness)},
+          {"coverage", coverageJson(config.coverage)}};
 }
 
 }  // namespace kfb::cli

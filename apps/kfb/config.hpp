@@ -64,6 +64,17 @@ struct RobustnessConfig {
   double penetration_tolerance = 1e-3;
 };
 
+/// kfb coverage (docs/coverage.md): a fixed, seeded set of moving starts and the success rule.
+struct CoverageConfig {
+  int starts = 200;         ///< starts evaluated (drawn until this many lie outside the obstacle)
+  std::uint64_t seed = 15;  ///< SplitMix64 seed of the draws (uniformStarts)
+  /// The box of the training region with velocities: where the law has to hold.
+  std::array<double, 2> dx{2, 11}, dy{-1.5, 6}, vx{-10, 10}, vy{-10, 10};
+  double success_factor = 1e-2;         ///< ‖x(T)‖ ≤ success_factor·‖x0‖ ...
+  double penetration_tolerance = 1e-3;  ///< ... max(C, 0) ≤ max(C*, 0) + this·r_ob² ...
+  double cost_factor = 1.05;            ///< ... and J ≤ cost_factor·J*
+};
+
 /// Where the system comes from: the GST model of the config's mechanics (the default), or a
 /// directory of Matrix Market files as `kfb model --export` writes them (docs/config.md).
 struct ModelSourceConfig {
@@ -76,6 +87,7 @@ struct Config {
   GstParametersTpl<double> gst;
   PipelineConfig pipeline;
   RobustnessConfig robustness;
+  CoverageConfig coverage;
 };
 
 /// \brief Parses config text. \param[in] source name used in messages (file path or "<string>")
@@ -90,6 +102,9 @@ nlohmann::json toJson(const Config& config);
 /// \brief The success rule of Table 1 and kfb robustness: robustness.success_factor, and
 /// robustness.penetration_tolerance·r_ob² as the penetration allowance.
 ClosedLoopVerdictRuleTpl<double> verdictRule(const Config& config);
+/// \brief The success rule of kfb coverage: the same from the coverage keys, and the cost within
+/// coverage.cost_factor of the optimum's.
+ClosedLoopVerdictRuleTpl<double> coverageRule(const Config& config);
 
 }  // namespace kfb::cli
 

@@ -16,6 +16,7 @@
 #include "closed-loop-command.hpp"
 #include "commands.hpp"
 #include "config.hpp"
+#include "coverage.hpp"
 #include "distributed-data.hpp"
 #include "figures.hpp"
 #include "fit-command.hpp"
@@ -207,6 +208,7 @@ int main(int argc, char** argv) {
   ClosedLoopCommandOptions closed;
   PipelineOptions pipeline;
   RobustnessOptions robust;
+  CoverageOptions coverage;
   std::string shard;
   CLI::App* merge = nullptr;
   auto withConfig = [&](auto& options) -> auto& {
@@ -281,6 +283,21 @@ int main(int argc, char** argv) {
        [&] {
          json out = runRobustness(withConfig(robust));
          std::cerr << robustnessMarkdown(out);
+         return out;
+       }},
+      {"coverage", "Surrogate and LQR laws from seeded moving starts vs the open-loop optima", true,
+       [&](CLI::App& c) {
+         c.add_option("--surrogate", coverage.surrogate,
+                      "Surrogate file (default: train it like kfb train)")
+             ->check(CLI::ExistingFile);
+         c.add_option("--data", coverage.data_dir,
+                      "Data cache for training (default results/data, shared with reproduce)");
+         c.add_option("--out", coverage.out, "Directory (default results/coverage)");
+         addAllowFailures(c, coverage.allow_failures);
+       },
+       [&] {
+         json out = runCoverage(withConfig(coverage));
+         std::cerr << coverageMarkdown(out);
          return out;
        }},
   };

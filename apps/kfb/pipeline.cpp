@@ -208,6 +208,7 @@ std::string dataKey(const Config& config) {
   j["pipeline"].erase("vkoga");
   j["pipeline"].erase("threads");
   j.erase("robustness");
+  j.erase("coverage");
   j["library"] = KFB_VERSION_STRING;
   const std::string text = j.dump();
   std::uint64_t h = 14695981039346656037ull;

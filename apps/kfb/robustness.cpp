@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "config.hpp"
 #include "gnuplot.hpp"
+#include "judged-closed-loop.hpp"
 #include "kfb/data/open-loop-batch.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/feedback/closed-loop.hpp"
@@ -112,15 +113,6 @@ std::vector<StartSpec> testStarts(const RobustnessConfig& r, const Plant& nomina
   return starts;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
-json nullIfNaN(double v) { return std::isfinite(v) ? json(v) : json(); }
-
 // One closed loop and its verdict.
 struct Run {
   std::size_t start, scenario;
@@ -181,29 +173,13 @@ json closedLoopRow(const Plant& plant,
               {"open_loop_converged", ol.converged},
               {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
               {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
-  try {
-    ClosedLoopOptions settings;
-    if (scenario.pulses) settings.breakpoints = pulseEdges(perturbations.pulses);
-    if (scenario.noise)
-      settings.breakpoints = heldNoiseBreakpoints(perturbations.noise_hold, perturbations.horizon);
-    const ClosedLoopSimulator simulator(plant.ocp, settings);
-    const ClosedLoopResult cl =
-        simulator.simulate(law, x0, scenario.pulses ? perturbations.push : nullptr,
-                           scenario.noise ? perturbations.noise : nullptr);
-    const auto verdict = judgeClosedLoop(x0, cl.x.col(cl.x.cols() - 1), cl.max_penetration,
-                                         ol.max_penetration, rule);
-    row["final_state_ratio"] = verdict.final_state_ratio;
-    row["penetration"] = std::max(0.0, cl.max_penetration);
-    row["cost"] = cl.cost;
-    row["cost_ratio"] = nullIfNaN(ol.converged ? cl.cost / ol.cost : std::nan(""));
-    row["reached"] = verdict.reached;
-    row["penetration_ok"] = verdict.penetration_ok;
-    row["success"] = verdict.success();
-    row["seconds"] = cl.seconds;
-  } catch (const NumericalError& e) {  // CVODE gave up: the loop went unstable
-    row["success"] = false;
-    row["message"] = e.what();
-  }
+  ClosedLoopOptions settings;
+  if (scenario.pulses) settings.breakpoints = pulseEdges(perturbations.pulses);
+  if (scenario.noise)
+    settings.breakpoints = heldNoiseBreakpoints(perturbations.noise_hold, perturbations.horizon);
+  row.update(judgedClosedLoop(plant.ocp, x0, ol, law, settings, rule,
+                              scenario.pulses ? perturbations.push : nullptr,
+                              scenario.noise ? perturbations.noise : nullptr));
   return row;
 }
 

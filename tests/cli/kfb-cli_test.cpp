@@ -553,6 +553,66 @@ TEST_F(KfbCli, RobustnessStudyIsConsistentForTheExactLqrSurrogate) {
 
 // Shards and their merge give the data set of one process, bit for bit (the MPI variant of the
 // same is the ctest mpi.distributed-data).
+TEST_F(KfbCli, CoverageJudgesEachStartAgainstItsOpenLoopOptimum) {
+  // With the exact LQR surrogate both laws are the same law: equal verdicts and costs. The box
+  // reaches into the ball, so some draws are skipped.
+  const kfb::GstModel model;
+  const kfb::Lqr lqr(model);
+  const fs::path s = dir_ / "exact.kfbs", out = dir_ / "coverage";
+  kfb::MultiStageSurrogate exact(36, 36);
+  exact.addStage(
+      kfb::KernelExpansion(kfb::Kernel::linear(), Eigen::MatrixXd::Identity(36, 36), 2 * lqr.p()));
+  kfb::saveSurrogate(exact, s.string());
+  const fs::path config = writeConfig(R"({"coverage": {"starts": 4, "seed": 3,
+      "box": {"dx": [3, 9], "dy": [-3, 1], "vx": [-2, 2], "vy": [-2, 2]}}})");
+  const std::string args = "coverage --config '" + config.string() + "' --surrogate '" +
+                           s.string() + "' --out '" + out.string() + "'";
+  const CliResult r = run(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["starts"], 4);
+  EXPECT_GT(j["draws"].get<int>(), 4);  // the box reaches into the ball
+  EXPECT_EQ(j["surrogate"]["successes"], j["lqr"]["successes"]);
+  const auto all = nlohmann::json::parse(slurp(out / "coverage.json"));
+  ASSERT_EQ(all["rows"]["surrogate"].size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    const auto& row = all["rows"]["surrogate"][i];
+    const auto& twin = all["rows"]["lqr"][i];
+    ASSERT_TRUE(row["open_loop_converged"].get<bool>()) << row;
+    const auto start = row["start"];
+    EXPECT_GE(start[0].get<double>(), 3);
+    EXPECT_LE(start[1].get<double>(), 1);
+    // Outside the ball with every node: the lower-left corner at least (the ball at (5, −1.5),
+    // r = 2).
+    EXPECT_GT(std::hypot(start[0].get<double>() - 5, start[1].get<double>() + 1.5), 2);
+    const double ratio = row["cost_ratio"].get<double>();
+    EXPECT_GE(ratio, 1 - 1e-5) << row;  // the optimum is a lower bound
+    EXPECT_EQ(row["cost_ok"].get<bool>(), ratio <= 1.05) << row;
+    EXPECT_EQ(row["success"].get<bool>(), row["reached"].get<bool>() &&
+                                              row["penetration_ok"].get<bool>() &&
+                                              row["cost_ok"].get<bool>());
+    EXPECT_NEAR(row["cost"].get<double>(), twin["cost"].get<double>(),
+                1e-4 * twin["cost"].get<double>());
+    EXPECT_EQ(row["success"], twin["success"]);
+  }
+  for (const char* file : {"coverage.md", "coverage.csv", "coverage.gp"})
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  // The same seed, the same starts.
+  const CliResult again = run(args);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(out / "coverage.json"))["rows"]["lqr"][3]["start"],
+            all["rows"]["lqr"][3]["start"]);
+  expectBadInput("coverage --surrogate '" + s.string() + "' --config '" +
+                     writeConfig(R"({"coverage": {"starts": 2,
+                                   "box": {"dx": [4, 4.5], "dy": [-2, -1.5]}}})")
+                         .string() +
+                     "'",
+                 "coverage.box: only 0 of");
+  expectBadInput("coverage --surrogate '" + s.string() + "' --config '" +
+                     writeConfig(R"({"coverage": {"cost_factor": 0.9}})").string() + "'",
+                 "coverage.cost_factor");
+}
+
 TEST_F(KfbCli, DataShardsMergeIntoTheSingleProcessDataSet) {
   const std::string config =
       "--config '" +

@@ -48,6 +48,28 @@ TEST(ClosedLoopVerdict, NonFiniteResultsFail) {
       judge(Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()), 0, 0).reached);
 }
 
+TEST(ClosedLoopVerdict, TheCostIsJudgedAgainstTheOptimumOnlyWithAFiniteFactor) {
+  const Eigen::Vector3d done = Eigen::Vector3d::Zero();
+  kfb::ClosedLoopVerdictRule rule;
+  const auto unjudged = kfb::judgeClosedLoop(x0, done, -1.0, -1.0, 2000.0, 1000.0, rule);
+  EXPECT_DOUBLE_EQ(unjudged.cost_ratio, 2.0);
+  EXPECT_TRUE(unjudged.cost_ok);  // cost_factor = ∞
+  EXPECT_TRUE(unjudged.success());
+  rule.cost_factor = 1.05;
+  EXPECT_TRUE(kfb::judgeClosedLoop(x0, done, -1.0, -1.0, 1050.0, 1000.0, rule).success());
+  const auto dear = kfb::judgeClosedLoop(x0, done, -1.0, -1.0, 1050.5, 1000.0, rule);
+  EXPECT_FALSE(dear.cost_ok);
+  EXPECT_TRUE(dear.reached && dear.penetration_ok);
+  EXPECT_FALSE(dear.success());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(kfb::judgeClosedLoop(x0, done, -1.0, -1.0, nan, 1000.0, rule).cost_ok);
+  // Without costs the verdict is the old one: the cost is not judged.
+  EXPECT_TRUE(kfb::judgeClosedLoop(x0, done, -1.0, -1.0, rule).cost_ok);
+  EXPECT_THROW(kfb::judgeClosedLoop(x0, done, -1.0, -1.0, 1.0, 0.0, rule), kfb::InvalidArgument);
+  rule.cost_factor = 0.99;
+  EXPECT_THROW(kfb::judgeClosedLoop(x0, done, -1.0, -1.0, 1.0, 1.0, rule), kfb::InvalidArgument);
+}
+
 TEST(ClosedLoopVerdict, RejectsABadRuleOrMismatchedStates) {
   kfb::ClosedLoopVerdictRule rule;
   rule.success_factor = 0;

@@ -1,0 +1,261 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "coverage.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+
+#include "commands.hpp"
+#include "gnuplot.hpp"
+#include "judged-closed-loop.hpp"
+#include "kfb/data/open-loop-batch.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/feedback/lqr-feedback-law.hpp"
+#include "kfb/feedback/surrogate-feedback-law.hpp"
+#include "kfb/kernels/surrogate-file.hpp"
+#include "kfb/parallel-for.hpp"
+#include "pipeline.hpp"
+#include "progress-line.hpp"
+#include "resource-check.hpp"
+
+namespace kfb::cli {
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+constexpr const char* kLaws[] = {"surrogate", "lqr"};
+
+// The closed loop of every law from every start, shared out to threads (each owns its
+// simulator: CVODE and KLU keep per-solve state). rows[law][start].
+std::vector<std::vector<json>> judgeLaws(const Config& config,
+                                         const Plant& plant,
+                                         const std::vector<StartSpec>& starts,
+                                         const OpenLoopBatchResult& optimum,
+                                         const std::vector<const FeedbackLaw*>& laws) {
+  const ClosedLoopVerdictRuleTpl<double> rule = coverageRule(config);
+  std::vector<std::vector<json>> rows(laws.size(), std::vector<json>(starts.size()));
+  const long total = static_cast<long>(laws.size() * starts.size());
+  long done = 0;
+  std::mutex progress_mutex;
+  ProgressLine progress("closed loops");
+  parallelFor(total, config.pipeline.threads, [&](long k) {
+    const std::size_t law = std::size_t(k) / starts.size(), i = std::size_t(k) % starts.size();
+    const OpenLoopRecord& ol = optimum.records[i];
+    json row = {{"start", starts[i].array()},
+                {"speed", std::hypot(starts[i].vx, starts[i].vy)},
+                {"open_loop_converged", ol.converged},
+                {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
+                {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
+    row.update(judgedClosedLoop(plant.ocp, plant.shorthand->apply(starts[i], plant.ocp.stateDim()),
+                                ol, *laws[law], ClosedLoopOptions(), rule));
+    rows[law][i] = std::move(row);
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress.update(++done, total);
+  });
+  return rows;
+}
+
+// One law over the starts whose optimum converged (the others have no reference and are
+// counted apart): successes, J/J* median and p95, the worst excess penetration over the optimum.
+json summarizeLaw(const std::vector<json>& rows) {
+  int judged = 0, successes = 0, failed_integrations = 0;
+  std::vector<double> ratios;
+  double excess = 0;
+  for (const json& row : rows) {
+    if (!row["open_loop_converged"].get<bool>()) continue;
+    ++judged;
+    successes += row["success"].get<bool>() ? 1 : 0;
+    if (row.contains("message")) {
+      ++failed_integrations;
+      continue;
+    }
+    if (!row["cost_ratio"].is_null()) ratios.push_back(row["cost_ratio"].get<double>());
+    excess = std::max(
+        excess, row["penetration"].get<double>() - row["open_loop_penetration"].get<double>());
+  }
+  return {{"judged", judged},
+          {"successes", successes},
+          {"success_rate", judged > 0 ? json(double(successes) / judged) : json()},
+          {"failed_integrations", failed_integrations},
+          {"median_cost_ratio", nullIfNaN(median(ratios))},
+          {"p95_cost_ratio", nullIfNaN(quantile(ratios, 0.95))},
+          {"max_excess_penetration", excess}};
+}
+
+// coverage.csv (one row per start: the start, its speed, each law's verdict and J/J*) and the
+// plot of the verdicts over the (dx, dy) plane, coloured by speed.
+void writeCoveragePlot(const fs::path& dir,
+                       const Config& config,
+                       const Plant& plant,
+                       const std::vector<std::vector<json>>& rows,
+                       json& out) {
+  std::ostringstream csv;
+  csv << "dx,dy,vx,vy,speed,open_loop_converged,success_surrogate,cost_ratio_surrogate,"
+         "success_lqr,cost_ratio_lqr\n";
+  auto ratio = [](const json& r) {
+    return r.contains("cost_ratio") && !r["cost_ratio"].is_null() ? r["cost_ratio"].get<double>()
+                                                                  : std::nan("");
+  };
+  for (std::size_t i = 0; i < rows[0].size(); ++i) {
+    const json& sr = rows[0][i];
+    const json& lqr = rows[1][i];
+    const auto s = sr["start"];
+    csv << s[0].get<double>() << "," << s[1].get<double>() << "," << s[2].get<double>() << ","
+        << s[3].get<double>() << "," << sr["speed"].get<double>() << ","
+        << int(sr["open_loop_converged"].get<bool>()) << "," << int(sr["success"].get<bool>())
+        << "," << ratio(sr) << "," << int(lqr["success"].get<bool>()) << "," << ratio(lqr) << "\n";
+  }
+  writeText(dir / "coverage.csv", csv.str());
+  std::ostringstream gp;
+  gp << "# kfb coverage: the verdict of each start over the (dx, dy) plane, coloured by speed\n"
+        "set terminal pngcairo size 1300,560 font ',11'\n"
+        "set output 'coverage.png'\n"
+        "set datafile separator ','\n"
+        "set datafile missing 'nan'\n"
+        "set xlabel 'dx'\n"
+        "set ylabel 'dy'\n"
+        "set cblabel 'speed |(vx, vy)|'\n"
+        "set palette defined (0 '#2c7bb6', 0.5 '#fdae61', 1 '#d7191c')\n"
+        "set key outside bottom center horizontal\n"
+        "set grid\n";
+  if (plant.isGst()) {
+    const auto& ball = config.gst.obstacle;
+    gp << "set object 1 circle at " << ball.center(0) << "," << ball.center(1) << " size "
+       << ball.radius << " fc rgb '#dddddd' fs solid 0.5 border lc rgb '#888888' behind\n";
+  }
+  gp << "set multiplot layout 1,2 title 'success: |x(T)| <= " << config.coverage.success_factor
+     << " |x0|, penetration within the optimum''s + " << config.coverage.penetration_tolerance
+     << " r^2, J <= " << config.coverage.cost_factor << " J*' noenhanced\n";
+  for (const auto& [column, name] : {std::pair{7, "surrogate"}, std::pair{9, "LQR"}}) {
+    gp << "set title '" << name << " law'\n"
+       << "plot 'coverage.csv' every ::1 using 1:($" << column << "==1 && $6==1 ? $2 : 1/0):5 "
+       << "with points pt 7 ps 1.1 lc palette title 'success', "
+       << "'' every ::1 using 1:($" << column << "==0 && $6==1 ? $2 : 1/0):5 "
+       << "with points pt 2 ps 1.4 lw 2 lc palette title 'failure', "
+       << "'' every ::1 using 1:($6==0 ? $2 : 1/0) with points pt 6 ps 1.4 lc rgb 'black' "
+       << "title 'no optimum (open loop failed)'\n";
+  }
+  gp << "unset multiplot\n";
+  writeText(dir / "coverage.gp", gp.str());
+  out["plot_script"] = "coverage.gp";
+  if (!haveGnuplot()) {
+    out["png"] = "not written: gnuplot is not installed (apt-get install gnuplot-nox)";
+    return;
+  }
+  const std::string error = runGnuplot(dir, "coverage.gp");
+  out["png"] = error.empty() ? json("coverage.png") : json("not written: " + error);
+}
+
+}  // namespace
+
+std::vector<StartSpec> coverageStarts(const Config& config, const Plant& plant, long& draws) {
+  const CoverageConfig& c = config.coverage;
+  const StartShorthand& shorthand = plant.requireShorthand("kfb coverage (its starts)");
+  const auto wanted = static_cast<std::size_t>(c.starts);
+  // Drawn in rounds of growing size: the draws are a prefix of one SplitMix64 sequence, so the
+  // starts do not depend on how many rounds it took.
+  for (std::size_t n = 2 * wanted;; n *= 2) {
+    const std::vector<StartSpec> drawn = uniformStarts(n, c.seed, c.dx, c.dy, c.vx, c.vy);
+    std::vector<StartSpec> starts;
+    draws = 0;
+    for (const StartSpec& s : drawn) {
+      ++draws;
+      const Eigen::VectorXd x0 = shorthand.apply(s, plant.ocp.stateDim());
+      if (!plant.start_constraints || plant.start_constraints->maxConstraint(x0) < 0)
+        starts.push_back(s);
+      if (starts.size() == wanted) return starts;
+    }
+    if (n >= 100 * wanted)
+      throw InvalidArgument("coverage.box: only " + std::to_string(starts.size()) + " of " +
+                            std::to_string(n) +
+                            " starts drawn from it lie outside the obstacle "
+                            "(coverage.starts = " +
+                            std::to_string(wanted) + " wanted)");
+  }
+}
+
+json runCoverage(const CoverageOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Config config = loadConfigOrDefaults(options.config_path);
+  const fs::path out(options.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) throw FileError("cannot create directory '" + out.string() + "': " + ec.message());
+
+  Workload work = pipelineWorkload(config, options.surrogate.empty(), true);
+  work.lqr = true;
+  checkResources(config, work);
+  const Plant plant = loadPlant(config);
+  long draws = 0;
+  const std::vector<StartSpec> starts = coverageStarts(config, plant, draws);
+
+  json training;
+  const MultiStageSurrogateTpl<double> surrogate =
+      options.surrogate.empty()
+          ? trainSurrogate(config, options.data_dir, false, options.allow_failures, &training)
+          : loadSurrogate(options.surrogate);
+  const SurrogateFeedbackLaw surrogate_law(surrogate, plant.ocp);
+  const LqrFeedbackLaw lqr_law{solveLqr(plant.ocp)};
+
+  OpenLoopBatchResult optimum;
+  {
+    ProgressLine progress("open-loop optima");
+    const OpenLoopBatch batch(plant.ocp, *plant.shorthand, openLoopOptions(config, true), 0.01, 0.0,
+                              config.pipeline.threads);
+    optimum = batch.run(starts, [&](long done, long total) { progress.update(done, total); });
+  }
+  const auto rows = judgeLaws(config, plant, starts, optimum, {&surrogate_law, &lqr_law});
+
+  json result = {
+      {"model", plant.source},
+      {"starts", starts.size()},
+      {"draws", draws},
+      {"open_loop", {{"failed", optimum.numFailed()}, {"seconds", optimum.seconds}}},
+      {"surrogate", options.surrogate.empty() ? json("trained") : json(options.surrogate)},
+      {"settings", toJson(config)["coverage"]}};
+  for (std::size_t law = 0; law < rows.size(); ++law) result[kLaws[law]] = summarizeLaw(rows[law]);
+  result["offline_open_loop_solves"] = training.is_null()
+                                           ? json("unknown: the surrogate is from a file")
+                                           : training["data"]["obstacle"]["starts"];
+  writeCoveragePlot(out, config, plant, rows, result);
+  result["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  json everything = result;
+  for (std::size_t law = 0; law < rows.size(); ++law) everything["rows"][kLaws[law]] = rows[law];
+  writeText(out / "coverage.json", everything.dump(2) + "\n");
+  writeText(out / "coverage.md", coverageMarkdown(result));
+  result["files"] = {"coverage.json", "coverage.md", "coverage.csv", "coverage.gp"};
+  return result;
+}
+
+std::string coverageMarkdown(const json& result) {
+  auto fmt = [](const json& v, const char* format) {
+    if (v.is_null()) return std::string("–");
+    char b[32];
+    std::snprintf(b, sizeof b, format, v.get<double>());
+    return std::string(b);
+  };
+  std::ostringstream os;
+  os << "| law | success | rate | median J/J* | p95 J/J* | max excess penetration | "
+        "failed integrations |\n|---|---|---|---|---|---|---|\n";
+  for (const char* law : kLaws) {
+    const json& s = result[law];
+    os << "| " << law << " | " << s["successes"] << "/" << s["judged"] << " | "
+       << fmt(s["success_rate"].is_null() ? s["success_rate"]
+                                          : json(100 * s["success_rate"].get<double>()),
+              "%.1f %%")
+       << " | " << fmt(s["median_cost_ratio"], "%.4g") << " | " << fmt(s["p95_cost_ratio"], "%.4g")
+       << " | " << fmt(s["max_excess_penetration"], "%.3g") << " | " << s["failed_integrations"]
+       << " |\n";
+  }
+  os << "\n"
+     << result["starts"] << " starts (" << result["draws"]
+     << " drawn; those with a node in the obstacle skipped), " << result["open_loop"]["failed"]
+     << " open-loop optima failed (not judged).\n";
+  return os.str();
+}
+
+}  // namespace kfb::cli
