@@ -107,6 +107,7 @@ add_library(kfb
   src/linalg/klu-solver.cpp
   src/kernels/kernel.cpp
   src/kernels/kernel-expansion.cpp
+  src/kernels/power-function.cpp
   src/kernels/vkoga.cpp
   src/kernels/multi-stage-surrogate.cpp
   src/kernels/multi-stage-trainer.cpp
@@ -121,6 +122,7 @@ add_library(kfb
   src/feedback/force-pulses.cpp
   src/feedback/measurement-noise.cpp
   src/data/sample-set-file.cpp
+  src/data/start-design.cpp
   src/data/start-grid.cpp
   src/data/start-shorthand.cpp
   src/data/open-loop-batch.cpp
@@ -159,7 +161,7 @@ kfb_unity_group(kfb collocation src/ocp/open-loop-solver.cpp src/ocp/penalized-p
                 src/bvp/almost-block-diagonal.cpp src/bvp/boundary-conditions.cpp
                 src/bvp/bvp-solution.cpp src/data/open-loop-batch.cpp src/data/lqr-superposition.cpp)
 kfb_unity_group(kfb kernels src/feedback/surrogate-feedback-law.cpp src/kernels/vkoga.cpp
-                src/kernels/kernel.cpp src/kernels/kernel-expansion.cpp
+                src/kernels/kernel.cpp src/kernels/kernel-expansion.cpp src/kernels/power-function.cpp
                 src/kernels/multi-stage-surrogate.cpp src/kernels/multi-stage-trainer.cpp
                 src/kernels/gamma-cross-validation.cpp
                 src/kernels/surrogate-file.cpp)
@@ -171,7 +173,8 @@ kfb_unity_group(kfb feedback src/feedback/feedback-law.cpp src/feedback/lqr-feed
                 src/feedback/box-limited-feedback-law.cpp src/feedback/closed-loop.cpp
                 src/feedback/force-pulses.cpp src/feedback/measurement-noise.cpp
                 src/data/sample-set.cpp src/data/sample-set-file.cpp
-                src/data/start-grid.cpp src/data/start-shorthand.cpp src/io/atomic-file.cpp
+                src/data/start-design.cpp src/data/start-grid.cpp src/data/start-shorthand.cpp
+                src/io/atomic-file.cpp
                 src/io/binary-format.cpp
                 src/linalg/klu-solver.cpp src/memory-advice.cpp src/parallel-for.cpp
                 src/version.cpp)

@@ -41,10 +41,12 @@ kfb_add_unit_tests(linalg unit/linalg/klu-solver_test.cpp)
 kfb_add_unit_tests(kernels
   unit/kernels/kernel_test.cpp
   unit/kernels/vkoga_test.cpp
+  unit/kernels/power-function_test.cpp
   unit/kernels/surrogate_test.cpp
   unit/kernels/surrogate-file_test.cpp
   unit/kernels/multi-stage-trainer_test.cpp)
-kfb_add_unit_tests(data unit/data/sample-set_test.cpp unit/data/offline-data_test.cpp)
+kfb_add_unit_tests(data unit/data/sample-set_test.cpp unit/data/offline-data_test.cpp
+                   unit/data/start-design_test.cpp)
 kfb_add_unit_tests(feedback unit/feedback/feedback-law_test.cpp unit/feedback/closed-loop_test.cpp
                    unit/feedback/perturbations_test.cpp unit/feedback/closed-loop-verdict_test.cpp)
 

@@ -135,6 +135,13 @@ Setter object(const std::map<std::string, Setter>& setters) {
   return [setters](const json& v, const std::string& key) { readObject(v, key, setters); };
 }
 
+Setter startBox(StartBox& box) {
+  return object({{"dx", interval(box.dx)},
+                 {"dy", interval(box.dy)},
+                 {"vx", interval(box.vx)},
+                 {"vy", interval(box.vy)}});
+}
+
 Setter nonNegative(double& target) {
   return [&target](const json& v, const std::string& key) {
     target = readNumber(v, key);
@@ -226,6 +233,9 @@ Config parseConfig(const std::string& text, const std::string& source) {
         object(
             {{"grid", object({{"dx", range(config.pipeline.grid_dx)},
                               {"dy", range(config.pipeline.grid_dy)}})},
+             {"moving", object({{"starts", count(config.pipeline.moving_starts, 0, 1000000)},
+                                {"skip", seed(config.pipeline.moving_skip)},
+                                {"box", startBox(config.pipeline.moving_box)}})},
              {"sample_step", positive(config.pipeline.sample_step)},
              {"sample_until", positive(config.pipeline.sample_until)},
              {"open_loop_tol", positive(config.pipeline.open_loop_tol)},
@@ -256,10 +266,7 @@ Config parseConfig(const std::string& text, const std::string& source) {
                               {"penetration_tolerance", nonNegative(r.penetration_tolerance)}})},
        {"coverage", object({{"starts", count(c.starts, 1, 1000000)},
                             {"seed", seed(c.seed)},
-                            {"box", object({{"dx", interval(c.dx)},
-                                            {"dy", interval(c.dy)},
-                                            {"vx", interval(c.vx)},
-                                            {"vy", interval(c.vy)}})},
+                            {"box", startBox(c.box)},
                             {"success_factor", positive(c.success_factor)},
                             {"penetration_tolerance", nonNegative(c.penetration_tolerance)},
                             {"cost_factor", positive(c.cost_factor)}})}});
@@ -307,10 +314,12 @@ json robustnessJson(const RobustnessConfig& r) {
           {"penetration_tolerance", r.penetration_tolerance}};
 }
 
+json boxJson(const StartBox& b) { return {{"dx", b.dx}, {"dy", b.dy}, {"vx", b.vx}, {"vy", b.vy}}; }
+
 json coverageJson(const CoverageConfig& c) {
   return {{"starts", c.starts},
           {"seed", c.seed},
-          {"box", {{"dx", c.dx}, {"dy", c.dy}, {"vx", c.vx}, {"vy", c.vy}}},
+          {"box", boxJson(c.box)},
           {"success_factor", c.success_factor},
           {"penetration_tolerance", c.penetration_tolerance},
           {"cost_factor", c.cost_factor}};
@@ -319,6 +328,8 @@ json coverageJson(const CoverageConfig& c) {
 json pipelineJson(const PipelineConfig& p) {
   auto r = [](const GridRange& g) { return json::array({g.first, g.last, g.step}); };
   return {{"grid", {{"dx", r(p.grid_dx)}, {"dy", r(p.grid_dy)}}},
+          {"moving",
+           {{"starts", p.moving_starts}, {"skip", p.moving_skip}, {"box", boxJson(p.moving_box)}}},
           {"sample_step", p.sample_step},
           {"sample_until", p.sample_until},
           {"open_loop_tol", p.open_loop_tol},

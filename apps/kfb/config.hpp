@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "kfb/data/start-design.hpp"
 #include "kfb/data/start-grid.hpp"
 #include "kfb/feedback/closed-loop-verdict.hpp"
 #include "kfb/fem/gst-parameters.hpp"
@@ -22,6 +23,11 @@ namespace kfb::cli {
 /// the paper.
 struct PipelineConfig {
   GridRange grid_dx{2, 11, 0.5}, grid_dy{-1.5, 6, 0.5};  ///< obstacle training grid
+  /// Obstacle-stage starts with velocities besides the grid: the first `moving_starts` points of
+  /// the Halton sequence in `moving_box` (after skipping `moving_skip`) outside the obstacle.
+  int moving_starts = 0;
+  std::uint64_t moving_skip = 0;
+  StartBox moving_box{{2, 11}, {-1.5, 6}, {-10, 10}, {-10, 10}};
   double sample_step = 0.1;  ///< time between (x, p) samples along a trajectory
   /// Last sample time. Near T the costate feels the terminal condition p(T) = 0 and is not the
   /// gradient of the (practically infinite-horizon) value function any more; P(t) approaches the
@@ -69,7 +75,7 @@ struct CoverageConfig {
   int starts = 200;         ///< starts evaluated (drawn until this many lie outside the obstacle)
   std::uint64_t seed = 15;  ///< SplitMix64 seed of the draws (uniformStarts)
   /// The box of the training region with velocities: where the law has to hold.
-  std::array<double, 2> dx{2, 11}, dy{-1.5, 6}, vx{-10, 10}, vy{-10, 10};
+  StartBox box{{2, 11}, {-1.5, 6}, {-10, 10}, {-10, 10}};
   double success_factor = 1e-2;         ///< ‖x(T)‖ ≤ success_factor·‖x0‖ ...
   double penetration_tolerance = 1e-3;  ///< ... max(C, 0) ≤ max(C*, 0) + this·r_ob² ...
   double cost_factor = 1.05;            ///< ... and J ≤ cost_factor·J*

@@ -12,9 +12,11 @@
 #include "gnuplot.hpp"
 #include "judged-closed-loop.hpp"
 #include "kfb/data/open-loop-batch.hpp"
+#include "kfb/data/start-design.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/feedback/lqr-feedback-law.hpp"
 #include "kfb/feedback/surrogate-feedback-law.hpp"
+#include "kfb/kernels/power-function.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/parallel-for.hpp"
 #include "pipeline.hpp"
@@ -29,13 +31,31 @@ namespace fs = std::filesystem;
 
 constexpr const char* kLaws[] = {"surrogate", "lqr"};
 
+// The largest relative power P(x)/√k(x, x) of the surrogate's last stage over the loop's states
+// where the penalty is felt, e^{βC} ≥ e^{−5} (all states without constraints; NaN if the loop
+// never comes near): how far from the data the loop passed the obstacle (0 on a centre, 1 where the
+// data say nothing). Elsewhere the stage matters little — near the target only the linear stage
+// does, and there the last stage's centres are far away.
+double maxRelativePowerNearObstacle(const PowerFunctionTpl<double>& power,
+                                    const DescriptorOcpTpl<double>& ocp,
+                                    const Eigen::MatrixXd& states) {
+  const double near = ocp.hasConstraints() ? -5.0 / ocp.penalty().beta() : -HUGE_VAL;
+  double worst = std::nan("");  // never near
+  for (Eigen::Index k = 0; k < states.cols(); ++k)
+    if (!ocp.hasConstraints() || ocp.maxConstraint(states.col(k)) >= near)
+      worst = std::fmax(worst, power.relative(states.col(k)));
+  return worst;
+}
+
 // The closed loop of every law from every start, shared out to threads (each owns its
-// simulator: CVODE and KLU keep per-solve state). rows[law][start].
+// simulator: CVODE and KLU keep per-solve state). rows[law][start]; the first law's rows also
+// get the largest relative power of `power` along the loop.
 std::vector<std::vector<json>> judgeLaws(const Config& config,
                                          const Plant& plant,
                                          const std::vector<StartSpec>& starts,
                                          const OpenLoopBatchResult& optimum,
-                                         const std::vector<const FeedbackLaw*>& laws) {
+                                         const std::vector<const FeedbackLaw*>& laws,
+                                         const PowerFunctionTpl<double>& power) {
   const ClosedLoopVerdictRuleTpl<double> rule = coverageRule(config);
   std::vector<std::vector<json>> rows(laws.size(), std::vector<json>(starts.size()));
   const long total = static_cast<long>(laws.size() * starts.size());
@@ -50,13 +70,51 @@ std::vector<std::vector<json>> judgeLaws(const Config& config,
                 {"open_loop_converged", ol.converged},
                 {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
                 {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
+    Eigen::MatrixXd states;
     row.update(judgedClosedLoop(plant.ocp, plant.shorthand->apply(starts[i], plant.ocp.stateDim()),
-                                ol, *laws[law], ClosedLoopOptions(), rule));
+                                ol, *laws[law], ClosedLoopOptions(), rule, {}, {},
+                                law == 0 ? &states : nullptr));
+    if (law == 0 && states.cols() > 0)
+      row["max_relative_power"] = nullIfNaN(maxRelativePowerNearObstacle(power, plant.ocp, states));
     rows[law][i] = std::move(row);
     std::lock_guard<std::mutex> lock(progress_mutex);
     progress.update(++done, total);
   });
   return rows;
+}
+
+// Successes of the judged loops that never came near the obstacle, and of those whose largest
+// relative power there lies in each bin: does P(x) tell a loop that fails from one that holds?
+json successByPower(const std::vector<json>& rows) {
+  const double edges[] = {0, 0.1, 0.3, 0.5, 0.7, 0.9, 1.0};
+  json bins = json::array();
+  int never_near = 0, never_near_successes = 0;
+  for (const json& row : rows)
+    if (row["open_loop_converged"].get<bool>() && row.contains("max_relative_power") &&
+        row["max_relative_power"].is_null()) {
+      ++never_near;
+      never_near_successes += row["success"].get<bool>() ? 1 : 0;
+    }
+  bins.push_back({{"from", nullptr},
+                  {"to", nullptr},
+                  {"judged", never_near},
+                  {"successes", never_near_successes}});
+  for (std::size_t b = 0; b + 1 < std::size(edges); ++b) {
+    int judged = 0, successes = 0;
+    for (const json& row : rows) {
+      if (!row["open_loop_converged"].get<bool>() || !row.contains("max_relative_power") ||
+          row["max_relative_power"].is_null())
+        continue;
+      const double p = row["max_relative_power"].get<double>();
+      const bool last = b + 2 == std::size(edges);
+      if (p < edges[b] || (last ? p > edges[b + 1] : p >= edges[b + 1])) continue;
+      ++judged;
+      successes += row["success"].get<bool>() ? 1 : 0;
+    }
+    bins.push_back(
+        {{"from", edges[b]}, {"to", edges[b + 1]}, {"judged", judged}, {"successes", successes}});
+  }
+  return bins;
 }
 
 // One law over the starts whose optimum converged (the others have no reference and are
@@ -77,13 +135,16 @@ json summarizeLaw(const std::vector<json>& rows) {
     excess = std::max(
         excess, row["penetration"].get<double>() - row["open_loop_penetration"].get<double>());
   }
-  return {{"judged", judged},
-          {"successes", successes},
-          {"success_rate", judged > 0 ? json(double(successes) / judged) : json()},
-          {"failed_integrations", failed_integrations},
-          {"median_cost_ratio", nullIfNaN(median(ratios))},
-          {"p95_cost_ratio", nullIfNaN(quantile(ratios, 0.95))},
-          {"max_excess_penetration", excess}};
+  json result = {{"judged", judged},
+                 {"successes", successes},
+                 {"success_rate", judged > 0 ? json(double(successes) / judged) : json()},
+                 {"failed_integrations", failed_integrations},
+                 {"median_cost_ratio", nullIfNaN(median(ratios))},
+                 {"p95_cost_ratio", nullIfNaN(quantile(ratios, 0.95))},
+                 {"max_excess_penetration", excess}};
+  if (!rows.empty() && rows.front().contains("max_relative_power"))
+    result["by_max_relative_power"] = successByPower(rows);
+  return result;
 }
 
 // coverage.csv (one row per start: the start, its speed, each law's verdict and J/J*) and the
@@ -155,72 +216,48 @@ void writeCoveragePlot(const fs::path& dir,
 std::vector<StartSpec> coverageStarts(const Config& config, const Plant& plant, long& draws) {
   const CoverageConfig& c = config.coverage;
   const StartShorthand& shorthand = plant.requireShorthand("kfb coverage (its starts)");
-  const auto wanted = static_cast<std::size_t>(c.starts);
-  // Drawn in rounds of growing size: the draws are a prefix of one SplitMix64 sequence, so the
-  // starts do not depend on how many rounds it took.
-  for (std::size_t n = 2 * wanted;; n *= 2) {
-    const std::vector<StartSpec> drawn = uniformStarts(n, c.seed, c.dx, c.dy, c.vx, c.vy);
-    std::vector<StartSpec> starts;
-    draws = 0;
-    for (const StartSpec& s : drawn) {
-      ++draws;
-      const Eigen::VectorXd x0 = shorthand.apply(s, plant.ocp.stateDim());
-      if (!plant.start_constraints || plant.start_constraints->maxConstraint(x0) < 0)
-        starts.push_back(s);
-      if (starts.size() == wanted) return starts;
-    }
-    if (n >= 100 * wanted)
-      throw InvalidArgument("coverage.box: only " + std::to_string(starts.size()) + " of " +
-                            std::to_string(n) +
-                            " starts drawn from it lie outside the obstacle "
-                            "(coverage.starts = " +
-                            std::to_string(wanted) + " wanted)");
+  std::size_t drawn = 0;
+  try {
+    auto starts =
+        feasibleStarts(StartSequence::kUniform, static_cast<std::size_t>(c.starts), c.seed, c.box,
+                       shorthand, plant.ocp.stateDim(), plant.start_constraints.get(), &drawn);
+    draws = static_cast<long>(drawn);
+    return starts;
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(std::string("coverage.") + e.what());
   }
 }
 
-json runCoverage(const CoverageOptions& options) {
+json coverageStudy(const Config& config,
+                   const Plant& plant,
+                   const MultiStageSurrogateTpl<double>& surrogate,
+                   const fs::path& out,
+                   const json& offline_solves) {
   const auto t0 = std::chrono::steady_clock::now();
-  const Config config = loadConfigOrDefaults(options.config_path);
-  const fs::path out(options.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw FileError("cannot create directory '" + out.string() + "': " + ec.message());
-
-  Workload work = pipelineWorkload(config, options.surrogate.empty(), true);
-  work.lqr = true;
-  checkResources(config, work);
-  const Plant plant = loadPlant(config);
+  makeDirectory(out);
   long draws = 0;
   const std::vector<StartSpec> starts = coverageStarts(config, plant, draws);
-
-  json training;
-  const MultiStageSurrogateTpl<double> surrogate =
-      options.surrogate.empty()
-          ? trainSurrogate(config, options.data_dir, false, options.allow_failures, &training)
-          : loadSurrogate(options.surrogate);
   const SurrogateFeedbackLaw surrogate_law(surrogate, plant.ocp);
   const LqrFeedbackLaw lqr_law{solveLqr(plant.ocp)};
-
   OpenLoopBatchResult optimum;
   {
-    ProgressLine progress("open-loop optima");
+    ProgressLine progress("coverage: open-loop optima");
     const OpenLoopBatch batch(plant.ocp, *plant.shorthand, openLoopOptions(config, true), 0.01, 0.0,
                               config.pipeline.threads);
     optimum = batch.run(starts, [&](long done, long total) { progress.update(done, total); });
   }
-  const auto rows = judgeLaws(config, plant, starts, optimum, {&surrogate_law, &lqr_law});
+  if (surrogate.numStages() == 0)
+    throw InvalidArgument("coverage: the surrogate has no stages (nothing was fitted)");
+  const PowerFunctionTpl<double> power(surrogate.stages().back());
+  const auto rows = judgeLaws(config, plant, starts, optimum, {&surrogate_law, &lqr_law}, power);
 
-  json result = {
-      {"model", plant.source},
-      {"starts", starts.size()},
-      {"draws", draws},
-      {"open_loop", {{"failed", optimum.numFailed()}, {"seconds", optimum.seconds}}},
-      {"surrogate", options.surrogate.empty() ? json("trained") : json(options.surrogate)},
-      {"settings", toJson(config)["coverage"]}};
+  json result = {{"model", plant.source},
+                 {"starts", starts.size()},
+                 {"draws", draws},
+                 {"open_loop", {{"failed", optimum.numFailed()}, {"seconds", optimum.seconds}}},
+                 {"offline_open_loop_solves", offline_solves},
+                 {"settings", toJson(config)["coverage"]}};
   for (std::size_t law = 0; law < rows.size(); ++law) result[kLaws[law]] = summarizeLaw(rows[law]);
-  result["offline_open_loop_solves"] = training.is_null()
-                                           ? json("unknown: the surrogate is from a file")
-                                           : training["data"]["obstacle"]["starts"];
   writeCoveragePlot(out, config, plant, rows, result);
   result["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   json everything = result;
@@ -228,6 +265,24 @@ json runCoverage(const CoverageOptions& options) {
   writeText(out / "coverage.json", everything.dump(2) + "\n");
   writeText(out / "coverage.md", coverageMarkdown(result));
   result["files"] = {"coverage.json", "coverage.md", "coverage.csv", "coverage.gp"};
+  return result;
+}
+
+json runCoverage(const CoverageOptions& options) {
+  const Config config = loadConfigOrDefaults(options.config_path);
+  Workload work = pipelineWorkload(config, options.surrogate.empty(), true);
+  work.lqr = true;
+  checkResources(config, work);
+  const Plant plant = loadPlant(config);
+  json training;
+  const MultiStageSurrogateTpl<double> surrogate =
+      options.surrogate.empty()
+          ? trainSurrogate(config, options.data_dir, false, options.allow_failures, &training)
+          : loadSurrogate(options.surrogate);
+  json result = coverageStudy(config, plant, surrogate, options.out,
+                              training.is_null() ? json("unknown: the surrogate is from a file")
+                                                 : training["data"]["obstacle"]["starts"]);
+  result["surrogate_file"] = options.surrogate.empty() ? json("trained") : json(options.surrogate);
   return result;
 }
 
@@ -250,6 +305,16 @@ std::string coverageMarkdown(const json& result) {
        << " | " << fmt(s["median_cost_ratio"], "%.4g") << " | " << fmt(s["p95_cost_ratio"], "%.4g")
        << " | " << fmt(s["max_excess_penetration"], "%.3g") << " | " << s["failed_integrations"]
        << " |\n";
+  }
+  if (result["surrogate"].is_object() && result["surrogate"].contains("by_max_relative_power")) {
+    os << "\nSurrogate loops by the largest relative power P(x)/√k(x, x) of its last stage where "
+          "the loop passes the obstacle (e^{βC} ≥ e^{−5}):\n\n| max P/√k | loops | successes "
+          "|\n|---|---|---|\n";
+    for (const json& bin : result["surrogate"]["by_max_relative_power"])
+      os << "| "
+         << (bin["from"].is_null() ? std::string("never near")
+                                   : fmt(bin["from"], "%.1f") + "–" + fmt(bin["to"], "%.1f"))
+         << " | " << bin["judged"] << " | " << bin["successes"] << " |\n";
   }
   os << "\n"
      << result["starts"] << " starts (" << result["draws"]

@@ -5,6 +5,7 @@
 #ifndef KFB_CLI_COVERAGE_HPP_
 #define KFB_CLI_COVERAGE_HPP_
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -12,6 +13,7 @@
 
 #include "config.hpp"
 #include "kfb/data/start-grid.hpp"
+#include "kfb/kernels/multi-stage-surrogate.hpp"
 #include "plant.hpp"
 
 namespace kfb::cli {
@@ -29,6 +31,15 @@ struct CoverageOptions {
 /// order. \param[out] draws how many were drawn. \throws InvalidArgument naming coverage.box if
 /// fewer than one draw in 100 lies outside the obstacle
 std::vector<StartSpec> coverageStarts(const Config& config, const Plant& plant, long& draws);
+
+/// \brief The study of `surrogate` (and of the LQR law) on the plant: writes coverage.json (with
+/// every start's row), coverage.md, coverage.csv and the plot into `out`; returns the summary.
+/// \param[in] offline_solves what the summary reports as the open-loop solves spent offline
+nlohmann::json coverageStudy(const Config& config,
+                             const Plant& plant,
+                             const MultiStageSurrogateTpl<double>& surrogate,
+                             const std::filesystem::path& out,
+                             const nlohmann::json& offline_solves);
 
 /// Runs the study; writes coverage.json (with every start's row), coverage.md, coverage.csv and
 /// the plot into `out`; returns the summary (per law: success rate, J/J* median and p95, excess

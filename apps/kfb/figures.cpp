@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <sstream>
 
+#include "coverage.hpp"
 #include "gnuplot.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
@@ -146,6 +147,17 @@ std::string failedRowsNote(const json& summary) {
 
 }  // namespace
 
+namespace {
+
+// The coverage study's table and plot (kfb coverage, docs/coverage.md), or why it did not run.
+std::string coverageSection(const json& coverage) {
+  if (coverage.is_string()) return "## Coverage\n\n" + coverage.get<std::string>() + "\n\n";
+  return "## Coverage: moving starts (docs/coverage.md)\n\n" + coverageMarkdown(coverage) +
+         "\n![coverage](coverage/coverage.png)\n\n";
+}
+
+}  // namespace
+
 void writeReport(const fs::path& dir, const json& summary) {
   const json& train = summary["train"];
   const json& data = summary["data"];
@@ -162,7 +174,7 @@ void writeReport(const fs::path& dir, const json& summary) {
      << failedRowsNote(summary)
      << "## Figure 2: training starts and centres\n\n![Figure 2](fig2.png)\n\n"
      << "## Figure 3: lower-left corner paths, open loop vs surrogate\n\n![Figure 3](fig3.png)\n\n"
-     << "## Training\n\n"
+     << coverageSection(summary["coverage"]) << "## Training\n\n"
      << "| stage | kernel | centres | from trajectories | max residual |\n|---|---|---|---|---|\n";
   for (const char* stage : {"stage1", "stage2"})
     md << "| " << stage << " | " << train[stage]["kernel"].get<std::string>() << " | "

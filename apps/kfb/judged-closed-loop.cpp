@@ -15,7 +15,8 @@ nlohmann::json judgedClosedLoop(const DescriptorOcpTpl<double>& ocp,
                                 const ClosedLoopOptions& settings,
                                 const ClosedLoopVerdictRuleTpl<double>& rule,
                                 const Disturbance& push,
-                                const Measurement& noise) {
+                                const Measurement& noise,
+                                Eigen::MatrixXd* states) {
   nlohmann::json row;
   try {
     const ClosedLoopSimulator simulator(ocp, settings);
@@ -35,6 +36,7 @@ nlohmann::json judgedClosedLoop(const DescriptorOcpTpl<double>& ocp,
     row["cost_ok"] = verdict.cost_ok;
     row["success"] = verdict.success();
     row["seconds"] = cl.seconds;
+    if (states) *states = cl.x;
   } catch (const NumericalError& e) {  // CVODE gave up: the loop went unstable
     row["success"] = false;
     row["message"] = e.what();

@@ -19,7 +19,8 @@ namespace kfb::cli {
 /// same start: final_state_ratio, penetration (max(C, 0)), cost, cost_ratio (null without a
 /// converged optimum), reached, penetration_ok, cost_ok, success, seconds. The cost is judged
 /// only with a converged optimum and a finite rule.cost_factor. A loop CVODE gives up on is a
-/// failure with its message. `push` and `noise` perturb the loop (empty: none).
+/// failure with its message. `push` and `noise` perturb the loop (empty: none); `states`, if not
+/// null, receives the loop's states on its output grid (N × K; empty if it failed).
 nlohmann::json judgedClosedLoop(const DescriptorOcpTpl<double>& ocp,
                                 const Eigen::VectorXd& x0,
                                 const OpenLoopRecord& optimum,
@@ -27,7 +28,8 @@ nlohmann::json judgedClosedLoop(const DescriptorOcpTpl<double>& ocp,
                                 const ClosedLoopOptions& settings,
                                 const ClosedLoopVerdictRuleTpl<double>& rule,
                                 const Disturbance& push = {},
-                                const Measurement& noise = {});
+                                const Measurement& noise = {},
+                                Eigen::MatrixXd* states = nullptr);
 
 /// The median of `v` (NaN if empty).
 double median(std::vector<double> v);

@@ -10,10 +10,12 @@
 
 #include "commands.hpp"
 #include "config.hpp"
+#include "coverage.hpp"
 #include "figures.hpp"
 #include "kfb/data/lqr-superposition.hpp"
 #include "kfb/data/open-loop-batch.hpp"
 #include "kfb/data/sample-set-file.hpp"
+#include "kfb/data/start-design.hpp"
 #include "kfb/data/start-grid.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/feedback/closed-loop.hpp"
@@ -47,12 +49,6 @@ Config configOf(const PipelineOptions& options) {
 void writeJson(const fs::path& path, const json& j) {
   writeFileAtomically(
       path.string(), [&](std::ostream& out) { out << j.dump(2) << "\n"; }, false);
-}
-
-void makeDirectory(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec) throw FileError("cannot create directory '" + dir.string() + "': " + ec.message());
 }
 
 struct DataSets {
@@ -202,6 +198,12 @@ std::vector<std::pair<std::string, StartSpec>> testStarts(const Config& config,
 
 }  // namespace
 
+void makeDirectory(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw FileError("cannot create directory '" + dir.string() + "': " + ec.message());
+}
+
 // Everything the data depend on; equal keys mean the cached data are valid.
 std::string dataKey(const Config& config) {
   json j = toJson(config);
@@ -256,9 +258,20 @@ OpenLoopBatch obstacleBatch(const Config& config, const Plant& plant) {
 }
 
 std::vector<StartSpec> obstacleStarts(const Config& config, const Plant& plant) {
-  return feasibleGridStarts(plant.requireShorthand("the training grid"), plant.ocp.stateDim(),
-                            plant.start_constraints.get(), config.pipeline.grid_dx,
-                            config.pipeline.grid_dy);
+  const PipelineConfig& p = config.pipeline;
+  const StartShorthand& shorthand = plant.requireShorthand("the training grid");
+  std::vector<StartSpec> starts = feasibleGridStarts(
+      shorthand, plant.ocp.stateDim(), plant.start_constraints.get(), p.grid_dx, p.grid_dy);
+  if (p.moving_starts == 0) return starts;
+  try {
+    const std::vector<StartSpec> moving = feasibleStarts(
+        StartSequence::kHalton, static_cast<std::size_t>(p.moving_starts), p.moving_skip,
+        p.moving_box, shorthand, plant.ocp.stateDim(), plant.start_constraints.get());
+    starts.insert(starts.end(), moving.begin(), moving.end());
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(std::string("pipeline.moving.") + e.what());
+  }
+  return starts;
 }
 
 OpenLoopOptionsTpl<double> openLoopOptions(const Config& config, bool with_obstacle) {
@@ -412,6 +425,13 @@ json runReproduce(const PipelineOptions& options) {
                                           trained.summary["center_corners"], corners)
                            : json("none: Figures 2 and 3 are drawn for the GST model only");
   trained.summary.erase("center_corners");
+  // The coverage box's defaults are the GST model's training region.
+  const json coverage = plant.isGst()
+                            ? coverageStudy(config, plant, trained.surrogate, out / "coverage",
+                                            data.summary["obstacle"]["starts"])
+                            : json(
+                                  "not run: the coverage box's defaults are the GST model's; "
+                                  "kfb coverage with a coverage.box runs it");
   const json summary = {{"table1", table},
                         {"table1_failed_rows", failed_rows},
                         {"data",
@@ -422,6 +442,7 @@ json runReproduce(const PipelineOptions& options) {
                          }()},
                         {"train", trained.summary},
                         {"figures", figures},
+                        {"coverage", coverage},
                         {"seconds", {{"data", data_seconds}, {"total", since(t0)}}}};
   writeJson(out / "table1.json", table);
   writeReport(out, summary);

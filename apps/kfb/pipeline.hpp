@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <filesystem>
 #include <functional>
 #include <vector>
 
@@ -60,6 +61,8 @@ std::string failedSolvesMessage(const nlohmann::json& data_summary);
 /// kfb train: stage 1 (linear) on the LQR data, stage 2 (linear×Gaussian, γ by CV) on the
 /// residual of the obstacle data; writes the surrogate file `out`.
 nlohmann::json runTrain(const PipelineOptions& options);
+/// Creates `dir` and its parents if missing. \throws FileError saying why it cannot
+void makeDirectory(const std::filesystem::path& dir);
 /// The open-loop solver options of the pipeline's solves (tolerance from the config).
 OpenLoopOptionsTpl<double> openLoopOptions(const Config& config, bool with_obstacle);
 /// The two-stage surrogate as kfb train makes it, from the data in `data_dir` (reused when the

@@ -36,13 +36,16 @@ std::string meshKeys(const Config& config, long n) {
          ", mesh.ny = " + std::to_string(config.gst.mesh.ny) + " (N = " + std::to_string(n) + ")";
 }
 
-// The training data's size: every grid start kept (an upper bound) times its samples.
+// The training data's size: every grid start kept (an upper bound) and the moving starts, times
+// their samples.
 double obstacleSamples(const Config& config) {
   const PipelineConfig& p = config.pipeline;
   const double per_trajectory =
       std::floor(std::min(p.sample_until, config.gst.horizon) / p.sample_step) + 1;
-  return double(p.grid_dx.values("pipeline.grid.dx").size()) *
-         double(p.grid_dy.values("pipeline.grid.dy").size()) * per_trajectory;
+  return (double(p.grid_dx.values("pipeline.grid.dx").size()) *
+              double(p.grid_dy.values("pipeline.grid.dy").size()) +
+          double(p.moving_starts)) *
+         per_trajectory;
 }
 
 }  // namespace

@@ -302,9 +302,7 @@ json runRobustness(const RobustnessOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const Config config = loadConfigOrDefaults(options.config_path);
   const fs::path out(options.out);
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec) throw FileError("cannot create directory '" + out.string() + "': " + ec.message());
+  makeDirectory(out);
 
   Workload work = pipelineWorkload(config, options.surrogate.empty(), true);
   work.lqr = true;

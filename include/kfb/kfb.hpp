@@ -39,6 +39,7 @@
 #include "kfb/kernels/kernel.hpp"
 #include "kfb/kernels/multi-stage-surrogate.hpp"
 #include "kfb/kernels/multi-stage-trainer.hpp"
+#include "kfb/kernels/power-function.hpp"
 #include "kfb/kernels/vkoga.hpp"
 
 #include "kfb/data/sample-set.hpp"

@@ -766,7 +766,8 @@ TEST_F(KfbCli, PipelineOnAFewStarts) {
       "--config '" +
       writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
                                    "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
-                                   "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40}}})")
+                                   "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40}},
+                      "coverage": {"starts": 2}})")
           .string() +
       "' ";
   const fs::path results = dir_ / "results", data = results / "data";

@@ -30,7 +30,8 @@ TEST(Reproduce, PipelineEndToEndOnTheSpecGrid) {
   const fs::path dir = fs::temp_directory_path() / ("kfb-e2e-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / "config.json") << R"({"pipeline": {"lqr": {"trajectories": 100},
-                          "vkoga": {"gamma_grid": [0.03, 0.1], "folds": 3}}})";
+                          "vkoga": {"gamma_grid": [0.03, 0.1], "folds": 3}},
+                          "coverage": {"starts": 20}})";
   const std::string args = "reproduce --config '" + (dir / "config.json").string() + "' --out '" +
                            (dir / "results").string() + "'";
   const auto r = kfb_test::runKfb(KFB_CLI_PATH, args, dir);
@@ -89,6 +90,20 @@ TEST(Reproduce, PipelineEndToEndOnTheSpecGrid) {
   for (const char* file : {"fig2.png", "fig3.png", "report.md", "table1.json", "table1.md",
                            "surrogate.kfbs", "data/obstacle-samples.kfbd"})
     EXPECT_GT(fs::file_size(dir / "results" / file), 100u) << file;
+  // The coverage study ran on the trained surrogate: every start judged (its optimum converged),
+  // the rate its successes, and the report shows the table.
+  const auto& coverage = j["coverage"];
+  EXPECT_EQ(coverage["starts"], 20);
+  EXPECT_EQ(coverage["open_loop"]["failed"], 0);
+  EXPECT_EQ(coverage["offline_open_loop_solves"], 260);
+  for (const char* law : {"surrogate", "lqr"}) {
+    EXPECT_EQ(coverage[law]["judged"], 20) << law;
+    EXPECT_DOUBLE_EQ(coverage[law]["success_rate"].get<double>(),
+                     coverage[law]["successes"].get<double>() / 20)
+        << law;
+  }
+  EXPECT_NE(kfb_test::slurp(dir / "results" / "report.md").find("## Coverage"), std::string::npos);
+  EXPECT_TRUE(fs::exists(dir / "results" / "coverage" / "coverage.json"));
   // A rerun of the data step reuses the cache.
   const auto again = kfb_test::runKfb(KFB_CLI_PATH,
                                       "data --config '" + (dir / "config.json").string() +

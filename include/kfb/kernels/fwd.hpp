@@ -13,6 +13,8 @@ class KernelTpl;
 template <typename Scalar>
 class KernelExpansionTpl;
 template <typename Scalar>
+class PowerFunctionTpl;
+template <typename Scalar>
 struct VkogaOptionsTpl;
 template <typename Scalar>
 struct VkogaResultTpl;
@@ -31,6 +33,7 @@ class MultiStageTrainerTpl;
 
 using Kernel = KernelTpl<double>;
 using KernelExpansion = KernelExpansionTpl<double>;
+using PowerFunction = PowerFunctionTpl<double>;
 using VkogaOptions = VkogaOptionsTpl<double>;
 using VkogaResult = VkogaResultTpl<double>;
 using Vkoga = VkogaTpl<double>;

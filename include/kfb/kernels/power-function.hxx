@@ -1,0 +1,62 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_KERNELS_POWER_FUNCTION_HXX_
+#define KFB_KERNELS_POWER_FUNCTION_HXX_
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "kfb/errors.hpp"
+#include "kfb/validation.hpp"
+
+/// \cond INTERNAL
+namespace kfb {
+
+template <typename Scalar>
+PowerFunctionTpl<Scalar>::PowerFunctionTpl(const KernelTpl<Scalar>& kernel, MatrixXs centers)
+    : kernel_(kernel), centers_(std::move(centers)) {
+  if (centers_.rows() < 1)
+    throw InvalidArgument("PowerFunction: centers has no rows: expected at least one centre");
+  requireAllFinite("centers", centers_);
+  center_squared_norms_ = centers_.rowwise().squaredNorm();
+  MatrixXs gram = kernel_.matrix(centers_, centers_);
+  cholesky_.compute(gram);
+  // Greedy centres keep K invertible in exact arithmetic; rounding may not. Shift by a few ulps
+  // of its scale until it factorises: P then errs on the large side by about √shift.
+  const Scalar scale = std::max(gram.diagonal().cwiseAbs().maxCoeff(), Scalar(1));
+  for (Scalar s = 100 * std::numeric_limits<Scalar>::epsilon() * scale;
+       cholesky_.info() != Eigen::Success && s < Scalar(1e-6) * scale; s *= 10) {
+    shift_ = s;
+    cholesky_.compute(gram + s * MatrixXs::Identity(gram.rows(), gram.cols()));
+  }
+  if (cholesky_.info() != Eigen::Success)
+    throw NumericalError("PowerFunction: the kernel matrix of the " +
+                         std::to_string(centers_.rows()) +
+                         " centres is not positive definite even with a diagonal shift of 1e-6 "
+                         "of its scale (repeated centres?)");
+}
+
+template <typename Scalar>
+PowerFunctionTpl<Scalar>::PowerFunctionTpl(const KernelExpansionTpl<Scalar>& expansion)
+    : PowerFunctionTpl(expansion.kernel(), expansion.centers()) {}
+
+template <typename Scalar>
+Scalar PowerFunctionTpl<Scalar>::squared(const Eigen::Ref<const VectorXs>& x) const {
+  requireSize("x", x, centers_.cols());
+  VectorXs k(centers_.rows());
+  kernel_.column(centers_, center_squared_norms_, x, k);
+  cholesky_.matrixL().solveInPlace(k);  // v = L⁻¹ k_X(x): P² = k(x, x) − ‖v‖²
+  return std::max(Scalar(0), kernel_(x, x) - k.squaredNorm());
+}
+
+template <typename Scalar>
+Scalar PowerFunctionTpl<Scalar>::relative(const Eigen::Ref<const VectorXs>& x) const {
+  const Scalar diagonal = kernel_(x, x);
+  if (!(diagonal > 0)) return 0;
+  return std::min(Scalar(1), std::sqrt(squared(x) / diagonal));
+}
+
+}  // namespace kfb
+/// \endcond
+
+#endif  // KFB_KERNELS_POWER_FUNCTION_HXX_
