@@ -23,14 +23,11 @@ for k in "${!starts[@]}"; do
     --out "$work/start-$k.csv" >"$work/start-$k.json"
 done
 
-python3 - "$work" "${starts[@]}" <<'PY'
-import csv, datetime, json, os, pathlib, re, subprocess, sys
+PYTHONPATH=scripts python3 - "$work" "${starts[@]}" <<'PY'
+import csv, json, pathlib, subprocess, sys
+from docs_block import replace_block, stamp
 
 work, starts = pathlib.Path(sys.argv[1]), sys.argv[2:]
-run = lambda *c: subprocess.run(c, capture_output=True, text=True).stdout.strip()
-cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown CPU")
-commit = run("git", "rev-parse", "--short", "HEAD") + ("-dirty" if run("git", "status", "--porcelain", "--untracked-files=no") else "")
-today = datetime.date.today().isoformat()
 
 def side(path):
     # Over or under: the bottom-left node's height (columns x0, x1) while the body is above or
@@ -61,7 +58,7 @@ gp = [f"set terminal pngcairo size 1200,900 font ',10'",
       "set xlabel 'x of the node (its displacement dx)'", "set ylabel 'y (dy)'",
       "set object 1 circle at 5,-1.5 size 2 fc rgb '#cccccc' fs solid 0.6 border lc rgb '#777777'",
       f"set multiplot layout 2,2 title 'local optima of hard starts: the bottom-left node of the body "
-      f"(ball grey); {today}, {os.cpu_count()} cores of an {cpu}, commit {commit}' noenhanced"]
+      f"(ball grey); {stamp()}' noenhanced"]
 for k, panel in enumerate(plots):
     gp.append(f"set title 'start [{starts[k]}]' noenhanced")
     gp.append("plot " + ", ".join(
@@ -71,13 +68,9 @@ gp.append("unset multiplot")
 (work / "plot.gp").write_text("\n".join(gp) + "\n")
 subprocess.run(["gnuplot", str(work / "plot.gp")], check=True)
 
-doc = pathlib.Path("docs/math/bvp-collocation.md")
 body = ("| start | strategy | class | cost J | max C | time |\n|---|---|---|---|---|---|\n" +
-        "\n".join(rows) + f"\n\nTimes are each strategy's own; the strategies of a start run one after the other.\nMeasured {today} on {os.cpu_count()} cores of an {cpu}, commit "
-        f"{commit}, by `bash scripts/plot-local-optima.sh`.\n")
-text = doc.read_text()
-pattern = re.compile(r"(<!-- generated: local-optima -->\n).*?(<!-- end generated: local-optima -->)", re.S)
-if not pattern.search(text): sys.exit(f"{doc}: no generated block 'local-optima'")
-doc.write_text(pattern.sub(lambda m: m.group(1) + body + m.group(2), text))
+        "\n".join(rows) + "\n\nTimes are each strategy's own; the strategies of a start run one "
+        f"after the other.\nMeasured {stamp()}, by `bash scripts/plot-local-optima.sh`.\n")
+replace_block("docs/math/bvp-collocation.md", "local-optima", body)
 PY
 echo "plot-local-optima: wrote docs/images/local-optima.png and the local-optima block" >&2

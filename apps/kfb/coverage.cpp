@@ -203,12 +203,7 @@ void writeCoveragePlot(const fs::path& dir,
   gp << "unset multiplot\n";
   writeText(dir / "coverage.gp", gp.str());
   out["plot_script"] = "coverage.gp";
-  if (!haveGnuplot()) {
-    out["png"] = "not written: gnuplot is not installed (apt-get install gnuplot-nox)";
-    return;
-  }
-  const std::string error = runGnuplot(dir, "coverage.gp");
-  out["png"] = error.empty() ? json("coverage.png") : json("not written: " + error);
+  out["png"] = renderPng(dir, "coverage.gp", "coverage.png");
 }
 
 }  // namespace

@@ -26,4 +26,12 @@ std::string runGnuplot(const std::filesystem::path& dir, const std::string& scri
   return status == 0 ? std::string() : "gnuplot failed: " + output;
 }
 
+std::string renderPng(const std::filesystem::path& dir,
+                      const std::string& script,
+                      const std::string& png) {
+  if (!haveGnuplot()) return "not written: gnuplot is not installed (apt-get install gnuplot-nox)";
+  const std::string error = runGnuplot(dir, script);
+  return error.empty() ? png : "not written: " + error;
+}
+
 }  // namespace kfb::cli

@@ -14,6 +14,11 @@ void writeText(const std::filesystem::path& path, const std::string& text);
 bool haveGnuplot();
 /// Runs `gnuplot script` in `dir`; returns "" on success, else why it failed (with its output).
 std::string runGnuplot(const std::filesystem::path& dir, const std::string& script);
+/// Renders `script` in `dir` into `png` if gnuplot is installed: returns `png`, or "not
+/// written: " and why (gnuplot missing or failing) — what a command's JSON shows for its plot.
+std::string renderPng(const std::filesystem::path& dir,
+                      const std::string& script,
+                      const std::string& png);
 
 }  // namespace kfb::cli
 

@@ -288,12 +288,7 @@ void writePlot(const fs::path& dir, const json& summary, json& out) {
             "rgb '#1f77b4', '' every ::1 using ($5-1) title 'LQR' lc rgb '#d62728'\n"
             "unset multiplot\n");
   out["plot_script"] = "robustness.gp";
-  if (!haveGnuplot()) {
-    out["png"] = "not written: gnuplot is not installed (apt-get install gnuplot-nox)";
-    return;
-  }
-  const std::string error = runGnuplot(dir, "robustness.gp");
-  out["png"] = error.empty() ? json("robustness.png") : json("not written: " + error);
+  out["png"] = renderPng(dir, "robustness.gp", "robustness.png");
 }
 
 }  // namespace

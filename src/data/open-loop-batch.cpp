@@ -72,16 +72,20 @@ void OpenLoopBatch::sample(const OpenLoopResultTpl<double>& result,
 }
 
 OpenLoopPart OpenLoopBatch::solve(const StartSpec& start, long long index) const {
+  OpenLoopPart part = solveState(shorthand_.apply(start, ocp_.stateDim()), index);
+  part.record.start = start;
+  return part;
+}
+
+OpenLoopPart OpenLoopBatch::solveState(const Eigen::VectorXd& x0, long long index) const {
   const OpenLoopSolverTpl<double> solver(ocp_, options_);
   OpenLoopPart part;
   OpenLoopRecord& record = part.record;
-  record.start = start;
   const Eigen::Index n = ocp_.stateDim();
   part.samples = SampleSetTpl<double>::empty(n, n);
   const auto t0 = std::chrono::steady_clock::now();
   try {
     // A start whose β continuation stalls gets the homotopy from the same position at rest.
-    const Eigen::VectorXd x0 = shorthand_.apply(start, n);
     const auto result = solver.solve(x0, {shorthand_.atRest(x0)});
     record.converged = result.converged();
     record.status = toString(result.status);
@@ -137,28 +141,50 @@ OpenLoopBatchResult OpenLoopBatch::assemble(std::vector<OpenLoopPart> parts,
   return result;
 }
 
-OpenLoopBatchResult OpenLoopBatch::run(const std::vector<StartSpec>& starts,
-                                       const std::function<void(long, long)>& progress) const {
+OpenLoopBatchResult OpenLoopBatch::runAll(long count,
+                                          const std::function<OpenLoopPart(long)>& solve_one,
+                                          const std::function<void(long, long)>& progress) const {
   const auto begin = std::chrono::steady_clock::now();
-  const long total = static_cast<long>(starts.size());
-  std::vector<OpenLoopPart> parts(starts.size());
+  std::vector<OpenLoopPart> parts(static_cast<std::size_t>(count));
   for (auto& p : parts) p.samples = SampleSetTpl<double>::empty(ocp_.stateDim(), ocp_.stateDim());
   std::atomic<long> next{0};
   long done = 0;
-  if (progress) progress(0, total);
-  runScheduled(
-      starts,
+  std::mutex mutex;
+  if (progress) progress(0, count);
+  parallelSchedule(
+      threads_, count,
       [&] {
         const long i = next.fetch_add(1);
-        return i < total ? i : -1L;
+        return i < count ? i : -1L;
       },
-      [&](long i, OpenLoopPart&& part) {
+      [&](long i) {
+        OpenLoopPart part = solve_one(i);
+        std::lock_guard<std::mutex> lock(mutex);
         parts[static_cast<std::size_t>(i)] = std::move(part);
-        if (progress) progress(++done, total);
+        if (progress) progress(++done, count);
       });
   OpenLoopBatchResult result = assemble(std::move(parts), ocp_.stateDim());
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return result;
+}
+
+OpenLoopBatchResult OpenLoopBatch::run(const std::vector<StartSpec>& starts,
+                                       const std::function<void(long, long)>& progress) const {
+  return runAll(
+      static_cast<long>(starts.size()),
+      [&](long i) { return solve(starts[static_cast<std::size_t>(i)], i); }, progress);
+}
+
+OpenLoopBatchResult OpenLoopBatch::runStates(
+    const std::vector<Eigen::VectorXd>& states,
+    const std::function<void(long, long)>& progress) const {
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    requireSize("states[" + std::to_string(i) + "]", states[i], ocp_.stateDim());
+    requireAllFinite("states[" + std::to_string(i) + "]", states[i]);
+  }
+  return runAll(
+      static_cast<long>(states.size()),
+      [&](long i) { return solveState(states[static_cast<std::size_t>(i)], i); }, progress);
 }
 
 }  // namespace kfb

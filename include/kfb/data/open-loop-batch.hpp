@@ -17,7 +17,7 @@ namespace kfb {
 
 /// \brief What one solve of a batch gave.
 struct OpenLoopRecord {
-  StartSpec start;
+  StartSpec start;  ///< the shorthand start (all 0 for a batch of full states: runStates())
   bool converged = false;
   std::string status;   ///< BvpStatus name, or "error" (a kfb::NumericalError was thrown)
   std::string message;  ///< the solver's message or the exception's
@@ -76,10 +76,19 @@ class OpenLoopBatch {
   OpenLoopBatchResult run(const std::vector<StartSpec>& starts,
                           const std::function<void(long, long)>& progress = {}) const;
 
+  /// \brief The same from full start states (size N each): states a closed loop visits, say,
+  /// which no shorthand writes. With the solver option allow_infeasible_start they may lie
+  /// inside the obstacle (the penalised problem is defined there). Trajectory id i is states[i];
+  /// the records' `start` is all 0.
+  OpenLoopBatchResult runStates(const std::vector<Eigen::VectorXd>& states,
+                                const std::function<void(long, long)>& progress = {}) const;
+
   /// \brief One solve (thread-safe): start `index` of a batch, its samples with that id. A
   /// numerical failure (not converged, or a kfb::NumericalError) is recorded, not thrown.
   /// \throws InvalidArgument for a bad start; other exceptions pass through
   OpenLoopPart solve(const StartSpec& start, long long index) const;
+  /// \brief The same from a full start state (size N); the record's `start` is all 0.
+  OpenLoopPart solveState(const Eigen::VectorXd& x0, long long index) const;
 
   /// \brief The building block of distributed runs: the pool's threads take start indices from
   /// `next` (called concurrently; a negative index ends a thread) and hand each finished part to
@@ -100,6 +109,11 @@ class OpenLoopBatch {
                      SampleSetTpl<double>& out);
 
  private:
+  /// run() and runStates(): `count` solves by `solve_one(i)` on the pool, assembled in order.
+  OpenLoopBatchResult runAll(long count,
+                             const std::function<OpenLoopPart(long)>& solve_one,
+                             const std::function<void(long, long)>& progress) const;
+
   DescriptorOcpTpl<double> ocp_;
   StartShorthand shorthand_;
   OpenLoopOptionsTpl<double> options_;

@@ -26,7 +26,10 @@ struct OpenLoopOptionsTpl {
   Scalar rel_tol = Scalar(1e-6);           ///< collocation relative tolerance (final β)
   Scalar continuation_tol = Scalar(1e-3);  ///< looser tolerance for the intermediate β steps
   bool with_obstacle = true;               ///< false: the LQ problem without penalty
-  int initial_nodes = 61;                  ///< graded initial mesh
+  /// Accept starts that violate a constraint (the penalised problem is defined there: states a
+  /// closed loop visits inside the obstacle, for aggregation); false refuses them as bad input.
+  bool allow_infeasible_start = false;
+  int initial_nodes = 61;  ///< graded initial mesh
   int max_nodes = 5000;
   Scalar beta_start = Scalar(1);   ///< first β of the continuation (then × growth)
   Scalar beta_growth = Scalar(4);  ///< initial ratio β_{k+1}/β_k; adapted on the way

@@ -203,7 +203,7 @@ template <typename Scalar>
 void OpenLoopSolverTpl<Scalar>::requireStart(const VectorXs& x0) const {
   requireSize("x0", x0, ocp_.stateDim());
   requireAllFinite("x0", x0);
-  if (options_.with_obstacle) ocp_.requireFeasible("x0", x0);
+  if (options_.with_obstacle && !options_.allow_infeasible_start) ocp_.requireFeasible("x0", x0);
   const Scalar horizon = ocp_.horizon();
   requireMemory("the open-loop result on the output grid (horizon " +
                     internal::formatValue(horizon) + " / output_step " +
@@ -291,7 +291,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::startHomot
     const Scalar s_try = std::min(Scalar(1), s_ok + ds);
     const bool final_step = s_try >= Scalar(1);
     const VectorXs x_s = final_step ? x0 : VectorXs(anchor + s_try * (x0 - anchor));
-    if (ocp_.maxConstraint(x_s) >= 0) {
+    if (ocp_.maxConstraint(x_s) >= 0 && !options_.allow_infeasible_start) {
       result.status = BvpStatus::kNotConverged;
       result.message = "the straight path from the anchor to x0 enters the obstacle at s = " +
                        internal::formatValue(s_try);
@@ -379,7 +379,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     if (spent >= options_.max_factorizations) break;
     if (!usable(anchors[k])) continue;
     const std::string name = "start homotopy from anchor " + std::to_string(k + 1);
-    if (ocp_.maxConstraint(anchors[k]) >= 0) {
+    if (ocp_.maxConstraint(anchors[k]) >= 0 && !options_.allow_infeasible_start) {
       OpenLoopAttemptTpl<Scalar>& refused = attempts.emplace_back();
       refused.strategy = name;
       refused.message = "the anchor violates a constraint";

@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Start grids, the parallel open-loop batch and the LQR-stage superposition.
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -10,6 +11,7 @@
 #include "kfb/data/start-grid.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb_test/eigen-matchers.hpp"
 #include "kfb_test/expect-error.hpp"
 
@@ -86,6 +88,39 @@ TEST(LqrSuperposition, EqualsTheDirectSolve) {
 
 // Start 1 lies beside the ball, where meeting the tolerance takes more than 365 mesh nodes (the
 // others need fewer than 300): its solve fails numerically, is recorded, and the batch goes on.
+TEST(OpenLoopBatch, FullStatesGiveWhatTheirShorthandGivesAndMayStartInsideTheBall) {
+  const kfb::GstModel model;
+  const std::vector<kfb::StartSpec> starts = {{8, 4, 0, -10}, {9, 0, 0, 0}};
+  std::vector<Eigen::VectorXd> states;
+  for (const auto& s : starts) states.push_back(model.startState(s.dx, s.dy, s.vx, s.vy));
+  const kfb::OpenLoopBatch batch(model, kfb::OpenLoopOptions(), 0.5, 16.0, 2);
+  const auto by_start = batch.run(starts);
+  const auto by_state = batch.runStates(states);
+  ASSERT_EQ(by_state.records.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    ASSERT_TRUE(by_state.records[i].converged) << by_state.records[i].message;
+    EXPECT_EQ(by_state.records[i].cost, by_start.records[i].cost);
+    EXPECT_EQ(by_state.records[i].start.array(), (std::array<double, 4>{0, 0, 0, 0}));
+  }
+  EXPECT_TRUE(by_state.samples.x == by_start.samples.x);
+  EXPECT_TRUE(by_state.samples.y == by_start.samples.y);
+  // A state a closed loop reaches inside the ball (the body's corner 0.5 deep, moving down):
+  // refused by default, solved when allowed — the optimum leaves the ball at once.
+  const Eigen::VectorXd inside = model.startState(4.6, 0.2, -2, -3);
+  const auto body = kfb::makeGstObstacle(model);
+  ASSERT_GT(body.maxConstraint(inside), 0);
+  EXPECT_THROW(batch.runStates({inside}), kfb::InvalidArgument);
+  kfb::OpenLoopOptions allowed;
+  allowed.allow_infeasible_start = true;
+  const auto from_inside = kfb::OpenLoopBatch(model, allowed, 0.5, 16.0, 1).runStates({inside});
+  ASSERT_TRUE(from_inside.records[0].converged) << from_inside.records[0].message;
+  EXPECT_TRUE(std::isfinite(from_inside.records[0].cost));
+  EXPECT_GE(from_inside.records[0].max_penetration, body.maxConstraint(inside) - 1e-12);
+  const auto& x = from_inside.samples.x;
+  EXPECT_LT(body.maxConstraint(x.row(2).transpose()), 0) << "out of the ball by t = 1";
+  EXPECT_THROW(batch.runStates({Eigen::VectorXd::Zero(3)}), kfb::InvalidArgument);
+}
+
 TEST(OpenLoopBatch, IsIdenticalForAnyThreadCountAndRecordsFailures) {
   const kfb::GstModel model;
   kfb::OpenLoopOptions options;
