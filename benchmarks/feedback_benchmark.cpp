@@ -2,7 +2,8 @@
 // Online cost of the surrogate feedback law at the paper's size: N = 36, 28 linear + 566
 // linear×Gaussian centres. (1) One evaluation u = K(x; s): Google Benchmark's time plus the
 // median and p99.9 of 10⁵ individually timed calls (counters p50_us, p999_us). (2) One closed
-// loop over T = 22 from x0,1 with CVODE.
+// loop over T = 22 from x0,1 with CVODE. (3) The power function of the last stage at one state
+// (kfb coverage's diagnostic along a loop; not part of the feedback).
 //
 // The surrogate is KFB_BENCH_SURROGATE (a .kfbs file, e.g. the one `kfb train` writes) if set;
 // otherwise a stand-in of the same shape, fitted by VKOGA to ∇v = 2Px along LQR closed loops:
@@ -20,6 +21,7 @@
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/multi-stage-trainer.hpp"
+#include "kfb/kernels/power-function.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/ocp/lqr.hpp"
 
@@ -28,6 +30,7 @@ namespace {
 struct Setup {
   kfb::GstModel model;
   std::unique_ptr<kfb::SurrogateFeedbackLaw> law;
+  std::unique_ptr<kfb::PowerFunction> power;  // of the last stage
   Eigen::VectorXd x0;
 };
 
@@ -67,6 +70,7 @@ const Setup& setup() {
     const char* file = std::getenv("KFB_BENCH_SURROGATE");
     const kfb::MultiStageSurrogate surrogate = file ? kfb::loadSurrogate(file) : standIn(out.model);
     out.law = std::make_unique<kfb::SurrogateFeedbackLaw>(surrogate, out.model);
+    out.power = std::make_unique<kfb::PowerFunction>(surrogate.stages().back());
     out.x0 = out.model.startState(8, 4, 0, 0);
     return out;
   }();
@@ -98,6 +102,13 @@ void feedbackEvaluation(benchmark::State& state) {
   state.counters["centers"] = double(s.law->foldedSurrogate().numCenters());
 }
 
+void powerFunction(benchmark::State& state) {
+  const Setup& s = setup();
+  const Eigen::VectorXd x = s.model.startState(6, 2, 1, -3);
+  for (auto _ : state) benchmark::DoNotOptimize(s.power->relative(x));
+  state.counters["centers"] = double(s.power->numCenters());
+}
+
 void closedLoop(benchmark::State& state) {
   const Setup& s = setup();
   const kfb::ClosedLoopSimulator sim(s.model);
@@ -114,6 +125,7 @@ void closedLoop(benchmark::State& state) {
 
 BENCHMARK(feedbackEvaluation)->Unit(benchmark::kMicrosecond);
 BENCHMARK(closedLoop)->Unit(benchmark::kMillisecond);
+BENCHMARK(powerFunction)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

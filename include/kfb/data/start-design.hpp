@@ -27,9 +27,13 @@ enum class StartSequence { kUniform, kHalton };
 
 /// \brief The first `count` points of the sequence in `box` whose state
 /// shorthand.apply(start, n) satisfies every constraint strictly (max C < 0; all points
-/// without constraints), in sequence order. Platform-independent. \param[out] draws points of
-/// the sequence looked at (if not null) \throws InvalidArgument if fewer than one point in 100
-/// is feasible, or for a bad box
+/// without constraints), in sequence order. Platform-independent.
+/// \param[in] sequence uniform or Halton \param[in] count points wanted
+/// \param[in] seed SplitMix64 seed (uniform) or leading points skipped (Halton)
+/// \param[in] box where \param[in] shorthand, n how a point becomes a state of size n
+/// \param[in] constraints what it must satisfy (null: nothing)
+/// \param[out] draws points of the sequence looked at (if not null)
+/// \throws InvalidArgument if fewer than one point in 100 is feasible, or for a bad box
 std::vector<StartSpec> feasibleStarts(StartSequence sequence,
                                       std::size_t count,
                                       std::uint64_t seed,
