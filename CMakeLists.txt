@@ -127,6 +127,7 @@ add_library(kfb
   src/data/start-shorthand.cpp
   src/data/open-loop-batch.cpp
   src/data/lqr-superposition.cpp
+  src/training/closed-loop-aggregation.cpp
   src/io/atomic-file.cpp
   src/io/binary-format.cpp
   src/memory-advice.cpp
@@ -159,7 +160,8 @@ kfb_unity_group(kfb dense src/ocp/riccati.cpp src/ocp/lyapunov.cpp src/ocp/lqr.c
 kfb_unity_group(kfb collocation src/ocp/open-loop-solver.cpp src/ocp/penalized-pmp.cpp
                 src/ocp/descriptor-ocp.cpp
                 src/bvp/almost-block-diagonal.cpp src/bvp/boundary-conditions.cpp
-                src/bvp/bvp-solution.cpp src/data/open-loop-batch.cpp src/data/lqr-superposition.cpp)
+                src/bvp/bvp-solution.cpp src/data/open-loop-batch.cpp src/data/lqr-superposition.cpp
+                src/training/closed-loop-aggregation.cpp)
 kfb_unity_group(kfb kernels src/feedback/surrogate-feedback-law.cpp src/kernels/vkoga.cpp
                 src/kernels/kernel.cpp src/kernels/kernel-expansion.cpp src/kernels/power-function.cpp
                 src/kernels/multi-stage-surrogate.cpp src/kernels/multi-stage-trainer.cpp

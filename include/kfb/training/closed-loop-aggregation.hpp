@@ -1,0 +1,153 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_TRAINING_CLOSED_LOOP_AGGREGATION_HPP_
+#define KFB_TRAINING_CLOSED_LOOP_AGGREGATION_HPP_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "kfb/data/open-loop-batch.hpp"
+#include "kfb/data/sample-set.hpp"
+#include "kfb/feedback/closed-loop.hpp"
+#include "kfb/kernels/multi-stage-surrogate.hpp"
+#include "kfb/kernels/multi-stage-trainer.hpp"
+#include "kfb/training/fwd.hpp"
+
+namespace kfb {
+
+/// \brief Settings of closed-loop-driven aggregation (docs/coverage.md, "Aggregation").
+struct AggregationOptions {
+  /// Rounds of simulate → select → solve → refit (≥ 0; 0: the stage is fitted once).
+  int rounds = 2;
+  /// Candidate states are the loop's states every `candidate_step` (a multiple of the
+  /// simulation's output step, > 0) from t = 0 up to `candidate_until` (≥ 0). Fine enough to
+  /// catch a fast loop as it reaches the obstacle rather than deep inside it (0.25 at a speed of
+  /// 10 would step 2.5 into a ball of radius 2).
+  double candidate_step = 0.05;
+  double candidate_until = 1.5;
+  /// A candidate is selected where the refitted stage's relative power P(x)/√k(x, x) is at least
+  /// this (in [0, 1]) — the data do not reach it — and the loop needs the stage there: near the
+  /// obstacle (β·max C ≥ −near_obstacle_level, where the penalty e^{βC} is felt) or anywhere
+  /// along a loop that misses the target (‖x(T)‖ > target_ratio·‖x0‖).
+  double relative_power = 0.3;
+  double near_obstacle_level = 5;
+  double target_ratio = 1e-2;
+  /// At most this many selected states per loop (the earliest ones: once a loop has gone wrong
+  /// its later states are ones the optimal law would not visit), ≥ 1, at least `pick_spacing`
+  /// (≥ 0) apart in time — neighbouring states would give nearly the same open loop.
+  long states_per_loop = 2;
+  double pick_spacing = 0.25;
+  /// At most this many open-loop solves per round (≥ 1); when more states qualify, those of
+  /// largest relative power are kept.
+  long max_solves_per_round = 200;
+  /// Rounds after the first keep the γ the first fit chose (false) or cross-validate it again
+  /// over the stage's grid (true; slower).
+  bool reselect_gamma = false;
+  /// Threads of the closed-loop simulations (0: all hardware threads); the solves use the
+  /// batch's threads.
+  int threads = 0;
+
+  /// \throws InvalidArgument naming the option out of range.
+  void validate() const;
+};
+
+/// \brief A state chosen to be solved: the pool start whose loop visited it, the time, and why.
+struct AggregationPick {
+  long loop = 0;    ///< index of the pool start
+  double time = 0;  ///< time along that loop
+  double relative_power = 0;
+  bool near_obstacle = false;  ///< false: selected because the loop missed the target
+  Eigen::VectorXd state;
+};
+
+/// \brief What one round did.
+struct AggregationRound {
+  long loops = 0;                      ///< pool loops simulated
+  long failed_loops = 0;               ///< loops CVODE gave up on (their starts are picked)
+  long missed_target = 0;              ///< loops with ‖x(T)‖ > target_ratio·‖x0‖
+  long uncovered_loops = 0;            ///< loops with at least one qualifying state
+  long qualifying_states = 0;          ///< before the per-round cap
+  std::vector<AggregationPick> picks;  ///< the states solved, in trajectory-id order
+  std::vector<OpenLoopRecord> solves;  ///< one per pick
+  long samples_added = 0;
+  Eigen::Index centers = 0;  ///< of the stage refitted after this round
+  double simulate_seconds = 0, solve_seconds = 0, fit_seconds = 0;
+};
+
+/// \brief The result: the surrogate after the last round, the stage's data (the input data and
+/// every round's solves), the rounds, and the report of the last fit.
+struct AggregationResult {
+  explicit AggregationResult(MultiStageSurrogateTpl<double> surrogate_,
+                             StageReportTpl<double> last_fit_)
+      : surrogate(std::move(surrogate_)), last_fit(std::move(last_fit_)) {}
+  MultiStageSurrogateTpl<double> surrogate;
+  SampleSetTpl<double> data;
+  std::vector<AggregationRound> rounds;  ///< rounds that ran (fewer if the pool was covered)
+  StageReportTpl<double> last_fit;
+  /// The trajectory ids of the solves start at the largest input id + 1, in round order.
+  long long first_new_id = 0;
+};
+
+/// \brief Closed-loop-driven aggregation (DAgger, IVP-enhanced sampling; docs/coverage.md): the
+/// surrogate's last stage is fitted, its feedback law is simulated from a pool of starts, the
+/// states where the loop needs the stage but its data do not reach (large power function, near
+/// the obstacle or on a loop that misses the target) are solved as open-loop starts — inside the
+/// obstacle too, if the batch's solver allows it — their samples are added, the stage is
+/// refitted, and so on for a number of rounds or until no pool loop has such a state.
+///
+/// Deterministic: the pool, the selection and the batch are; the simulations and solves run on
+/// threads but are assembled in order.
+///
+/// \code
+/// ClosedLoopAggregation aggregation(batch, ClosedLoopOptions(), options);
+/// AggregationResult r = aggregation.run(stage1_surrogate, stage2_spec, obstacle_samples, pool);
+/// \endcode
+class ClosedLoopAggregation {
+ public:
+  /// Called with what is being done ("round 1: closed loops"), steps done and total.
+  using Progress =
+      std::function<void(const std::string& activity, Eigen::Index done, Eigen::Index total)>;
+
+  /// \param[in] batch the open-loop solves (its problem is the plant the loops run on)
+  /// \param[in] simulation the closed loops' settings (their horizon, tolerances, output grid)
+  /// \param[in] options the rounds and the selection rule
+  /// \throws InvalidArgument for bad options or a candidate step that is not a multiple of the
+  /// output step
+  ClosedLoopAggregation(OpenLoopBatch batch,
+                        ClosedLoopOptions simulation,
+                        AggregationOptions options = AggregationOptions());
+
+  /// \param[in] base the stages kept as they are (e.g. the linear stage)
+  /// \param[in] stage how the last stage is fitted on top of `base` (its γ grid is used by the
+  /// first fit only, unless options.reselect_gamma)
+  /// \param[in] data the last stage's initial samples (non-empty)
+  /// \param[in] pool the starts the loops run from (full states)
+  /// \param[in] progress optional
+  AggregationResult run(const MultiStageSurrogateTpl<double>& base,
+                        const StageSpecTpl<double>& stage,
+                        SampleSetTpl<double> data,
+                        const std::vector<Eigen::VectorXd>& pool,
+                        const Progress& progress = {}) const;
+
+  /// \brief One round's selection (no solve): simulates the law of `surrogate` from every pool
+  /// start and returns the qualifying states, capped and in trajectory-id order; `round` gets the
+  /// loop counts. The relative power is that of the surrogate's last stage.
+  std::vector<AggregationPick> select(const MultiStageSurrogateTpl<double>& surrogate,
+                                      const std::vector<Eigen::VectorXd>& pool,
+                                      AggregationRound& round,
+                                      const Progress& progress = {}) const;
+
+  const AggregationOptions& options() const { return options_; }
+
+ private:
+  OpenLoopBatch batch_;
+  ClosedLoopOptions simulation_;
+  AggregationOptions options_;
+  Eigen::Index candidate_stride_ = 1;
+};
+
+}  // namespace kfb
+
+#endif  // KFB_TRAINING_CLOSED_LOOP_AGGREGATION_HPP_

@@ -1,0 +1,222 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "kfb/training/closed-loop-aggregation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+
+#include "kfb/errors.hpp"
+#include "kfb/feedback/surrogate-feedback-law.hpp"
+#include "kfb/kernels/power-function.hpp"
+#include "kfb/parallel-for.hpp"
+#include "kfb/validation.hpp"
+
+namespace kfb {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// The trainer's progress with the round in front of its activity.
+ClosedLoopAggregation::Progress labelled(const ClosedLoopAggregation::Progress& progress,
+                                         const std::string& prefix) {
+  if (!progress) return {};
+  return [progress, prefix](const std::string& activity, Eigen::Index done, Eigen::Index total) {
+    progress(prefix + activity, done, total);
+  };
+}
+
+struct Fitted {
+  MultiStageSurrogateTpl<double> surrogate;
+  StageReportTpl<double> report;
+};
+
+Fitted fitStage(const MultiStageSurrogateTpl<double>& base,
+                const StageSpecTpl<double>& spec,
+                const SampleSetTpl<double>& data,
+                const ClosedLoopAggregation::Progress& progress) {
+  MultiStageTrainerTpl<double> trainer(base);
+  trainer.addStage(spec, data.x, data.y, data.trajectory, progress);
+  return {trainer.surrogate(), trainer.reports().back()};
+}
+
+// The first `limit` picks by relative power (ties: earlier loop, earlier time), then in
+// (loop, time) order — the order their trajectory ids follow.
+void capPicks(std::vector<AggregationPick>& picks, long limit) {
+  const auto by_loop_and_time = [](const AggregationPick& a, const AggregationPick& b) {
+    return a.loop != b.loop ? a.loop < b.loop : a.time < b.time;
+  };
+  if (static_cast<long>(picks.size()) > limit) {
+    std::stable_sort(picks.begin(), picks.end(), [](const auto& a, const auto& b) {
+      return a.relative_power > b.relative_power;
+    });
+    picks.resize(static_cast<std::size_t>(limit));
+  }
+  std::sort(picks.begin(), picks.end(), by_loop_and_time);
+}
+
+}  // namespace
+
+void AggregationOptions::validate() const {
+  if (rounds < 0) internal::throwOutOfRange("aggregation rounds", rounds, "an integer >= 0");
+  requirePositive("aggregation candidate_step", candidate_step);
+  requireNonNegative("aggregation candidate_until", candidate_until);
+  if (!(relative_power >= 0 && relative_power <= 1))
+    internal::throwOutOfRange("aggregation relative_power", relative_power, "a number in [0, 1]");
+  requireNonNegative("aggregation near_obstacle_level", near_obstacle_level);
+  requirePositive("aggregation target_ratio", target_ratio);
+  requireNonNegative("aggregation pick_spacing", pick_spacing);
+  if (states_per_loop < 1)
+    internal::throwOutOfRange("aggregation states_per_loop", states_per_loop, "an integer >= 1");
+  if (max_solves_per_round < 1)
+    internal::throwOutOfRange("aggregation max_solves_per_round", max_solves_per_round,
+                              "an integer >= 1");
+  workerThreads(threads, 1);  // validates the count
+}
+
+ClosedLoopAggregation::ClosedLoopAggregation(OpenLoopBatch batch,
+                                             ClosedLoopOptions simulation,
+                                             AggregationOptions options)
+    : batch_(std::move(batch)), simulation_(std::move(simulation)), options_(options) {
+  options_.validate();
+  simulation_.validate();
+  const double ratio = options_.candidate_step / simulation_.output_step;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1)
+    throw InvalidArgument(
+        "aggregation candidate_step = " + internal::formatValue(options_.candidate_step) +
+        " must be a positive multiple of the closed loop's output step " +
+        internal::formatValue(simulation_.output_step));
+  candidate_stride_ = static_cast<Eigen::Index>(std::llround(ratio));
+}
+
+std::vector<AggregationPick> ClosedLoopAggregation::select(
+    const MultiStageSurrogateTpl<double>& surrogate,
+    const std::vector<Eigen::VectorXd>& pool,
+    AggregationRound& round,
+    const Progress& progress) const {
+  const DescriptorOcpTpl<double>& ocp = batch_.ocp();
+  if (surrogate.numStages() == 0)
+    throw InvalidArgument("aggregation: the surrogate has no stage to measure the data by");
+  for (const auto& x0 : pool) requireSize("aggregation pool start", x0, ocp.stateDim());
+  const SurrogateFeedbackLawTpl<double> law(surrogate, ocp);
+  const PowerFunctionTpl<double> power(surrogate.stages().back());
+  // β·C ≥ −level: the penalty e^{βC} is at least e^{−level} there.
+  const double near =
+      ocp.hasConstraints() ? -options_.near_obstacle_level / ocp.penalty().beta() : HUGE_VAL;
+  const long count = static_cast<long>(pool.size());
+  std::vector<std::vector<AggregationPick>> per_loop(pool.size());
+  std::vector<char> failed(pool.size(), 0), missed(pool.size(), 0);
+  std::mutex progress_mutex;
+  long done = 0;
+  parallelFor(count, options_.threads, [&](long i) {
+    const Eigen::VectorXd& x0 = pool[std::size_t(i)];
+    std::vector<AggregationPick>& picks = per_loop[std::size_t(i)];
+    try {
+      // One simulator per loop: CVODE and KLU keep per-solve state.
+      const ClosedLoopResult loop = ClosedLoopSimulator(ocp, simulation_).simulate(law, x0);
+      const bool reached =
+          loop.x.col(loop.x.cols() - 1).norm() <= options_.target_ratio * x0.norm();
+      missed[std::size_t(i)] = reached ? 0 : 1;
+      for (Eigen::Index k = 0; k < loop.t.size() && loop.t(k) <= options_.candidate_until + 1e-9 &&
+                               static_cast<long>(picks.size()) < options_.states_per_loop;
+           k += candidate_stride_) {
+        const auto x = loop.x.col(k);
+        const bool near_obstacle = ocp.hasConstraints() && ocp.maxConstraint(x) >= near;
+        if (!near_obstacle && reached) continue;
+        if (!picks.empty() && loop.t(k) < picks.back().time + options_.pick_spacing - 1e-9)
+          continue;
+        const double relative = power.relative(x);
+        if (relative < options_.relative_power) continue;
+        picks.push_back({i, loop.t(k), relative, near_obstacle, x});
+      }
+    } catch (const NumericalError&) {
+      // The law drove the plant where CVODE gives up: its start is where data are missing.
+      failed[std::size_t(i)] = 1;
+      picks = {{i, 0.0, power.relative(x0), false, x0}};
+    }
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    if (progress) progress("closed loops", ++done, count);
+  });
+  std::vector<AggregationPick> picks;
+  round.loops = count;
+  for (std::size_t i = 0; i < pool.size(); ++i) {
+    round.failed_loops += failed[i];
+    round.missed_target += missed[i];
+    round.uncovered_loops += per_loop[i].empty() ? 0 : 1;
+    picks.insert(picks.end(), per_loop[i].begin(), per_loop[i].end());
+  }
+  round.qualifying_states = static_cast<long>(picks.size());
+  capPicks(picks, options_.max_solves_per_round);
+  return picks;
+}
+
+AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double>& base,
+                                             const StageSpecTpl<double>& stage,
+                                             SampleSetTpl<double> data,
+                                             const std::vector<Eigen::VectorXd>& pool,
+                                             const Progress& progress) const {
+  const Eigen::Index n = batch_.ocp().stateDim();
+  if (base.inputDim() != n || base.outputDim() != n)
+    throw InvalidArgument("aggregation: the base surrogate maps R^" +
+                          std::to_string(base.inputDim()) + " -> R^" +
+                          std::to_string(base.outputDim()) + ", expected R^" + std::to_string(n) +
+                          " -> R^" + std::to_string(n) + " (the costate of the problem's state)");
+  if (data.size() == 0) throw InvalidArgument("aggregation: the stage's initial data are empty");
+  data.validate();
+
+  Fitted fitted = fitStage(base, stage, data, labelled(progress, "round 0: "));
+  // Later rounds keep the first fit's γ: a new cross-validation per round costs more than the
+  // fit and, on data that grow by a few percent, rarely moves.
+  StageSpecTpl<double> refit = stage;
+  if (!options_.reselect_gamma && !stage.gamma_grid.empty()) {
+    refit.gamma = fitted.report.fit.expansion.kernel().gamma();
+    refit.gamma_grid.clear();
+  }
+  AggregationResult result(std::move(fitted.surrogate), std::move(fitted.report));
+  result.first_new_id = data.trajectory.empty()
+                            ? 0
+                            : *std::max_element(data.trajectory.begin(), data.trajectory.end()) + 1;
+  long long next_id = result.first_new_id;
+
+  for (int r = 1; r <= options_.rounds; ++r) {
+    const std::string label = "round " + std::to_string(r) + ": ";
+    AggregationRound round;
+    auto t0 = Clock::now();
+    round.picks = select(result.surrogate, pool, round, labelled(progress, label));
+    round.simulate_seconds = since(t0);
+    if (round.picks.empty()) {  // the pool is covered
+      round.centers = result.surrogate.stages().back().numCenters();
+      result.rounds.push_back(std::move(round));
+      break;
+    }
+    std::vector<Eigen::VectorXd> states;
+    for (const auto& pick : round.picks) states.push_back(pick.state);
+    t0 = Clock::now();
+    const Progress solves = labelled(progress, label);
+    OpenLoopBatchResult solved = batch_.runStates(states, [&](long done, long total) {
+      if (solves) solves("open-loop solves", done, total);
+    });
+    round.solve_seconds = since(t0);
+    for (auto& id : solved.samples.trajectory) id += next_id;
+    next_id += static_cast<long long>(states.size());
+    round.samples_added = static_cast<long>(solved.samples.size());
+    round.solves = std::move(solved.records);
+    data.append(solved.samples);
+
+    t0 = Clock::now();
+    fitted = fitStage(base, refit, data, labelled(progress, label));
+    round.fit_seconds = since(t0);
+    result.surrogate = std::move(fitted.surrogate);
+    result.last_fit = std::move(fitted.report);
+    round.centers = result.surrogate.stages().back().numCenters();
+    result.rounds.push_back(std::move(round));
+  }
+  result.data = std::move(data);
+  return result;
+}
+
+}  // namespace kfb

@@ -1,0 +1,189 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Closed-loop-driven aggregation on a small case: two training trajectories from rest, a pool of
+// moving starts that their data do not cover, one round.
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "kfb/data/lqr-superposition.hpp"
+#include "kfb/data/open-loop-batch.hpp"
+#include "kfb/data/start-shorthand.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/feedback/surrogate-feedback-law.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/kernels/power-function.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
+#include "kfb/training/closed-loop-aggregation.hpp"
+#include "kfb_test/expect-error.hpp"
+
+namespace {
+
+struct SmallCase {
+  kfb::GstModel model;
+  kfb::DescriptorOcp ocp = kfb::makeGstOcp(model);
+  kfb::OpenLoopOptions solver = [] {
+    kfb::OpenLoopOptions o;
+    o.allow_infeasible_start = true;  // the loops' states may lie inside the ball
+    return o;
+  }();
+  kfb::OpenLoopBatch batch{model, solver, 0.5, 1.5, 2};
+  kfb::MultiStageSurrogate linear{1, 1};
+  kfb::SampleSet rest_data;
+  kfb::StageSpecTpl<double> stage;
+  std::vector<Eigen::VectorXd> pool;
+
+  SmallCase() {
+    const auto lqr = kfb::lqrSuperposedSamples(
+        model, kfb::OpenLoopOptions(), {{8, 4, 0, 0}, {9, 0, 0, 0}, {3, 5, 1, -1}}, 0.5, 16.0);
+    kfb::MultiStageTrainer trainer(ocp.stateDim(), ocp.stateDim());
+    kfb::StageSpecTpl<double> linear_spec;
+    linear_spec.vkoga.max_centers = 36;
+    trainer.addStage(linear_spec, lqr.x, lqr.y);
+    linear = trainer.surrogate();
+    rest_data = batch.run({{8, 4, 0, 0}, {9, 0, 0, 0}}).samples;
+    stage.name = "stage 2";
+    stage.kernel = kfb::KernelType::kLinearGaussian;
+    stage.gamma = 0.1;
+    stage.vkoga.max_centers = 12;
+    // Moving down onto the ball, and a start at rest next to the training data.
+    for (const auto& s : {kfb::StartSpec{7.5, 4, 0, -9}, kfb::StartSpec{9.5, 3, -2, -8},
+                          kfb::StartSpec{8, 4, 0, 0}})
+      pool.push_back(model.startState(s.dx, s.dy, s.vx, s.vy));
+  }
+};
+
+const SmallCase& smallCase() {
+  static const SmallCase c;
+  return c;
+}
+
+kfb::AggregationOptions oneRound() {
+  kfb::AggregationOptions o;
+  o.rounds = 1;
+  o.states_per_loop = 1;
+  o.threads = 2;
+  return o;
+}
+
+// The rule, checked state by state on loops simulated here: a pick is the loop's earliest
+// candidate (every 0.05 up to t = 1.5) near the ball (or on a loop that misses the target) where
+// the last stage's relative power is ≥ 0.3; none is picked from a loop without one.
+TEST(ClosedLoopAggregation, PicksTheEarliestUncoveredStateNearTheBallOfEachLoop) {
+  const SmallCase& c = smallCase();
+  const kfb::ClosedLoopAggregation aggregation(c.batch, kfb::ClosedLoopOptions(), oneRound());
+  kfb::MultiStageTrainer trainer(c.linear);
+  trainer.addStage(c.stage, c.rest_data.x, c.rest_data.y, c.rest_data.trajectory);
+  const kfb::MultiStageSurrogate& surrogate = trainer.surrogate();
+  kfb::AggregationRound round;
+  const auto picks = aggregation.select(surrogate, c.pool, round);
+
+  const kfb::SurrogateFeedbackLaw law(surrogate, c.ocp);
+  const kfb::PowerFunction power(surrogate.stages().back());
+  const double near = -5.0 / c.ocp.penalty().beta();
+  std::vector<long> expected_loops;
+  for (std::size_t i = 0; i < c.pool.size(); ++i) {
+    const auto loop = kfb::ClosedLoopSimulator(c.ocp).simulate(law, c.pool[i]);
+    const bool reached = loop.x.col(loop.x.cols() - 1).norm() <= 1e-2 * c.pool[i].norm();
+    for (Eigen::Index k = 0; k <= 150; k += 5) {
+      const Eigen::VectorXd x = loop.x.col(k);
+      if ((c.ocp.maxConstraint(x) >= near || !reached) && power.relative(x) >= 0.3) {
+        expected_loops.push_back(long(i));
+        const auto pick = std::find_if(picks.begin(), picks.end(),
+                                       [&](const auto& p) { return p.loop == long(i); });
+        ASSERT_NE(pick, picks.end()) << "loop " << i;
+        EXPECT_DOUBLE_EQ(pick->time, loop.t(k));
+        EXPECT_LE((pick->state - x).norm(), 1e-12 * x.norm());
+        EXPECT_NEAR(pick->relative_power, power.relative(x), 1e-12);
+        break;
+      }
+    }
+  }
+  ASSERT_EQ(picks.size(), expected_loops.size());
+  ASSERT_FALSE(picks.empty()) << "the moving starts must be uncovered by rest data";
+  EXPECT_EQ(round.loops, 3);
+  EXPECT_EQ(round.uncovered_loops, long(picks.size()));
+  for (std::size_t j = 0; j < picks.size(); ++j) EXPECT_EQ(picks[j].loop, expected_loops[j]);
+  EXPECT_EQ(std::count_if(picks.begin(), picks.end(), [](const auto& p) { return p.loop == 2; }), 0)
+      << "the start at rest lies on the training data";
+
+  // The cap keeps the states of largest relative power.
+  kfb::AggregationOptions capped = oneRound();
+  capped.max_solves_per_round = 1;
+  kfb::AggregationRound capped_round;
+  const auto top = kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), capped)
+                       .select(surrogate, c.pool, capped_round);
+  ASSERT_EQ(top.size(), 1u);
+  for (const auto& p : picks) EXPECT_LE(p.relative_power, top[0].relative_power);
+  EXPECT_EQ(capped_round.qualifying_states, long(picks.size()));
+}
+
+// One round adds exactly the picked states' optimal trajectories (a direct solve from each
+// state agrees), under new trajectory ids, and refits the stage on the union.
+TEST(ClosedLoopAggregation, OneRoundAddsTheOpenLoopsFromThePickedStates) {
+  const SmallCase& c = smallCase();
+  const kfb::ClosedLoopAggregation aggregation(c.batch, kfb::ClosedLoopOptions(), oneRound());
+  const auto result = aggregation.run(c.linear, c.stage, c.rest_data, c.pool);
+  ASSERT_EQ(result.rounds.size(), 1u);
+  const kfb::AggregationRound& round = result.rounds[0];
+  ASSERT_FALSE(round.picks.empty());
+  ASSERT_EQ(round.solves.size(), round.picks.size());
+  EXPECT_EQ(result.first_new_id, 2);
+  EXPECT_EQ(result.data.size(), c.rest_data.size() + round.samples_added);
+  EXPECT_EQ(result.surrogate.numStages(), 2);
+
+  const kfb::OpenLoopSolver solver(c.ocp, c.solver);
+  for (std::size_t j = 0; j < round.picks.size(); ++j) {
+    ASSERT_TRUE(round.solves[j].converged) << round.solves[j].message;
+    const long long id = result.first_new_id + static_cast<long long>(j);
+    Eigen::Index first = -1;
+    for (Eigen::Index i = 0; i < result.data.size(); ++i)
+      if (result.data.trajectory[std::size_t(i)] == id && result.data.time(i) == 0) first = i;
+    ASSERT_GE(first, 0) << "trajectory " << id << " missing";
+    EXPECT_TRUE(result.data.x.row(first).transpose() == round.picks[j].state);
+    const Eigen::VectorXd& x0 = round.picks[j].state;
+    const auto direct = solver.solve(x0, {kfb::gstStartShorthand(c.model).atRest(x0)});
+    ASSERT_TRUE(direct.converged()) << direct.message;
+    EXPECT_NEAR(direct.cost, round.solves[j].cost, 1e-9 * direct.cost);
+    EXPECT_LE((result.data.y.row(first).transpose() - direct.p.col(0)).norm(),
+              1e-6 * direct.p.col(0).norm());
+  }
+  // The refit saw the new trajectories: its data are the union, and it differs from the first fit.
+  std::set<long long> ids(result.data.trajectory.begin(), result.data.trajectory.end());
+  EXPECT_EQ(ids.size(), 2 + round.picks.size());
+  kfb::MultiStageTrainer first(c.linear);
+  first.addStage(c.stage, c.rest_data.x, c.rest_data.y, c.rest_data.trajectory);
+  const Eigen::VectorXd& x = round.picks[0].state;
+  EXPECT_GT((result.surrogate.evaluate(x) - first.surrogate().evaluate(x)).norm(), 0);
+}
+
+TEST(ClosedLoopAggregation, RefusesBadOptionsNamingThem) {
+  const SmallCase& c = smallCase();
+  auto with = [](auto change) {
+    kfb::AggregationOptions o;
+    change(o);
+    return o;
+  };
+  const std::vector<std::pair<kfb::AggregationOptions, const char*>> bad = {
+      {with([](auto& o) { o.rounds = -1; }), "rounds"},
+      {with([](auto& o) { o.relative_power = 1.5; }), "relative_power"},
+      {with([](auto& o) { o.states_per_loop = 0; }), "states_per_loop"},
+      {with([](auto& o) { o.max_solves_per_round = 0; }), "max_solves_per_round"},
+      {with([](auto& o) { o.candidate_step = 0.015; }), "candidate_step"},
+      {with([](auto& o) { o.target_ratio = std::nan(""); }), "target_ratio"},
+      {with([](auto& o) { o.pick_spacing = -1; }), "pick_spacing"}};
+  for (const auto& [options, name] : bad)
+    EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+        [&] { kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), options); }, {name}))
+        << name;
+  const kfb::ClosedLoopAggregation aggregation(c.batch, kfb::ClosedLoopOptions(), oneRound());
+  EXPECT_THROW(aggregation.run(c.linear, c.stage, kfb::SampleSet::empty(36, 36), c.pool),
+               kfb::InvalidArgument);
+  EXPECT_THROW(aggregation.run(kfb::MultiStageSurrogate(3, 3), c.stage, c.rest_data, c.pool),
+               kfb::InvalidArgument);
+  EXPECT_THROW(aggregation.run(c.linear, c.stage, c.rest_data, {Eigen::VectorXd::Zero(3)}),
+               kfb::InvalidArgument);
+}
+
+}  // namespace
