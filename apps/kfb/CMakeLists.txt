@@ -6,7 +6,8 @@ add_library(kfb_cli_core STATIC config.cpp commands.cpp start-state.cpp trajecto
                                 progress-line.cpp fit-command.cpp closed-loop-command.cpp
                                 pipeline.cpp figures.cpp gnuplot.cpp robustness.cpp
                                 distributed-data.cpp resource-check.cpp stage.cpp training.cpp
-                                plant.cpp matrix-market.cpp coverage.cpp judged-closed-loop.cpp)
+                                plant.cpp matrix-market.cpp coverage.cpp judged-closed-loop.cpp
+                                aggregation.cpp)
 target_include_directories(kfb_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kfb_cli_core PUBLIC KernelFeedback::kfb nlohmann_json::nlohmann_json)
 if(KFB_WITH_MPI)
@@ -17,7 +18,7 @@ else()
 endif()
 # Three units of similar cost (nlohmann::json and Eigen in every one of them).
 kfb_unity_group(kfb_cli_core pipeline pipeline.cpp figures.cpp gnuplot.cpp fit-command.cpp
-                training.cpp)
+                training.cpp aggregation.cpp)
 kfb_unity_group(kfb_cli_core config robustness.cpp config.cpp start-state.cpp trajectory-csv.cpp
                 progress-line.cpp stage.cpp judged-closed-loop.cpp)
 kfb_unity_group(kfb_cli_core commands commands.cpp closed-loop-command.cpp distributed-data.cpp

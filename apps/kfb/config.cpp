@@ -122,6 +122,19 @@ Setter count(int& target, int min, int max) {
                             ", " + std::to_string(max) + "]");
   };
 }
+Setter count(long& target, long min, long max) {
+  return [&target, min, max](const json& v, const std::string& key) {
+    int value = 0;
+    count(value, static_cast<int>(min), static_cast<int>(max))(v, key);
+    target = value;
+  };
+}
+Setter boolean(bool& target) {
+  return [&target](const json& v, const std::string& key) {
+    if (!v.is_boolean()) wrongType(key, v, "true or false");
+    target = v.get<bool>();
+  };
+}
 Setter positive(double& target) {
   return [&target](const json& v, const std::string& key) {
     target = readNumber(v, key);
@@ -209,6 +222,7 @@ Config parseConfig(const std::string& text, const std::string& source) {
   auto& g = config.gst;
   auto& r = config.robustness;
   auto& c = config.coverage;
+  auto& a = config.pipeline.aggregation;
   readObject(
       document, "",
       {{"model", object({{"matrix_market", stringValue(config.model.matrix_market)}})},
@@ -236,6 +250,20 @@ Config parseConfig(const std::string& text, const std::string& source) {
              {"moving", object({{"starts", count(config.pipeline.moving_starts, 0, 1000000)},
                                 {"skip", seed(config.pipeline.moving_skip)},
                                 {"box", startBox(config.pipeline.moving_box)}})},
+             {"aggregation",
+              object(
+                  {{"rounds", count(a.rounds, 0, 1000)},
+                   {"pool", object({{"starts", count(config.pipeline.aggregation_pool, 0, 1000000)},
+                                    {"skip", seed(config.pipeline.aggregation_skip)},
+                                    {"box", startBox(config.pipeline.aggregation_box)}})},
+                   {"candidate_step", positive(a.candidate_step)},
+                   {"candidate_until", nonNegative(a.candidate_until)},
+                   {"relative_power", nonNegative(a.relative_power)},
+                   {"near_obstacle_level", nonNegative(a.near_obstacle_level)},
+                   {"states_per_loop", count(a.states_per_loop, 1L, 1000000L)},
+                   {"pick_spacing", nonNegative(a.pick_spacing)},
+                   {"max_solves_per_round", count(a.max_solves_per_round, 1L, 1000000L)},
+                   {"reselect_gamma", boolean(a.reselect_gamma)}})},
              {"sample_step", positive(config.pipeline.sample_step)},
              {"sample_until", positive(config.pipeline.sample_until)},
              {"open_loop_tol", positive(config.pipeline.open_loop_tol)},
@@ -273,6 +301,10 @@ Config parseConfig(const std::string& text, const std::string& source) {
   if (!(c.cost_factor >= 1))
     throw InvalidArgument("config key 'coverage.cost_factor' = " + json(c.cost_factor).dump() +
                           " is out of range: expected a number >= 1");
+  if (!(a.relative_power <= 1))
+    throw InvalidArgument(
+        "config key 'pipeline.aggregation.relative_power' = " + json(a.relative_power).dump() +
+        " is out of range: expected a number in [0, 1]");
   if (!(r.mismatch < 1))
     throw InvalidArgument("config key 'robustness.mismatch' = " + json(r.mismatch).dump() +
                           " is out of range: expected a number in [0, 1)");
@@ -316,6 +348,25 @@ json robustnessJson(const RobustnessConfig& r) {
 
 json boxJson(const StartBox& b) { return {{"dx", b.dx}, {"dy", b.dy}, {"vx", b.vx}, {"vy", b.vy}}; }
 
+json aggregationJson(const PipelineConfig& p) {
+  const AggregationOptions& a = p.aggregation;
+  return {{"rounds", a.rounds},
+          {"pool",
+           {{"starts", p.aggregation_pool},
+            {"skip", p.aggregation_skip},
+            {"box", boxJson(p.aggregation_box)}}},
+          {"candidate_step", a.candidate_step},
+          {"candidate_until", a.candidate_until},
+          {"relative_power", a.relative_power},
+          {"near_obstacle_level", a.near_obstacle_level},
+          {"approach_time", a.approach_time},
+          {"max_constraint", a.max_constraint},
+          {"states_per_loop", a.states_per_loop},
+          {"pick_spacing", a.pick_spacing},
+          {"max_solves_per_round", a.max_solves_per_round},
+          {"reselect_gamma", a.reselect_gamma}};
+}
+
 json coverageJson(const CoverageConfig& c) {
   return {{"starts", c.starts},
           {"seed", c.seed},
@@ -330,6 +381,7 @@ json pipelineJson(const PipelineConfig& p) {
   return {{"grid", {{"dx", r(p.grid_dx)}, {"dy", r(p.grid_dy)}}},
           {"moving",
            {{"starts", p.moving_starts}, {"skip", p.moving_skip}, {"box", boxJson(p.moving_box)}}},
+          {"aggregation", aggregationJson(p)},
           {"sample_step", p.sample_step},
           {"sample_until", p.sample_until},
           {"open_loop_tol", p.open_loop_tol},

@@ -16,6 +16,7 @@
 #include "kfb/data/start-grid.hpp"
 #include "kfb/feedback/closed-loop-verdict.hpp"
 #include "kfb/fem/gst-parameters.hpp"
+#include "kfb/training/closed-loop-aggregation.hpp"
 
 namespace kfb::cli {
 
@@ -28,6 +29,17 @@ struct PipelineConfig {
   int moving_starts = 0;
   std::uint64_t moving_skip = 0;
   StartBox moving_box{{2, 11}, {-1.5, 6}, {-10, 10}, {-10, 10}};
+  /// Closed-loop-driven aggregation of the obstacle stage (docs/coverage.md): its rounds and
+  /// selection rule, and its pool — the first `aggregation_pool` Halton points of
+  /// `aggregation_box` after skipping `aggregation_skip` (apart from the moving starts' points).
+  AggregationOptions aggregation = [] {
+    AggregationOptions o;
+    o.rounds = 0;
+    return o;
+  }();
+  int aggregation_pool = 200;
+  std::uint64_t aggregation_skip = 100000;
+  StartBox aggregation_box{{2, 11}, {-1.5, 6}, {-10, 10}, {-10, 10}};
   double sample_step = 0.1;  ///< time between (x, p) samples along a trajectory
   /// Last sample time. Near T the costate feels the terminal condition p(T) = 0 and is not the
   /// gradient of the (practically infinite-horizon) value function any more; P(t) approaches the

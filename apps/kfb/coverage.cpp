@@ -274,9 +274,10 @@ json runCoverage(const CoverageOptions& options) {
       options.surrogate.empty()
           ? trainSurrogate(config, options.data_dir, false, options.allow_failures, &training)
           : loadSurrogate(options.surrogate);
-  json result = coverageStudy(config, plant, surrogate, options.out,
-                              training.is_null() ? json("unknown: the surrogate is from a file")
-                                                 : training["data"]["obstacle"]["starts"]);
+  json result = coverageStudy(
+      config, plant, surrogate, options.out,
+      training.is_null() ? json("unknown: the surrogate is from a file")
+                         : json(offlineOpenLoopSolves(training["data"], training["train"])));
   result["surrogate_file"] = options.surrogate.empty() ? json("trained") : json(options.surrogate);
   return result;
 }

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "aggregation.hpp"
 #include "commands.hpp"
 #include "config.hpp"
 #include "coverage.hpp"
@@ -55,6 +56,7 @@ struct DataSets {
   SampleSetTpl<double> lqr, obstacle;
   std::vector<StartSpec> obstacle_starts;
   json summary;
+  fs::path dir;  ///< where they are cached (and the aggregation's samples)
 };
 
 // The obstacle grid in this process, in parallel.
@@ -73,6 +75,7 @@ DataSets generateData(const Config& config,
                  summary_file = dir / "data.json";
   const std::string key = dataKey(config);
   DataSets data;
+  data.dir = dir;
   data.obstacle_starts = obstacleStarts(config, plant);
   if (!force && fs::exists(summary_file) && fs::exists(lqr_file) && fs::exists(obstacle_file)) {
     std::ifstream in(summary_file);
@@ -160,22 +163,32 @@ Trained train(const Config& config, const DataSets& data) {
   MultiStageTrainerTpl<double> trainer(n, n);
   ProgressLine progress("training");
   trainer.addStage(linearStage(p), data.lqr.x, data.lqr.y, {}, progressOn(progress));
-  trainer.addStage(residualStage(p), data.obstacle.x, data.obstacle.y, data.obstacle.trajectory,
-                   progressOn(progress));
-  const auto& stage1 = trainer.reports()[0];
-  const auto& stage2 = trainer.reports()[1];
-
+  const json stage1 = stageJson(trainer.reports()[0], data.lqr);
   Trained out;
-  out.surrogate = trainer.surrogate();
-  out.summary = {{"stage1", stageJson(stage1, data.lqr)},
-                 {"stage2", stageJson(stage2, data.obstacle)},
-                 {"cross_validation", crossValidationJson(stage2)},
-                 {"residual_before_stage2", stage2.max_residual_before},
-                 {"seconds", since(t0)}};
+  if (p.aggregation.rounds == 0) {
+    trainer.addStage(residualStage(p), data.obstacle.x, data.obstacle.y, data.obstacle.trajectory,
+                     progressOn(progress));
+    const auto& stage2 = trainer.reports()[1];
+    out.surrogate = trainer.surrogate();
+    out.summary = {{"stage2", stageJson(stage2, data.obstacle)},
+                   {"cross_validation", crossValidationJson(stage2)},
+                   {"residual_before_stage2", stage2.max_residual_before}};
+  } else {
+    const AggregatedStage stage2 =
+        aggregatedResidualStage(config, trainer.surrogate(), data.obstacle, data.dir, progress);
+    out.surrogate = stage2.surrogate;
+    out.summary = {{"stage2", stageJson(stage2.report, stage2.data)},
+                   {"cross_validation", stage2.summary.value("cross_validation", json())},
+                   {"residual_before_stage2", stage2.report.max_residual_before},
+                   {"aggregation", stage2.summary}};
+    out.summary["aggregation"].erase("cache_key");
+  }
+  out.summary["stage1"] = stage1;
+  out.summary["seconds"] = since(t0);
   // For Figure 2: the centres' lower-left corners and speeds.
   json centers = json::array();
   for (int stage : {1, 2}) {
-    const auto& c = trainer.surrogate().stages()[std::size_t(stage - 1)].centers();
+    const auto& c = out.surrogate.stages()[std::size_t(stage - 1)].centers();
     for (Eigen::Index j = 0; j < c.rows(); ++j)
       centers.push_back({stage, c(j, 0), c(j, 1), std::hypot(c(j, n / 2), c(j, n / 2 + 1))});
   }
@@ -204,20 +217,25 @@ void makeDirectory(const fs::path& dir) {
   if (ec) throw FileError("cannot create directory '" + dir.string() + "': " + ec.message());
 }
 
-// Everything the data depend on; equal keys mean the cached data are valid.
-std::string dataKey(const Config& config) {
-  json j = toJson(config);
-  j["pipeline"].erase("vkoga");
-  j["pipeline"].erase("threads");
-  j.erase("robustness");
-  j.erase("coverage");
+std::string hashedKey(nlohmann::json j) {
   j["library"] = KFB_VERSION_STRING;
   const std::string text = j.dump();
-  std::uint64_t h = 14695981039346656037ull;
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a
   for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
+}
+
+// Everything the data depend on; equal keys mean the cached data are valid.
+std::string dataKey(const Config& config) {
+  json j = toJson(config);
+  j["pipeline"].erase("vkoga");
+  j["pipeline"].erase("aggregation");
+  j["pipeline"].erase("threads");
+  j.erase("robustness");
+  j.erase("coverage");
+  return hashedKey(std::move(j));
 }
 
 std::string failedSolvesMessage(const json& data_summary) {
@@ -337,6 +355,7 @@ json runTrain(const PipelineOptions& options) {
   if (options.out.empty()) throw InvalidArgument("--out FILE is required");
   const fs::path dir(options.data_dir);
   DataSets data;
+  data.dir = dir;
   data.lqr = loadSampleSet((dir / "lqr-samples.kfbd").string());
   data.obstacle = loadSampleSet((dir / "obstacle-samples.kfbd").string());
   if (fs::exists(dir / "data.json")) {
@@ -353,6 +372,13 @@ json runTrain(const PipelineOptions& options) {
   t.summary.erase("center_corners");
   t.summary["surrogate"] = options.out;
   return t.summary;
+}
+
+long offlineOpenLoopSolves(const json& data_summary, const json& train_summary) {
+  long solves = data_summary.at("obstacle").at("starts").get<long>();
+  if (train_summary.contains("aggregation"))
+    solves += train_summary["aggregation"].at("open_loop_solves").get<long>();
+  return solves;
 }
 
 json runReproduce(const PipelineOptions& options) {
@@ -428,7 +454,7 @@ json runReproduce(const PipelineOptions& options) {
   // The coverage box's defaults are the GST model's training region.
   const json coverage = plant.isGst()
                             ? coverageStudy(config, plant, trained.surrogate, out / "coverage",
-                                            data.summary["obstacle"]["starts"])
+                                            offlineOpenLoopSolves(data.summary, trained.summary))
                             : json(
                                   "not run: the coverage box's defaults are the GST model's; "
                                   "kfb coverage with a coverage.box runs it");

@@ -53,6 +53,8 @@ OpenLoopBatch obstacleBatch(const Config& config, const Plant& plant);
 /// Everything the data depend on (config minus training and robustness settings, library
 /// version), hashed: equal keys mean cached data and parts are valid.
 std::string dataKey(const Config& config);
+/// A cache key: `j` with the library version, hashed (FNV-1a, 16 hex digits).
+std::string hashedKey(nlohmann::json j);
 /// A solve's record as JSON (as in data.json).
 nlohmann::json recordJson(const OpenLoopRecord& record);
 /// The failure message of a data summary (data.json) whose obstacle grid has failed solves:
@@ -74,6 +76,9 @@ MultiStageSurrogateTpl<double> trainSurrogate(const Config& config,
                                               bool force,
                                               bool allow_failures,
                                               nlohmann::json* summary = nullptr);
+/// The open-loop solves spent offline on a surrogate: the obstacle training starts and the
+/// aggregation's solves, from the data and training summaries.
+long offlineOpenLoopSolves(const nlohmann::json& data_summary, const nlohmann::json& train_summary);
 /// kfb reproduce: data → train → the online tests; Table 1, Figures 2–3 and a report in `out`.
 nlohmann::json runReproduce(const PipelineOptions& options);
 

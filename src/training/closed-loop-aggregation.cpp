@@ -69,6 +69,8 @@ void AggregationOptions::validate() const {
     internal::throwOutOfRange("aggregation relative_power", relative_power, "a number in [0, 1]");
   requireNonNegative("aggregation near_obstacle_level", near_obstacle_level);
   requirePositive("aggregation target_ratio", target_ratio);
+  requireNonNegative("aggregation approach_time", approach_time);
+  requireFinite("aggregation max_constraint", max_constraint);
   requireNonNegative("aggregation pick_spacing", pick_spacing);
   if (states_per_loop < 1)
     internal::throwOutOfRange("aggregation states_per_loop", states_per_loop, "an integer >= 1");
@@ -121,17 +123,25 @@ std::vector<AggregationPick> ClosedLoopAggregation::select(
       const bool reached =
           loop.x.col(loop.x.cols() - 1).norm() <= options_.target_ratio * x0.norm();
       missed[std::size_t(i)] = reached ? 0 : 1;
-      for (Eigen::Index k = 0; k < loop.t.size() && loop.t(k) <= options_.candidate_until + 1e-9 &&
+      // The time of the next state at or after each grid point where the penalty is felt.
+      const Eigen::Index points = loop.t.size();
+      Eigen::VectorXd next_near = Eigen::VectorXd::Constant(points, HUGE_VAL);
+      for (Eigen::Index k = points - 1; k >= 0; --k) {
+        const bool near_here = ocp.hasConstraints() && ocp.maxConstraint(loop.x.col(k)) >= near;
+        next_near(k) = near_here ? loop.t(k) : (k + 1 < points ? next_near(k + 1) : HUGE_VAL);
+      }
+      for (Eigen::Index k = 0; k < points && loop.t(k) <= options_.candidate_until + 1e-9 &&
                                static_cast<long>(picks.size()) < options_.states_per_loop;
            k += candidate_stride_) {
         const auto x = loop.x.col(k);
-        const bool near_obstacle = ocp.hasConstraints() && ocp.maxConstraint(x) >= near;
-        if (!near_obstacle && reached) continue;
+        const bool approaching = next_near(k) - loop.t(k) <= options_.approach_time + 1e-9;
+        if (!approaching && reached) continue;
         if (!picks.empty() && loop.t(k) < picks.back().time + options_.pick_spacing - 1e-9)
           continue;
+        if (ocp.hasConstraints() && ocp.maxConstraint(x) > options_.max_constraint) continue;
         const double relative = power.relative(x);
         if (relative < options_.relative_power) continue;
-        picks.push_back({i, loop.t(k), relative, near_obstacle, x});
+        picks.push_back({i, loop.t(k), relative, approaching, x});
       }
     } catch (const NumericalError&) {
       // The law drove the plant where CVODE gives up: its start is where data are missing.

@@ -28,11 +28,18 @@ struct AggregationOptions {
   double candidate_step = 0.05;
   double candidate_until = 1.5;
   /// A candidate is selected where the refitted stage's relative power P(x)/√k(x, x) is at least
-  /// this (in [0, 1]) — the data do not reach it — and the loop needs the stage there: near the
-  /// obstacle (β·max C ≥ −near_obstacle_level, where the penalty e^{βC} is felt) or anywhere
-  /// along a loop that misses the target (‖x(T)‖ > target_ratio·‖x0‖).
+  /// this (in [0, 1]) — the data do not reach it — and the loop needs the stage there: it is
+  /// approaching the obstacle (within `approach_time` ≥ 0 of a state where β·max C ≥
+  /// −near_obstacle_level, i.e. the penalty e^{βC} is felt) or lies on a loop that misses the
+  /// target (‖x(T)‖ > target_ratio·‖x0‖).
   double relative_power = 0.3;
   double near_obstacle_level = 5;
+  double approach_time = 0.5;
+  /// Candidates with max C above this are skipped (−∞ < value; 0: states inside the obstacle are
+  /// never picked). The optimum from deep inside has a costate of size e^{βC} (β = 10, C = 2:
+  /// 5e8) that would swamp every other sample of a greedy fit; the states before the loop
+  /// entered are the ones where its law went wrong.
+  double max_constraint = 0;
   double target_ratio = 1e-2;
   /// At most this many selected states per loop (the earliest ones: once a loop has gone wrong
   /// its later states are ones the optimal law would not visit), ≥ 1, at least `pick_spacing`
@@ -58,7 +65,7 @@ struct AggregationPick {
   long loop = 0;    ///< index of the pool start
   double time = 0;  ///< time along that loop
   double relative_power = 0;
-  bool near_obstacle = false;  ///< false: selected because the loop missed the target
+  bool approaching = false;  ///< approaching the obstacle (false: its loop missed the target)
   Eigen::VectorXd state;
 };
 
@@ -77,15 +84,15 @@ struct AggregationRound {
 };
 
 /// \brief The result: the surrogate after the last round, the stage's data (the input data and
-/// every round's solves), the rounds, and the report of the last fit.
+/// every round's solves), the rounds, and the reports of the first fit (with its γ
+/// cross-validation, if the spec asked for one) and of the last.
 struct AggregationResult {
-  explicit AggregationResult(MultiStageSurrogateTpl<double> surrogate_,
-                             StageReportTpl<double> last_fit_)
-      : surrogate(std::move(surrogate_)), last_fit(std::move(last_fit_)) {}
+  AggregationResult(MultiStageSurrogateTpl<double> surrogate_, StageReportTpl<double> first_fit_)
+      : surrogate(std::move(surrogate_)), first_fit(first_fit_), last_fit(std::move(first_fit_)) {}
   MultiStageSurrogateTpl<double> surrogate;
   SampleSetTpl<double> data;
   std::vector<AggregationRound> rounds;  ///< rounds that ran (fewer if the pool was covered)
-  StageReportTpl<double> last_fit;
+  StageReportTpl<double> first_fit, last_fit;
   /// The trajectory ids of the solves start at the largest input id + 1, in round order.
   long long first_new_id = 0;
 };

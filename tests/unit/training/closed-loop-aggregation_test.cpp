@@ -68,9 +68,10 @@ kfb::AggregationOptions oneRound() {
 }
 
 // The rule, checked state by state on loops simulated here: a pick is the loop's earliest
-// candidate (every 0.05 up to t = 1.5) near the ball (or on a loop that misses the target) where
-// the last stage's relative power is ≥ 0.3; none is picked from a loop without one.
-TEST(ClosedLoopAggregation, PicksTheEarliestUncoveredStateNearTheBallOfEachLoop) {
+// candidate (every 0.05 up to t = 1.5) outside the ball, at most 0.5 before a state near it
+// (β·max C ≥ −5), or anywhere on a loop that misses the target, where the last stage's relative
+// power is ≥ 0.3; none is picked from a loop without one.
+TEST(ClosedLoopAggregation, PicksTheEarliestUncoveredStateApproachingTheBallOfEachLoop) {
   const SmallCase& c = smallCase();
   const kfb::ClosedLoopAggregation aggregation(c.batch, kfb::ClosedLoopOptions(), oneRound());
   kfb::MultiStageTrainer trainer(c.linear);
@@ -86,9 +87,14 @@ TEST(ClosedLoopAggregation, PicksTheEarliestUncoveredStateNearTheBallOfEachLoop)
   for (std::size_t i = 0; i < c.pool.size(); ++i) {
     const auto loop = kfb::ClosedLoopSimulator(c.ocp).simulate(law, c.pool[i]);
     const bool reached = loop.x.col(loop.x.cols() - 1).norm() <= 1e-2 * c.pool[i].norm();
+    auto approaching = [&](Eigen::Index k) {
+      for (Eigen::Index j = k; j < loop.t.size() && loop.t(j) <= loop.t(k) + 0.5 + 1e-9; ++j)
+        if (c.ocp.maxConstraint(loop.x.col(j)) >= near) return true;
+      return false;
+    };
     for (Eigen::Index k = 0; k <= 150; k += 5) {
       const Eigen::VectorXd x = loop.x.col(k);
-      if ((c.ocp.maxConstraint(x) >= near || !reached) && power.relative(x) >= 0.3) {
+      if ((approaching(k) || !reached) && c.ocp.maxConstraint(x) <= 0 && power.relative(x) >= 0.3) {
         expected_loops.push_back(long(i));
         const auto pick = std::find_if(picks.begin(), picks.end(),
                                        [&](const auto& p) { return p.loop == long(i); });
@@ -96,6 +102,7 @@ TEST(ClosedLoopAggregation, PicksTheEarliestUncoveredStateNearTheBallOfEachLoop)
         EXPECT_DOUBLE_EQ(pick->time, loop.t(k));
         EXPECT_LE((pick->state - x).norm(), 1e-12 * x.norm());
         EXPECT_NEAR(pick->relative_power, power.relative(x), 1e-12);
+        EXPECT_EQ(pick->approaching, approaching(k));
         break;
       }
     }
@@ -172,7 +179,9 @@ TEST(ClosedLoopAggregation, RefusesBadOptionsNamingThem) {
       {with([](auto& o) { o.max_solves_per_round = 0; }), "max_solves_per_round"},
       {with([](auto& o) { o.candidate_step = 0.015; }), "candidate_step"},
       {with([](auto& o) { o.target_ratio = std::nan(""); }), "target_ratio"},
-      {with([](auto& o) { o.pick_spacing = -1; }), "pick_spacing"}};
+      {with([](auto& o) { o.pick_spacing = -1; }), "pick_spacing"},
+      {with([](auto& o) { o.approach_time = -1; }), "approach_time"},
+      {with([](auto& o) { o.max_constraint = HUGE_VAL; }), "max_constraint"}};
   for (const auto& [options, name] : bad)
     EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
         [&] { kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), options); }, {name}))

@@ -1,0 +1,152 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "aggregation.hpp"
+
+#include <fstream>
+
+#include "kfb/data/sample-set-file.hpp"
+#include "kfb/data/start-design.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/io/atomic-file.hpp"
+#include "kfb/training/closed-loop-aggregation.hpp"
+#include "pipeline.hpp"
+#include "training.hpp"
+
+namespace kfb::cli {
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+// Everything the aggregation depends on: the data and the training settings (not the threads:
+// the result is the same for any count).
+std::string aggregationKey(const Config& config) {
+  json j = toJson(config);
+  j["pipeline"].erase("threads");
+  j.erase("robustness");
+  j.erase("coverage");
+  return hashedKey(std::move(j));
+}
+
+json roundJson(const AggregationRound& r) {
+  long failed_solves = 0;
+  for (const auto& s : r.solves) failed_solves += s.converged ? 0 : 1;
+  long near = 0;
+  for (const auto& p : r.picks) near += p.approaching ? 1 : 0;
+  return {{"loops", r.loops},
+          {"failed_loops", r.failed_loops},
+          {"missed_target", r.missed_target},
+          {"uncovered_loops", r.uncovered_loops},
+          {"qualifying_states", r.qualifying_states},
+          {"solves", r.solves.size()},
+          {"solves_approaching_obstacle", near},
+          {"failed_solves", failed_solves},
+          {"samples_added", r.samples_added},
+          {"centers", r.centers},
+          {"seconds",
+           {{"closed_loops", r.simulate_seconds},
+            {"open_loop_solves", r.solve_seconds},
+            {"fit", r.fit_seconds}}}};
+}
+
+// The rows of `data` after the first `skip`: the samples the rounds added.
+SampleSetTpl<double> rowsFrom(const SampleSetTpl<double>& data, Eigen::Index skip) {
+  SampleSetTpl<double> added;
+  const Eigen::Index count = data.size() - skip;
+  added.x = data.x.bottomRows(count);
+  added.y = data.y.bottomRows(count);
+  added.time = data.time.tail(count);
+  added.trajectory.assign(data.trajectory.begin() + skip, data.trajectory.end());
+  return added;
+}
+
+json readCachedSummary(const fs::path& file) {
+  std::ifstream in(file);
+  json cached;
+  try {
+    in >> cached;
+  } catch (const json::exception&) {
+    return json::object();
+  }
+  return cached;
+}
+
+}  // namespace
+
+std::vector<Eigen::VectorXd> aggregationPool(const Config& config, const Plant& plant) {
+  const PipelineConfig& p = config.pipeline;
+  const StartShorthand& shorthand = plant.requireShorthand("the aggregation pool");
+  std::vector<StartSpec> starts;
+  try {
+    starts = feasibleStarts(StartSequence::kHalton, static_cast<std::size_t>(p.aggregation_pool),
+                            p.aggregation_skip, p.aggregation_box, shorthand, plant.ocp.stateDim(),
+                            plant.start_constraints.get());
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(std::string("pipeline.aggregation.pool.") + e.what());
+  }
+  std::vector<Eigen::VectorXd> pool;
+  for (const auto& s : starts) pool.push_back(shorthand.apply(s, plant.ocp.stateDim()));
+  return pool;
+}
+
+AggregatedStage aggregatedResidualStage(const Config& config,
+                                        const MultiStageSurrogateTpl<double>& base,
+                                        const SampleSetTpl<double>& obstacle,
+                                        const fs::path& dir,
+                                        ProgressLine& progress) {
+  const PipelineConfig& p = config.pipeline;
+  if (p.aggregation.rounds < 1)
+    throw InvalidArgument("pipeline.aggregation.rounds is 0: nothing to aggregate");
+  const fs::path samples_file = dir / "aggregation-samples.kfbd",
+                 summary_file = dir / "aggregation.json";
+  const std::string key = aggregationKey(config);
+  StageSpecTpl<double> stage = residualStage(p);
+
+  if (fs::exists(summary_file) && fs::exists(samples_file)) {
+    json cached = readCachedSummary(summary_file);
+    if (cached.value("cache_key", "") == key) {
+      // The run's last fit again: the same data in the same order, the γ it chose.
+      SampleSetTpl<double> data =
+          SampleSetTpl<double>::concatenate({obstacle, loadSampleSet(samples_file.string())},
+                                            obstacle.inputDim(), obstacle.outputDim());
+      stage.gamma = cached.at("gamma").get<double>();
+      stage.gamma_grid.clear();
+      MultiStageTrainerTpl<double> trainer(base);
+      trainer.addStage(stage, data.x, data.y, data.trajectory, progressOn(progress));
+      cached["cache"] = "reused";
+      return {trainer.surrogate(), trainer.reports().back(), cached, std::move(data)};
+    }
+  }
+  const Plant plant = loadPlant(config);
+  OpenLoopOptionsTpl<double> solver = openLoopOptions(config, true);
+  solver.allow_infeasible_start = true;  // the loops' states may lie inside the obstacle
+  OpenLoopBatch batch(plant.ocp, plant.requireShorthand("the aggregation"), solver, p.sample_step,
+                      p.sample_until, p.threads);
+  AggregationOptions options = p.aggregation;
+  options.threads = p.threads;
+  const ClosedLoopAggregation aggregation(std::move(batch), ClosedLoopOptions(), options);
+  AggregationResult result =
+      aggregation.run(base, stage, obstacle, aggregationPool(config, plant), progressOn(progress));
+
+  json rounds = json::array();
+  long solves = 0;
+  for (const auto& r : result.rounds) {
+    rounds.push_back(roundJson(r));
+    solves += static_cast<long>(r.solves.size());
+  }
+  json summary = {{"cache_key", key},
+                  {"cache", "computed"},
+                  {"pool", p.aggregation_pool},
+                  {"rounds", rounds},
+                  {"open_loop_solves", solves},
+                  {"samples_added", result.data.size() - obstacle.size()},
+                  {"gamma", result.last_fit.fit.expansion.kernel().gamma()}};
+  if (result.first_fit.cross_validation)
+    summary["cross_validation"] = crossValidationJson(result.first_fit);
+  makeDirectory(dir);
+  saveSampleSet(rowsFrom(result.data, obstacle.size()), samples_file.string());
+  writeFileAtomically(
+      summary_file.string(), [&](std::ostream& out) { out << summary.dump(2) << "\n"; }, false);
+  return {std::move(result.surrogate), std::move(result.last_fit), summary, std::move(result.data)};
+}
+
+}  // namespace kfb::cli
