@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
 # The training variants of docs/coverage.md, each trained by `kfb reproduce` on its config and
-# judged by `kfb coverage` on the same 200 moving starts; rewrites the "coverage-variants" block
-# of docs/coverage.md (dated, with the machine and the commit) and writes
-#   docs/images/coverage-default.png, docs/images/coverage-moving-300.png
-# About 12 minutes on two cores (the 1200-centre variant trains for 4).
-#   bash scripts/coverage-variants.sh            (KFB=path/to/kfb to use a built binary)
+# judged by its coverage study on the same 200 moving starts; rewrites a generated block of
+# docs/coverage.md (dated, with the machine and the commit) and writes its images:
+#   bash scripts/coverage-variants.sh              moving training starts: block "coverage-variants",
+#                                                  coverage-default.png, coverage-moving-300.png
+#                                                  (about 10 minutes on two cores)
+#   bash scripts/coverage-variants.sh aggregation  aggregation rounds: block "coverage-aggregation",
+#                                                  coverage-aggregation-2.png (about 7 minutes)
+# KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kfb=${KFB:-build/bin/kfb}
@@ -18,22 +21,28 @@ declare -A configs=(
   [moving-100]='{"pipeline": {"moving": {"starts": 100}}}'
   [moving-300]='{"pipeline": {"moving": {"starts": 300}}}'
   [moving-300-1200-centres]='{"pipeline": {"moving": {"starts": 300}, "vkoga": {"centers": 1200}}}'
+  [aggregation-2]='{"pipeline": {"aggregation": {"rounds": 2}}}'
+  [aggregation-4]='{"pipeline": {"aggregation": {"rounds": 4}}}'
 )
-order=(default moving-100 moving-300 moving-300-1200-centres)
+case ${1:-moving} in
+  moving) block=coverage-variants order=(default moving-100 moving-300 moving-300-1200-centres)
+    images=(default moving-300) ;;
+  aggregation) block=coverage-aggregation
+    order=(default aggregation-2 aggregation-4) images=(aggregation-2) ;;
+  *) echo "coverage-variants: unknown set '$1' (moving or aggregation)" >&2; exit 2 ;;
+esac
 for name in "${order[@]}"; do
   echo "coverage-variants: $name" >&2
   echo "${configs[$name]}" >"$work/$name.json"
   "$kfb" reproduce --config "$work/$name.json" --out "$work/$name" >"$work/$name.reproduce.json" \
     2>"$work/$name.reproduce.err" || [[ $? == 3 ]]  # 3: a Table 1 row failed (the row says so)
-  "$kfb" coverage --config "$work/$name.json" --surrogate "$work/$name/surrogate.kfbs" \
-    --out "$work/$name/coverage" >/dev/null
 done
 
-PYTHONPATH=scripts python3 - "$work" "${order[@]}" <<'PY'
+PYTHONPATH=scripts python3 - "$work" "$block" "${images[*]}" "${order[@]}" <<'PY'
 import json, pathlib, re, subprocess, sys
 from docs_block import replace_block, stamp
 
-work, order = pathlib.Path(sys.argv[1]), sys.argv[2:]
+work, block, images, order = pathlib.Path(sys.argv[1]), sys.argv[2], sys.argv[3].split(), sys.argv[4:]
 stamp = stamp()
 
 rows = []
@@ -46,8 +55,9 @@ for name in order:
     near = [b for b in bins if b["from"] is not None]
     near_judged, near_ok = sum(b["judged"] for b in near), sum(b["successes"] for b in near)
     x03 = table[("x0,3", True)]
+    offline = rep["data"]["obstacle"]["starts"] + rep["train"].get("aggregation", {}).get("open_loop_solves", 0)
     rows.append(
-        f"| {name} | {rep['data']['obstacle']['starts']} | {rep['train']['stage2']['centers']} | "
+        f"| {name} | {offline} | {rep['train']['stage2']['centers']} | "
         f"{sr['successes']}/{sr['judged']} | {near_ok}/{near_judged} | "
         f"{table[('x0,1', True)]['l2_error']:.2e} | {table[('x0,2', True)]['l2_error']:.2e} | "
         f"{x03['l2_error']:.3f}, max C {x03['max_penetration_sr']:.2f} | "
@@ -57,10 +67,11 @@ body = ("| variant | open loops offline | stage-2 centres | surrogate success | 
         "| x0,1 L2 | x0,2 L2 | x0,3 L2, max C (open loop 0.34) | `kfb reproduce` |\n"
         "|---|---|---|---|---|---|---|---|---|\n" + "\n".join(rows) +
         f"\n\nLQR law on the same starts: {json.load(open(work / 'default' / 'coverage' / 'coverage.json'))['lqr']['successes']}/200. "
-        f"Measured {stamp}, by `bash scripts/coverage-variants.sh`.\n")
-replace_block("docs/coverage.md", "coverage-variants", body)
+        f"Measured {stamp}, by `bash scripts/coverage-variants.sh{'' if block == 'coverage-variants' else ' aggregation'}`.\n")
+replace_block("docs/coverage.md", block, body)
 
-for name, image in (("default", "coverage-default.png"), ("moving-300", "coverage-moving-300.png")):
+for name in images:
+    image = f"coverage-{name}.png"
     d = work / name / "coverage"
     gp = (d / "coverage.gp").read_text()
     gp = gp.replace("set output 'coverage.png'", f"set output '{pathlib.Path('docs/images', image).resolve()}'")
@@ -69,4 +80,4 @@ for name, image in (("default", "coverage-default.png"), ("moving-300", "coverag
     (d / "stamped.gp").write_text(gp)
     subprocess.run(["gnuplot", "stamped.gp"], cwd=d, check=True)
 PY
-echo "coverage-variants: wrote the coverage-variants block and docs/images/coverage-*.png" >&2
+echo "coverage-variants: wrote the $block block and docs/images/coverage-*.png" >&2

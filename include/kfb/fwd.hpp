@@ -13,5 +13,6 @@
 #include "kfb/kernels/fwd.hpp"
 #include "kfb/linalg/fwd.hpp"
 #include "kfb/ocp/fwd.hpp"
+#include "kfb/training/fwd.hpp"
 
 #endif  // KFB_FWD_HPP_

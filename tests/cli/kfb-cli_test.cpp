@@ -808,3 +808,45 @@ TEST_F(KfbCli, PipelineOnAFewStarts) {
   // The same surrogate as kfb train's, bit for bit: the steps are one recipe.
   EXPECT_TRUE(slurp(results / "surrogate.kfbs") == slurp(dir_ / "s.kfbs"));
 }
+
+// One aggregation round on a tiny case: the pool's loops run past the ball far from the three
+// rest-start trajectories, so states are picked and solved; the counts in the summary agree,
+// and a second kfb train reuses the cached round and gives the same surrogate.
+TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
+  const std::string config =
+      "--config '" +
+      writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
+                                   "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
+                                   "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40},
+                                   "aggregation": {"rounds": 1, "pool": {"starts": 3},
+                                                   "max_solves_per_round": 2}}})")
+          .string() +
+      "' ";
+  const fs::path data = dir_ / "data";
+  ASSERT_EQ(run("data " + config + "--out '" + data.string() + "'").exit_code, 0);
+  CliResult r = run("train " + config + "--data '" + data.string() + "' --out '" +
+                    (dir_ / "a.kfbs").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto first = r.json()["aggregation"];
+  EXPECT_EQ(first["cache"], "computed");
+  ASSERT_EQ(first["rounds"].size(), 1u);
+  const auto& round = first["rounds"][0];
+  EXPECT_EQ(round["loops"], 3);
+  EXPECT_GE(round["solves"].get<int>(), 1);
+  EXPECT_LE(round["solves"].get<int>(), 2);
+  EXPECT_EQ(first["open_loop_solves"], round["solves"]);
+  EXPECT_EQ(first["samples_added"], round["samples_added"]);
+  EXPECT_EQ(kfb::loadSampleSet((data / "aggregation-samples.kfbd").string()).size(),
+            round["samples_added"].get<long>());
+  r = run("train " + config + "--data '" + data.string() + "' --out '" +
+          (dir_ / "b.kfbs").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.json()["aggregation"]["cache"], "reused");
+  EXPECT_TRUE(slurp(dir_ / "a.kfbs") == slurp(dir_ / "b.kfbs"));
+
+  expectBadInput(
+      "train --config '" +
+          writeConfig(R"({"pipeline": {"aggregation": {"relative_power": 1.5}}})").string() +
+          "' --data '" + data.string() + "' --out y",
+      "pipeline.aggregation.relative_power");
+}
