@@ -100,6 +100,21 @@ void requireSize(const std::string& name, const Eigen::EigenBase<Derived>& v, Ei
                           std::to_string(size));
 }
 
+/// \brief Requires `value` (> 0) to be a whole multiple of `step` (an output grid's step, named
+/// `step_name` in the message); returns the multiple.
+inline Eigen::Index requireMultipleOf(const std::string& name,
+                                      double value,
+                                      const std::string& step_name,
+                                      double step) {
+  requirePositive(name, value);
+  const double ratio = value / step;
+  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1)
+    throw InvalidArgument(name + " = " + internal::formatValue(value) +
+                          " must be a positive multiple of " + step_name + " " +
+                          internal::formatValue(step));
+  return static_cast<Eigen::Index>(std::llround(ratio));
+}
+
 }  // namespace kfb
 
 #endif  // KFB_VALIDATION_HPP_

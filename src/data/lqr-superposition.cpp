@@ -32,11 +32,8 @@ SampleSetTpl<double> lqrSuperposedSamples(const DescriptorOcpTpl<double>& ocp,
   const Eigen::Index n = ocp.stateDim();
   requireNonNegative("lqr.sample_until", sample_until);
   options.with_obstacle = false;
-  requirePositive("lqr.sample_step", sample_step);
-  const auto stride = static_cast<Eigen::Index>(std::llround(sample_step / options.output_step));
-  if (stride < 1 || std::abs(double(stride) * options.output_step - sample_step) > 1e-9)
-    throw InvalidArgument("lqr.sample_step = " + internal::formatValue(sample_step) +
-                          " must be a positive multiple of the output step");
+  const Eigen::Index stride =
+      requireMultipleOf("lqr.sample_step", sample_step, "the output step", options.output_step);
   const OpenLoopSolverTpl<double> solver(ocp, options);
   const std::array<StartSpec, 4> units = {{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}};
   std::array<Eigen::MatrixXd, 4> x, p;

@@ -43,14 +43,8 @@ OpenLoopBatch::OpenLoopBatch(DescriptorOcpTpl<double> ocp,
       options_(std::move(options)),
       until_(sample_until),
       threads_(threads) {
-  requirePositive("sample_step", sample_step);
   requireNonNegative("sample_until", sample_until);
-  const double ratio = sample_step / options_.output_step;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1)
-    throw InvalidArgument("sample_step = " + internal::formatValue(sample_step) +
-                          " must be a positive multiple of the output step " +
-                          internal::formatValue(options_.output_step));
-  stride_ = static_cast<Eigen::Index>(std::llround(ratio));
+  stride_ = requireMultipleOf("sample_step", sample_step, "the output step", options_.output_step);
   workerThreads(threads, 1);  // validates the count
 }
 

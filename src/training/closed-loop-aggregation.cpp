@@ -63,7 +63,6 @@ void capPicks(std::vector<AggregationPick>& picks, long limit) {
 
 void AggregationOptions::validate() const {
   if (rounds < 0) internal::throwOutOfRange("aggregation rounds", rounds, "an integer >= 0");
-  requirePositive("aggregation candidate_step", candidate_step);
   requireNonNegative("aggregation candidate_until", candidate_until);
   if (!(relative_power >= 0 && relative_power <= 1))
     internal::throwOutOfRange("aggregation relative_power", relative_power, "a number in [0, 1]");
@@ -86,13 +85,8 @@ ClosedLoopAggregation::ClosedLoopAggregation(OpenLoopBatch batch,
     : batch_(std::move(batch)), simulation_(std::move(simulation)), options_(options) {
   options_.validate();
   simulation_.validate();
-  const double ratio = options_.candidate_step / simulation_.output_step;
-  if (std::abs(ratio - std::round(ratio)) > 1e-9 * ratio || std::round(ratio) < 1)
-    throw InvalidArgument(
-        "aggregation candidate_step = " + internal::formatValue(options_.candidate_step) +
-        " must be a positive multiple of the closed loop's output step " +
-        internal::formatValue(simulation_.output_step));
-  candidate_stride_ = static_cast<Eigen::Index>(std::llround(ratio));
+  candidate_stride_ = requireMultipleOf("aggregation candidate_step", options_.candidate_step,
+                                        "the closed loop's output step", simulation_.output_step);
 }
 
 std::vector<AggregationPick> ClosedLoopAggregation::select(
