@@ -128,6 +128,7 @@ add_library(kfb
   src/data/open-loop-batch.cpp
   src/data/lqr-superposition.cpp
   src/training/closed-loop-aggregation.cpp
+  src/training/relative-power-along-loop.cpp
   src/io/atomic-file.cpp
   src/io/binary-format.cpp
   src/memory-advice.cpp
@@ -161,7 +162,7 @@ kfb_unity_group(kfb collocation src/ocp/open-loop-solver.cpp src/ocp/penalized-p
                 src/ocp/descriptor-ocp.cpp
                 src/bvp/almost-block-diagonal.cpp src/bvp/boundary-conditions.cpp
                 src/bvp/bvp-solution.cpp src/data/open-loop-batch.cpp src/data/lqr-superposition.cpp
-                src/training/closed-loop-aggregation.cpp)
+                src/training/closed-loop-aggregation.cpp src/training/relative-power-along-loop.cpp)
 kfb_unity_group(kfb kernels src/feedback/surrogate-feedback-law.cpp src/kernels/vkoga.cpp
                 src/kernels/kernel.cpp src/kernels/kernel-expansion.cpp src/kernels/power-function.cpp
                 src/kernels/multi-stage-surrogate.cpp src/kernels/multi-stage-trainer.cpp

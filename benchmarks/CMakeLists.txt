@@ -11,3 +11,9 @@ set_target_properties(kfb-bench-vkoga PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PRO
 add_executable(kfb-bench-feedback feedback_benchmark.cpp)
 target_link_libraries(kfb-bench-feedback PRIVATE KernelFeedback::kfb benchmark::benchmark)
 set_target_properties(kfb-bench-feedback PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+# The coverage issue's metric study (a measurement program, run by scripts/coverage-metric-study.sh).
+if(TARGET nlohmann_json::nlohmann_json)
+  add_executable(kfb-study-metric studies/metric-study.cpp)
+  target_link_libraries(kfb-study-metric PRIVATE KernelFeedback::kfb nlohmann_json::nlohmann_json)
+  set_target_properties(kfb-study-metric PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+endif()

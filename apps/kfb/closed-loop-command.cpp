@@ -12,8 +12,10 @@
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/feedback/trajectory-error.hpp"
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/kernels/power-function.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/ocp/lqr.hpp"
+#include "kfb/training/relative-power-along-loop.hpp"
 #include "plant.hpp"
 #include "resource-check.hpp"
 #include "stage.hpp"
@@ -63,7 +65,17 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
                         {"jacobian_evaluations", result.jacobian_evaluations},
                         {"seconds", result.seconds},
                         {"total_seconds", result.total_seconds}};
-  if (!options.surrogate.empty()) out["surrogate"] = options.surrogate;
+  if (!options.surrogate.empty()) {
+    out["surrogate"] = options.surrogate;
+    // How far from the last stage's data the loop passed the obstacle (docs/coverage.md); the
+    // folded law has the surrogate's kernels and centres.
+    const auto& stages = static_cast<const SurrogateFeedbackLaw&>(*law).foldedSurrogate().stages();
+    if (!stages.empty()) {
+      const double power = maxRelativePowerNearObstacle(PowerFunctionTpl<double>(stages.back()),
+                                                        plant.ocp, result.x);
+      out["max_relative_power"] = std::isnan(power) ? nlohmann::json() : nlohmann::json(power);
+    }
+  }
   if (!options.reference.empty()) {
     const TrajectoryCsv reference = readTrajectoryCsv(options.reference);
     if (reference.t.size() != result.t.size() ||

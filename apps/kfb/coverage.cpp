@@ -19,6 +19,7 @@
 #include "kfb/kernels/power-function.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/parallel-for.hpp"
+#include "kfb/training/relative-power-along-loop.hpp"
 #include "pipeline.hpp"
 #include "progress-line.hpp"
 #include "resource-check.hpp"
@@ -30,22 +31,6 @@ using json = nlohmann::json;
 namespace fs = std::filesystem;
 
 constexpr const char* kLaws[] = {"surrogate", "lqr"};
-
-// The largest relative power P(x)/√k(x, x) of the surrogate's last stage over the loop's states
-// where the penalty is felt, e^{βC} ≥ e^{−5} (all states without constraints; NaN if the loop
-// never comes near): how far from the data the loop passed the obstacle (0 on a centre, 1 where the
-// data say nothing). Elsewhere the stage matters little — near the target only the linear stage
-// does, and there the last stage's centres are far away.
-double maxRelativePowerNearObstacle(const PowerFunctionTpl<double>& power,
-                                    const DescriptorOcpTpl<double>& ocp,
-                                    const Eigen::MatrixXd& states) {
-  const double near = ocp.hasConstraints() ? -5.0 / ocp.penalty().beta() : -HUGE_VAL;
-  double worst = std::nan("");  // never near
-  for (Eigen::Index k = 0; k < states.cols(); ++k)
-    if (!ocp.hasConstraints() || ocp.maxConstraint(states.col(k)) >= near)
-      worst = std::fmax(worst, power.relative(states.col(k)));
-  return worst;
-}
 
 // The closed loop of every law from every start, shared out to threads (each owns its
 // simulator: CVODE and KLU keep per-solve state). rows[law][start]; the first law's rows also

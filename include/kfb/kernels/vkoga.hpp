@@ -62,6 +62,11 @@ struct VkogaOptionsTpl {
   /// split into fixed blocks whatever the thread count, so the result is bit-identical for
   /// any number of threads.
   int threads = 0;
+  /// Empty, or a q' × q matrix W (finite): the greedy selection and the residual_tol stop then
+  /// measure ‖W r(x)‖₂ instead of ‖r(x)‖₂ — e.g. W = M, the feedback law's control map
+  /// −½R⁻¹B̃ᵀ, so that centres go where the control the residual causes is largest. The fit
+  /// still interpolates all q outputs on the centres; Result::max_residual stays ‖r‖₂.
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> output_weights;
   /// Called after every step with (centres so far, max_centers).
   std::function<void(Eigen::Index, Eigen::Index)> progress;
 

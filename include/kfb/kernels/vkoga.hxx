@@ -69,6 +69,7 @@ void VkogaOptionsTpl<Scalar>::validate() const {
     internal::throwOutOfRange("pivot_tol", pivot_tol, "a number in [0, 1)");
   requireNonNegative("regularization", regularization);
   if (threads < 0) internal::throwOutOfRange("threads", threads, "an integer >= 0 (0: all cores)");
+  requireAllFinite("output_weights", output_weights);
 }
 
 template <typename Scalar>
@@ -88,7 +89,7 @@ struct VkogaWorkspace {
 
   MatrixXs basis;          // V, N × n_max: Newton basis on all points
   MatrixXs residual;       // R, q × N
-  VectorXs residual2;      // ‖R(:, i)‖²
+  VectorXs residual2;      // ‖R(:, i)‖² (‖W R(:, i)‖² with output weights)
   VectorXs power2;         // P_n(x_i)² by the cumulative update
   VectorXs diagonal;       // k(x_i, x_i)
   VectorXs squared_norms;  // ‖x_i‖²
@@ -172,6 +173,10 @@ class VkogaRun {
     if (n_points_ < 1) throw InvalidArgument("VKOGA: the data set is empty (0 points)");
     if (x_.cols() < 1 || y.cols() < 1)
       throw InvalidArgument("VKOGA: points or values of dimension 0");
+    const auto& w = options_.output_weights;
+    if (w.size() != 0 && w.cols() != y.cols())
+      throw InvalidArgument("VKOGA: output_weights has " + std::to_string(w.cols()) +
+                            " columns, expected one per output (" + std::to_string(y.cols()) + ")");
     if (y.rows() != n_points_)
       throw InvalidArgument("VKOGA: " + std::to_string(n_points_) + " points but " +
                             std::to_string(y.rows()) + " values");
@@ -189,8 +194,15 @@ class VkogaRun {
     ws_.squared_norms = x_.rowwise().squaredNorm();
     ws_.diagonal = kernel_.diagonal(x_);
     ws_.power2 = ws_.diagonal.array() + options_.regularization;
-    ws_.residual2 = ws_.residual.colwise().squaredNorm().transpose();
+    ws_.residual2 = selectionNorms2(ws_.residual);
     max_diagonal_ = ws_.diagonal.maxCoeff();
+  }
+
+  // ‖W r‖² per column of r (‖r‖² without weights): the norm of the selection and the stop.
+  template <typename Residual>
+  VectorXs selectionNorms2(const Residual& r) const {
+    if (options_.output_weights.size() == 0) return r.colwise().squaredNorm().transpose();
+    return (options_.output_weights * r).colwise().squaredNorm().transpose();
   }
 
   Index blockBegin(Index block) const { return block * kVkogaBlockRows; }
@@ -322,7 +334,7 @@ class VkogaRun {
       v /= pivot;
       auto r = ws_.residual.middleCols(begin, rows);
       r.noalias() -= c * v.transpose();
-      ws_.residual2.segment(begin, rows) = r.colwise().squaredNorm().transpose();
+      ws_.residual2.segment(begin, rows) = selectionNorms2(r);
       ws_.power2.segment(begin, rows).array() -= v.array().square();
       scanBlock(block);
     }
@@ -365,7 +377,9 @@ class VkogaRun {
     result.rejected_points = rejected_;
     result.reorthogonalized_steps = reorthogonalized_;
     result.memory_bytes = ws_.bytes();
-    result.max_residual = sqrt(ws_.residual2.maxCoeff());
+    result.max_residual = options_.output_weights.size() == 0
+                              ? sqrt(ws_.residual2.maxCoeff())
+                              : sqrt(ws_.residual.colwise().squaredNorm().maxCoeff());
     result.max_power = sqrt(std::max(Scalar(0), merged().p_max));
     result.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();

@@ -50,6 +50,35 @@ TEST(Vkoga, InterpolatesAtTheCentresAndMatchesADirectSolve) {
   EXPECT_NEAR(fit.max_residual, max_residual, 1e-10);
 }
 
+// Output weights change only what the greedy step maximises: with W = e₁ᵀ the centres are
+// those of the scalar fit to the first output alone (the basis and the power function do not
+// depend on the values), the fit still interpolates both outputs on them, and max_residual is
+// the unweighted one. W = I gives the unweighted fit exactly.
+TEST(Vkoga, OutputWeightsSelectByTheWeightedResidual) {
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(300, 3), y = smoothValues(x);
+  const Kernel kernel = Kernel::gaussian(1.5);
+  VkogaOptions plain;
+  plain.max_centers = 30;
+  VkogaOptions first = plain, identity = plain;
+  first.output_weights = Eigen::MatrixXd::Identity(1, 2);
+  identity.output_weights = Eigen::MatrixXd::Identity(2, 2);
+  const auto weighted = Vkoga(first).fit(kernel, x, y);
+  const auto scalar = Vkoga(plain).fit(kernel, x, y.col(0));
+  const auto both = Vkoga(plain).fit(kernel, x, y);
+  EXPECT_EQ(weighted.centers, scalar.centers);
+  EXPECT_NE(weighted.centers, both.centers);
+  const Eigen::MatrixXd xc = rows(x, weighted.centers), yc = rows(y, weighted.centers);
+  EXPECT_EIGEN_NEAR(weighted.expansion.evaluateRows(xc), yc, 1e-9);
+  EXPECT_NEAR(weighted.max_residual,
+              (y - weighted.expansion.evaluateRows(x)).rowwise().norm().maxCoeff(), 1e-10);
+  EXPECT_EQ(Vkoga(identity).fit(kernel, x, y).centers, both.centers);
+  VkogaOptions wrong = plain;
+  wrong.output_weights = Eigen::MatrixXd::Identity(2, 3);
+  EXPECT_THROW(Vkoga(wrong).fit(kernel, x, y), kfb::InvalidArgument);
+  wrong.output_weights = Eigen::MatrixXd::Constant(1, 2, std::nan(""));
+  EXPECT_THROW(Vkoga{wrong}, kfb::InvalidArgument);
+}
+
 TEST(Vkoga, NewtonBasisIsOrthonormalInTheNativeSpace) {
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(200, 3), y = smoothValues(x);
   VkogaOptions options;

@@ -16,6 +16,7 @@
 #include "kfb/kernels/power-function.hpp"
 #include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/training/closed-loop-aggregation.hpp"
+#include "kfb/training/relative-power-along-loop.hpp"
 #include "kfb_test/expect-error.hpp"
 
 namespace {
@@ -192,6 +193,31 @@ TEST(ClosedLoopAggregation, RefusesBadOptionsNamingThem) {
   EXPECT_THROW(aggregation.run(kfb::MultiStageSurrogate(3, 3), c.stage, c.rest_data, c.pool),
                kfb::InvalidArgument);
   EXPECT_THROW(aggregation.run(c.linear, c.stage, c.rest_data, {Eigen::VectorXd::Zero(3)}),
+               kfb::InvalidArgument);
+}
+
+// The largest relative power near the ball: 0 on loops through centres, P/√k of the one state
+// near the ball otherwise, NaN for a loop that never comes near.
+TEST(RelativePowerAlongLoop, IsTheLargestOverTheStatesNearTheBall) {
+  const SmallCase& c = smallCase();
+  const double near = -5.0 / c.ocp.penalty().beta();
+  const Eigen::VectorXd far = c.model.startState(3, 5, 0, 0);
+  ASSERT_LT(c.ocp.maxConstraint(far), near);
+  // The body's lower-left node 1.86 from the ball's centre (radius 2).
+  const Eigen::VectorXd at_ball = c.model.startState(6.1, 0.0, -4, -1);
+  ASSERT_GE(c.ocp.maxConstraint(at_ball), near);
+  const kfb::PowerFunction power(kfb::KernelTpl<double>::linearGaussian(0.1),
+                                 Eigen::MatrixXd(at_ball.transpose()));
+  Eigen::MatrixXd loop(36, 2);
+  loop << far, at_ball;
+  EXPECT_NEAR(kfb::maxRelativePowerNearObstacle(power, c.ocp, loop), 0, 1e-6);
+  const Eigen::VectorXd moved = c.model.startState(6.1, 0.0, -6, -1);
+  ASSERT_GE(c.ocp.maxConstraint(moved), near);
+  loop << far, moved;
+  EXPECT_DOUBLE_EQ(kfb::maxRelativePowerNearObstacle(power, c.ocp, loop), power.relative(moved));
+  EXPECT_GT(power.relative(moved), 0.1);
+  EXPECT_TRUE(std::isnan(kfb::maxRelativePowerNearObstacle(power, c.ocp, far)));
+  EXPECT_THROW(kfb::maxRelativePowerNearObstacle(power, c.ocp, Eigen::MatrixXd::Zero(3, 2)),
                kfb::InvalidArgument);
 }
 
