@@ -6,7 +6,7 @@
 #                                                  coverage-default.png, coverage-moving-300.png
 #                                                  (about 10 minutes on two cores)
 #   bash scripts/coverage-variants.sh aggregation  aggregation rounds: block "coverage-aggregation",
-#                                                  coverage-aggregation-2.png (about 7 minutes)
+#                                                  coverage-aggregation-2.png (about 11 minutes)
 # KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,12 +23,15 @@ declare -A configs=(
   [moving-300-1200-centres]='{"pipeline": {"moving": {"starts": 300}, "vkoga": {"centers": 1200}}}'
   [aggregation-2]='{"pipeline": {"aggregation": {"rounds": 2}}}'
   [aggregation-4]='{"pipeline": {"aggregation": {"rounds": 4}}}'
+  [control]='{"pipeline": {"vkoga": {"select_on": "control"}}}'
+  [aggregation-2-control]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"select_on": "control"}}}'
 )
 case ${1:-moving} in
   moving) block=coverage-variants order=(default moving-100 moving-300 moving-300-1200-centres)
     images=(default moving-300) ;;
   aggregation) block=coverage-aggregation
-    order=(default aggregation-2 aggregation-4) images=(aggregation-2) ;;
+    order=(default aggregation-2 aggregation-4 control aggregation-2-control)
+    images=(aggregation-2) ;;
   *) echo "coverage-variants: unknown set '$1' (moving or aggregation)" >&2; exit 2 ;;
 esac
 for name in "${order[@]}"; do

@@ -90,6 +90,7 @@ std::vector<Eigen::VectorXd> aggregationPool(const Config& config, const Plant& 
 
 AggregatedStage aggregatedResidualStage(const Config& config,
                                         const MultiStageSurrogateTpl<double>& base,
+                                        StageSpecTpl<double> stage,
                                         const SampleSetTpl<double>& obstacle,
                                         const fs::path& dir,
                                         ProgressLine& progress) {
@@ -99,7 +100,6 @@ AggregatedStage aggregatedResidualStage(const Config& config,
   const fs::path samples_file = dir / "aggregation-samples.kfbd",
                  summary_file = dir / "aggregation.json";
   const std::string key = aggregationKey(config);
-  StageSpecTpl<double> stage = residualStage(p);
 
   if (fs::exists(summary_file) && fs::exists(samples_file)) {
     json cached = readCachedSummary(summary_file);

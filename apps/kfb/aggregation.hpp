@@ -30,11 +30,13 @@ struct AggregatedStage {
   SampleSetTpl<double> data;  ///< the obstacle samples and every round's
 };
 
-/// Runs pipeline.aggregation.rounds rounds from the obstacle samples (the config must ask for at
-/// least one), or — if `dir` holds the added samples of the same config — refits stage 2 on
-/// them with the γ the run chose. The added samples and the summary are saved in `dir`.
+/// Runs pipeline.aggregation.rounds rounds of fitting `stage` from the obstacle samples (the
+/// config must ask for at least one), or — if `dir` holds the added samples of the same config —
+/// refits it on them with the γ the run chose. The added samples and the summary are saved in
+/// `dir`.
 AggregatedStage aggregatedResidualStage(const Config& config,
                                         const MultiStageSurrogateTpl<double>& base,
+                                        StageSpecTpl<double> stage,
                                         const SampleSetTpl<double>& obstacle,
                                         const std::filesystem::path& dir,
                                         ProgressLine& progress);

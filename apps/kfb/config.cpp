@@ -260,6 +260,8 @@ Config parseConfig(const std::string& text, const std::string& source) {
                    {"candidate_until", nonNegative(a.candidate_until)},
                    {"relative_power", nonNegative(a.relative_power)},
                    {"near_obstacle_level", nonNegative(a.near_obstacle_level)},
+                   {"approach_time", nonNegative(a.approach_time)},
+                   {"max_constraint", number(a.max_constraint)},
                    {"states_per_loop", count(a.states_per_loop, 1L, 1000000L)},
                    {"pick_spacing", nonNegative(a.pick_spacing)},
                    {"max_solves_per_round", count(a.max_solves_per_round, 1L, 1000000L)},
@@ -278,7 +280,8 @@ Config parseConfig(const std::string& text, const std::string& source) {
               object({{"linear_centers", count(config.pipeline.linear_centers, 1, 100000000)},
                       {"centers", count(config.pipeline.centers, 1, 100000000)},
                       {"gamma_grid", numbers(config.pipeline.gamma_grid)},
-                      {"folds", count(config.pipeline.folds, 2, 1000)}})},
+                      {"folds", count(config.pipeline.folds, 2, 1000)},
+                      {"select_on", stringValue(config.pipeline.select_on)}})},
              {"threads", count(config.pipeline.threads, 0, 1024)}})},
        {"robustness", object({{"starts", startList(r.starts)},
                               {"grid", object({{"dx", range(r.dx)},
@@ -301,6 +304,9 @@ Config parseConfig(const std::string& text, const std::string& source) {
   if (!(c.cost_factor >= 1))
     throw InvalidArgument("config key 'coverage.cost_factor' = " + json(c.cost_factor).dump() +
                           " is out of range: expected a number >= 1");
+  if (config.pipeline.select_on != "costate" && config.pipeline.select_on != "control")
+    throw InvalidArgument("config key 'pipeline.vkoga.select_on' = \"" + config.pipeline.select_on +
+                          "\" is unknown: expected costate or control");
   if (!(a.relative_power <= 1))
     throw InvalidArgument(
         "config key 'pipeline.aggregation.relative_power' = " + json(a.relative_power).dump() +
@@ -397,7 +403,8 @@ json pipelineJson(const PipelineConfig& p) {
            {{"linear_centers", p.linear_centers},
             {"centers", p.centers},
             {"gamma_grid", p.gamma_grid},
-            {"folds", p.folds}}},
+            {"folds", p.folds},
+            {"select_on", p.select_on}}},
           {"threads", p.threads}};
 }
 

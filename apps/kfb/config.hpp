@@ -54,7 +54,10 @@ struct PipelineConfig {
   int centers = 566;                                ///< stage 2 (linear×Gaussian) budget
   std::vector<double> gamma_grid{0.01, 0.03, 0.1};  ///< stage 2 γ candidates (CV)
   int folds = 5;                                    ///< CV folds (by trajectory)
-  int threads = 0;                                  ///< 0: all cores
+  /// Stage 2's greedy step on the control error ‖M r‖ ("control") or the costate error ‖r‖
+  /// ("costate", the paper's); docs/coverage.md.
+  std::string select_on = "costate";
+  int threads = 0;  ///< 0: all cores
 };
 
 /// A force pulse on the gripper: (fx, fy) during [start, start + duration).

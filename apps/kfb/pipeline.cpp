@@ -164,9 +164,13 @@ Trained train(const Config& config, const DataSets& data) {
   ProgressLine progress("training");
   trainer.addStage(linearStage(p), data.lqr.x, data.lqr.y, {}, progressOn(progress));
   const json stage1 = stageJson(trainer.reports()[0], data.lqr);
+  const StageSpecTpl<double> stage2_spec = residualStage(
+      p, p.select_on == "control"
+             ? SurrogateFeedbackLaw(trainer.surrogate(), loadPlant(config).ocp).controlMap()
+             : Eigen::MatrixXd());
   Trained out;
   if (p.aggregation.rounds == 0) {
-    trainer.addStage(residualStage(p), data.obstacle.x, data.obstacle.y, data.obstacle.trajectory,
+    trainer.addStage(stage2_spec, data.obstacle.x, data.obstacle.y, data.obstacle.trajectory,
                      progressOn(progress));
     const auto& stage2 = trainer.reports()[1];
     out.surrogate = trainer.surrogate();
@@ -174,8 +178,8 @@ Trained train(const Config& config, const DataSets& data) {
                    {"cross_validation", crossValidationJson(stage2)},
                    {"residual_before_stage2", stage2.max_residual_before}};
   } else {
-    const AggregatedStage stage2 =
-        aggregatedResidualStage(config, trainer.surrogate(), data.obstacle, data.dir, progress);
+    const AggregatedStage stage2 = aggregatedResidualStage(config, trainer.surrogate(), stage2_spec,
+                                                           data.obstacle, data.dir, progress);
     out.surrogate = stage2.surrogate;
     out.summary = {{"stage2", stageJson(stage2.report, stage2.data)},
                    {"cross_validation", stage2.summary.value("cross_validation", json())},

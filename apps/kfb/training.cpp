@@ -16,7 +16,7 @@ StageSpecTpl<double> linearStage(const PipelineConfig& p) {
   return spec;
 }
 
-StageSpecTpl<double> residualStage(const PipelineConfig& p) {
+StageSpecTpl<double> residualStage(const PipelineConfig& p, const Eigen::MatrixXd& control_map) {
   StageSpecTpl<double> spec;
   spec.name = "stage 2";
   spec.kernel = KernelType::kLinearGaussian;
@@ -24,6 +24,7 @@ StageSpecTpl<double> residualStage(const PipelineConfig& p) {
   spec.folds = p.folds;
   spec.vkoga.max_centers = p.centers;
   spec.vkoga.threads = p.threads;
+  if (p.select_on == "control") spec.vkoga.output_weights = control_map;
   return spec;
 }
 

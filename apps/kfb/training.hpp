@@ -16,8 +16,9 @@ namespace kfb::cli {
 /// Stage 1: the linear kernel on the LQR-stage samples (pipeline.vkoga.linear_centers).
 StageSpecTpl<double> linearStage(const PipelineConfig& p);
 /// Stage 2: the linear×Gaussian kernel on the residual of the obstacle samples, γ by
-/// cross-validation over pipeline.vkoga.gamma_grid (centers, folds).
-StageSpecTpl<double> residualStage(const PipelineConfig& p);
+/// cross-validation over pipeline.vkoga.gamma_grid (centers, folds); with select_on = control
+/// the greedy step weighs the residual by `control_map` (M = −½R⁻¹DᵀE⁻ᵀ, m × N).
+StageSpecTpl<double> residualStage(const PipelineConfig& p, const Eigen::MatrixXd& control_map);
 /// The trainer's progress on a progress line: one label per activity.
 MultiStageTrainerTpl<double>::Progress progressOn(ProgressLine& line);
 /// A trained stage: kernel, centres, the trajectories they come from, residuals, stop reason.

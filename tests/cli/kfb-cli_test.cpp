@@ -849,4 +849,8 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
           writeConfig(R"({"pipeline": {"aggregation": {"relative_power": 1.5}}})").string() +
           "' --data '" + data.string() + "' --out y",
       "pipeline.aggregation.relative_power");
+  expectBadInput("train --config '" +
+                     writeConfig(R"({"pipeline": {"vkoga": {"select_on": "power"}}})").string() +
+                     "' --data '" + data.string() + "' --out y",
+                 "pipeline.vkoga.select_on");
 }
