@@ -183,10 +183,11 @@ TEST(ClosedLoopAggregation, RefusesBadOptionsNamingThem) {
       {with([](auto& o) { o.pick_spacing = -1; }), "pick_spacing"},
       {with([](auto& o) { o.approach_time = -1; }), "approach_time"},
       {with([](auto& o) { o.max_constraint = HUGE_VAL; }), "max_constraint"}};
-  for (const auto& [options, name] : bad)
+  for (const auto& option : bad)  // C++17 lambdas cannot capture structured bindings
     EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
-        [&] { kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), options); }, {name}))
-        << name;
+        [&] { kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), option.first); },
+        {option.second}))
+        << option.second;
   const kfb::ClosedLoopAggregation aggregation(c.batch, kfb::ClosedLoopOptions(), oneRound());
   EXPECT_THROW(aggregation.run(c.linear, c.stage, kfb::SampleSet::empty(36, 36), c.pool),
                kfb::InvalidArgument);
