@@ -49,16 +49,6 @@ json roundJson(const AggregationRound& r) {
 }
 
 // The rows of `data` after the first `skip`: the samples the rounds added.
-SampleSetTpl<double> rowsFrom(const SampleSetTpl<double>& data, Eigen::Index skip) {
-  SampleSetTpl<double> added;
-  const Eigen::Index count = data.size() - skip;
-  added.x = data.x.bottomRows(count);
-  added.y = data.y.bottomRows(count);
-  added.time = data.time.tail(count);
-  added.trajectory.assign(data.trajectory.begin() + skip, data.trajectory.end());
-  return added;
-}
-
 json readCachedSummary(const fs::path& file) {
   std::ifstream in(file);
   json cached;
@@ -143,7 +133,7 @@ AggregatedStage aggregatedResidualStage(const Config& config,
   if (result.first_fit.cross_validation)
     summary["cross_validation"] = crossValidationJson(result.first_fit);
   makeDirectory(dir);
-  saveSampleSet(rowsFrom(result.data, obstacle.size()), samples_file.string());
+  saveSampleSet(result.data.rowsFrom(obstacle.size()), samples_file.string());
   writeFileAtomically(
       summary_file.string(), [&](std::ostream& out) { out << summary.dump(2) << "\n"; }, false);
   return {std::move(result.surrogate), std::move(result.last_fit), summary, std::move(result.data)};

@@ -10,6 +10,7 @@
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/kernels/power-function.hpp"
 #include "kfb/parallel-for.hpp"
+#include "kfb/training/relative-power-along-loop.hpp"
 #include "kfb/validation.hpp"
 
 namespace kfb {
@@ -100,9 +101,6 @@ std::vector<AggregationPick> ClosedLoopAggregation::select(
   for (const auto& x0 : pool) requireSize("aggregation pool start", x0, ocp.stateDim());
   const SurrogateFeedbackLawTpl<double> law(surrogate, ocp);
   const PowerFunctionTpl<double> power(surrogate.stages().back());
-  // β·C ≥ −level: the penalty e^{βC} is at least e^{−level} there.
-  const double near =
-      ocp.hasConstraints() ? -options_.near_obstacle_level / ocp.penalty().beta() : HUGE_VAL;
   const long count = static_cast<long>(pool.size());
   std::vector<std::vector<AggregationPick>> per_loop(pool.size());
   std::vector<char> failed(pool.size(), 0), missed(pool.size(), 0);
@@ -121,7 +119,7 @@ std::vector<AggregationPick> ClosedLoopAggregation::select(
       const Eigen::Index points = loop.t.size();
       Eigen::VectorXd next_near = Eigen::VectorXd::Constant(points, HUGE_VAL);
       for (Eigen::Index k = points - 1; k >= 0; --k) {
-        const bool near_here = ocp.hasConstraints() && ocp.maxConstraint(loop.x.col(k)) >= near;
+        const bool near_here = nearObstacle(ocp, loop.x.col(k), options_.near_obstacle_level);
         next_near(k) = near_here ? loop.t(k) : (k + 1 < points ? next_near(k + 1) : HUGE_VAL);
       }
       for (Eigen::Index k = 0; k < points && loop.t(k) <= options_.candidate_until + 1e-9 &&

@@ -8,6 +8,12 @@
 
 namespace kfb {
 
+bool nearObstacle(const DescriptorOcpTpl<double>& ocp,
+                  const Eigen::Ref<const Eigen::VectorXd>& x,
+                  double level) {
+  return ocp.hasConstraints() && ocp.penalty().beta() * ocp.maxConstraint(x) >= -level;
+}
+
 double maxRelativePowerNearObstacle(const PowerFunctionTpl<double>& power,
                                     const DescriptorOcpTpl<double>& ocp,
                                     const Eigen::Ref<const Eigen::MatrixXd>& states,
@@ -16,10 +22,9 @@ double maxRelativePowerNearObstacle(const PowerFunctionTpl<double>& power,
   if (states.cols() > 0 && states.rows() != ocp.stateDim())
     throw InvalidArgument("loop states have " + std::to_string(states.rows()) +
                           " rows, expected the problem's " + std::to_string(ocp.stateDim()));
-  const double near = ocp.hasConstraints() ? -level / ocp.penalty().beta() : -HUGE_VAL;
   double worst = std::nan("");  // never near
   for (Eigen::Index k = 0; k < states.cols(); ++k)
-    if (!ocp.hasConstraints() || ocp.maxConstraint(states.col(k)) >= near)
+    if (!ocp.hasConstraints() || nearObstacle(ocp, states.col(k), level))
       worst = std::fmax(worst, power.relative(states.col(k)));
   return worst;
 }

@@ -52,6 +52,10 @@ struct SampleSetTpl {
                                   Eigen::Index input_dim,
                                   Eigen::Index output_dim);
 
+  /// \brief Samples `first`, …, size() − 1 (what was appended after the first `first`).
+  /// \throws InvalidArgument unless 0 ≤ first ≤ size()
+  SampleSetTpl rowsFrom(Eigen::Index first) const;
+
   /// \throws InvalidArgument for inconsistent sizes, d or q < 1, or non-finite entries.
   void validate() const;
 };

@@ -112,6 +112,20 @@ SampleSetTpl<Scalar> SampleSetTpl<Scalar>::concatenate(const std::vector<SampleS
 }
 
 template <typename Scalar>
+SampleSetTpl<Scalar> SampleSetTpl<Scalar>::rowsFrom(Eigen::Index first) const {
+  if (first < 0 || first > size())
+    throw InvalidArgument("sample set: rowsFrom(" + std::to_string(first) + ") outside 0 .. " +
+                          std::to_string(size()));
+  const Eigen::Index count = size() - first;
+  SampleSetTpl out;
+  out.x = x.bottomRows(count);
+  out.y = y.bottomRows(count);
+  out.time = time.tail(count);
+  out.trajectory.assign(trajectory.begin() + first, trajectory.end());
+  return out;
+}
+
+template <typename Scalar>
 void SampleSetTpl<Scalar>::validate() const {
   if (x.cols() < 1 || y.cols() < 1)
     throw InvalidArgument("sample set: input and output dimensions must be >= 1 (got " +

@@ -10,6 +10,12 @@
 
 namespace kfb {
 
+/// \brief Whether the obstacle penalty is felt at `x`: β·max C(x) ≥ −level, i.e. the penalty
+/// e^{β max C} is at least e^{−level} (false for a problem without constraints).
+bool nearObstacle(const DescriptorOcpTpl<double>& ocp,
+                  const Eigen::Ref<const Eigen::VectorXd>& x,
+                  double level);
+
 /// \brief How far from its data a surrogate stage was where a loop passed the obstacle: the
 /// largest relative power P(x)/√k(x, x) of `power` over the states (columns of `states`) where
 /// the penalty is felt, β·max C(x) ≥ −level (every state of a problem without constraints).

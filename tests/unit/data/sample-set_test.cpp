@@ -53,6 +53,22 @@ TEST(SampleSet, TrajectoriesAreCountedAndAppended) {
                kfb::InvalidArgument);
 }
 
+TEST(SampleSet, RowsFromUndoesAnAppend) {
+  const SampleSet s = threeTrajectories();
+  SampleSet twice = s;
+  twice.append(threeTrajectories());
+  const SampleSet tail = twice.rowsFrom(s.size());
+  EXPECT_EQ(tail.size(), twice.size() - s.size());
+  EXPECT_TRUE(tail.x == twice.x.bottomRows(tail.size()));
+  EXPECT_TRUE(tail.y == twice.y.bottomRows(tail.size()));
+  EXPECT_TRUE(tail.time == twice.time.tail(tail.size()));
+  EXPECT_EQ(tail.trajectory.front(), 4);
+  expectIdentical(s.rowsFrom(0), s);
+  EXPECT_EQ(s.rowsFrom(s.size()).size(), 0);
+  EXPECT_THROW(s.rowsFrom(s.size() + 1), kfb::InvalidArgument);
+  EXPECT_THROW(s.rowsFrom(-1), kfb::InvalidArgument);
+}
+
 TEST(SampleSetFile, BinaryAndCsvRoundTripsAreExact) {
   const SampleSet s = threeTrajectories();
   const auto dir = std::filesystem::temp_directory_path();
