@@ -8,6 +8,7 @@
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
 #include "kfb/training/closed-loop-aggregation.hpp"
+#include "part-directory.hpp"
 #include "pipeline.hpp"
 #include "training.hpp"
 
@@ -27,6 +28,16 @@ std::string aggregationKey(const Config& config) {
   return hashedKey(std::move(j));
 }
 
+// A round's solves are those of its picks: keyed to them, on top of the aggregation's key.
+std::string roundKey(const std::string& key,
+                     int round,
+                     const std::vector<Eigen::VectorXd>& states) {
+  std::string bytes;
+  for (const auto& x : states)
+    bytes.append(reinterpret_cast<const char*>(x.data()), sizeof(double) * std::size_t(x.size()));
+  return hashedKey({{"aggregation", key}, {"round", round}, {"states", fnv1aHex(bytes)}});
+}
+
 json roundJson(const AggregationRound& r) {
   long failed_solves = 0;
   for (const auto& s : r.solves) failed_solves += s.converged ? 0 : 1;
@@ -38,6 +49,7 @@ json roundJson(const AggregationRound& r) {
           {"uncovered_loops", r.uncovered_loops},
           {"qualifying_states", r.qualifying_states},
           {"solves", r.solves.size()},
+          {"resumed_solves", r.resumed_solves},
           {"solves_approaching_obstacle", near},
           {"failed_solves", failed_solves},
           {"samples_added", r.samples_added},
@@ -48,7 +60,6 @@ json roundJson(const AggregationRound& r) {
             {"fit", r.fit_seconds}}}};
 }
 
-// The rows of `data` after the first `skip`: the samples the rounds added.
 json readCachedSummary(const fs::path& file) {
   std::ifstream in(file);
   json cached;
@@ -114,8 +125,17 @@ AggregatedStage aggregatedResidualStage(const Config& config,
   AggregationOptions options = p.aggregation;
   options.threads = p.threads;
   const ClosedLoopAggregation aggregation(std::move(batch), ClosedLoopOptions(), options);
-  AggregationResult result =
-      aggregation.run(base, stage, obstacle, aggregationPool(config, plant), progressOn(progress));
+  // Each round's solves are checkpointed: an interrupted aggregation refits the rounds before
+  // from their saved solves and goes on where it stopped.
+  const fs::path parts = dir / "aggregation-parts";
+  const ClosedLoopAggregation::RoundCheckpoint checkpoint =
+      [&](int round, const std::vector<Eigen::VectorXd>& states) {
+        return std::make_unique<PartDirectory>(parts / ("round-" + std::to_string(round)),
+                                               roundKey(key, round, states),
+                                               static_cast<long>(states.size()));
+      };
+  AggregationResult result = aggregation.run(base, stage, obstacle, aggregationPool(config, plant),
+                                             progressOn(progress), checkpoint);
 
   json rounds = json::array();
   long solves = 0;
@@ -136,6 +156,7 @@ AggregatedStage aggregatedResidualStage(const Config& config,
   saveSampleSet(result.data.rowsFrom(obstacle.size()), samples_file.string());
   writeFileAtomically(
       summary_file.string(), [&](std::ostream& out) { out << summary.dump(2) << "\n"; }, false);
+  removePartDirectory(parts);  // the samples file holds them now
   return {std::move(result.surrogate), std::move(result.last_fit), summary, std::move(result.data)};
 }
 

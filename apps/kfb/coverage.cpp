@@ -222,9 +222,8 @@ json coverageStudy(const Config& config,
   OpenLoopBatchResult optimum;
   {
     ProgressLine progress("coverage: open-loop optima");
-    const OpenLoopBatch batch(plant.ocp, *plant.shorthand, openLoopOptions(config, true), 0.01, 0.0,
-                              config.pipeline.threads);
-    optimum = batch.run(starts, [&](long done, long total) { progress.update(done, total); });
+    optimum = studyOptima(config, plant, "nominal", starts, out / "reference-parts",
+                          [&](long done, long total) { progress.update(done, total); });
   }
   if (surrogate.numStages() == 0)
     throw InvalidArgument("coverage: the surrogate has no stages (nothing was fitted)");
@@ -244,6 +243,7 @@ json coverageStudy(const Config& config,
   for (std::size_t law = 0; law < rows.size(); ++law) everything["rows"][kLaws[law]] = rows[law];
   writeText(out / "coverage.json", everything.dump(2) + "\n");
   writeText(out / "coverage.md", coverageMarkdown(result));
+  removePartDirectory(out / "reference-parts");  // the study is written
   result["files"] = {"coverage.json", "coverage.md", "coverage.csv", "coverage.gp"};
   return result;
 }

@@ -3,7 +3,8 @@
 // JSON config and prints machine-readable JSON summaries on stdout. `kfb --help` lists the
 // commands, `kfb COMMAND --help` their options; README.md and docs/ explain them.
 //
-// Exit codes: 0 success, 2 bad input (one-line message on stderr), 3 numerical failure.
+// Exit codes: 0 success, 2 bad input (one-line message on stderr), 3 numerical failure,
+// 130 / 143 stopped by SIGINT / SIGTERM (what was finished is saved: kfb/interruption.hpp).
 #include <functional>
 #include <iostream>
 #include <new>
@@ -20,6 +21,7 @@
 #include "distributed-data.hpp"
 #include "figures.hpp"
 #include "fit-command.hpp"
+#include "interruption.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/memory-limit.hpp"
 #include "kfb/version.hpp"
@@ -161,6 +163,13 @@ std::string commandList(const std::vector<Command>& commands) {
   return list;
 }
 
+// The commands whose open-loop batches are checkpointed: a signal lets them save and stop.
+bool solvesBatches(const std::string& command) {
+  for (const char* name : {"data", "train", "reproduce", "robustness", "coverage"})
+    if (command == name) return true;
+  return false;
+}
+
 int printResult(const json& out) {
   if (out.is_null()) return 0;  // kfb data on an MPI rank other than 0
   std::cout << out.dump(2) << "\n";
@@ -175,6 +184,8 @@ int printResult(const json& out) {
 int runReportingErrors(const std::function<json()>& run) {
   try {
     return printResult(run());
+  } catch (const kfb::Interrupted& e) {
+    return interruption::exitInterrupted(e.what());
   } catch (const kfb::InvalidArgument& e) {
     std::cerr << "kfb: " << e.what() << "\n";
     return 2;
@@ -210,6 +221,7 @@ int main(int argc, char** argv) {
   RobustnessOptions robust;
   CoverageOptions coverage;
   std::string shard;
+  bool data_status = false;
   CLI::App* merge = nullptr;
   auto withConfig = [&](auto& options) -> auto& {
     options.config_path = common.config_path;
@@ -243,12 +255,19 @@ int main(int argc, char** argv) {
          c.add_option("--shard", shard,
                       "Solve only shard i of K of the obstacle grid into DIR/parts (job arrays; "
                       "then kfb data merge)");
+         c.add_flag("--status", data_status,
+                    "Say how many of the config's solves are saved in DIR and how many missing");
+         c.add_flag("--keep-parts", pipeline.keep_parts,
+                    "Keep DIR/parts (one file pair per solve) once the data set is written");
          merge = c.add_subcommand("merge", "Merge the shards' parts into the data set");
          common.addTo(*merge, true);
          merge->add_option("--out", pipeline.out, "Directory (default results/data)");
+         merge->add_flag("--keep-parts", pipeline.keep_parts,
+                         "Keep DIR/parts once the data set is written");
        },
        [&] {
          withConfig(pipeline);
+         if (data_status) return dataStatus(pipeline);
          if (merge->parsed()) return runDataMerge(pipeline);
          if (!shard.empty()) return runDataShard(pipeline, Shard::parse(shard));
          if (launchedByMpi()) return runDataMpi(pipeline);  // null on ranks other than 0
@@ -326,6 +345,7 @@ int main(int argc, char** argv) {
     if (app.got_subcommand(command.name))
       return runReportingErrors([&] {
         if (!common.max_memory.empty()) kfb::setMemoryLimit(parseMemorySize(common.max_memory));
+        if (solvesBatches(command.name)) interruption::install();
         return command.run();
       });
   return 2;  // unreachable: require_subcommand(1)

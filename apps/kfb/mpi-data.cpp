@@ -9,6 +9,7 @@
 #include <chrono>
 #include <climits>
 #include <iostream>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -66,16 +67,23 @@ json runOnRanks(const PipelineOptions& options, int rank, int ranks) {
   const fs::path dir = dataDirectory(options);
   const auto starts = obstacleStarts(config, plant);
   const long total = static_cast<long>(starts.size());
-  if (rank == 0) preparePartsDirectory(dir, config, options.force);
+  // Rank 0 prepares the directory (another config's parts refused, or deleted with --force),
+  // then every rank opens it to write its parts.
+  std::unique_ptr<PartDirectory> checkpoint;
+  if (rank == 0)
+    checkpoint = trainingGridParts(
+        dir, config, starts,
+        options.force ? PartDirectory::OtherKey::kDiscard : PartDirectory::OtherKey::kRefuse);
   check(MPI_Barrier(MPI_COMM_WORLD), "MPI_Barrier");
+  if (rank != 0)
+    checkpoint = trainingGridParts(dir, config, starts, PartDirectory::OtherKey::kRefuse);
 
   // Resume: rank 0 reads the parts a previous run left and hands out only the others.
   std::vector<std::optional<OpenLoopPart>> parts(starts.size());
   std::vector<long> todo;
   if (rank == 0) {
     for (long i = 0; i < total; ++i) {
-      parts[static_cast<std::size_t>(i)] =
-          readConvergedPart(dir, i, starts[static_cast<std::size_t>(i)]);
+      parts[static_cast<std::size_t>(i)] = checkpoint->load(i);
       if (!parts[static_cast<std::size_t>(i)]) todo.push_back(i);
     }
   }
@@ -112,7 +120,7 @@ json runOnRanks(const PipelineOptions& options, int rank, int ranks) {
     batch.runScheduled(
         starts, rank == 0 ? std::function<long()>(local_next) : std::function<long()>(remote_next),
         [&](long i, OpenLoopPart&& part) {
-          writePart(dir, i, part);  // checkpoint: a rerun resumes from here
+          checkpoint->save(i, part);  // a rerun resumes from here
           mine += serializePart(i, part);
           ++solved;
           if (progress) progress->update(std::min(cursor.load(), todo_count), todo_count);

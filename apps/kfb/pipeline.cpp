@@ -59,16 +59,38 @@ struct DataSets {
   fs::path dir;  ///< where they are cached (and the aggregation's samples)
 };
 
-// The obstacle grid in this process, in parallel.
-OpenLoopBatchResult solveLocally(const OpenLoopBatch& batch, const std::vector<StartSpec>& starts) {
+// The obstacle grid in this process, in parallel, checkpointed in <dir>/parts.
+OpenLoopBatchResult solveLocally(const OpenLoopBatch& batch,
+                                 const std::vector<StartSpec>& starts,
+                                 const fs::path& dir,
+                                 const Config& config) {
+  const auto parts = trainingGridParts(dir, config, starts, PartDirectory::OtherKey::kDiscard);
   ProgressLine progress("open-loop solves on the training grid");
-  return batch.run(starts, [&](long done, long total) { progress.update(done, total); });
+  return batch.run(
+      starts, [&](long done, long total) { progress.update(done, total); }, parts.get());
+}
+
+// The cached data summary in `dir` if it is of `key` (null otherwise).
+json cachedSummary(const fs::path& dir, const std::string& key) {
+  const fs::path summary_file = dir / "data.json";
+  if (!fs::exists(summary_file) || !fs::exists(dir / "lqr-samples.kfbd") ||
+      !fs::exists(dir / "obstacle-samples.kfbd"))
+    return nullptr;
+  std::ifstream in(summary_file);
+  json cached;
+  try {
+    in >> cached;
+  } catch (const json::exception&) {
+    return nullptr;
+  }
+  return cached.value("cache_key", "") == key ? cached : json(nullptr);
 }
 
 DataSets generateData(const Config& config,
                       const fs::path& dir,
                       bool force,
-                      const ObstacleStage& obstacle_stage = solveLocally) {
+                      bool keep_parts = false,
+                      const ObstacleStage& obstacle_stage = {}) {
   const Plant plant = loadPlant(config);
   const PipelineConfig& p = config.pipeline;
   const fs::path lqr_file = dir / "lqr-samples.kfbd", obstacle_file = dir / "obstacle-samples.kfbd",
@@ -77,15 +99,9 @@ DataSets generateData(const Config& config,
   DataSets data;
   data.dir = dir;
   data.obstacle_starts = obstacleStarts(config, plant);
-  if (!force && fs::exists(summary_file) && fs::exists(lqr_file) && fs::exists(obstacle_file)) {
-    std::ifstream in(summary_file);
-    json cached;
-    try {
-      in >> cached;
-    } catch (const json::exception&) {
-      cached = json::object();
-    }
-    if (cached.value("cache_key", "") == key) {
+  if (!force) {
+    json cached = cachedSummary(dir, key);
+    if (!cached.is_null()) {
       data.lqr = loadSampleSet(lqr_file.string());
       data.obstacle = loadSampleSet(obstacle_file.string());
       data.summary = cached;
@@ -97,7 +113,10 @@ DataSets generateData(const Config& config,
   const auto t0 = Clock::now();
   // The obstacle grid first: it is the expensive stage, and the one that can fail for want of
   // input (a merge with parts missing) — then no LQR stage is computed in vain.
-  const auto grid = obstacle_stage(obstacleBatch(config, plant), data.obstacle_starts);
+  if (force && !obstacle_stage) removePartDirectory(dir / "parts");  // --force: nothing is reused
+  const OpenLoopBatch batch = obstacleBatch(config, plant);
+  const auto grid = obstacle_stage ? obstacle_stage(batch, data.obstacle_starts)
+                                   : solveLocally(batch, data.obstacle_starts, dir, config);
   data.obstacle = grid.samples;
   // LQR stage: four obstacle-free solves superposed (§5).
   const auto t_lqr = Clock::now();
@@ -130,6 +149,7 @@ DataSets generateData(const Config& config,
                   {"obstacle",
                    {{"starts", grid.records.size()},
                     {"failed", grid.numFailed()},
+                    {"resumed", grid.resumed},
                     {"samples", data.obstacle.size()},
                     {"seconds", grid.seconds},
                     {"solve_seconds_median", seconds.empty() ? 0.0 : seconds[seconds.size() / 2]},
@@ -137,6 +157,8 @@ DataSets generateData(const Config& config,
                     {"records", records}}},
                   {"seconds", since(t0)}};
   writeJson(summary_file, data.summary);
+  if (!keep_parts)
+    removePartDirectory(dir / "parts");  // the data set holds them now: disk use stays bounded
   return data;
 }
 
@@ -223,9 +245,12 @@ void makeDirectory(const fs::path& dir) {
 
 std::string hashedKey(nlohmann::json j) {
   j["library"] = KFB_VERSION_STRING;
-  const std::string text = j.dump();
-  std::uint64_t h = 14695981039346656037ull;  // FNV-1a
-  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return fnv1aHex(j.dump());
+}
+
+std::string fnv1aHex(const std::string& bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
   char hex[17];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
   return hex;
@@ -271,6 +296,53 @@ json recordJson(const OpenLoopRecord& r) {
           {"seconds", r.seconds},
           {"samples", r.samples},
           {"message", r.message}};
+}
+
+std::unique_ptr<PartDirectory> trainingGridParts(const fs::path& data_dir,
+                                                 const Config& config,
+                                                 const std::vector<StartSpec>& starts,
+                                                 PartDirectory::OtherKey other) {
+  return std::make_unique<PartDirectory>(data_dir / "parts", dataKey(config),
+                                         static_cast<long>(starts.size()), starts, other);
+}
+
+OpenLoopBatchResult studyOptima(const Config& config,
+                                const Plant& plant,
+                                const std::string& plant_name,
+                                const std::vector<StartSpec>& starts,
+                                const fs::path& dir,
+                                const std::function<void(long, long)>& progress) {
+  json key = toJson(config);
+  key["pipeline"] = {{"open_loop_tol", config.pipeline.open_loop_tol},
+                     {"open_loop_max_nodes", config.pipeline.open_loop_max_nodes}};
+  key.erase("coverage");  // its starts are below; its verdict does not change the optima
+  key["plant"] = plant_name;
+  for (const auto& s : starts) key["starts"].push_back(s.array());
+  const OpenLoopBatch batch(plant.ocp, plant.requireShorthand("the study"),
+                            openLoopOptions(config, true), 0.01, 0.0, config.pipeline.threads);
+  PartDirectory parts(dir, hashedKey(std::move(key)), static_cast<long>(starts.size()), starts);
+  return batch.run(starts, progress, &parts);
+}
+
+json dataStatus(const PipelineOptions& options) {
+  const Config config = configOf(options);
+  const Plant plant = loadPlant(config);
+  const fs::path dir = dataDirectory(options);
+  const std::string key = dataKey(config);
+  const auto starts = obstacleStarts(config, plant);
+  const long total = static_cast<long>(starts.size());
+  json out = {{"directory", dir.string()}, {"cache_key", key}, {"starts", total}};
+  if (!cachedSummary(dir, key).is_null()) {
+    out.update({{"complete", true}, {"saved", total}, {"missing", 0}});
+    return out;
+  }
+  const auto parts = PartDirectory::count(dir / "parts", key, total, starts);
+  out.update({{"complete", false},
+              {"saved", parts.converged},
+              {"missing", total - parts.converged},
+              {"failed_to_retry", parts.failed},
+              {"corrupt", parts.corrupt}});
+  return out;
 }
 
 OpenLoopBatch obstacleBatch(const Config& config, const Plant& plant) {
@@ -335,8 +407,9 @@ json runData(const PipelineOptions& options, const ObstacleStage& obstacle_stage
   const Config config = configOf(options);
   checkResources(config, pipelineWorkload(config, false, false));
   const fs::path dir = dataDirectory(options);
-  DataSets data = obstacle_stage ? generateData(config, dir, true, obstacle_stage)
-                                 : generateData(config, dir, options.force);
+  DataSets data = obstacle_stage
+                      ? generateData(config, dir, true, options.keep_parts, obstacle_stage)
+                      : generateData(config, dir, options.force, options.keep_parts);
   json out = data.summary;
   const std::string failure = failedSolvesMessage(data.summary);
   if (!failure.empty() && !options.allow_failures)

@@ -9,6 +9,7 @@
 
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <vector>
 
 #include "config.hpp"
@@ -16,6 +17,7 @@
 #include "kfb/data/start-grid.hpp"
 #include "kfb/kernels/multi-stage-surrogate.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
+#include "part-directory.hpp"
 #include "plant.hpp"
 #include "resource-check.hpp"
 
@@ -29,6 +31,8 @@ struct PipelineOptions {
   /// Go on when some training solves failed (train on the others). Without it kfb data exits 3
   /// and the commands that train stop before training.
   bool allow_failures = false;
+  /// kfb data: keep the training grid's parts (<out>/parts) once the data set is written.
+  bool keep_parts = false;
 };
 
 /// How the obstacle grid's solves are run: in this process (the default), or distributed
@@ -40,14 +44,35 @@ using ObstacleStage =
 /// configured threads, and optionally the training and the closed loops.
 Workload pipelineWorkload(const Config& config, bool training, bool closed_loop);
 /// kfb data: LQR-stage and obstacle-grid samples into `out` (cached: a rerun with the same
-/// config reuses them). With an `obstacle_stage`, the cache is not consulted and that stage
-/// supplies the obstacle grid's results.
+/// config reuses them). The grid's solves are checkpointed in <out>/parts as they finish, so an
+/// interrupted run resumes; the parts are deleted once the data set is written (unless
+/// options.keep_parts). With an `obstacle_stage`, the cache is not consulted and that stage
+/// supplies the obstacle grid's results. \throws Interrupted on a signal
+/// (docs/pipeline.md, "Checkpoints")
 nlohmann::json runData(const PipelineOptions& options, const ObstacleStage& obstacle_stage = {});
+/// kfb data --status: how many of the training grid's solves are saved for the config in `out`
+/// (all if its data set is written), how many are missing.
+nlohmann::json dataStatus(const PipelineOptions& options);
 /// The directory kfb data writes: `out`, default results/data.
 std::string dataDirectory(const PipelineOptions& options);
 /// The obstacle training starts of the config (docs/benchmark.md §5), in their fixed order: the
 /// grid's starts that satisfy the plant's start constraints.
 std::vector<StartSpec> obstacleStarts(const Config& config, const Plant& plant);
+/// The checkpoint of their solves: <data_dir>/parts, keyed to the data (dataKey).
+std::unique_ptr<PartDirectory> trainingGridParts(const std::filesystem::path& data_dir,
+                                                 const Config& config,
+                                                 const std::vector<StartSpec>& starts,
+                                                 PartDirectory::OtherKey other);
+/// The open-loop optima of a study (kfb coverage, kfb robustness) from `starts` on `plant` (its
+/// name `plant_name`), no samples kept, checkpointed in `dir` — keyed to the config (minus the
+/// training settings), the plant and the starts; the caller deletes `dir` when the study is
+/// written. \throws Interrupted on a signal
+OpenLoopBatchResult studyOptima(const Config& config,
+                                const Plant& plant,
+                                const std::string& plant_name,
+                                const std::vector<StartSpec>& starts,
+                                const std::filesystem::path& dir,
+                                const std::function<void(long, long)>& progress);
 /// The batch that solves them (the config's tolerance, sampling and threads).
 OpenLoopBatch obstacleBatch(const Config& config, const Plant& plant);
 /// Everything the data depend on (config minus training and robustness settings, library
@@ -55,6 +80,8 @@ OpenLoopBatch obstacleBatch(const Config& config, const Plant& plant);
 std::string dataKey(const Config& config);
 /// A cache key: `j` with the library version, hashed (FNV-1a, 16 hex digits).
 std::string hashedKey(nlohmann::json j);
+/// The 64-bit FNV-1a hash of `bytes` as 16 hex digits (cache keys, part checksums).
+std::string fnv1aHex(const std::string& bytes);
 /// A solve's record as JSON (as in data.json).
 nlohmann::json recordJson(const OpenLoopRecord& record);
 /// The failure message of a data summary (data.json) whose obstacle grid has failed solves:

@@ -144,17 +144,16 @@ struct Laws {
 // The reference: the open-loop optimum of every plant from every start.
 std::vector<OpenLoopBatchResult> openLoopOptima(const Config& config,
                                                 const std::vector<PlantVariant>& plants,
-                                                const std::vector<StartSpec>& starts) {
+                                                const std::vector<StartSpec>& starts,
+                                                const fs::path& dir) {
   std::vector<OpenLoopBatchResult> optimum;
   ProgressLine progress("open-loop optima (" + std::to_string(plants.size()) + " plants)");
   for (std::size_t k = 0; k < plants.size(); ++k) {
-    const Plant& plant = plants[k].plant;
-    const OpenLoopBatch batch(plant.ocp, *plant.shorthand, openLoopOptions(config, true), 0.01, 0.0,
-                              config.pipeline.threads);
-    optimum.push_back(batch.run(starts, [&](long done, long total) {
-      progress.update(static_cast<long long>(k * total + done),
-                      static_cast<long long>(plants.size() * total));
-    }));
+    optimum.push_back(studyOptima(config, plants[k].plant, plants[k].name, starts,
+                                  dir / ("plant-" + std::to_string(k)), [&](long done, long total) {
+                                    progress.update(static_cast<long long>(k * total + done),
+                                                    static_cast<long long>(plants.size() * total));
+                                  }));
   }
   return optimum;
 }
@@ -318,7 +317,8 @@ json runRobustness(const RobustnessOptions& options) {
   const SurrogateFeedbackLaw surrogate_law(surrogate, nominal.ocp);
   const LqrFeedbackLaw lqr_law{solveLqr(nominal.ocp)};
 
-  const std::vector<OpenLoopBatchResult> optimum = openLoopOptima(config, plants, starts);
+  const std::vector<OpenLoopBatchResult> optimum =
+      openLoopOptima(config, plants, starts, out / "reference-parts");
   std::vector<Run> runs;
   for (std::size_t i = 0; i < starts.size(); ++i)
     for (std::size_t s = 0; s < scenarios.size(); ++s)
@@ -351,6 +351,7 @@ json runRobustness(const RobustnessOptions& options) {
   everything["runs"] = rows;
   writeText(out / "robustness.json", everything.dump(2) + "\n");
   writeText(out / "robustness.md", robustnessMarkdown(result));
+  removePartDirectory(out / "reference-parts");  // the study is written
   result["files"] = {"robustness.json", "robustness.md", "robustness-summary.csv", "robustness.gp"};
   return result;
 }

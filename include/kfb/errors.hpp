@@ -27,6 +27,13 @@ class FileError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// \brief Work stopped on request (a signal, through OpenLoopCheckpoint::stopRequested) before
+/// it finished. What was finished is saved; the message says how much.
+class Interrupted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace kfb
 
 #endif  // KFB_ERRORS_HPP_

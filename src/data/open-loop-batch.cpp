@@ -137,48 +137,69 @@ OpenLoopBatchResult OpenLoopBatch::assemble(std::vector<OpenLoopPart> parts,
 
 OpenLoopBatchResult OpenLoopBatch::runAll(long count,
                                           const std::function<OpenLoopPart(long)>& solve_one,
-                                          const std::function<void(long, long)>& progress) const {
+                                          const std::function<void(long, long)>& progress,
+                                          OpenLoopCheckpoint* checkpoint) const {
   const auto begin = std::chrono::steady_clock::now();
   std::vector<OpenLoopPart> parts(static_cast<std::size_t>(count));
-  for (auto& p : parts) p.samples = SampleSetTpl<double>::empty(ocp_.stateDim(), ocp_.stateDim());
-  std::atomic<long> next{0};
-  long done = 0;
+  std::vector<long> todo;
+  for (long i = 0; i < count; ++i) {
+    auto saved = checkpoint ? checkpoint->load(i) : std::nullopt;
+    if (saved)
+      parts[static_cast<std::size_t>(i)] = std::move(*saved);
+    else
+      todo.push_back(i);
+  }
+  const long resumed = count - static_cast<long>(todo.size());
+  std::atomic<std::size_t> next{0};
+  long done = resumed;
   std::mutex mutex;
-  if (progress) progress(0, count);
+  if (progress) progress(done, count);
   parallelSchedule(
-      threads_, count,
+      threads_, static_cast<long>(todo.size()),
       [&] {
-        const long i = next.fetch_add(1);
-        return i < count ? i : -1L;
+        if (checkpoint && checkpoint->stopRequested()) return -1L;
+        const std::size_t k = next.fetch_add(1);
+        return k < todo.size() ? todo[k] : -1L;
       },
       [&](long i) {
         OpenLoopPart part = solve_one(i);
         std::lock_guard<std::mutex> lock(mutex);
+        if (checkpoint) checkpoint->save(i, part);
         parts[static_cast<std::size_t>(i)] = std::move(part);
-        if (progress) progress(++done, count);
+        ++done;
+        if (progress) progress(done, count);
       });
+  // Asked to stop, the batch stops even if its last solves finished meanwhile: the work after
+  // it (a fit, the next round) would not look, and everything is saved for the rerun.
+  if (done < count || (checkpoint && checkpoint->stopRequested()))
+    throw Interrupted("open-loop batch stopped on request: " + std::to_string(done) + " of " +
+                      std::to_string(count) + " solves are saved (" + std::to_string(resumed) +
+                      " of them were already)");
   OpenLoopBatchResult result = assemble(std::move(parts), ocp_.stateDim());
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  result.resumed = resumed;
   return result;
 }
 
 OpenLoopBatchResult OpenLoopBatch::run(const std::vector<StartSpec>& starts,
-                                       const std::function<void(long, long)>& progress) const {
+                                       const std::function<void(long, long)>& progress,
+                                       OpenLoopCheckpoint* checkpoint) const {
   return runAll(
       static_cast<long>(starts.size()),
-      [&](long i) { return solve(starts[static_cast<std::size_t>(i)], i); }, progress);
+      [&](long i) { return solve(starts[static_cast<std::size_t>(i)], i); }, progress, checkpoint);
 }
 
-OpenLoopBatchResult OpenLoopBatch::runStates(
-    const std::vector<Eigen::VectorXd>& states,
-    const std::function<void(long, long)>& progress) const {
+OpenLoopBatchResult OpenLoopBatch::runStates(const std::vector<Eigen::VectorXd>& states,
+                                             const std::function<void(long, long)>& progress,
+                                             OpenLoopCheckpoint* checkpoint) const {
   for (std::size_t i = 0; i < states.size(); ++i) {
     requireSize("states[" + std::to_string(i) + "]", states[i], ocp_.stateDim());
     requireAllFinite("states[" + std::to_string(i) + "]", states[i]);
   }
   return runAll(
       static_cast<long>(states.size()),
-      [&](long i) { return solveState(states[static_cast<std::size_t>(i)], i); }, progress);
+      [&](long i) { return solveState(states[static_cast<std::size_t>(i)], i); }, progress,
+      checkpoint);
 }
 
 }  // namespace kfb

@@ -160,7 +160,8 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
                                              const StageSpecTpl<double>& stage,
                                              SampleSetTpl<double> data,
                                              const std::vector<Eigen::VectorXd>& pool,
-                                             const Progress& progress) const {
+                                             const Progress& progress,
+                                             const RoundCheckpoint& checkpoint) const {
   const Eigen::Index n = batch_.ocp().stateDim();
   if (base.inputDim() != n || base.outputDim() != n)
     throw InvalidArgument("aggregation: the base surrogate maps R^" +
@@ -199,10 +200,15 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
     for (const auto& pick : round.picks) states.push_back(pick.state);
     t0 = Clock::now();
     const Progress solves = labelled(progress, label);
-    OpenLoopBatchResult solved = batch_.runStates(states, [&](long done, long total) {
-      if (solves) solves("open-loop solves", done, total);
-    });
+    const auto saved = checkpoint ? checkpoint(r, states) : nullptr;
+    OpenLoopBatchResult solved = batch_.runStates(
+        states,
+        [&](long done, long total) {
+          if (solves) solves("open-loop solves", done, total);
+        },
+        saved.get());
     round.solve_seconds = since(t0);
+    round.resumed_solves = solved.resumed;
     for (auto& id : solved.samples.trajectory) id += next_id;
     next_id += static_cast<long long>(states.size());
     round.samples_added = static_cast<long>(solved.samples.size());

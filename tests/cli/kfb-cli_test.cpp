@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -597,6 +598,7 @@ TEST_F(KfbCli, CoverageJudgesEachStartAgainstItsOpenLoopOptimum) {
   }
   for (const char* file : {"coverage.md", "coverage.csv", "coverage.gp"})
     EXPECT_TRUE(fs::exists(out / file)) << file;
+  EXPECT_FALSE(fs::exists(out / "reference-parts"));  // the optima's checkpoint, done with
   // The same seed, the same starts.
   const CliResult again = run(args);
   ASSERT_EQ(again.exit_code, 0) << again.err;
@@ -611,6 +613,76 @@ TEST_F(KfbCli, CoverageJudgesEachStartAgainstItsOpenLoopOptimum) {
   expectBadInput("coverage --surrogate '" + s.string() + "' --config '" +
                      writeConfig(R"({"coverage": {"cost_factor": 0.9}})").string() + "'",
                  "coverage.cost_factor");
+}
+
+// kfb data stopped by SIGTERM keeps the solves it finished (exit 143, one line saying how many
+// and how to resume); --status counts them; the rerun solves only the rest — a truncated part
+// is reported and solved again — and writes the data set an uninterrupted run writes, byte for
+// byte. The parts the rerun loaded are not rewritten: their records (with their solve times)
+// are those of the first run.
+TEST_F(KfbCli, InterruptedDataResumesWhereItStopped) {
+  const std::string config =
+      "--config '" +
+      writeConfig(R"({"pipeline": {"grid": {"dx": [2, 12, 2], "dy": [4, 5, 1]},
+                                   "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
+                                   "threads": 1}})")
+          .string() +
+      "' ";
+  const fs::path whole = dir_ / "whole", resumed = dir_ / "resumed", parts = resumed / "parts";
+  ASSERT_EQ(run("data " + config + "--out '" + whole.string() + "'").exit_code, 0);
+  const long starts = nlohmann::json::parse(slurp(whole / "data.json"))["obstacle"]["starts"];
+  ASSERT_EQ(starts, 12);
+  EXPECT_FALSE(fs::exists(whole / "parts"));  // merged and removed
+
+  auto saved_parts = [&] {
+    std::map<std::string, std::string> records;
+    if (fs::exists(parts))
+      for (const auto& e : fs::directory_iterator(parts))
+        if (e.path().extension() == ".json") records[e.path().filename()] = slurp(e.path());
+    return records;
+  };
+  const std::string data = "data " + config + "--out '" + resumed.string() + "'";
+  const CliResult stopped = kfb_test::runKfbSignalled(
+      KFB_CLI_PATH, data, dir_, [&] { return saved_parts().size() >= 3; }, SIGTERM);
+  ASSERT_EQ(stopped.exit_code, 143) << stopped.err;
+  EXPECT_TRUE(stopped.out.empty()) << stopped.out;
+  EXPECT_NE(stopped.err.find("kfb: interrupted by SIGTERM: "), std::string::npos) << stopped.err;
+  EXPECT_NE(stopped.err.find("rerun the same command to resume"), std::string::npos);
+  EXPECT_FALSE(fs::exists(resumed / "data.json"));
+  EXPECT_FALSE(fs::exists(resumed / "obstacle-samples.kfbd"));
+  auto before = saved_parts();
+  const long saved = static_cast<long>(before.size());
+  ASSERT_GE(saved, 3);
+  ASSERT_LT(saved, starts) << "the run finished before the signal took effect";
+  EXPECT_NE(stopped.err.find(std::to_string(saved) + " of 12 solves saved in"), std::string::npos)
+      << stopped.err;
+
+  CliResult status = run(data + " --status");
+  ASSERT_EQ(status.exit_code, 0) << status.err;
+  EXPECT_EQ(status.json()["saved"], saved);
+  EXPECT_EQ(status.json()["missing"], starts - saved);
+  EXPECT_EQ(status.json()["complete"], false);
+
+  // A crash mid-write on a file system without ordered writes: a part cut short.
+  const std::string torn = before.begin()->first;
+  const fs::path torn_samples = parts / fs::path(torn).replace_extension(".kfbd");
+  fs::resize_file(torn_samples, fs::file_size(torn_samples) / 2);
+  before.erase(torn);
+
+  const CliResult rerun = run(data + " --keep-parts");
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.err;
+  EXPECT_NE(rerun.err.find("checksum mismatch"), std::string::npos) << rerun.err;
+  EXPECT_NE(rerun.err.find("solving it again"), std::string::npos) << rerun.err;
+  EXPECT_EQ(rerun.json()["obstacle"]["resumed"], saved - 1);
+  const auto after = saved_parts();
+  EXPECT_EQ(static_cast<long>(after.size()), starts);
+  for (const auto& [name, record] : before) EXPECT_EQ(after.at(name), record) << name;
+  for (const char* f : {"obstacle-samples.kfbd", "lqr-samples.kfbd"})
+    EXPECT_TRUE(slurp(whole / f) == slurp(resumed / f)) << f;
+  status = run(data + " --status");
+  EXPECT_EQ(status.json()["complete"], true);
+  EXPECT_EQ(status.json()["missing"], 0);
+  EXPECT_TRUE(fs::exists(parts));  // --keep-parts
 }
 
 TEST_F(KfbCli, DataShardsMergeIntoTheSingleProcessDataSet) {
@@ -633,11 +705,14 @@ TEST_F(KfbCli, DataShardsMergeIntoTheSingleProcessDataSet) {
   r = run("data " + config + out + "--shard 0/2");  // rerun: nothing left to do
   EXPECT_EQ(r.json()["solved"], 0);
   EXPECT_EQ(r.json()["already_there"], 2);
-  ASSERT_EQ(run("data merge " + config + out).exit_code, 0);
+  ASSERT_EQ(run("data merge " + config + out + "--keep-parts").exit_code, 0);
   for (const char* f : {"obstacle-samples.kfbd", "lqr-samples.kfbd"})
     EXPECT_TRUE(slurp(one / f) == slurp(split / f)) << f;
   expectBadInput("data " + config + out + "--shard 2/2", "--shard = \"2/2\" is invalid");
   expectBadInput("data --out '" + split.string() + "' --shard 0/2", "are of another config");
+  ASSERT_EQ(run("data merge " + config + out).exit_code, 0);  // without --keep-parts
+  EXPECT_FALSE(fs::exists(split / "parts"));
+  EXPECT_TRUE(slurp(one / "obstacle-samples.kfbd") == slurp(split / "obstacle-samples.kfbd"));
 }
 
 // Failed training solves are a numerical failure of kfb data (exit 3, the records kept) unless
@@ -813,15 +888,20 @@ TEST_F(KfbCli, PipelineOnAFewStarts) {
 // rest-start trajectories, so states are picked and solved; the counts in the summary agree,
 // and a second kfb train reuses the cached round and gives the same surrogate.
 TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
-  const std::string config =
-      "--config '" +
-      writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
+  // The same config on 0 (all) or 1 threads: neither cache key holds the thread count.
+  auto configOnThreads = [&](int threads) {
+    return "--config '" +
+           writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
                                    "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
                                    "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40},
                                    "aggregation": {"rounds": 1, "pool": {"starts": 3},
-                                                   "max_solves_per_round": 2}}})")
-          .string() +
-      "' ";
+                                                   "max_solves_per_round": 2},
+                                   "threads": )" +
+                       std::to_string(threads) + "}}")
+               .string() +
+           "' ";
+  };
+  const std::string config = configOnThreads(0);
   const fs::path data = dir_ / "data";
   ASSERT_EQ(run("data " + config + "--out '" + data.string() + "'").exit_code, 0);
   CliResult r = run("train " + config + "--data '" + data.string() + "' --out '" +
@@ -843,6 +923,26 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.json()["aggregation"]["cache"], "reused");
   EXPECT_TRUE(slurp(dir_ / "a.kfbs") == slurp(dir_ / "b.kfbs"));
+
+  // Stopped after the round's first solve (one thread: the second is still running), the
+  // aggregation resumes from the round's saved solves and trains the same surrogate.
+  fs::remove(data / "aggregation.json");
+  fs::remove(data / "aggregation-samples.kfbd");
+  const std::string one_thread = configOnThreads(1);
+  const std::string train = "train " + one_thread + "--data '" + data.string() + "' --out '" +
+                            (dir_ / "c.kfbs").string() + "'";
+  const fs::path round_parts = data / "aggregation-parts" / "round-1";
+  const CliResult stopped = kfb_test::runKfbSignalled(
+      KFB_CLI_PATH, train, dir_, [&] { return fs::exists(round_parts / "start-000000.json"); },
+      SIGINT);
+  ASSERT_EQ(stopped.exit_code, 130) << stopped.err;
+  EXPECT_NE(stopped.err.find("interrupted by SIGINT"), std::string::npos) << stopped.err;
+  EXPECT_FALSE(fs::exists(dir_ / "c.kfbs"));
+  r = run(train);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_GE(r.json()["aggregation"]["rounds"][0]["resumed_solves"].get<int>(), 1);
+  EXPECT_TRUE(slurp(dir_ / "a.kfbs") == slurp(dir_ / "c.kfbs"));
+  EXPECT_FALSE(fs::exists(data / "aggregation-parts"));
 
   expectBadInput(
       "train --config '" +

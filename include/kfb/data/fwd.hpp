@@ -15,6 +15,9 @@ struct SampleSetTpl;
 struct StartSpec;
 struct StartShorthand;
 class OpenLoopBatch;
+class OpenLoopCheckpoint;
+struct OpenLoopPart;
+struct OpenLoopRecord;
 
 using SampleSet = SampleSetTpl<double>;
 

@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "kfb/data/fwd.hpp"
+#include "kfb/data/open-loop-checkpoint.hpp"
+#include "kfb/data/open-loop-part.hpp"
 #include "kfb/data/sample-set.hpp"
 #include "kfb/data/start-grid.hpp"
 #include "kfb/data/start-shorthand.hpp"
@@ -15,28 +17,13 @@
 
 namespace kfb {
 
-/// \brief What one solve of a batch gave.
-struct OpenLoopRecord {
-  StartSpec start;  ///< the shorthand start (all 0 for a batch of full states: runStates())
-  bool converged = false;
-  std::string status;   ///< BvpStatus name, or "error" (a kfb::NumericalError was thrown)
-  std::string message;  ///< the solver's message or the exception's
-  double cost = 0, max_penetration = 0, seconds = 0;
-  long samples = 0;  ///< samples this trajectory contributed
-};
-
 /// \brief The open-loop solves of a batch of starts and their (x, p) samples.
 struct OpenLoopBatchResult {
   SampleSetTpl<double> samples;         ///< trajectory id = index of the start in the batch
   std::vector<OpenLoopRecord> records;  ///< one per start, in order
-  double seconds = 0;
+  double seconds = 0;                   ///< wall time of this run
+  long resumed = 0;                     ///< solves loaded from the checkpoint, not solved again
   std::size_t numFailed() const;
-};
-
-/// \brief One start's solve: its record and, if it converged, its samples.
-struct OpenLoopPart {
-  OpenLoopRecord record;
-  SampleSetTpl<double> samples;  ///< trajectory id = the start's index in the batch
 };
 
 /// \brief Solves the open-loop problem from many starts on a pool of threads and samples every
@@ -73,15 +60,20 @@ class OpenLoopBatch {
 
   /// \param[in] starts the starts, in the order of their trajectory ids
   /// \param[in] progress optional, called with (done, total), one call at a time
+  /// \param[in] checkpoint optional: solves it has saved are loaded instead of solved, new
+  ///   ones saved as they finish (OpenLoopCheckpoint; the result is the same either way)
+  /// \throws Interrupted if the checkpoint asked to stop before every start was solved
   OpenLoopBatchResult run(const std::vector<StartSpec>& starts,
-                          const std::function<void(long, long)>& progress = {}) const;
+                          const std::function<void(long, long)>& progress = {},
+                          OpenLoopCheckpoint* checkpoint = nullptr) const;
 
   /// \brief The same from full start states (size N each): states a closed loop visits, say,
   /// which no shorthand writes. With the solver option allow_infeasible_start they may lie
   /// inside the obstacle (the penalised problem is defined there). Trajectory id i is states[i];
   /// the records' `start` is all 0.
   OpenLoopBatchResult runStates(const std::vector<Eigen::VectorXd>& states,
-                                const std::function<void(long, long)>& progress = {}) const;
+                                const std::function<void(long, long)>& progress = {},
+                                OpenLoopCheckpoint* checkpoint = nullptr) const;
 
   /// \brief One solve (thread-safe): start `index` of a batch, its samples with that id. A
   /// numerical failure (not converged, or a kfb::NumericalError) is recorded, not thrown.
@@ -109,10 +101,12 @@ class OpenLoopBatch {
                      SampleSetTpl<double>& out);
 
  private:
-  /// run() and runStates(): `count` solves by `solve_one(i)` on the pool, assembled in order.
+  /// run() and runStates(): `count` solves by `solve_one(i)` on the pool (those the checkpoint
+  /// has not got), assembled in order.
   OpenLoopBatchResult runAll(long count,
                              const std::function<OpenLoopPart(long)>& solve_one,
-                             const std::function<void(long, long)>& progress) const;
+                             const std::function<void(long, long)>& progress,
+                             OpenLoopCheckpoint* checkpoint) const;
 
   DescriptorOcpTpl<double> ocp_;
   StartShorthand shorthand_;

@@ -3,6 +3,7 @@
 #define KFB_TRAINING_CLOSED_LOOP_AGGREGATION_HPP_
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -78,6 +79,7 @@ struct AggregationRound {
   long qualifying_states = 0;          ///< before the per-round cap
   std::vector<AggregationPick> picks;  ///< the states solved, in trajectory-id order
   std::vector<OpenLoopRecord> solves;  ///< one per pick
+  long resumed_solves = 0;             ///< of them, loaded from the round's checkpoint
   long samples_added = 0;
   Eigen::Index centers = 0;  ///< of the stage refitted after this round
   double simulate_seconds = 0, solve_seconds = 0, fit_seconds = 0;
@@ -116,6 +118,11 @@ class ClosedLoopAggregation {
   /// Called with what is being done ("round 1: closed loops"), steps done and total.
   using Progress =
       std::function<void(const std::string& activity, Eigen::Index done, Eigen::Index total)>;
+  /// The checkpoint of round `round`'s solves from `states` (its picks), or null for none: how
+  /// an interrupted aggregation resumes — the rounds before are refitted from their saved solves
+  /// (every step is deterministic, so the picks come out the same) and nothing is solved twice.
+  using RoundCheckpoint = std::function<std::unique_ptr<OpenLoopCheckpoint>(
+      int round, const std::vector<Eigen::VectorXd>& states)>;
 
   /// \param[in] batch the open-loop solves (its problem is the plant the loops run on)
   /// \param[in] simulation the closed loops' settings (their horizon, tolerances, output grid)
@@ -132,11 +139,14 @@ class ClosedLoopAggregation {
   /// \param[in] data the last stage's initial samples (non-empty)
   /// \param[in] pool the starts the loops run from (full states)
   /// \param[in] progress optional
+  /// \param[in] checkpoint optional, the checkpoint of each round's solves
+  /// \throws Interrupted if a round's checkpoint asked to stop
   AggregationResult run(const MultiStageSurrogateTpl<double>& base,
                         const StageSpecTpl<double>& stage,
                         SampleSetTpl<double> data,
                         const std::vector<Eigen::VectorXd>& pool,
-                        const Progress& progress = {}) const;
+                        const Progress& progress = {},
+                        const RoundCheckpoint& checkpoint = {}) const;
 
   /// \brief One round's selection (no solve): simulates the law of `surrogate` from every pool
   /// start and returns the qualifying states, capped and in trajectory-id order; `round` gets the

@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -31,23 +32,63 @@ inline std::string slurp(const std::filesystem::path& path) {
   return s.str();
 }
 
-/// `kfb <args>` with stdout and stderr captured in `dir`, stdin from /dev/null, and its peak
-/// resident memory (wait4's rusage of the shell, which covers the process it ran).
-inline CliResult runKfb(const std::string& kfb,
-                        const std::string& args,
-                        const std::filesystem::path& dir) {
-  const std::filesystem::path out = dir / "stdout", err = dir / "stderr";
-  const std::string cmd =
-      "exec '" + kfb + "' " + args + " >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
+/// Starts `kfb <args>` with stdout and stderr going to `dir`/stdout and `dir`/stderr, stdin from
+/// /dev/null; returns its pid (the shell execs kfb), or −1.
+inline pid_t spawnKfb(const std::string& kfb,
+                      const std::string& args,
+                      const std::filesystem::path& dir) {
+  const std::string cmd = "exec '" + kfb + "' " + args + " >'" + (dir / "stdout").string() +
+                          "' 2>'" + (dir / "stderr").string() + "' </dev/null";
   const pid_t pid = ::fork();
   if (pid == 0) {
     ::execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
+  return pid;
+}
+
+/// What a spawned kfb left: its exit code (or −signal if a signal killed it) and output.
+inline CliResult finishedKfb(int status, const std::filesystem::path& dir, long max_rss_kb = 0) {
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -WTERMSIG(status), slurp(dir / "stdout"),
+          slurp(dir / "stderr"), max_rss_kb};
+}
+
+/// `kfb <args>` with stdout and stderr captured in `dir`, stdin from /dev/null, and its peak
+/// resident memory (wait4's rusage of the shell, which covers the process it ran).
+inline CliResult runKfb(const std::string& kfb,
+                        const std::string& args,
+                        const std::filesystem::path& dir) {
+  const pid_t pid = spawnKfb(kfb, args, dir);
   int status = 0;
   struct rusage usage {};
   if (pid < 0 || ::wait4(pid, &status, 0, &usage) != pid) return {-1, "", "fork/wait failed", 0};
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err), usage.ru_maxrss};
+  return finishedKfb(status, dir, usage.ru_maxrss);
+}
+
+/// `kfb <args>` as runKfb, sent `signal` once `ready()` is true (polled every 10 ms while it
+/// runs). The exit code is the process's own, or −signal if the signal killed it.
+template <typename Ready>
+CliResult runKfbSignalled(const std::string& kfb,
+                          const std::string& args,
+                          const std::filesystem::path& dir,
+                          Ready ready,
+                          int signal) {
+  const pid_t pid = spawnKfb(kfb, args, dir);
+  if (pid < 0) return {-1, "", "fork failed", 0};
+  int status = 0;
+  bool sent = false;
+  for (;;) {
+    const pid_t done = ::waitpid(pid, &status, sent ? 0 : WNOHANG);
+    if (done == pid) break;
+    if (done < 0) return {-1, "", "wait failed", 0};
+    if (!sent && ready()) {
+      ::kill(pid, signal);
+      sent = true;
+    } else {
+      ::usleep(10000);
+    }
+  }
+  return finishedKfb(status, dir);
 }
 
 }  // namespace kfb_test

@@ -1,13 +1,16 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Start grids, the parallel open-loop batch and the LQR-stage superposition.
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include <gtest/gtest.h>
 
 #include "kfb/data/lqr-superposition.hpp"
 #include "kfb/data/open-loop-batch.hpp"
+#include "kfb/data/open-loop-checkpoint.hpp"
 #include "kfb/data/start-grid.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
@@ -168,6 +171,70 @@ TEST(OpenLoopBatch, IsIdenticalForAnyThreadCountAndRecordsFailures) {
   const auto early = kfb::OpenLoopBatch(model, options, 0.2, 10.0, 2).run({{8, 4, 0, 0}});
   EXPECT_EQ(early.samples.size(), 51);
   EXPECT_NEAR(early.samples.time(50), 10.0, 1e-12);
+}
+
+// A checkpoint in memory that asks to stop once `stop_after` parts are saved.
+class MemoryCheckpoint : public kfb::OpenLoopCheckpoint {
+ public:
+  std::optional<kfb::OpenLoopPart> load(long index) override {
+    const auto it = parts.find(index);
+    return it == parts.end() ? std::nullopt : std::optional<kfb::OpenLoopPart>(it->second);
+  }
+  void save(long index, const kfb::OpenLoopPart& part) override {
+    parts[index] = part;
+    ++saves;
+  }
+  bool stopRequested() const override { return stop_after >= 0 && saves >= stop_after; }
+
+  std::map<long, kfb::OpenLoopPart> parts;
+  std::atomic<long> saves{0};
+  long stop_after = -1;
+};
+
+// Stopped half way, a batch keeps what it finished; resumed, it solves only the rest and gives
+// the result of an uninterrupted run, bit for bit, whatever the threads.
+TEST(OpenLoopBatch, ResumesFromItsCheckpointToTheUninterruptedResult) {
+  const kfb::GstModel model;
+  const std::vector<kfb::StartSpec> starts = {{8, 4, 0, 0}, {11, 6, 0, 0}, {2, 3, 0, 0},
+                                              {6, 5, 0, 0}, {10, 4, 0, 0}, {4, 6, 0, 0}};
+  kfb::OpenLoopOptions options;
+  options.rel_tol = 1e-3;
+  const auto whole = kfb::OpenLoopBatch(model, options, 0.5, 22.0, 1).run(starts);
+  EXPECT_EQ(whole.resumed, 0);
+
+  MemoryCheckpoint checkpoint;
+  checkpoint.stop_after = 2;
+  const kfb::OpenLoopBatch batch(model, options, 0.5, 22.0, 2);
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::Interrupted>([&] { batch.run(starts, {}, &checkpoint); },
+                                                     {"stopped on request", "of 6 solves"}));
+  const long kept = static_cast<long>(checkpoint.parts.size());
+  ASSERT_GE(kept, 2);  // the running solves finish and are saved
+  ASSERT_LT(kept, 6);
+
+  checkpoint.stop_after = -1;
+  checkpoint.saves = 0;
+  std::vector<long> progress;
+  const auto resumed = batch.run(
+      starts, [&](long done, long) { progress.push_back(done); }, &checkpoint);
+  EXPECT_EQ(resumed.resumed, kept);
+  EXPECT_EQ(checkpoint.saves, 6 - kept);  // each missing start solved once, nothing twice
+  EXPECT_EQ(progress.front(), kept);
+  EXPECT_EQ(progress.back(), 6);
+  EXPECT_TRUE(resumed.samples.x == whole.samples.x);
+  EXPECT_TRUE(resumed.samples.y == whole.samples.y);
+  EXPECT_EQ(resumed.samples.trajectory, whole.samples.trajectory);
+  for (std::size_t i = 0; i < starts.size(); ++i)
+    EXPECT_EQ(resumed.records[i].cost, whole.records[i].cost) << i;
+
+  // Full states resume the same way.
+  std::vector<Eigen::VectorXd> states;
+  for (const auto& s : starts) states.push_back(model.startState(s.dx, s.dy, s.vx, s.vy));
+  MemoryCheckpoint from_states;
+  from_states.parts[3] = checkpoint.parts.at(3);
+  const auto by_state = batch.runStates(states, {}, &from_states);
+  EXPECT_EQ(by_state.resumed, 1);
+  EXPECT_EQ(from_states.saves, 5);
+  EXPECT_TRUE(by_state.samples.x == whole.samples.x);
 }
 
 }  // namespace
