@@ -90,6 +90,7 @@ add_library(kfb
   src/fem/gst-parameters.cpp
   src/fem/gst-model.cpp
   src/fem/modal-spectrum.cpp
+  src/fem/craig-bampton-reduction.cpp
   src/bvp/almost-block-diagonal.cpp
   src/bvp/boundary-conditions.cpp
   src/bvp/bvp-solution.cpp
@@ -100,6 +101,7 @@ add_library(kfb
   src/ocp/lqr.cpp
   src/ocp/descriptor-ocp.cpp
   src/ocp/descriptor-lu.cpp
+  src/ocp/reduced-gst-ocp.cpp
   src/ocp/state-constraints.cpp
   src/ocp/ball-obstacle.cpp
   src/ocp/bound-constraints.cpp
@@ -157,7 +159,8 @@ include(cmake/KfbBuildSpeed.cmake)
 # in groups of similar cost, so that two cores finish them at about the same time.
 kfb_unity_group(kfb dense src/ocp/riccati.cpp src/ocp/lyapunov.cpp src/ocp/lqr.cpp
                 src/ocp/descriptor-lu.cpp
-                src/fem/modal-spectrum.cpp)
+                src/fem/modal-spectrum.cpp src/fem/craig-bampton-reduction.cpp
+                src/ocp/reduced-gst-ocp.cpp)
 kfb_unity_group(kfb collocation src/ocp/open-loop-solver.cpp src/ocp/penalized-pmp.cpp
                 src/ocp/descriptor-ocp.cpp
                 src/bvp/almost-block-diagonal.cpp src/bvp/boundary-conditions.cpp

@@ -26,7 +26,8 @@ kfb_add_unit_tests(fem
   unit/fem/q1-element_test.cpp
   unit/fem/assembler_test.cpp
   unit/fem/gst-model_test.cpp
-  unit/fem/modal-spectrum_test.cpp)
+  unit/fem/modal-spectrum_test.cpp
+  unit/fem/craig-bampton-reduction_test.cpp)
 kfb_add_unit_tests(ocp
   unit/ocp/lyapunov_test.cpp
   unit/ocp/riccati_test.cpp
@@ -36,7 +37,8 @@ kfb_add_unit_tests(ocp
   unit/ocp/descriptor-ocp_test.cpp
   unit/ocp/ball-obstacle_test.cpp
   unit/ocp/bound-constraints_test.cpp
-  unit/ocp/exponential-penalty_test.cpp)
+  unit/ocp/exponential-penalty_test.cpp
+  unit/ocp/reduced-gst-ocp_test.cpp)
 kfb_add_unit_tests(linalg unit/linalg/klu-solver_test.cpp)
 kfb_add_unit_tests(kernels
   unit/kernels/kernel_test.cpp

@@ -7,7 +7,8 @@ add_library(kfb_cli_core STATIC config.cpp commands.cpp start-state.cpp trajecto
                                 pipeline.cpp figures.cpp gnuplot.cpp robustness.cpp
                                 distributed-data.cpp resource-check.cpp stage.cpp training.cpp
                                 plant.cpp matrix-market.cpp coverage.cpp judged-closed-loop.cpp
-                                aggregation.cpp part-directory.cpp interruption.cpp)
+                                aggregation.cpp part-directory.cpp interruption.cpp
+                                reduce-command.cpp)
 target_include_directories(kfb_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(kfb_cli_core PUBLIC KernelFeedback::kfb nlohmann_json::nlohmann_json)
 if(KFB_WITH_MPI)
@@ -23,7 +24,7 @@ kfb_unity_group(kfb_cli_core config robustness.cpp config.cpp start-state.cpp tr
                 progress-line.cpp stage.cpp judged-closed-loop.cpp)
 kfb_unity_group(kfb_cli_core commands commands.cpp closed-loop-command.cpp distributed-data.cpp
                 resource-check.cpp plant.cpp matrix-market.cpp coverage.cpp
-                part-directory.cpp interruption.cpp)
+                part-directory.cpp interruption.cpp reduce-command.cpp)
 kfb_precompile_headers(kfb_cli_core <nlohmann/json.hpp> <Eigen/Dense> <Eigen/Sparse> <string>
                        <vector>)
 

@@ -26,6 +26,7 @@
 #include "kfb/memory-limit.hpp"
 #include "kfb/version.hpp"
 #include "pipeline.hpp"
+#include "reduce-command.hpp"
 #include "resource-check.hpp"
 #include "robustness.hpp"
 #include "stage.hpp"
@@ -220,6 +221,7 @@ int main(int argc, char** argv) {
   PipelineOptions pipeline;
   RobustnessOptions robust;
   CoverageOptions coverage;
+  ReduceOptions reduce;
   std::string shard;
   bool data_status = false;
   CLI::App* merge = nullptr;
@@ -236,6 +238,13 @@ int main(int argc, char** argv) {
                       "Write E, A, D, Q, R as Matrix Market files into this directory");
        },
        [&] { return runModel(withConfig(basic)); }},
+      {"reduce", "Craig-Bampton reduction of the model: error indicator, frequencies, LQR values",
+       true,
+       [&](CLI::App& c) {
+         c.add_option("--modes", reduce.modes,
+                      "Fixed-interface modes kept (0 to the body's free dofs; default 20)");
+       },
+       [&] { return runReduce(withConfig(reduce)); }},
       {"lqr", "LQR value x0ᵀPx0 of the obstacle-free problem", true,
        [&](CLI::App& c) { addStartOption(c, basic.x0); },
        [&] { return runLqr(withConfig(basic)); }},

@@ -25,6 +25,8 @@ template <typename Scalar>
 struct ModalSpectrumTpl;
 template <typename Scalar>
 struct WatchedPointsTpl;
+template <typename Scalar>
+class CraigBamptonReductionTpl;
 
 using StructuredMesh = StructuredMeshTpl<double>;
 using PlaneStressMaterial = PlaneStressMaterialTpl<double>;
@@ -35,6 +37,7 @@ using GstParameters = GstParametersTpl<double>;
 using GstModel = GstModelTpl<double>;
 using ModalSpectrum = ModalSpectrumTpl<double>;
 using WatchedPoints = WatchedPointsTpl<double>;
+using CraigBamptonReduction = CraigBamptonReductionTpl<double>;
 
 }  // namespace kfb
 

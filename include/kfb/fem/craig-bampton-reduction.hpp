@@ -1,0 +1,97 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_FEM_CRAIG_BAMPTON_REDUCTION_HPP_
+#define KFB_FEM_CRAIG_BAMPTON_REDUCTION_HPP_
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+
+#include "kfb/fem/fwd.hpp"
+#include "kfb/macros.hpp"
+
+namespace kfb {
+
+/// \brief Craig–Bampton reduction of a second-order system M q̈ + C q̇ + K q = B u whose inputs
+/// act on a few *interface* dofs (the GST model's gripper): the interface dofs are kept as they
+/// are, the other (internal) dofs become r fixed-interface modes plus their static response to
+/// the interface,
+/// \f[ q \approx T q_r,\quad q_r = (\eta, q_i),\quad
+///     q_b = \Phi_r \eta + \Psi q_i,\quad \Psi = -K_{bb}^{-1} K_{bi}, \f]
+/// with Φ_r the r lowest eigenvectors of K_bb φ = ω² M_bb φ (M_bb-orthonormal). The reduced
+/// operators Tᵀ M T, Tᵀ C T, Tᵀ K T are again symmetric, positive (semi)definite and of the same
+/// structure, so the reduced system is a descriptor system of the same form; an input on the
+/// interface stays an input on the interface (Tᵀ B = B restricted to it).
+///
+/// Why this method for the GST model: a rigid translation of the body with the gripper (every
+/// training start at rest, and the LQR stage's superposition basis) lies in the range of Ψ, so
+/// it is represented exactly for every r; only the body's elastic deformation is truncated, and
+/// ω_{r+1} — the first fixed-interface frequency left out — says how fast the neglected dynamics
+/// are (docs/math/model-reduction.md).
+template <typename Scalar_>
+class CraigBamptonReductionTpl {
+ public:
+  using Scalar = Scalar_;
+  using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
+  using MatrixXs = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
+  using SparseMatrixXs = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
+
+  /// Largest number of internal dofs the dense fixed-interface eigenproblem accepts.
+  static constexpr int kMaxInternalDofs = 4000;
+
+  /// \param[in] mass M (n × n, symmetric positive definite)
+  /// \param[in] stiffness K (n × n, symmetric; K_bb positive definite: the interface holds the
+  ///   body)
+  /// \param[in] interface_dofs the kept dofs (distinct, in [0, n), at least one)
+  /// \param[in] modes r, the fixed-interface modes kept (0 ≤ r ≤ n − interface dofs)
+  /// \throws InvalidArgument for sizes, dofs or r out of range; MemoryLimitError if the dense
+  ///   eigenproblem would not fit; NumericalError if M_bb or K_bb is not positive definite
+  CraigBamptonReductionTpl(const SparseMatrixXs& mass,
+                           const SparseMatrixXs& stiffness,
+                           const std::vector<int>& interface_dofs,
+                           int modes);
+
+  /// Peak memory of the constructor for n_b internal dofs, in bytes (dense K_bb, M_bb, the
+  /// eigenvectors and the solver's work space: about 5 n_b²).
+  static double memoryEstimate(Eigen::Index internal_dofs) {
+    return 5.0 * double(sizeof(Scalar)) * double(internal_dofs) * double(internal_dofs);
+  }
+
+  Eigen::Index fullDim() const { return basis_.rows(); }
+  /// r + the number of interface dofs.
+  Eigen::Index reducedDim() const { return basis_.cols(); }
+  int numModes() const { return modes_; }
+  const std::vector<int>& interfaceDofs() const { return interface_; }
+  /// Position of interface dof k in q_r: r + k.
+  int reducedInterfaceDof(int k) const { return modes_ + k; }
+
+  /// T (n × (r + n_i)): the r modes' columns, then one static constraint mode per interface dof.
+  const MatrixXs& basis() const { return basis_; }
+  /// Tᵀ A T for an operator A of the full system (M, C, K).
+  MatrixXs reduce(const SparseMatrixXs& a) const;
+  /// q = T q_r.
+  VectorXs lift(const Eigen::Ref<const VectorXs>& reduced) const;
+  /// The M-orthogonal projection q_r = (Tᵀ M T)⁻¹ Tᵀ M q: exact for q in the range of T.
+  VectorXs project(const Eigen::Ref<const VectorXs>& q) const;
+  /// The same on first-order states x = [q; q̇] (size 2n ↔ 2(r + n_i)), half by half.
+  VectorXs liftState(const Eigen::Ref<const VectorXs>& reduced) const;
+  VectorXs projectState(const Eigen::Ref<const VectorXs>& x) const;
+
+  /// Every fixed-interface frequency ω (ascending, size n − n_i): the first r are kept.
+  const VectorXs& fixedInterfaceOmega() const { return omega_; }
+  /// ω_{r+1}, the lowest frequency left out (+∞ if every mode is kept): the error indicator.
+  Scalar firstNeglectedOmega() const;
+
+ private:
+  MatrixXs basis_, projector_;  // T and (TᵀMT)⁻¹TᵀM
+  VectorXs omega_;
+  std::vector<int> interface_;
+  int modes_;
+};
+
+}  // namespace kfb
+
+#include "kfb/fem/craig-bampton-reduction.hxx"
+KFB_DECLARE_EXTERN_TEMPLATE_CLASS(kfb::CraigBamptonReductionTpl)
+
+#endif  // KFB_FEM_CRAIG_BAMPTON_REDUCTION_HPP_

@@ -1,0 +1,135 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_FEM_CRAIG_BAMPTON_REDUCTION_HXX_
+#define KFB_FEM_CRAIG_BAMPTON_REDUCTION_HXX_
+
+#include <limits>
+#include <string>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "kfb/errors.hpp"
+#include "kfb/memory-limit.hpp"
+#include "kfb/validation.hpp"
+
+/// \cond INTERNAL
+namespace kfb {
+
+template <typename Scalar>
+CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs& mass,
+                                                           const SparseMatrixXs& stiffness,
+                                                           const std::vector<int>& interface_dofs,
+                                                           int modes)
+    : interface_(interface_dofs), modes_(modes) {
+  const Eigen::Index n = mass.rows();
+  if (n < 1 || mass.cols() != n || stiffness.rows() != n || stiffness.cols() != n)
+    throw InvalidArgument("Craig-Bampton reduction: M and K must be square of equal size (got " +
+                          std::to_string(mass.rows()) + "x" + std::to_string(mass.cols()) +
+                          " and " + std::to_string(stiffness.rows()) + "x" +
+                          std::to_string(stiffness.cols()) + ")");
+  if (interface_dofs.empty())
+    throw InvalidArgument(
+        "Craig-Bampton reduction: no interface dofs (the dofs the inputs act on)");
+  std::vector<char> is_interface(static_cast<std::size_t>(n), 0);
+  for (int d : interface_dofs) {
+    if (d < 0 || d >= n || is_interface[std::size_t(d)])
+      throw InvalidArgument("Craig-Bampton reduction: interface dof " + std::to_string(d) +
+                            " is outside [0, " + std::to_string(n) + ") or repeated");
+    is_interface[std::size_t(d)] = 1;
+  }
+  std::vector<int> internal;
+  for (int d = 0; d < n; ++d)
+    if (!is_interface[std::size_t(d)]) internal.push_back(d);
+  const Eigen::Index nb = static_cast<Eigen::Index>(internal.size()),
+                     ni = static_cast<Eigen::Index>(interface_.size());
+  if (modes < 0 || modes > nb)
+    internal::throwOutOfRange("reduction modes", modes,
+                              "an integer in [0, " + std::to_string(nb) + "] (the internal dofs)");
+  if (nb > kMaxInternalDofs)
+    internal::throwOutOfRange(
+        "Craig-Bampton reduction: internal dofs", nb,
+        "at most " + std::to_string(kMaxInternalDofs) + " (dense fixed-interface eigenproblem)");
+  requireMemory(
+      "the Craig-Bampton reduction's fixed-interface eigenproblem of size " + std::to_string(nb),
+      memoryEstimate(nb));
+
+  const MatrixXs k = MatrixXs(stiffness), m = MatrixXs(mass);
+  const MatrixXs kbb = k(internal, internal), mbb = m(internal, internal),
+                 kbi = k(internal, interface_);
+  const Eigen::LLT<MatrixXs> kbb_llt(kbb);
+  if (kbb_llt.info() != Eigen::Success)
+    throw NumericalError(
+        "Craig-Bampton reduction: K_bb is not positive definite — with the interface dofs held, "
+        "the structure still has a rigid motion");
+  const MatrixXs psi = -kbb_llt.solve(kbi);  // static constraint modes
+  Eigen::GeneralizedSelfAdjointEigenSolver<MatrixXs> eigen(kbb, mbb, Eigen::ComputeEigenvectors);
+  if (eigen.info() != Eigen::Success)
+    throw NumericalError(
+        "Craig-Bampton reduction: the fixed-interface eigenproblem failed (is M positive "
+        "definite?)");
+  omega_ = eigen.eigenvalues().cwiseMax(Scalar(0)).cwiseSqrt();
+
+  basis_ = MatrixXs::Zero(n, modes + ni);
+  for (Eigen::Index row = 0; row < nb; ++row) {
+    basis_.row(internal[std::size_t(row)]).head(modes) = eigen.eigenvectors().row(row).head(modes);
+    basis_.row(internal[std::size_t(row)]).tail(ni) = psi.row(row);
+  }
+  for (Eigen::Index c = 0; c < ni; ++c) basis_(interface_[std::size_t(c)], modes + c) = Scalar(1);
+  const MatrixXs mt = mass * basis_;
+  const Eigen::LLT<MatrixXs> mr_llt(basis_.transpose() * mt);
+  if (mr_llt.info() != Eigen::Success)
+    throw NumericalError("Craig-Bampton reduction: Tᵀ M T is not positive definite");
+  projector_ = mr_llt.solve(mt.transpose());
+}
+
+template <typename Scalar>
+typename CraigBamptonReductionTpl<Scalar>::MatrixXs CraigBamptonReductionTpl<Scalar>::reduce(
+    const SparseMatrixXs& a) const {
+  if (a.rows() != fullDim() || a.cols() != fullDim())
+    throw InvalidArgument("Craig-Bampton reduction: the operator is " + std::to_string(a.rows()) +
+                          "x" + std::to_string(a.cols()) + ", expected " +
+                          std::to_string(fullDim()) + "x" + std::to_string(fullDim()));
+  return basis_.transpose() * (a * basis_);
+}
+
+template <typename Scalar>
+typename CraigBamptonReductionTpl<Scalar>::VectorXs CraigBamptonReductionTpl<Scalar>::lift(
+    const Eigen::Ref<const VectorXs>& reduced) const {
+  requireSize("reduced coordinates", reduced, reducedDim());
+  return basis_ * reduced;
+}
+
+template <typename Scalar>
+typename CraigBamptonReductionTpl<Scalar>::VectorXs CraigBamptonReductionTpl<Scalar>::project(
+    const Eigen::Ref<const VectorXs>& q) const {
+  requireSize("full coordinates", q, fullDim());
+  return projector_ * q;
+}
+
+template <typename Scalar>
+typename CraigBamptonReductionTpl<Scalar>::VectorXs CraigBamptonReductionTpl<Scalar>::liftState(
+    const Eigen::Ref<const VectorXs>& reduced) const {
+  requireSize("reduced state", reduced, 2 * reducedDim());
+  VectorXs x(2 * fullDim());
+  x << basis_ * reduced.head(reducedDim()), basis_ * reduced.tail(reducedDim());
+  return x;
+}
+
+template <typename Scalar>
+typename CraigBamptonReductionTpl<Scalar>::VectorXs CraigBamptonReductionTpl<Scalar>::projectState(
+    const Eigen::Ref<const VectorXs>& x) const {
+  requireSize("full state", x, 2 * fullDim());
+  VectorXs reduced(2 * reducedDim());
+  reduced << projector_ * x.head(fullDim()), projector_ * x.tail(fullDim());
+  return reduced;
+}
+
+template <typename Scalar>
+Scalar CraigBamptonReductionTpl<Scalar>::firstNeglectedOmega() const {
+  return modes_ < omega_.size() ? omega_(modes_) : std::numeric_limits<Scalar>::infinity();
+}
+
+}  // namespace kfb
+/// \endcond
+
+#endif  // KFB_FEM_CRAIG_BAMPTON_REDUCTION_HXX_

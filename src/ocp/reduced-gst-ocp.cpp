@@ -1,0 +1,9 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// Explicit instantiations for double (declared extern in the header).
+#include "kfb/ocp/reduced-gst-ocp.hpp"
+
+namespace kfb {
+template CraigBamptonReductionTpl<double> reduceGstModel(const GstModelTpl<double>&, int);
+template DescriptorOcpTpl<double> makeReducedGstOcp(const GstModelTpl<double>&,
+                                                    const CraigBamptonReductionTpl<double>&);
+}  // namespace kfb

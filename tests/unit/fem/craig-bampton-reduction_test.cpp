@@ -1,0 +1,112 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "kfb/fem/craig-bampton-reduction.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "kfb/errors.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/fem/modal-spectrum.hpp"
+#include "kfb_test/expect-error.hpp"
+
+namespace {
+
+using kfb::CraigBamptonReduction;
+using Sparse = Eigen::SparseMatrix<double, Eigen::ColMajor, int>;
+
+CraigBamptonReduction gstReduction(const kfb::GstModel& model, int modes) {
+  const int gripper = model.coupling().gripperDof();
+  return CraigBamptonReduction(model.massGS(), model.stiffnessGS(), {gripper, gripper + 1}, modes);
+}
+
+// The undamped frequencies of the reduced system Tᵀ K T, Tᵀ M T.
+Eigen::VectorXd reducedOmega(const kfb::GstModel& model, const CraigBamptonReduction& cb) {
+  return kfb::ModalSpectrum::compute(Sparse(cb.reduce(model.stiffnessGS()).sparseView()),
+                                     Sparse(cb.reduce(model.massGS()).sparseView()))
+      .omega;
+}
+
+TEST(CraigBamptonReduction, EveryModeKeptIsAChangeOfCoordinates) {
+  const kfb::GstModel model;
+  const int internal = model.numReducedDofs() - 2;
+  const CraigBamptonReduction cb = gstReduction(model, internal);
+  EXPECT_EQ(cb.reducedDim(), model.numReducedDofs());
+  EXPECT_EQ(cb.firstNeglectedOmega(), std::numeric_limits<double>::infinity());
+  const Eigen::VectorXd full =
+      kfb::ModalSpectrum::compute(model.stiffnessGS(), model.massGS()).omega;
+  const Eigen::VectorXd reduced = reducedOmega(model, cb);
+  ASSERT_EQ(reduced.size(), full.size());
+  for (Eigen::Index k = 2; k < full.size(); ++k)  // the two rigid modes are ~0 in both
+    EXPECT_NEAR(reduced(k), full(k), 1e-9 * full(k)) << k;
+  const Eigen::VectorXd q = Eigen::VectorXd::Random(model.numReducedDofs());
+  EXPECT_LE((cb.lift(cb.project(q)) - q).norm(), 1e-10 * q.norm());
+}
+
+// A rigid translation with the gripper (every start at rest, every LQR superposition start) lies
+// in the range of the static modes: exact for any number of modes.
+TEST(CraigBamptonReduction, RigidTranslationsAreExactForAnyModes) {
+  const kfb::GstModel model;
+  for (int modes : {0, 3}) {
+    const CraigBamptonReduction cb = gstReduction(model, modes);
+    EXPECT_EQ(cb.reducedDim(), modes + 2);
+    const Eigen::VectorXd x = model.startState(8, 4, -2, 3);
+    const Eigen::VectorXd xr = cb.projectState(x);
+    EXPECT_LE((cb.liftState(xr) - x).norm(), 1e-12 * x.norm()) << modes;
+    // The gripper's coordinates are the reduced interface coordinates themselves.
+    const int g = model.coupling().gripperDof();
+    EXPECT_NEAR(xr(cb.reducedInterfaceDof(0)), x(g), 1e-12);
+    EXPECT_NEAR(xr(cb.reducedDim() + cb.reducedInterfaceDof(1)), x(model.numReducedDofs() + g + 1),
+                1e-12);
+  }
+}
+
+// Rayleigh–Ritz: the reduced frequencies bound the full ones from above, and more modes bring
+// them closer; the first neglected fixed-interface frequency is reported as the indicator.
+TEST(CraigBamptonReduction, ReducedFrequenciesBoundTheFullOnesAndConverge) {
+  kfb::GstParameters p;
+  p.mesh.nx = 6;
+  p.mesh.ny = 4;
+  const kfb::GstModel model(p);
+  const Eigen::VectorXd full =
+      kfb::ModalSpectrum::compute(model.stiffnessGS(), model.massGS()).omega;
+  double previous_error = std::numeric_limits<double>::infinity();
+  for (int modes : {2, 6, 12}) {
+    const CraigBamptonReduction cb = gstReduction(model, modes);
+    const Eigen::VectorXd reduced = reducedOmega(model, cb);
+    for (Eigen::Index k = 2; k < reduced.size(); ++k)
+      EXPECT_GE(reduced(k), full(k) * (1 - 1e-10)) << modes << " modes, k = " << k;
+    const double error = (reduced(2) - full(2)) / full(2);  // the lowest elastic mode
+    EXPECT_LT(error, previous_error) << modes;
+    previous_error = error;
+    EXPECT_EQ(cb.firstNeglectedOmega(), cb.fixedInterfaceOmega()(modes));
+  }
+  EXPECT_LT(previous_error, 1e-3);
+}
+
+TEST(CraigBamptonReduction, BadInputIsRefusedWithItsName) {
+  const kfb::GstModel model;
+  const int internal = model.numReducedDofs() - 2;
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>([&] { gstReduction(model, internal + 1); },
+                                                         {"reduction modes", "[0, 16]"}));
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>([&] { gstReduction(model, -1); },
+                                                         {"reduction modes"}));
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { CraigBamptonReduction(model.massGS(), model.stiffnessGS(), {}, 2); },
+      {"no interface dofs"}));
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] {
+        CraigBamptonReduction(model.massGS(), model.stiffnessGS(), {3, 3}, 2);
+      },
+      {"interface dof 3", "repeated"}));
+  // Without the gripper held the body floats: K_bb is singular.
+  EXPECT_THROW(CraigBamptonReduction(model.massGS(), model.stiffnessGS(), {0}, 2),
+               kfb::NumericalError);
+  const CraigBamptonReduction cb = gstReduction(model, 4);
+  EXPECT_THROW(cb.lift(Eigen::VectorXd::Zero(5)), kfb::InvalidArgument);
+  EXPECT_THROW(cb.projectState(Eigen::VectorXd::Zero(7)), kfb::InvalidArgument);
+  EXPECT_THROW(cb.reduce(Sparse(3, 3)), kfb::InvalidArgument);
+}
+
+}  // namespace
