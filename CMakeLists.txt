@@ -120,6 +120,7 @@ add_library(kfb
   src/feedback/lqr-feedback-law.cpp
   src/feedback/surrogate-feedback-law.cpp
   src/feedback/box-limited-feedback-law.cpp
+  src/feedback/projected-feedback-law.cpp
   src/feedback/closed-loop.cpp
   src/feedback/force-pulses.cpp
   src/feedback/measurement-noise.cpp
@@ -176,7 +177,8 @@ kfb_unity_group(kfb model src/fem/structured-mesh.cpp src/fem/q1-element.cpp src
                 src/ocp/state-constraints.cpp src/ocp/ball-obstacle.cpp
                 src/ocp/bound-constraints.cpp src/ocp/exponential-penalty.cpp)
 kfb_unity_group(kfb feedback src/feedback/feedback-law.cpp src/feedback/lqr-feedback-law.cpp
-                src/feedback/box-limited-feedback-law.cpp src/feedback/closed-loop.cpp
+                src/feedback/box-limited-feedback-law.cpp src/feedback/projected-feedback-law.cpp
+                src/feedback/closed-loop.cpp
                 src/feedback/force-pulses.cpp src/feedback/measurement-noise.cpp
                 src/data/sample-set.cpp src/data/sample-set-file.cpp
                 src/data/start-design.cpp src/data/start-grid.cpp src/data/start-shorthand.cpp

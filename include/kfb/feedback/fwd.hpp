@@ -21,6 +21,8 @@ template <typename Scalar>
 class BoxLimitedFeedbackLawTpl;
 template <typename Scalar>
 class FunctionFeedbackLawTpl;
+template <typename Scalar>
+class ProjectedFeedbackLawTpl;
 class ClosedLoopSimulator;
 template <typename Scalar>
 struct ClosedLoopVerdictRuleTpl;
@@ -32,6 +34,7 @@ using LqrFeedbackLaw = LqrFeedbackLawTpl<double>;
 using SurrogateFeedbackLaw = SurrogateFeedbackLawTpl<double>;
 using BoxLimitedFeedbackLaw = BoxLimitedFeedbackLawTpl<double>;
 using FunctionFeedbackLaw = FunctionFeedbackLawTpl<double>;
+using ProjectedFeedbackLaw = ProjectedFeedbackLawTpl<double>;
 using ClosedLoopVerdictRule = ClosedLoopVerdictRuleTpl<double>;
 using ClosedLoopVerdict = ClosedLoopVerdictTpl<double>;
 

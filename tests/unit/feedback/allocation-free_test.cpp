@@ -22,6 +22,7 @@
 
 #include "kfb/feedback/box-limited-feedback-law.hpp"
 #include "kfb/feedback/lqr-feedback-law.hpp"
+#include "kfb/feedback/projected-feedback-law.hpp"
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/fem/gst-model.hpp"
 
@@ -60,6 +61,11 @@ TEST(FeedbackEvaluation, IsAllocationFree) {
   expectAllocationFree(kfb::BoxLimitedFeedbackLawTpl<double>(law, Eigen::Vector2d(-50, -50),
                                                              Eigen::Vector2d(50, 50)),
                        x);
+  // A reduced law on the full plant: a law of a 24-dimensional reduced state, projected.
+  const int r = 24;
+  const kfb::LqrFeedbackLawTpl<double> reduced_lqr(Eigen::MatrixXd::Random(2, r));
+  expectAllocationFree(
+      kfb::ProjectedFeedbackLawTpl<double>(reduced_lqr, Eigen::MatrixXd::Random(r, n)), x);
 }
 
 // The check itself works: an allocating expression under it aborts.

@@ -1,0 +1,80 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_FEEDBACK_PROJECTED_FEEDBACK_LAW_HXX_
+#define KFB_FEEDBACK_PROJECTED_FEEDBACK_LAW_HXX_
+
+#include <string>
+#include <utility>
+
+#include "kfb/errors.hpp"
+#include "kfb/validation.hpp"
+
+/// \cond INTERNAL
+namespace kfb {
+namespace internal {
+
+// Takes the last buffer (z) out of the workspace while the reduced law runs on the rest — it
+// may use buffers.back() itself — and puts it back, also when that law throws. Moving an Eigen
+// vector and pop/push within the capacity allocate nothing.
+template <typename Scalar>
+class BorrowedLastBuffer {
+ public:
+  explicit BorrowedLastBuffer(FeedbackWorkspaceTpl<Scalar>& w)
+      : w_(w), v_(std::move(w.buffers.back())) {
+    w_.buffers.pop_back();
+  }
+  ~BorrowedLastBuffer() { w_.buffers.push_back(std::move(v_)); }
+  BorrowedLastBuffer(const BorrowedLastBuffer&) = delete;
+  BorrowedLastBuffer& operator=(const BorrowedLastBuffer&) = delete;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& get() { return v_; }
+
+ private:
+  FeedbackWorkspaceTpl<Scalar>& w_;
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> v_;
+};
+
+}  // namespace internal
+
+template <typename Scalar>
+ProjectedFeedbackLawTpl<Scalar>::ProjectedFeedbackLawTpl(const Base& reduced_law,
+                                                         MatrixXs projector)
+    : law_(reduced_law), projector_(std::move(projector)) {
+  if (projector_.rows() != law_.stateDim())
+    throw InvalidArgument("projected feedback law: the projector has " +
+                          std::to_string(projector_.rows()) + " rows, the reduced law's state " +
+                          std::to_string(law_.stateDim()) + " entries");
+  requireAllFinite("projected feedback law: projector", projector_);
+}
+
+template <typename Scalar>
+typename ProjectedFeedbackLawTpl<Scalar>::Workspace ProjectedFeedbackLawTpl<Scalar>::makeWorkspace()
+    const {
+  Workspace w = law_.makeWorkspace();
+  w.buffers.emplace_back(projector_.rows());
+  return w;
+}
+
+template <typename Scalar>
+void ProjectedFeedbackLawTpl<Scalar>::evaluate(const Eigen::Ref<const VectorXs>& x,
+                                               Eigen::Ref<VectorXs> u,
+                                               Workspace& workspace) const {
+  internal::BorrowedLastBuffer<Scalar> z(workspace);
+  z.get().noalias() = projector_ * x;
+  law_.evaluate(z.get(), u, workspace);
+}
+
+template <typename Scalar>
+bool ProjectedFeedbackLawTpl<Scalar>::jacobian(const Eigen::Ref<const VectorXs>& x,
+                                               Eigen::Ref<MatrixXs> du_dx,
+                                               Workspace& workspace) const {
+  internal::BorrowedLastBuffer<Scalar> z(workspace);
+  z.get().noalias() = projector_ * x;
+  MatrixXs du_dz(law_.controlDim(), projector_.rows());
+  if (!law_.jacobian(z.get(), du_dz, workspace)) return false;
+  du_dx.noalias() = du_dz * projector_;
+  return true;
+}
+
+}  // namespace kfb
+/// \endcond
+
+#endif  // KFB_FEEDBACK_PROJECTED_FEEDBACK_LAW_HXX_
