@@ -3,7 +3,9 @@
 // linear×Gaussian centres. (1) One evaluation u = K(x; s): Google Benchmark's time plus the
 // median and p99.9 of 10⁵ individually timed calls (counters p50_us, p999_us). (2) One closed
 // loop over T = 22 from x0,1 with CVODE. (3) The power function of the last stage at one state
-// (kfb coverage's diagnostic along a loop; not part of the feedback).
+// (kfb coverage's diagnostic along a loop; not part of the feedback). (4) The law of a reduced
+// model on the fine mesh's full state (24 × 16, N = 1604; Craig-Bampton with 20 modes, reduced
+// N = 44): the projection z = W x, then a surrogate of the same shape on z.
 //
 // The surrogate is KFB_BENCH_SURROGATE (a .kfbs file, e.g. the one `kfb train` writes) if set;
 // otherwise a stand-in of the same shape, fitted by VKOGA to ∇v = 2Px along LQR closed loops:
@@ -18,12 +20,14 @@
 
 #include "kfb/feedback/closed-loop.hpp"
 #include "kfb/feedback/lqr-feedback-law.hpp"
+#include "kfb/feedback/projected-feedback-law.hpp"
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/multi-stage-trainer.hpp"
 #include "kfb/kernels/power-function.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/ocp/lqr.hpp"
+#include "kfb/ocp/reduced-gst-ocp.hpp"
 
 namespace {
 
@@ -102,6 +106,35 @@ void feedbackEvaluation(benchmark::State& state) {
   state.counters["centers"] = double(s.law->foldedSurrogate().numCenters());
 }
 
+// The evaluation's cost depends on the shapes only: random centres and coefficients.
+void projectedFeedbackEvaluation(benchmark::State& state) {
+  kfb::GstParameters p;
+  p.mesh.nx = 24;
+  p.mesh.ny = 16;
+  const kfb::GstModel model(p);
+  const auto reduction = kfb::reduceGstModel(model, 20);
+  const kfb::DescriptorOcp reduced_ocp = kfb::makeReducedGstOcp(model, reduction);
+  const int r = static_cast<int>(reduced_ocp.stateDim());
+  kfb::MultiStageSurrogate s(r, r);
+  s.addStage(kfb::KernelExpansion(kfb::Kernel::linear(), Eigen::MatrixXd::Random(28, r),
+                                  Eigen::MatrixXd::Random(28, r)));
+  s.addStage(kfb::KernelExpansion(kfb::Kernel::linearGaussian(0.03),
+                                  Eigen::MatrixXd::Random(566, r),
+                                  Eigen::MatrixXd::Random(566, r)));
+  const kfb::SurrogateFeedbackLaw reduced(s, reduced_ocp);
+  const kfb::ProjectedFeedbackLaw law(reduced, reduction.projector(), 2);
+  auto workspace = law.makeWorkspace();
+  Eigen::VectorXd u(2);
+  const Eigen::VectorXd x = model.startState(6, 2, 1, -3);
+  for (auto _ : state) {
+    law.evaluate(x, u, workspace);
+    benchmark::DoNotOptimize(u.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["N"] = double(model.stateDim());
+  state.counters["reduced_N"] = double(r);
+}
+
 void powerFunction(benchmark::State& state) {
   const Setup& s = setup();
   const Eigen::VectorXd x = s.model.startState(6, 2, 1, -3);
@@ -126,6 +159,7 @@ void closedLoop(benchmark::State& state) {
 BENCHMARK(feedbackEvaluation)->Unit(benchmark::kMicrosecond);
 BENCHMARK(closedLoop)->Unit(benchmark::kMillisecond);
 BENCHMARK(powerFunction)->Unit(benchmark::kMicrosecond);
+BENCHMARK(projectedFeedbackEvaluation)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 

@@ -36,21 +36,32 @@ class BorrowedLastBuffer {
 
 template <typename Scalar>
 ProjectedFeedbackLawTpl<Scalar>::ProjectedFeedbackLawTpl(const Base& reduced_law,
-                                                         MatrixXs projector)
-    : law_(reduced_law), projector_(std::move(projector)) {
-  if (projector_.rows() != law_.stateDim())
-    throw InvalidArgument("projected feedback law: the projector has " +
-                          std::to_string(projector_.rows()) + " rows, the reduced law's state " +
-                          std::to_string(law_.stateDim()) + " entries");
-  requireAllFinite("projected feedback law: projector", projector_);
+                                                         MatrixXs block,
+                                                         int copies)
+    : law_(reduced_law), block_(std::move(block)), copies_(copies) {
+  if (copies < 1)
+    internal::throwOutOfRange("projected feedback law: copies", copies, "an integer >= 1");
+  if (copies_ * block_.rows() != law_.stateDim())
+    throw InvalidArgument("projected feedback law: " + std::to_string(copies_) + " x " +
+                          std::to_string(block_.rows()) + " projected entries, the reduced law's " +
+                          "state has " + std::to_string(law_.stateDim()));
+  requireAllFinite("projected feedback law: projector", block_);
 }
 
 template <typename Scalar>
 typename ProjectedFeedbackLawTpl<Scalar>::Workspace ProjectedFeedbackLawTpl<Scalar>::makeWorkspace()
     const {
   Workspace w = law_.makeWorkspace();
-  w.buffers.emplace_back(projector_.rows());
+  w.buffers.emplace_back(law_.stateDim());
   return w;
+}
+
+template <typename Scalar>
+void ProjectedFeedbackLawTpl<Scalar>::project(const Eigen::Ref<const VectorXs>& x,
+                                              VectorXs& z) const {
+  const Eigen::Index rows = block_.rows(), cols = block_.cols();
+  for (int c = 0; c < copies_; ++c)
+    z.segment(c * rows, rows).noalias() = block_ * x.segment(c * cols, cols);
 }
 
 template <typename Scalar>
@@ -58,7 +69,7 @@ void ProjectedFeedbackLawTpl<Scalar>::evaluate(const Eigen::Ref<const VectorXs>&
                                                Eigen::Ref<VectorXs> u,
                                                Workspace& workspace) const {
   internal::BorrowedLastBuffer<Scalar> z(workspace);
-  z.get().noalias() = projector_ * x;
+  project(x, z.get());
   law_.evaluate(z.get(), u, workspace);
 }
 
@@ -67,10 +78,12 @@ bool ProjectedFeedbackLawTpl<Scalar>::jacobian(const Eigen::Ref<const VectorXs>&
                                                Eigen::Ref<MatrixXs> du_dx,
                                                Workspace& workspace) const {
   internal::BorrowedLastBuffer<Scalar> z(workspace);
-  z.get().noalias() = projector_ * x;
-  MatrixXs du_dz(law_.controlDim(), projector_.rows());
+  project(x, z.get());
+  MatrixXs du_dz(law_.controlDim(), law_.stateDim());
   if (!law_.jacobian(z.get(), du_dz, workspace)) return false;
-  du_dx.noalias() = du_dz * projector_;
+  const Eigen::Index rows = block_.rows(), cols = block_.cols();
+  for (int c = 0; c < copies_; ++c)
+    du_dx.middleCols(c * cols, cols).noalias() = du_dz.middleCols(c * rows, rows) * block_;
   return true;
 }
 

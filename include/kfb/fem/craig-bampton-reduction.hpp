@@ -76,9 +76,9 @@ class CraigBamptonReductionTpl {
   /// The same on first-order states x = [q; q̇] (size 2n ↔ 2(r + n_i)), half by half.
   VectorXs liftState(const Eigen::Ref<const VectorXs>& reduced) const;
   VectorXs projectState(const Eigen::Ref<const VectorXs>& x) const;
-  /// The matrix of projectState(), diag(P, P) (2(r + n_i) × 2n): what a reduced law's
-  /// ProjectedFeedbackLawTpl applies to the full plant's measured state.
-  MatrixXs stateProjector() const;
+  /// P = (Tᵀ M T)⁻¹ Tᵀ M ((r + n_i) × n), the matrix of project(); projectState() applies it to
+  /// both halves — as ProjectedFeedbackLawTpl(law, projector(), 2) does on the full plant.
+  const MatrixXs& projector() const { return projector_; }
 
   /// Every fixed-interface frequency ω (ascending, size n − n_i): the first r are kept.
   const VectorXs& fixedInterfaceOmega() const { return omega_; }

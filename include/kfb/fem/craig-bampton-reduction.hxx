@@ -125,15 +125,6 @@ typename CraigBamptonReductionTpl<Scalar>::VectorXs CraigBamptonReductionTpl<Sca
 }
 
 template <typename Scalar>
-typename CraigBamptonReductionTpl<Scalar>::MatrixXs
-CraigBamptonReductionTpl<Scalar>::stateProjector() const {
-  MatrixXs w = MatrixXs::Zero(2 * reducedDim(), 2 * fullDim());
-  w.topLeftCorner(reducedDim(), fullDim()) = projector_;
-  w.bottomRightCorner(reducedDim(), fullDim()) = projector_;
-  return w;
-}
-
-template <typename Scalar>
 Scalar CraigBamptonReductionTpl<Scalar>::firstNeglectedOmega() const {
   return modes_ < omega_.size() ? omega_(modes_) : std::numeric_limits<Scalar>::infinity();
 }

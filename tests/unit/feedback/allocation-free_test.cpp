@@ -65,7 +65,8 @@ TEST(FeedbackEvaluation, IsAllocationFree) {
   const int r = 24;
   const kfb::LqrFeedbackLawTpl<double> reduced_lqr(Eigen::MatrixXd::Random(2, r));
   expectAllocationFree(
-      kfb::ProjectedFeedbackLawTpl<double>(reduced_lqr, Eigen::MatrixXd::Random(r, n)), x);
+      kfb::ProjectedFeedbackLawTpl<double>(reduced_lqr, Eigen::MatrixXd::Random(r / 2, n / 2), 2),
+      x);
 }
 
 // The check itself works: an allocating expression under it aborts.

@@ -28,7 +28,7 @@ TEST(ProjectedFeedbackLaw, EveryModeKeptGivesTheFullLqrLaw) {
   const kfb::GstModel model;
   const auto cb = kfb::reduceGstModel(model, model.numReducedDofs() - 2);
   const kfb::LqrFeedbackLaw reduced(kfb::Lqr(kfb::makeReducedGstOcp(model, cb)));
-  const kfb::ProjectedFeedbackLaw law(reduced, cb.stateProjector());
+  const kfb::ProjectedFeedbackLaw law(reduced, cb.projector(), 2);
   const kfb::LqrFeedbackLaw full{kfb::Lqr(model)};
   ASSERT_EQ(law.stateDim(), model.stateDim());
   auto workspace = law.makeWorkspace();
@@ -50,7 +50,7 @@ TEST(ProjectedFeedbackLaw, AReducedLawClosesTheLoopAroundTheFullPlant) {
   const kfb::GstModel model;
   const auto cb = kfb::reduceGstModel(model, 6);
   const kfb::LqrFeedbackLaw reduced(kfb::Lqr(kfb::makeReducedGstOcp(model, cb)));
-  const kfb::ProjectedFeedbackLaw law(reduced, cb.stateProjector());
+  const kfb::ProjectedFeedbackLaw law(reduced, cb.projector(), 2);
   const kfb::LqrFeedbackLaw full{kfb::Lqr(model)};
   const kfb::ClosedLoopSimulator plant(obstacleFree(model));
   const Eigen::VectorXd x0 = model.startState(8, 4, 0, -10);
@@ -72,7 +72,7 @@ TEST(ProjectedFeedbackLaw, ASurrogateLawOnTheReducedStateIsEvaluatedAsIs) {
   s.addStage(kfb::KernelExpansion(kfb::Kernel::linearGaussian(0.03), Eigen::MatrixXd::Random(30, r),
                                   Eigen::MatrixXd::Random(30, r)));
   const kfb::SurrogateFeedbackLaw reduced(s, reduced_ocp);
-  const kfb::ProjectedFeedbackLaw law(reduced, cb.stateProjector());
+  const kfb::ProjectedFeedbackLaw law(reduced, cb.projector(), 2);
   auto workspace = law.makeWorkspace();
   for (int k = 0; k < 3; ++k) {
     const Eigen::VectorXd x = model.startState(8 - k, 4, k, -2);
@@ -88,6 +88,8 @@ TEST(ProjectedFeedbackLaw, AProjectorOfAnotherSizeIsRefused) {
   const kfb::LqrFeedbackLaw reduced(kfb::Lqr(kfb::makeReducedGstOcp(model, cb)));
   EXPECT_THROW(kfb::ProjectedFeedbackLaw(reduced, Eigen::MatrixXd::Zero(3, model.stateDim())),
                kfb::InvalidArgument);
+  EXPECT_THROW(kfb::ProjectedFeedbackLaw(reduced, cb.projector(), 0), kfb::InvalidArgument);
+  EXPECT_THROW(kfb::ProjectedFeedbackLaw(reduced, cb.projector(), 3), kfb::InvalidArgument);
 }
 
 }  // namespace
