@@ -242,7 +242,9 @@ int main(int argc, char** argv) {
        true,
        [&](CLI::App& c) {
          c.add_option("--modes", reduce.modes,
-                      "Fixed-interface modes kept (0 to the body's free dofs; default 20)");
+                      "Fixed-interface modes kept, one reduction each (0 to the body's free "
+                      "dofs; default 20)")
+             ->delimiter(',');
        },
        [&] { return runReduce(withConfig(reduce)); }},
       {"lqr", "LQR value x0ᵀPx0 of the obstacle-free problem", true,

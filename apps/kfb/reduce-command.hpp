@@ -6,16 +6,18 @@
 #define KFB_CLI_REDUCE_COMMAND_HPP_
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 namespace kfb::cli {
 
 struct ReduceOptions {
-  std::string config_path;  ///< empty: the default config
-  int modes = 20;           ///< fixed-interface modes kept (at most the body's free dofs)
+  std::string config_path;        ///< empty: the default config
+  std::vector<int> modes = {20};  ///< fixed-interface modes kept, one reduction each
 };
 
+/// One row per entry of options.modes, against the full model computed once.
 /// \throws InvalidArgument for a model without a mesh (model.matrix_market) or modes out of range
 nlohmann::json runReduce(const ReduceOptions& options);
 

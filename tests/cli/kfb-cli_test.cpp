@@ -82,6 +82,36 @@ TEST_F(KfbCli, ModelReportsTheSpecDimensions) {
   EXPECT_EQ(fine.json()["N"], 116);
 }
 
+// kfb reduce: every mode kept reproduces the full model (frequencies, LQR values of the test
+// starts — x0,1's is the reference value 1163.784577); fewer modes bound the frequencies from
+// above (Rayleigh–Ritz); bad input names the flag or the key.
+TEST_F(KfbCli, ReduceComparesReductionsWithTheFullModel) {
+  const CliResult r = run("reduce --modes 4,16");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["full"]["N"], 36);
+  EXPECT_NEAR(j["full"]["lqr"][0]["value"].get<double>(), 1163.784577, 1e-6);
+  ASSERT_EQ(j["reductions"].size(), 2u);
+  const auto& few = j["reductions"][0];
+  const auto& all = j["reductions"][1];
+  EXPECT_EQ(few["reduced_N"], 12);
+  EXPECT_EQ(all["reduced_N"], 36);
+  EXPECT_TRUE(all["first_neglected_omega"].is_null());
+  EXPECT_GT(few["first_neglected_omega"].get<double>(), 0);
+  for (const auto& e : all["omega"]["relative_error"]) EXPECT_LT(std::abs(e.get<double>()), 1e-9);
+  for (const auto& e : few["omega"]["relative_error"]) EXPECT_GT(e.get<double>(), -1e-10);
+  for (const auto& v : all["lqr"]) EXPECT_LT(std::abs(v["relative_error"].get<double>()), 1e-10);
+  for (const auto& v : few["lqr"]) EXPECT_LT(std::abs(v["relative_error"].get<double>()), 1e-3);
+  expectBadInput("reduce --modes 17", "reduction modes = 17");
+  const fs::path exported = dir_ / "exported";
+  ASSERT_EQ(run("model --export '" + exported.string() + "'").exit_code, 0);
+  expectBadInput(
+      "reduce --config '" +
+          writeConfig(R"({"model": {"matrix_market": ")" + exported.string() + R"("}})").string() +
+          "'",
+      "needs the GST model's mesh");
+}
+
 TEST_F(KfbCli, ModelExportWritesMatrixMarketFiles) {
   const fs::path out = dir_ / "matrices";
   const CliResult r = run("model --export '" + out.string() + "'");
