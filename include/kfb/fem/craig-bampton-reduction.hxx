@@ -42,6 +42,8 @@ CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs&
     if (!is_interface[std::size_t(d)]) internal.push_back(d);
   const Eigen::Index nb = static_cast<Eigen::Index>(internal.size()),
                      ni = static_cast<Eigen::Index>(interface_.size());
+  if (nb == 0)
+    throw InvalidArgument("Craig-Bampton reduction: every dof is an interface dof, none to reduce");
   if (modes < 0 || modes > nb)
     internal::throwOutOfRange("reduction modes", modes,
                               "an integer in [0, " + std::to_string(nb) + "] (the internal dofs)");
@@ -56,17 +58,23 @@ CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs&
   const MatrixXs k = MatrixXs(stiffness), m = MatrixXs(mass);
   const MatrixXs kbb = k(internal, internal), mbb = m(internal, internal),
                  kbi = k(internal, interface_);
-  const Eigen::LLT<MatrixXs> kbb_llt(kbb);
-  if (kbb_llt.info() != Eigen::Success)
-    throw NumericalError(
-        "Craig-Bampton reduction: K_bb is not positive definite — with the interface dofs held, "
-        "the structure still has a rigid motion");
-  const MatrixXs psi = -kbb_llt.solve(kbi);  // static constraint modes
   Eigen::GeneralizedSelfAdjointEigenSolver<MatrixXs> eigen(kbb, mbb, Eigen::ComputeEigenvectors);
   if (eigen.info() != Eigen::Success)
     throw NumericalError(
         "Craig-Bampton reduction: the fixed-interface eigenproblem failed (is M positive "
         "definite?)");
+  // A rigid motion left with the interface held shows as λ ≈ 0 (a Cholesky of K_bb may still
+  // pass on rounding): the static modes would then be meaningless.
+  const VectorXs& lambda = eigen.eigenvalues();
+  if (!(lambda(0) > Scalar(1e-10) * lambda(nb - 1)))
+    throw NumericalError(
+        "Craig-Bampton reduction: K_bb is singular (lowest fixed-interface eigenvalue " +
+        std::to_string(double(lambda(0))) + ", highest " + std::to_string(double(lambda(nb - 1))) +
+        ") — with the interface dofs held, the structure still has a rigid motion");
+  const Eigen::LLT<MatrixXs> kbb_llt(kbb);
+  if (kbb_llt.info() != Eigen::Success)
+    throw NumericalError("Craig-Bampton reduction: K_bb is not positive definite");
+  const MatrixXs psi = -kbb_llt.solve(kbi);  // static constraint modes
   omega_ = eigen.eigenvalues().cwiseMax(Scalar(0)).cwiseSqrt();
 
   basis_ = MatrixXs::Zero(n, modes + ni);

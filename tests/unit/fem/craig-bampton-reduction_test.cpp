@@ -100,9 +100,15 @@ TEST(CraigBamptonReduction, BadInputIsRefusedWithItsName) {
         CraigBamptonReduction(model.massGS(), model.stiffnessGS(), {3, 3}, 2);
       },
       {"interface dof 3", "repeated"}));
-  // Without the gripper held the body floats: K_bb is singular.
-  EXPECT_THROW(CraigBamptonReduction(model.massGS(), model.stiffnessGS(), {0}, 2),
-               kfb::NumericalError);
+  // With only one dof held the body still rotates and slides: K_bb is singular.
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::NumericalError>(
+      [&] { CraigBamptonReduction(model.massGS(), model.stiffnessGS(), {0}, 2); },
+      {"K_bb is singular", "rigid motion"}));
+  std::vector<int> every(static_cast<std::size_t>(model.numReducedDofs()));
+  for (std::size_t d = 0; d < every.size(); ++d) every[d] = static_cast<int>(d);
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { CraigBamptonReduction(model.massGS(), model.stiffnessGS(), every, 0); },
+      {"every dof is an interface dof"}));
   const CraigBamptonReduction cb = gstReduction(model, 4);
   EXPECT_THROW(cb.lift(Eigen::VectorXd::Zero(5)), kfb::InvalidArgument);
   EXPECT_THROW(cb.projectState(Eigen::VectorXd::Zero(7)), kfb::InvalidArgument);
