@@ -104,6 +104,7 @@ add_library(kfb
   src/ocp/reduced-gst-ocp.cpp
   src/ocp/state-constraints.cpp
   src/ocp/ball-obstacle.cpp
+  src/ocp/reduced-ball-obstacle.cpp
   src/ocp/bound-constraints.cpp
   src/ocp/exponential-penalty.cpp
   src/linalg/klu-solver.cpp
@@ -175,7 +176,7 @@ kfb_unity_group(kfb kernels src/feedback/surrogate-feedback-law.cpp src/kernels/
 kfb_unity_group(kfb model src/fem/structured-mesh.cpp src/fem/q1-element.cpp src/fem/assembler.cpp
                 src/fem/gripper-coupling.cpp src/fem/gst-parameters.cpp src/fem/gst-model.cpp
                 src/ocp/state-constraints.cpp src/ocp/ball-obstacle.cpp
-                src/ocp/bound-constraints.cpp src/ocp/exponential-penalty.cpp)
+                src/ocp/reduced-ball-obstacle.cpp src/ocp/bound-constraints.cpp src/ocp/exponential-penalty.cpp)
 kfb_unity_group(kfb feedback src/feedback/feedback-law.cpp src/feedback/lqr-feedback-law.cpp
                 src/feedback/box-limited-feedback-law.cpp src/feedback/projected-feedback-law.cpp
                 src/feedback/closed-loop.cpp

@@ -38,7 +38,8 @@ kfb_add_unit_tests(ocp
   unit/ocp/ball-obstacle_test.cpp
   unit/ocp/bound-constraints_test.cpp
   unit/ocp/exponential-penalty_test.cpp
-  unit/ocp/reduced-gst-ocp_test.cpp)
+  unit/ocp/reduced-gst-ocp_test.cpp
+  unit/ocp/reduced-ball-obstacle_test.cpp)
 kfb_add_unit_tests(linalg unit/linalg/klu-solver_test.cpp)
 kfb_add_unit_tests(kernels
   unit/kernels/kernel_test.cpp

@@ -245,6 +245,10 @@ int main(int argc, char** argv) {
                       "Fixed-interface modes kept, one reduction each (0 to the body's free "
                       "dofs; default 20)")
              ->delimiter(',');
+         c.add_option("--open-loop", reduce.open_loop,
+                      "Open-loop solves with the obstacle from x0,1-x0,3: 'reduced' on each "
+                      "reduction, 'compare' also on the full model (their reference; long on "
+                      "fine meshes)");
        },
        [&] { return runReduce(withConfig(reduce)); }},
       {"lqr", "LQR value x0ᵀPx0 of the obstacle-free problem", true,

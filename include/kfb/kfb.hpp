@@ -23,6 +23,7 @@
 #include "kfb/bvp/collocation-solver.hpp"
 
 #include "kfb/ocp/ball-obstacle.hpp"
+#include "kfb/ocp/reduced-ball-obstacle.hpp"
 #include "kfb/ocp/bound-constraints.hpp"
 #include "kfb/ocp/descriptor-ocp.hpp"
 #include "kfb/ocp/exponential-penalty.hpp"

@@ -112,6 +112,34 @@ TEST_F(KfbCli, ReduceComparesReductionsWithTheFullModel) {
       "needs the GST model's mesh");
 }
 
+// kfb reduce --open-loop compare: the full-order costs are the reference values (x0,2 runs into
+// the ball: 1195.2147 by scipy); every mode kept gives them in other coordinates, four modes to
+// the relative error the row reports.
+TEST_F(KfbCli, ReduceComparesOpenLoopCostsWithTheObstacle) {
+  const CliResult r = run("reduce --modes 4,16 --open-loop compare");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  const auto& full = j["full"]["open_loop"];
+  ASSERT_EQ(full.size(), 3u);
+  EXPECT_NEAR(full[1]["cost"].get<double>(), 1195.2147, 1e-5 * 1195.2147);
+  EXPECT_NEAR(full[1]["max_penetration"].get<double>(), 0.197, 1e-3);
+  const auto& few = j["reductions"][0]["open_loop"];
+  const auto& all = j["reductions"][1]["open_loop"];
+  for (std::size_t k = 0; k < full.size(); ++k) {
+    ASSERT_TRUE(all[k]["converged"].get<bool>()) << all[k];
+    const double exact = (all[k]["cost"].get<double>() - full[k]["cost"].get<double>()) /
+                         full[k]["cost"].get<double>();
+    EXPECT_NEAR(all[k]["relative_error"].get<double>(), exact, 1e-15);
+    EXPECT_LT(std::abs(exact), 1e-7) << all[k];
+    EXPECT_LT(std::abs(few[k]["relative_error"].get<double>()), 1e-3) << few[k];
+  }
+  const CliResult reduced_only = run("reduce --modes 4 --open-loop reduced");
+  ASSERT_EQ(reduced_only.exit_code, 0) << reduced_only.err;
+  EXPECT_FALSE(reduced_only.json()["full"].contains("open_loop"));
+  EXPECT_FALSE(reduced_only.json()["reductions"][0]["open_loop"][0].contains("relative_error"));
+  expectBadInput("reduce --open-loop both", "--open-loop: expected 'reduced' or 'compare'");
+}
+
 TEST_F(KfbCli, ModelExportWritesMatrixMarketFiles) {
   const fs::path out = dir_ / "matrices";
   const CliResult r = run("model --export '" + out.string() + "'");

@@ -19,6 +19,22 @@ inline std::vector<int> pointDofs(const std::vector<int>& position_dofs) {
   return dofs;
 }
 
+/// β > 0 and β·r_ob² ≤ kMaxPenaltyExponent, named by the config keys.
+template <typename Scalar>
+void requireBallPenaltySharpness(Scalar beta, Scalar radius) {
+  requirePositive("obstacle.beta", beta);
+  requirePenaltyExponent("obstacle.beta * obstacle.radius^2", beta * radius * radius);
+}
+
+/// What the feasibility check says of watched node i at `position` with C_i = c > 0.
+template <typename Scalar>
+std::string ballViolation(int i, const Eigen::Matrix<Scalar, 2, 1>& position, Scalar c) {
+  return " starts inside the obstacle: node " + std::to_string(i) + " at (" +
+         formatValue(position.x()) + ", " + formatValue(position.y()) +
+         ") has C = r_ob^2 - |c_ob - X|^2 = " + formatValue(c) +
+         " > 0; expected every watched node outside the ball (C <= 0)";
+}
+
 }  // namespace internal
 
 template <typename Scalar>
@@ -62,19 +78,15 @@ Scalar BallObstacleTpl<Scalar>::evaluate(const Eigen::Ref<const VectorXs>& x,
 
 template <typename Scalar>
 void BallObstacleTpl<Scalar>::requirePenaltySharpness(Scalar beta) const {
-  requirePositive("obstacle.beta", beta);
-  requirePenaltyExponent("obstacle.beta * obstacle.radius^2", beta * radius_ * radius_);
+  internal::requireBallPenaltySharpness(beta, radius_);
 }
 
 template <typename Scalar>
 std::string BallObstacleTpl<Scalar>::violation(const Eigen::Ref<const VectorXs>& x,
                                                int i,
                                                Scalar c) const {
-  const Vector2s position = reference_.col(i) + x.template segment<2>(positionDof(i));
-  return " starts inside the obstacle: node " + std::to_string(i) + " at (" +
-         internal::formatValue(position.x()) + ", " + internal::formatValue(position.y()) +
-         ") has C = r_ob^2 - |c_ob - X|^2 = " + internal::formatValue(c) +
-         " > 0; expected every watched node outside the ball (C <= 0)";
+  return internal::ballViolation<Scalar>(
+      i, reference_.col(i) + x.template segment<2>(positionDof(i)), c);
 }
 
 }  // namespace kfb

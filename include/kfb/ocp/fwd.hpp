@@ -16,6 +16,8 @@ class StateConstraintsTpl;
 template <typename Scalar>
 class BallObstacleTpl;
 template <typename Scalar>
+class ReducedBallObstacleTpl;
+template <typename Scalar>
 class BoundConstraintsTpl;
 template <typename Scalar>
 class ExponentialPenaltyTpl;
@@ -44,6 +46,7 @@ class OpenLoopSolverTpl;
 
 using StateConstraints = StateConstraintsTpl<double>;
 using BallObstacle = BallObstacleTpl<double>;
+using ReducedBallObstacle = ReducedBallObstacleTpl<double>;
 using BoundConstraints = BoundConstraintsTpl<double>;
 using ExponentialPenalty = ExponentialPenaltyTpl<double>;
 using DescriptorLu = DescriptorLuTpl<double>;

@@ -72,7 +72,8 @@ class PenalizedPmpProblemTpl {
   const std::vector<int>& varyingJacobianRows() const { return varying_rows_; }
   /// \brief Columns c of the varying block (the constrained state entries).
   const std::vector<int>& varyingJacobianCols() const { return varying_cols_; }
-  /// \brief The varying block −∇²Π(x) on (rows, cols) (block diagonal, k × k per constraint).
+  /// \brief The varying block −∇²Π(x) on (rows, cols): the sum of the constraints' k × k
+  /// blocks, block diagonal when no two constraints share an entry.
   void varyingJacobian(Scalar t, const Eigen::Ref<const VectorXs>& w, Eigen::Ref<MatrixXs> h) const;
 
   /// \brief x(0) = x0 on the first N components, λ(T) = 0 on the last N.
@@ -95,6 +96,7 @@ class PenalizedPmpProblemTpl {
   SparseMatrixXs jac_template_;     // constant part, explicit zeros at the penalty blocks
   std::vector<int> penalty_slots_;  // value index of each (i, a, b) entry of constraint i's block
   std::vector<int> varying_rows_, varying_cols_;
+  std::vector<int> varying_index_;  // position in varying_cols_ of dof(i, a), row by row
 };
 
 }  // namespace kfb

@@ -83,12 +83,20 @@ PenalizedPmpProblemTpl<Scalar>::PenalizedPmpProblemTpl(const DescriptorOcpTpl<Sc
         penalty_slots_.push_back(
             static_cast<int>(std::lower_bound(begin, end, row) - jac_template_.innerIndexPtr()));
       }
-  if (with_obstacle_)
-    for (int i = 0; i < constraints; ++i)
-      for (int a = 0; a < k; ++a) {
+  if (!with_obstacle_) return;
+  // The varying block lives on the distinct constrained entries; constraints that share entries
+  // (a reduced model's obstacle) add into the same rows and columns.
+  std::vector<int> position(std::size_t(n), -1);
+  for (int i = 0; i < constraints; ++i)
+    for (int a = 0; a < k; ++a) {
+      int& slot = position[std::size_t(dof(i, a))];
+      if (slot < 0) {
+        slot = static_cast<int>(varying_cols_.size());
         varying_rows_.push_back(n + dof(i, a));
         varying_cols_.push_back(dof(i, a));
       }
+      varying_index_.push_back(slot);
+    }
 }
 
 template <typename Scalar>
@@ -156,8 +164,12 @@ void PenalizedPmpProblemTpl<Scalar>::varyingJacobian(Scalar,
   if (!with_obstacle_) return;
   const auto x = w.head(n_);
   const int k = penalty_->constraints().localDim();
-  for (int i = 0; i < penalty_->constraints().numConstraints(); ++i)
-    h.block(k * i, k * i, k, k) = -penalty_->hessianBlock(x, i);
+  const int* index = varying_index_.data();
+  for (int i = 0; i < penalty_->constraints().numConstraints(); ++i, index += k) {
+    const typename Penalty::LocalMatrix block = penalty_->hessianBlock(x, i);
+    for (int b = 0; b < k; ++b)
+      for (int a = 0; a < k; ++a) h(index[a], index[b]) -= block(a, b);
+  }
 }
 
 template <typename Scalar>

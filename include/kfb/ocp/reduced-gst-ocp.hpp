@@ -25,10 +25,9 @@ CraigBamptonReductionTpl<Scalar> reduceGstModel(const GstModelTpl<Scalar>& model
 /// maps to x_r = reduction.projectState(x) and back by liftState(). With r = 2·free nodes (every
 /// mode) it is the full problem in other coordinates: the same LQR values and costs.
 ///
-/// Without the obstacle: its constraints read node displacements, dense in the reduced
-/// coordinates, which the penalty's local-constraint interface (StateConstraintsTpl) does not
-/// take yet — the obstacle through the reduction is the next step of the model-reduction work
-/// (docs/math/model-reduction.md).
+/// The obstacle is the full one seen through the basis (ReducedBallObstacleTpl): the same
+/// watched nodes, their displacements T z, so the penalty and its derivatives cost O(m r²) per
+/// state and nothing of the full size.
 /// \throws InvalidArgument if `reduction` is not of `model` (its size)
 template <typename Scalar>
 DescriptorOcpTpl<Scalar> makeReducedGstOcp(const GstModelTpl<Scalar>& model,

@@ -5,6 +5,8 @@
 #include <string>
 
 #include "kfb/errors.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
+#include "kfb/ocp/reduced-ball-obstacle.hpp"
 
 /// \cond INTERNAL
 namespace kfb {
@@ -45,7 +47,11 @@ DescriptorOcpTpl<Scalar> makeReducedGstOcp(const GstModelTpl<Scalar>& model,
   q.bottomRightCorner(r, r) = p.cost.q_vel * gram;
   const MatrixXs ru = p.cost.r_u * MatrixXs::Identity(model.controlDim(), model.controlDim());
   const auto sparse = [](const MatrixXs& m) { return SparseMatrixXs(m.sparseView()); };
-  return DescriptorOcpTpl<Scalar>(sparse(e), sparse(a), sparse(dr), sparse(q), ru, p.horizon);
+  return DescriptorOcpTpl<Scalar>(
+      sparse(e), sparse(a), sparse(dr), sparse(q), ru, p.horizon,
+      ExponentialPenaltyTpl<Scalar>(
+          ReducedBallObstacleTpl<Scalar>(makeGstObstacle(model), t, static_cast<int>(2 * r)),
+          p.obstacle.beta));
 }
 
 }  // namespace kfb

@@ -22,6 +22,8 @@ namespace kfb {
 /// state); its gradient and Hessian are k-vectors and k × k matrices on those entries, zero
 /// elsewhere. The solvers use exactly this locality: the penalty's Hessian is a sum of k × k
 /// blocks, so the collocation Jacobian keeps its pattern and the per-node work is O(m k²).
+/// Constraints may share entries: those of a reduced model's obstacle all read the same k
+/// reduced coordinates (ReducedBallObstacleTpl).
 /// Implementations (BallObstacleTpl, BoundConstraintsTpl, or your own) give evaluate(); the base
 /// class derives values, the worst constraint, the Jacobian and the feasibility check from it.
 /// Constraints are immutable, so one object may be shared by problems and threads.
@@ -32,8 +34,10 @@ class StateConstraintsTpl {
   using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   using SparseMatrixXs = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
   /// Largest local dimension k: local vectors and matrices live on the stack (no allocation in
-  /// the solvers' inner loops). 6 covers a point in 3-D with its velocity.
-  static constexpr int kMaxLocalDim = 6;
+  /// the solvers' inner loops; only the k × k part in use is ever touched or copied). 64 covers a
+  /// point in 3-D with its velocity, and a reduced model's obstacle (ReducedBallObstacleTpl),
+  /// whose constraints read every reduced position coordinate: up to 64 of them.
+  static constexpr int kMaxLocalDim = 64;
   using LocalVector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxLocalDim, 1>;
   using LocalMatrix =
       Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxLocalDim, kMaxLocalDim>;

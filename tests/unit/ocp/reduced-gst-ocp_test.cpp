@@ -8,6 +8,7 @@
 #include "kfb/errors.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/ocp/lqr.hpp"
+#include "kfb/ocp/open-loop-solver.hpp"
 
 namespace {
 
@@ -31,13 +32,34 @@ TEST(ReducedGstOcp, EveryModeGivesTheFullLqrValueAndFewModesConverge) {
     const auto cb = kfb::reduceGstModel(model, modes);
     const auto ocp = kfb::makeReducedGstOcp(model, cb);
     EXPECT_EQ(ocp.stateDim(), 2 * (modes + 2));
-    EXPECT_FALSE(ocp.hasConstraints());
+    EXPECT_TRUE(ocp.hasConstraints());
     const double error =
         std::abs(kfb::Lqr(ocp).value(cb.projectState(rest)) - full.value(rest)) / full.value(rest);
     EXPECT_LE(error, previous) << modes;
     previous = error;
   }
   EXPECT_LT(previous, 1e-4);
+}
+
+// The open loop with the obstacle, from a start that runs into the ball: with every mode the
+// reduced solve is the full one in other coordinates; with a few modes its cost is close.
+TEST(ReducedGstOcp, EveryModeGivesTheFullOpenLoopCostWithTheObstacle) {
+  const kfb::GstModel model;
+  kfb::OpenLoopOptions options;
+  options.rel_tol = 1e-8;
+  const Eigen::VectorXd x0 = model.startState(9, 0, 0, 0);
+  const auto full = kfb::OpenLoopSolver(model, options).solve(x0);
+  ASSERT_TRUE(full.converged()) << full.message;
+  ASSERT_GT(full.max_penetration, -1.0);
+  for (int modes : {model.numReducedDofs() - 2, 8}) {
+    const auto cb = kfb::reduceGstModel(model, modes);
+    const auto reduced =
+        kfb::OpenLoopSolver(kfb::makeReducedGstOcp(model, cb), options).solve(cb.projectState(x0));
+    ASSERT_TRUE(reduced.converged()) << reduced.message;
+    const double error = std::abs(reduced.cost - full.cost) / full.cost;
+    EXPECT_LE(error, modes == 8 ? 1e-4 : 1e-10) << modes;
+    EXPECT_NEAR(reduced.max_penetration, full.max_penetration, modes == 8 ? 1e-3 : 1e-8) << modes;
+  }
 }
 
 TEST(ReducedGstOcp, AReductionOfAnotherModelIsRefused) {
