@@ -134,6 +134,7 @@ add_library(kfb
   src/training/closed-loop-aggregation.cpp
   src/training/relative-power-along-loop.cpp
   src/io/atomic-file.cpp
+  src/io/read-file.cpp
   src/io/binary-format.cpp
   src/memory-advice.cpp
   src/parallel-for.cpp
@@ -176,14 +177,15 @@ kfb_unity_group(kfb kernels src/feedback/surrogate-feedback-law.cpp src/kernels/
 kfb_unity_group(kfb model src/fem/structured-mesh.cpp src/fem/q1-element.cpp src/fem/assembler.cpp
                 src/fem/gripper-coupling.cpp src/fem/gst-parameters.cpp src/fem/gst-model.cpp
                 src/ocp/state-constraints.cpp src/ocp/ball-obstacle.cpp
-                src/ocp/reduced-ball-obstacle.cpp src/ocp/bound-constraints.cpp src/ocp/exponential-penalty.cpp)
+                src/ocp/reduced-ball-obstacle.cpp src/ocp/bound-constraints.cpp
+                src/ocp/exponential-penalty.cpp)
 kfb_unity_group(kfb feedback src/feedback/feedback-law.cpp src/feedback/lqr-feedback-law.cpp
                 src/feedback/box-limited-feedback-law.cpp src/feedback/projected-feedback-law.cpp
                 src/feedback/closed-loop.cpp
                 src/feedback/force-pulses.cpp src/feedback/measurement-noise.cpp
                 src/data/sample-set.cpp src/data/sample-set-file.cpp
                 src/data/start-design.cpp src/data/start-grid.cpp src/data/start-shorthand.cpp
-                src/io/atomic-file.cpp
+                src/io/atomic-file.cpp src/io/read-file.cpp
                 src/io/binary-format.cpp
                 src/linalg/klu-solver.cpp src/memory-advice.cpp src/parallel-for.cpp
                 src/version.cpp)

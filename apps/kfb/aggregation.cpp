@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "aggregation.hpp"
 
-#include <fstream>
-
 #include "kfb/data/sample-set-file.hpp"
 #include "kfb/data/start-design.hpp"
 #include "kfb/errors.hpp"
@@ -60,17 +58,6 @@ json roundJson(const AggregationRound& r) {
             {"fit", r.fit_seconds}}}};
 }
 
-json readCachedSummary(const fs::path& file) {
-  std::ifstream in(file);
-  json cached;
-  try {
-    in >> cached;
-  } catch (const json::exception&) {
-    return json::object();
-  }
-  return cached;
-}
-
 }  // namespace
 
 std::vector<Eigen::VectorXd> aggregationPool(const Config& config, const Plant& plant) {
@@ -102,9 +89,9 @@ AggregatedStage aggregatedResidualStage(const Config& config,
                  summary_file = dir / "aggregation.json";
   const std::string key = aggregationKey(config);
 
-  if (fs::exists(summary_file) && fs::exists(samples_file)) {
-    json cached = readCachedSummary(summary_file);
-    if (cached.value("cache_key", "") == key) {
+  if (fs::exists(samples_file)) {
+    json cached = cachedSummary(summary_file, key);
+    if (!cached.is_null()) {
       // The run's last fit again: the same data in the same order, the γ it chose.
       SampleSetTpl<double> data =
           SampleSetTpl<double>::concatenate({obstacle, loadSampleSet(samples_file.string())},

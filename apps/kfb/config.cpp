@@ -2,13 +2,12 @@
 #include "config.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <functional>
 #include <limits>
 #include <map>
-#include <sstream>
 
 #include "kfb/errors.hpp"
+#include "kfb/io/read-file.hpp"
 
 namespace kfb::cli {
 namespace {
@@ -327,12 +326,7 @@ Config parseConfig(const std::string& text, const std::string& source) {
 }
 
 Config loadConfig(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError("cannot open config file '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw FileError("cannot read config file '" + path + "'");
-  return parseConfig(text.str(), "'" + path + "'");
+  return parseConfig(readFile(path, "config file"), "'" + path + "'");
 }
 
 namespace {

@@ -12,6 +12,7 @@
 #include "kfb/data/sample-set-file.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
+#include "kfb/io/read-file.hpp"
 #include "pipeline.hpp"
 
 namespace kfb::cli {
@@ -39,14 +40,6 @@ OpenLoopRecord recordFromJson(const json& j) {
 // Over the record's own text and the samples: a torn write of either shows.
 std::string checksum(const json& record, const std::string& samples) {
   return fnv1aHex(record.dump() + '\n' + samples);
-}
-
-std::string slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw FileError("cannot open '" + path.string() + "'");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 void removeFile(const fs::path& path) {
@@ -115,7 +108,7 @@ PartDirectory::PartDirectory(fs::path root,
 
 bool PartDirectory::holdsKey(const fs::path& root, const std::string& key) {
   if (!fs::exists(root / "config-key")) return false;
-  std::string old = slurp(root / "config-key");
+  std::string old = readFile((root / "config-key").string(), "part file");
   while (!old.empty() && (old.back() == '\n' || old.back() == '\r')) old.pop_back();
   return old == key;
 }
@@ -131,8 +124,9 @@ std::optional<OpenLoopPart> PartDirectory::readChecked(const fs::path& root,
                                                        const std::vector<StartSpec>& starts) {
   const fs::path record = partPath(root, index, "json");
   if (!fs::exists(record)) return std::nullopt;
-  OpenLoopPart part =
-      decodePart({slurp(record), slurp(partPath(root, index, "kfbd"))}, record.string());
+  OpenLoopPart part = decodePart({readFile(record.string(), "part file"),
+                                  readFile(partPath(root, index, "kfbd").string(), "part file")},
+                                 record.string());
   if (!starts.empty() &&
       part.record.start.array() != starts.at(static_cast<std::size_t>(index)).array())
     throw FileError("part '" + record.string() + "' is of start " +

@@ -71,19 +71,11 @@ OpenLoopBatchResult solveLocally(const OpenLoopBatch& batch,
 }
 
 // The cached data summary in `dir` if it is of `key` (null otherwise).
-json cachedSummary(const fs::path& dir, const std::string& key) {
-  const fs::path summary_file = dir / "data.json";
-  if (!fs::exists(summary_file) || !fs::exists(dir / "lqr-samples.kfbd") ||
-      !fs::exists(dir / "obstacle-samples.kfbd"))
+// The data set's summary if the set is complete and of `key`.
+json cachedDataSummary(const fs::path& dir, const std::string& key) {
+  if (!fs::exists(dir / "lqr-samples.kfbd") || !fs::exists(dir / "obstacle-samples.kfbd"))
     return nullptr;
-  std::ifstream in(summary_file);
-  json cached;
-  try {
-    in >> cached;
-  } catch (const json::exception&) {
-    return nullptr;
-  }
-  return cached.value("cache_key", "") == key ? cached : json(nullptr);
+  return cachedSummary(dir / "data.json", key);
 }
 
 DataSets generateData(const Config& config,
@@ -100,7 +92,7 @@ DataSets generateData(const Config& config,
   data.dir = dir;
   data.obstacle_starts = obstacleStarts(config, plant);
   if (!force) {
-    json cached = cachedSummary(dir, key);
+    json cached = cachedDataSummary(dir, key);
     if (!cached.is_null()) {
       data.lqr = loadSampleSet(lqr_file.string());
       data.obstacle = loadSampleSet(obstacle_file.string());
@@ -248,6 +240,18 @@ std::string hashedKey(nlohmann::json j) {
   return fnv1aHex(j.dump());
 }
 
+json cachedSummary(const fs::path& file, const std::string& key) {
+  std::ifstream in(file);
+  if (!in) return nullptr;
+  json cached;
+  try {
+    in >> cached;
+  } catch (const json::exception&) {
+    return nullptr;
+  }
+  return cached.is_object() && cached.value("cache_key", "") == key ? cached : json(nullptr);
+}
+
 std::string fnv1aHex(const std::string& bytes) {
   std::uint64_t h = 14695981039346656037ull;
   for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
@@ -332,7 +336,7 @@ json dataStatus(const PipelineOptions& options) {
   const auto starts = obstacleStarts(config, plant);
   const long total = static_cast<long>(starts.size());
   json out = {{"directory", dir.string()}, {"cache_key", key}, {"starts", total}};
-  if (!cachedSummary(dir, key).is_null()) {
+  if (!cachedDataSummary(dir, key).is_null()) {
     out.update({{"complete", true}, {"saved", total}, {"missing", 0}});
     return out;
   }

@@ -80,6 +80,9 @@ OpenLoopBatch obstacleBatch(const Config& config, const Plant& plant);
 std::string dataKey(const Config& config);
 /// A cache key: `j` with the library version, hashed (FNV-1a, 16 hex digits).
 std::string hashedKey(nlohmann::json j);
+/// \brief The cache summary in `file` if it parses and its "cache_key" is `key`; null otherwise
+/// (missing, unreadable or of another key: the cache is then computed again).
+nlohmann::json cachedSummary(const std::filesystem::path& file, const std::string& key);
 /// The 64-bit FNV-1a hash of `bytes` as 16 hex digits (cache keys, part checksums).
 std::string fnv1aHex(const std::string& bytes);
 /// A solve's record as JSON (as in data.json).

@@ -23,7 +23,6 @@
 #include "kfb/bvp/collocation-solver.hpp"
 
 #include "kfb/ocp/ball-obstacle.hpp"
-#include "kfb/ocp/reduced-ball-obstacle.hpp"
 #include "kfb/ocp/bound-constraints.hpp"
 #include "kfb/ocp/descriptor-ocp.hpp"
 #include "kfb/ocp/exponential-penalty.hpp"
@@ -32,6 +31,7 @@
 #include "kfb/ocp/lyapunov.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
 #include "kfb/ocp/penalized-pmp.hpp"
+#include "kfb/ocp/reduced-ball-obstacle.hpp"
 #include "kfb/ocp/riccati.hpp"
 #include "kfb/ocp/state-constraints.hpp"
 

@@ -62,8 +62,8 @@ Scalar BallObstacleTpl<Scalar>::evaluate(const Eigen::Ref<const VectorXs>& x,
                                          LocalVector* gradient,
                                          LocalMatrix* hessian) const {
   const Vector2s w = offset(x, i);
-  // Entry by entry: GCC 12 takes Eigen's copy of a fixed 2-vector into a bounded-size one for an
-  // 8-wide AVX-512 load and warns (-Warray-bounds), though the size is checked at run time.
+  // Entry by entry: GCC 12 compiles Eigen's copy of a fixed 2-vector into a run-time-sized one
+  // to an 8-wide AVX-512 load and warns (-Warray-bounds), though the size is checked at run time.
   if (gradient) {
     gradient->resize(2);
     (*gradient)(0) = Scalar(2) * w(0);

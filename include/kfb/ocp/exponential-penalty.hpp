@@ -57,10 +57,14 @@ class ExponentialPenaltyTpl {
   void gradient(const Eigen::Ref<const VectorXs>& x, Eigen::Ref<VectorXs> g) const;
   /// \brief ∇²Π(x) (N × N sparse, k × k blocks on the constrained entries).
   SparseMatrixXs hessian(const Eigen::Ref<const VectorXs>& x) const;
-  /// \brief Contribution of constraint i alone to ∇²Π, on its entries dof(i, ·).
-  LocalMatrix hessianBlock(const Eigen::Ref<const VectorXs>& x, int i) const;
-  /// \brief Contribution of constraint i alone to ∇Π, on its entries dof(i, ·).
-  LocalVector gradientBlock(const Eigen::Ref<const VectorXs>& x, int i) const;
+  /// \brief Contribution of constraint i alone to ∇²Π, on its entries dof(i, ·), into `h`
+  /// (k × k); `gradient` is scratch for ∇C_i. Both keep their storage from call to call.
+  void hessianBlock(const Eigen::Ref<const VectorXs>& x,
+                    int i,
+                    LocalMatrix& h,
+                    LocalVector& gradient) const;
+  /// \brief Contribution of constraint i alone to ∇Π, on its entries dof(i, ·), into `g` (k).
+  void gradientBlock(const Eigen::Ref<const VectorXs>& x, int i, LocalVector& g) const;
 
  private:
   /// √β e^{βC}: the factor shared by a term's gradient and Hessian.

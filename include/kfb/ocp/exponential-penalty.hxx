@@ -35,11 +35,11 @@ Scalar ExponentialPenaltyTpl<Scalar>::termWeight(Scalar c) const {
 }
 
 template <typename Scalar>
-typename ExponentialPenaltyTpl<Scalar>::LocalVector ExponentialPenaltyTpl<Scalar>::gradientBlock(
-    const Eigen::Ref<const VectorXs>& x, int i) const {
-  LocalVector grad_c;
-  const Scalar c = constraints_->evaluate(x, i, &grad_c, nullptr);
-  return termWeight(c) * grad_c;  // √β e^{βC} ∇C
+void ExponentialPenaltyTpl<Scalar>::gradientBlock(const Eigen::Ref<const VectorXs>& x,
+                                                  int i,
+                                                  LocalVector& g) const {
+  const Scalar c = constraints_->evaluate(x, i, &g, nullptr);
+  g *= termWeight(c);  // √β e^{βC} ∇C
 }
 
 template <typename Scalar>
@@ -49,26 +49,26 @@ void ExponentialPenaltyTpl<Scalar>::gradient(const Eigen::Ref<const VectorXs>& x
   requireSize("ExponentialPenalty: state x", x, cs.stateDim());
   requireSize("ExponentialPenalty: output g", g, cs.stateDim());
   g.setZero();
+  LocalVector block;
   for (int i = 0; i < cs.numConstraints(); ++i) {
-    const LocalVector block = gradientBlock(x, i);
+    gradientBlock(x, i, block);
     for (int a = 0; a < cs.localDim(); ++a) g(cs.dof(i, a)) += block(a);
   }
 }
 
 template <typename Scalar>
-typename ExponentialPenaltyTpl<Scalar>::LocalMatrix ExponentialPenaltyTpl<Scalar>::hessianBlock(
-    const Eigen::Ref<const VectorXs>& x, int i) const {
-  LocalVector grad_c;
-  LocalMatrix hess_c;
-  const Scalar c = constraints_->evaluate(x, i, &grad_c, &hess_c);
+void ExponentialPenaltyTpl<Scalar>::hessianBlock(const Eigen::Ref<const VectorXs>& x,
+                                                 int i,
+                                                 LocalMatrix& h,
+                                                 LocalVector& gradient) const {
+  const Scalar c = constraints_->evaluate(x, i, &gradient, &h);
   const Scalar weight = termWeight(c);
-  const Eigen::Index k = grad_c.size();
-  // Entry by entry: for k ≤ 6 Eigen's run-time-sized outer product costs more than the sum.
-  LocalMatrix h(k, k);
+  const Eigen::Index k = gradient.size();
+  // Entry by entry, in place over ∇²C_i: for small k Eigen's run-time-sized outer product costs
+  // more than the sum.
   for (Eigen::Index b = 0; b < k; ++b)
     for (Eigen::Index a = 0; a < k; ++a)
-      h(a, b) = weight * (beta_ * grad_c(a) * grad_c(b) + hess_c(a, b));
-  return h;
+      h(a, b) = weight * (beta_ * gradient(a) * gradient(b) + h(a, b));
 }
 
 template <typename Scalar>
@@ -79,8 +79,10 @@ typename ExponentialPenaltyTpl<Scalar>::SparseMatrixXs ExponentialPenaltyTpl<Sca
   const int k = cs.localDim();
   std::vector<Eigen::Triplet<Scalar, int>> triplets;
   triplets.reserve(std::size_t(k * k) * static_cast<std::size_t>(cs.numConstraints()));
+  LocalMatrix h;
+  LocalVector scratch;
   for (int i = 0; i < cs.numConstraints(); ++i) {
-    const LocalMatrix h = hessianBlock(x, i);
+    hessianBlock(x, i, h, scratch);
     for (int a = 0; a < k; ++a)
       for (int b = 0; b < k; ++b) triplets.emplace_back(cs.dof(i, a), cs.dof(i, b), h(a, b));
   }

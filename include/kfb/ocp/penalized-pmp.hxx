@@ -149,8 +149,10 @@ void PenalizedPmpProblemTpl<Scalar>::jacobian(Scalar,
   Scalar* values = j.valuePtr();
   const int k = penalty_->constraints().localDim();
   const int* slot = penalty_slots_.data();
+  typename Penalty::LocalMatrix h;
+  typename Penalty::LocalVector scratch;
   for (int i = 0; i < penalty_->constraints().numConstraints(); ++i) {
-    const typename Penalty::LocalMatrix h = penalty_->hessianBlock(x, i);
+    penalty_->hessianBlock(x, i, h, scratch);
     for (int a = 0; a < k; ++a)
       for (int b = 0; b < k; ++b) values[*slot++] -= h(a, b);
   }
@@ -165,8 +167,10 @@ void PenalizedPmpProblemTpl<Scalar>::varyingJacobian(Scalar,
   const auto x = w.head(n_);
   const int k = penalty_->constraints().localDim();
   const int* index = varying_index_.data();
+  typename Penalty::LocalMatrix block;
+  typename Penalty::LocalVector scratch;
   for (int i = 0; i < penalty_->constraints().numConstraints(); ++i, index += k) {
-    const typename Penalty::LocalMatrix block = penalty_->hessianBlock(x, i);
+    penalty_->hessianBlock(x, i, block, scratch);
     for (int b = 0; b < k; ++b)
       for (int a = 0; a < k; ++a) h(index[a], index[b]) -= block(a, b);
   }

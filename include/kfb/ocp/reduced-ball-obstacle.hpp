@@ -22,7 +22,7 @@ namespace kfb {
 /// \f[ C_i(z) = r_{ob}^2 - \|w_i\|^2,\quad \nabla_z C_i = 2\,\Phi_i^\top w_i,\quad
 ///     \nabla_z^2 C_i = -2\,\Phi_i^\top \Phi_i , \f]
 /// O(k) per value and gradient and O(k²) per Hessian, nothing of the full size N. Every
-/// constraint reads all k reduced positions (local dimension k ≤ kMaxLocalDim): T is dense
+/// constraint reads all k reduced positions (local dimension k): T is dense
 /// (docs/math/model-reduction.md §3). At a reduced state whose lift is x = diag(T, T) z it takes
 /// the full obstacle's values C_i(x).
 template <typename Scalar_>
@@ -40,8 +40,8 @@ class ReducedBallObstacleTpl : public StateConstraintsTpl<Scalar_> {
   /// \param[in] full the full-order obstacle; its position dofs index the rows of `basis`
   /// \param[in] basis T (positions × k): full positions = T · reduced positions
   /// \param[in] state_dim length of the reduced state (≥ k: its first k entries are z)
-  /// \throws InvalidArgument if a watched dof is not a row of T, k is outside
-  /// [1, kMaxLocalDim], or state_dim < k
+  /// \throws InvalidArgument if a watched dof is not a row of T, T has no column, or
+  /// state_dim < k
   ReducedBallObstacleTpl(const BallObstacleTpl<Scalar>& full, const MatrixXs& basis, int state_dim);
 
   const Vector2s& center() const { return center_; }

@@ -33,14 +33,11 @@ class StateConstraintsTpl {
   using Scalar = Scalar_;
   using VectorXs = Eigen::Matrix<Scalar, Eigen::Dynamic, 1>;
   using SparseMatrixXs = Eigen::SparseMatrix<Scalar, Eigen::ColMajor, int>;
-  /// Largest local dimension k: local vectors and matrices live on the stack (no allocation in
-  /// the solvers' inner loops; only the k × k part in use is ever touched or copied). 64 covers a
-  /// point in 3-D with its velocity, and a reduced model's obstacle (ReducedBallObstacleTpl),
-  /// whose constraints read every reduced position coordinate: up to 64 of them.
-  static constexpr int kMaxLocalDim = 64;
-  using LocalVector = Eigen::Matrix<Scalar, Eigen::Dynamic, 1, 0, kMaxLocalDim, 1>;
-  using LocalMatrix =
-      Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxLocalDim, kMaxLocalDim>;
+  /// A constraint's local gradient (k) and Hessian (k × k). evaluate() sizes them with
+  /// resize(), which keeps the storage of a buffer already of that size: the solvers hold one of
+  /// each across all constraints, so their inner loops allocate only on the first constraint.
+  using LocalVector = VectorXs;
+  using LocalMatrix = Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>;
 
   virtual ~StateConstraintsTpl() = default;
 
@@ -51,7 +48,8 @@ class StateConstraintsTpl {
   int dof(int i, int a) const { return dofs_[std::size_t(i) * std::size_t(local_dim_) + a]; }
 
   /// \brief C_i(x) and, where asked for (non-null), its gradient and Hessian with respect to the
-  /// local state (size k, k × k). No size checks: the callers check x once per call of theirs.
+  /// local state, resized to k and k × k. No size checks: the callers check x once per call of
+  /// theirs.
   virtual Scalar evaluate(const Eigen::Ref<const VectorXs>& x,
                           int i,
                           LocalVector* gradient,
@@ -76,7 +74,7 @@ class StateConstraintsTpl {
 
  protected:
   /// \param[in] owner the implementation's name, for messages
-  /// \param[in] state_dim N \param[in] local_dim k (1 ≤ k ≤ kMaxLocalDim)
+  /// \param[in] state_dim N \param[in] local_dim k (1 ≤ k ≤ N)
   /// \param[in] dofs the m·k entries dof(i, a) row by row (each in [0, N))
   /// \throws InvalidArgument on any inconsistency, naming `owner`
   StateConstraintsTpl(const std::string& owner,

@@ -19,9 +19,9 @@ StateConstraintsTpl<Scalar>::StateConstraintsTpl(const std::string& owner,
                                                  std::vector<int> dofs)
     : state_dim_(state_dim), local_dim_(local_dim), dofs_(std::move(dofs)) {
   if (state_dim_ < 1) internal::throwOutOfRange(owner + ": state_dim", state_dim_, ">= 1");
-  if (local_dim_ < 1 || local_dim_ > kMaxLocalDim)
+  if (local_dim_ < 1 || local_dim_ > state_dim_)
     internal::throwOutOfRange(owner + ": local dimension", local_dim_,
-                              "1 <= k <= " + std::to_string(kMaxLocalDim));
+                              "1 <= k <= N = " + std::to_string(state_dim_));
   if (dofs_.size() % std::size_t(local_dim_) != 0)
     throw InvalidArgument(owner + ": " + std::to_string(dofs_.size()) +
                           " dofs are not a whole number of constraints of " +

@@ -112,11 +112,10 @@ TEST(ReducedBallObstacle, BadInputIsRefusedWithItsName) {
   const Eigen::MatrixXd few_rows = r.reduction.basis().topRows(4);
   EXPECT_THROW(ReducedBallObstacle(full, few_rows, 2 * static_cast<int>(few_rows.cols())),
                kfb::InvalidArgument);
-  const Eigen::MatrixXd too_wide =
-      Eigen::MatrixXd::Zero(r.reduction.basis().rows(), ReducedBallObstacle::kMaxLocalDim + 1);
+  const Eigen::MatrixXd& basis = r.reduction.basis();
   try {
-    ReducedBallObstacle(full, too_wide, 2 * static_cast<int>(too_wide.cols()));
-    ADD_FAILURE() << "a basis wider than kMaxLocalDim was accepted";
+    ReducedBallObstacle(full, basis, static_cast<int>(basis.cols()) - 1);
+    ADD_FAILURE() << "a reduced state shorter than the reduced positions was accepted";
   } catch (const kfb::InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("local dimension"), std::string::npos) << e.what();
   }
