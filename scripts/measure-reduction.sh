@@ -59,8 +59,8 @@ gp = ["set terminal pngcairo size 1000,600 font ',10'",
       "set logscale y", "set format y '10^{%L}'", "set grid", "set key top right",
       "set xlabel 'fixed-interface modes r'", "set ylabel 'relative error'",
       f"set title \"Craig-Bampton reduction of the GST model: max relative error of the LQR values "
-      f"of x0,1-x0,3 (solid), of their open-loop costs with the obstacle (dotted)\\nand of the "
-      f"lowest min(r, 10) elastic frequencies (dashed); {stamp()}\" noenhanced"]
+      f"of x0,1-x0,3 (solid),\\nof their open-loop costs with the obstacle (dotted) and of the "
+      f"lowest min(r, 10) elastic frequencies (dashed)\\n{stamp()}\" noenhanced"]
 plots = []
 for k, ((nx, ny), (label, _, compared)) in enumerate(zip(meshes, series)):
     if compared:
