@@ -15,6 +15,7 @@ kfb_add_example(lqr-value-function)
 kfb_add_example(fit-lqr-surrogate)
 kfb_add_example(closed-loop-surrogate)
 kfb_add_example(custom-bvp)
+kfb_add_example(reduced-feedback)
 
 # Bring your own model: the chain writes itself as a Matrix Market directory for kfb (the e2e
 # test CustomModel takes it through kfb data → train → closed-loop).

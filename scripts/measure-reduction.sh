@@ -6,7 +6,7 @@
 # "reduction-open-loop" block (open-loop costs with the obstacle, reduced against full order).
 # About 20 minutes on two cores: the full-order open-loop solves at N = 420 take 10 of them (and
 # 6.6 GB), the full N = 1604 Riccati solve 2; at N = 1604 only the reduced solves run (a
-# full-order one does not fit the machine's time and memory).
+# full-order one would need an estimated 70-115 GB).
 #   bash scripts/measure-reduction.sh          (KFB=path/to/kfb to use a built binary)
 set -euo pipefail
 cd "$(dirname "$0")/.."
