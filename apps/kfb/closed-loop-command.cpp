@@ -41,7 +41,10 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   if (options.law == "lqr")
     law = std::make_unique<LqrFeedbackLaw>(solveLqr(plant.ocp));
   else
-    law = std::make_unique<SurrogateFeedbackLaw>(loadSurrogate(options.surrogate), plant.ocp);
+    law = std::make_unique<SurrogateFeedbackLaw>(loadSurrogateOf(plant, options.surrogate),
+                                                 plant.ocp);
+  // With a reduction the law acts on the full-order plant through the projection.
+  const ClosedLoopLaw law_on_plant(plant, *law);
 
   ClosedLoopOptions settings;
   settings.rel_tol = options.rel_tol;
@@ -52,9 +55,9 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   else if (options.method != "bdf")
     throw InvalidArgument("--method = \"" + options.method +
                           "\" is unknown: expected bdf or adams");
-  const ClosedLoopSimulator simulator(plant.ocp, settings);
+  const ClosedLoopSimulator simulator(plant.closedLoopOcp(), settings);
   const Stage stage("the closed-loop simulation");
-  const ClosedLoopResult result = simulator.simulate(*law, x0);
+  const ClosedLoopResult result = simulator.simulate(*law_on_plant, plant.lift(x0));
 
   nlohmann::json out = {{"law", options.law.empty() ? "surrogate" : "lqr"},
                         {"cost", result.cost},
@@ -64,7 +67,8 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
                         {"rhs_evaluations", result.rhs_evaluations},
                         {"jacobian_evaluations", result.jacobian_evaluations},
                         {"seconds", result.seconds},
-                        {"total_seconds", result.total_seconds}};
+                        {"total_seconds", result.total_seconds},
+                        {"reduction", plant.reductionJson()}};
   if (!options.surrogate.empty()) {
     out["surrogate"] = options.surrogate;
     // How far from the last stage's data the loop passed the obstacle (docs/coverage.md); the
@@ -72,7 +76,7 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
     const auto& stages = static_cast<const SurrogateFeedbackLaw&>(*law).foldedSurrogate().stages();
     if (!stages.empty()) {
       const double power = maxRelativePowerNearObstacle(PowerFunctionTpl<double>(stages.back()),
-                                                        plant.ocp, result.x);
+                                                        plant.ocp, plant.project(result.x));
       out["max_relative_power"] = std::isnan(power) ? nlohmann::json() : nlohmann::json(power);
     }
   }
@@ -84,11 +88,15 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
                             "' is not on the grid 0:" + std::to_string(settings.output_step) +
                             ":T of the simulation (" + std::to_string(reference.t.size()) + " vs " +
                             std::to_string(result.t.size()) + " points)");
-    if (reference.x.rows() != result.x.rows())
-      throw InvalidArgument("--reference '" + options.reference + "' has states of dimension " +
-                            std::to_string(reference.x.rows()) + ", the model " +
-                            std::to_string(result.x.rows()));
-    out["l2_error"] = l2Error(reference.x, result.x);
+    // A reduced open loop (kfb open-loop --out-csv with the same reduction) is lifted.
+    const bool reduced = plant.reduction && reference.x.rows() == plant.ocp.stateDim();
+    if (reference.x.rows() != result.x.rows() && !reduced)
+      throw InvalidArgument(
+          "--reference '" + options.reference + "' has states of dimension " +
+          std::to_string(reference.x.rows()) + ", the model " + std::to_string(result.x.rows()) +
+          (plant.reduction ? " (reduced: " + std::to_string(plant.ocp.stateDim()) + ")"
+                           : std::string()));
+    out["l2_error"] = l2Error(reduced ? plant.lift(reference.x) : reference.x, result.x);
   }
   if (!options.out_csv.empty())
     writeTrajectoryCsv(options.out_csv, result.t, result.x, Eigen::MatrixXd(0, result.t.size()),

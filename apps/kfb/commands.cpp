@@ -122,6 +122,7 @@ json runLqr(const Options& options) {
   const auto& sol = lqr.solution();
   return {{"N", plant.ocp.stateDim()},
           {"model", plant.source},
+          {"reduction", plant.reductionJson()},
           {"value", lqr.value(x0)},
           {"riccati_residual", sol.relative_residual},
           {"closed_loop_spectral_abscissa", sol.spectral_abscissa},
@@ -182,6 +183,7 @@ json runOpenLoop(const Options& options) {
               {"order", options.order},
               {"strategy", result.strategy},
               {"local_optima", local_optima},
+              {"reduction", plant.reductionJson()},
               {"seconds", result.seconds}};
   if (!result.converged()) {
     out["message"] = result.message;

@@ -294,6 +294,9 @@ Config parseConfig(const std::string& text, const std::string& source) {
                                                 {"seed", seed(r.noise_seed)}})},
                               {"success_factor", positive(r.success_factor)},
                               {"penetration_tolerance", nonNegative(r.penetration_tolerance)}})},
+       {"reduction", object({{"enabled", boolean(config.reduction.enabled)},
+                             {"method", stringValue(config.reduction.method)},
+                             {"modes", count(config.reduction.modes, 0, 100000)}})},
        {"coverage", object({{"starts", count(c.starts, 1, 1000000)},
                             {"seed", seed(c.seed)},
                             {"box", startBox(c.box)},
@@ -306,6 +309,13 @@ Config parseConfig(const std::string& text, const std::string& source) {
   if (config.pipeline.select_on != "costate" && config.pipeline.select_on != "control")
     throw InvalidArgument("config key 'pipeline.vkoga.select_on' = \"" + config.pipeline.select_on +
                           "\" is unknown: expected costate or control");
+  if (config.reduction.method != "craig-bampton")
+    throw InvalidArgument("config key 'reduction.method' = \"" + config.reduction.method +
+                          "\" is unknown: expected craig-bampton");
+  if (config.reduction.enabled && !config.model.matrix_market.empty())
+    throw InvalidArgument(
+        "config key 'reduction.enabled' = true needs the GST model's mesh, but "
+        "'model.matrix_market' is set");
   if (!(a.relative_power <= 1))
     throw InvalidArgument(
         "config key 'pipeline.aggregation.relative_power' = " + json(a.relative_power).dump() +
@@ -448,7 +458,11 @@ json toJson(const Config& config) {
           {"horizon", g.horizon},
           {"pipeline", pipelineJson(config.pipeline)},
           {"robustness", robustnessJson(config.robustness)},
-          {"coverage", coverageJson(config.coverage)}};
+          {"coverage", coverageJson(config.coverage)},
+          {"reduction",
+           {{"enabled", config.reduction.enabled},
+            {"method", config.reduction.method},
+            {"modes", config.reduction.modes}}}};
 }
 
 }  // namespace kfb::cli

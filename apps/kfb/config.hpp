@@ -102,6 +102,15 @@ struct ModelSourceConfig {
   std::string matrix_market;  ///< empty: the GST model
 };
 
+/// Model order reduction of the GST body (docs/math/model-reduction.md): off by default. When
+/// enabled, the offline pipeline (LQR, open loops, data, surrogate) runs on the reduced model and
+/// every closed loop on the full-order plant, the law acting on the projected state.
+struct ReductionConfig {
+  bool enabled = false;
+  std::string method = "craig-bampton";  ///< the only method so far
+  int modes = 20;                        ///< r, the fixed-interface modes kept
+};
+
 /// Everything a config file can set. Every key is optional and defaults to docs/benchmark.md.
 struct Config {
   ModelSourceConfig model;
@@ -109,6 +118,7 @@ struct Config {
   PipelineConfig pipeline;
   RobustnessConfig robustness;
   CoverageConfig coverage;
+  ReductionConfig reduction;
 };
 
 /// \brief Parses config text. \param[in] source name used in messages (file path or "<string>")

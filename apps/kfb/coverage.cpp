@@ -47,6 +47,9 @@ std::vector<std::vector<json>> judgeLaws(const Config& config,
   long done = 0;
   std::mutex progress_mutex;
   ProgressLine progress("closed loops");
+  std::vector<std::unique_ptr<ClosedLoopLaw>> on_plant;  // with a reduction: on the full plant
+  for (const FeedbackLaw* law : laws)
+    on_plant.push_back(std::make_unique<ClosedLoopLaw>(plant, *law));
   parallelFor(total, config.pipeline.threads, [&](long k) {
     const std::size_t law = std::size_t(k) / starts.size(), i = std::size_t(k) % starts.size();
     const OpenLoopRecord& ol = optimum.records[i];
@@ -56,11 +59,12 @@ std::vector<std::vector<json>> judgeLaws(const Config& config,
                 {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
                 {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
     Eigen::MatrixXd states;
-    row.update(judgedClosedLoop(plant.ocp, plant.shorthand->apply(starts[i], plant.ocp.stateDim()),
-                                ol, *laws[law], ClosedLoopOptions(), rule, {}, {},
-                                law == 0 ? &states : nullptr));
+    const Eigen::VectorXd x0 = plant.shorthand->apply(starts[i], plant.ocp.stateDim());
+    row.update(judgedClosedLoop(plant.closedLoopOcp(), plant.lift(x0), ol, **on_plant[law],
+                                ClosedLoopOptions(), rule, {}, {}, law == 0 ? &states : nullptr));
     if (law == 0 && states.cols() > 0)
-      row["max_relative_power"] = nullIfNaN(maxRelativePowerNearObstacle(power, plant.ocp, states));
+      row["max_relative_power"] =
+          nullIfNaN(maxRelativePowerNearObstacle(power, plant.ocp, plant.project(states)));
     rows[law][i] = std::move(row);
     std::lock_guard<std::mutex> lock(progress_mutex);
     progress.update(++done, total);
@@ -231,6 +235,7 @@ json coverageStudy(const Config& config,
   const auto rows = judgeLaws(config, plant, starts, optimum, {&surrogate_law, &lqr_law}, power);
 
   json result = {{"model", plant.source},
+                 {"reduction", plant.reductionJson()},
                  {"starts", starts.size()},
                  {"draws", draws},
                  {"open_loop", {{"failed", optimum.numFailed()}, {"seconds", optimum.seconds}}},
@@ -258,7 +263,7 @@ json runCoverage(const CoverageOptions& options) {
   const MultiStageSurrogateTpl<double> surrogate =
       options.surrogate.empty()
           ? trainSurrogate(config, options.data_dir, false, options.allow_failures, &training)
-          : loadSurrogate(options.surrogate);
+          : loadSurrogateOf(plant, options.surrogate);
   json result = coverageStudy(
       config, plant, surrogate, options.out,
       training.is_null() ? json("unknown: the surrogate is from a file")

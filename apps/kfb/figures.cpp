@@ -156,6 +156,17 @@ std::string coverageSection(const json& coverage) {
          "\n![coverage](coverage/coverage.png)\n\n";
 }
 
+// With a reduction, what Table 1 compares (docs/math/model-reduction.md).
+std::string reductionNote(const json& reduction) {
+  if (!reduction.is_object()) return {};
+  return "Model order reduction (config `reduction`): " + reduction["method"].get<std::string>() +
+         " with " + reduction["modes"].dump() + " modes, N = " + reduction["N"].dump() + " → " +
+         reduction["reduced_N"].dump() +
+         ". The open loops, the data and the surrogate are of the reduced model; every closed "
+         "loop runs on the full-order plant, the law acting on the projected state, and x_OL "
+         "is the reduced open loop lifted to the full state.\n\n";
+}
+
 }  // namespace
 
 void writeReport(const fs::path& dir, const json& summary) {
@@ -171,7 +182,7 @@ void writeReport(const fs::path& dir, const json& summary) {
         "(≤ 0: no node in the ball). ExTimeOL: the BVP solve; ExTimeSR: the CVODE solve. "
         "Verdict: ok if the surrogate loop reaches ‖x(T)‖ ≤ robustness.success_factor·‖x0‖ and "
         "max(C, 0) ≤ max(C_OL, 0) + robustness.penetration_tolerance·r_ob².\n\n"
-     << failedRowsNote(summary)
+     << failedRowsNote(summary) << reductionNote(summary["reduction"])
      << "## Figure 2: training starts and centres\n\n![Figure 2](fig2.png)\n\n"
      << "## Figure 3: lower-left corner paths, open loop vs surrogate\n\n![Figure 3](fig3.png)\n\n"
      << coverageSection(summary["coverage"]) << "## Training\n\n"

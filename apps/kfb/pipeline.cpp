@@ -147,6 +147,7 @@ DataSets generateData(const Config& config,
                     {"solve_seconds_median", seconds.empty() ? 0.0 : seconds[seconds.size() / 2]},
                     {"solve_seconds_max", seconds.empty() ? 0.0 : seconds.back()},
                     {"records", records}}},
+                  {"reduction", plant.reductionJson()},
                   {"seconds", since(t0)}};
   writeJson(summary_file, data.summary);
   if (!keep_parts)
@@ -167,7 +168,7 @@ struct Trained {
   json summary;
 };
 
-Trained train(const Config& config, const DataSets& data) {
+Trained train(const Config& config, const Plant& plant, const DataSets& data) {
   const PipelineConfig& p = config.pipeline;
   const auto t0 = Clock::now();
   if (data.lqr.size() == 0) throw InvalidArgument("train: the LQR-stage data are empty");
@@ -178,10 +179,10 @@ Trained train(const Config& config, const DataSets& data) {
   ProgressLine progress("training");
   trainer.addStage(linearStage(p), data.lqr.x, data.lqr.y, {}, progressOn(progress));
   const json stage1 = stageJson(trainer.reports()[0], data.lqr);
-  const StageSpecTpl<double> stage2_spec = residualStage(
-      p, p.select_on == "control"
-             ? SurrogateFeedbackLaw(trainer.surrogate(), loadPlant(config).ocp).controlMap()
-             : Eigen::MatrixXd());
+  const StageSpecTpl<double> stage2_spec =
+      residualStage(p, p.select_on == "control"
+                           ? SurrogateFeedbackLaw(trainer.surrogate(), plant.ocp).controlMap()
+                           : Eigen::MatrixXd());
   Trained out;
   if (p.aggregation.rounds == 0) {
     trainer.addStage(stage2_spec, data.obstacle.x, data.obstacle.y, data.obstacle.trajectory,
@@ -203,13 +204,16 @@ Trained train(const Config& config, const DataSets& data) {
   }
   out.summary["stage1"] = stage1;
   out.summary["seconds"] = since(t0);
-  // For Figure 2: the centres' lower-left corners and speeds.
+  // For Figure 2: the centres' lower-left corners and speeds (of the full-order state).
   json centers = json::array();
   for (int stage : {1, 2}) {
-    const auto& c = out.surrogate.stages()[std::size_t(stage - 1)].centers();
-    for (Eigen::Index j = 0; j < c.rows(); ++j)
-      centers.push_back({stage, c(j, 0), c(j, 1), std::hypot(c(j, n / 2), c(j, n / 2 + 1))});
+    const Eigen::MatrixXd c =
+        plant.lift(out.surrogate.stages()[std::size_t(stage - 1)].centers().transpose());
+    const Eigen::Index half = c.rows() / 2;
+    for (Eigen::Index j = 0; j < c.cols(); ++j)
+      centers.push_back({stage, c(0, j), c(1, j), std::hypot(c(half, j), c(half + 1, j))});
   }
+  out.summary["reduction"] = plant.reductionJson();
   out.summary["center_corners"] = centers;
   return out;
 }
@@ -388,7 +392,7 @@ MultiStageSurrogateTpl<double> trainSurrogate(const Config& config,
                                               json* summary) {
   DataSets data = generateData(config, data_dir, force);
   requireNoFailedSolves(data, allow_failures);
-  Trained trained = train(config, data);
+  Trained trained = train(config, loadPlant(config), data);
   if (summary) {
     data.summary["obstacle"].erase("records");
     trained.summary.erase("center_corners");
@@ -448,8 +452,18 @@ json runTrain(const PipelineOptions& options) {
     }
     requireNoFailedSolves(data, options.allow_failures);
   }
-  Trained t = train(config, data);
-  saveSurrogate(t.surrogate, options.out);
+  const Plant plant = loadPlant(config);
+  // Sample sets of a reduced model and of the full one must never be mixed up.
+  const json data_reduction =
+      data.summary.is_object() ? data.summary.value("reduction", json("none")) : json("none");
+  if (data_reduction != plant.reductionJson() || data.lqr.inputDim() != plant.ocp.stateDim())
+    throw InvalidArgument("--data '" + options.data_dir + "' holds samples of the reduction " +
+                          data_reduction.dump() + " (states of dimension " +
+                          std::to_string(data.lqr.inputDim()) + "), but the config's plant is " +
+                          plant.reductionJson().dump() + " (dimension " +
+                          std::to_string(plant.ocp.stateDim()) + "); config key 'reduction'");
+  Trained t = train(config, plant, data);
+  saveSurrogate(t.surrogate, options.out, plant.coordinates());
   t.summary.erase("center_corners");
   t.summary["surrogate"] = options.out;
   return t.summary;
@@ -473,14 +487,17 @@ json runReproduce(const PipelineOptions& options) {
   DataSets data = generateData(config, out / "data", options.force);
   requireNoFailedSolves(data, options.allow_failures);
   const double data_seconds = since(t0);
-  Trained trained = train(config, data);
-  saveSurrogate(trained.surrogate, (out / "surrogate.kfbs").string());
+  Trained trained = train(config, plant, data);
+  saveSurrogate(trained.surrogate, (out / "surrogate.kfbs").string(), plant.coordinates());
 
   // Stage 1 alone is the obstacle-free surrogate.
   MultiStageSurrogateTpl<double> linear_only(ocp.stateDim(), ocp.stateDim());
   linear_only.addStage(trained.surrogate.stages().front());
   const SurrogateFeedbackLaw full_law(trained.surrogate, ocp);
   const SurrogateFeedbackLaw linear_law(linear_only, ocp);
+  // With a reduction, the laws act on the full-order plant through the projection, and the
+  // reference is the reduced open loop lifted to the full state.
+  const ClosedLoopLaw full_on_plant(plant, full_law), linear_on_plant(plant, linear_law);
 
   json table = json::array();
   const ClosedLoopVerdictRuleTpl<double> rule = verdictRule(config);
@@ -491,22 +508,24 @@ json runReproduce(const PipelineOptions& options) {
   const auto starts = testStarts(config, plant);
   for (const auto& [name, s] : starts) {
     const Eigen::VectorXd x0 = plant.shorthand->apply(s, ocp.stateDim());
+    const Eigen::VectorXd x0_plant = plant.lift(x0);
     for (bool obstacle : {false, true}) {
       const OpenLoopSolverTpl<double> solver(ocp, openLoopOptions(config, obstacle));
       const auto ol = solver.solve(x0);
       if (!ol.converged())
         throw NumericalError("reproduce: the open-loop solve from " + name +
                              " failed: " + ol.message);
+      const Eigen::MatrixXd ol_x = plant.lift(ol.x);
       ClosedLoopOptions cl_options;
       cl_options.with_obstacle = obstacle;
-      const ClosedLoopSimulator simulator(ocp, cl_options);
-      const auto sr = simulator.simulate(obstacle ? full_law : linear_law, x0);
-      const auto verdict = judgeClosedLoop(x0, sr.x.col(sr.x.cols() - 1), sr.max_penetration,
+      const ClosedLoopSimulator simulator(plant.closedLoopOcp(), cl_options);
+      const auto sr = simulator.simulate(obstacle ? *full_on_plant : *linear_on_plant, x0_plant);
+      const auto verdict = judgeClosedLoop(x0_plant, sr.x.col(sr.x.cols() - 1), sr.max_penetration,
                                            ol.max_penetration, rule);
       table.push_back({{"start", name},
                        {"x0", s.array()},
                        {"obstacle", obstacle},
-                       {"l2_error", l2Error(ol.x, sr.x)},
+                       {"l2_error", l2Error(ol_x, sr.x)},
                        {"ex_time_ol", ol.seconds},
                        {"ex_time_sr", sr.seconds},
                        {"cost_ol", ol.cost},
@@ -514,7 +533,7 @@ json runReproduce(const PipelineOptions& options) {
                        {"max_penetration_ol", ol.max_penetration},
                        {"max_penetration_sr", sr.max_penetration},
                        {"final_state_norm_sr", sr.x.col(sr.x.cols() - 1).norm()},
-                       {"x0_norm", x0.norm()},
+                       {"x0_norm", x0_plant.norm()},
                        {"final_state_ratio", verdict.final_state_ratio},
                        {"cost_ratio", sr.cost / ol.cost},
                        {"reached", verdict.reached},
@@ -522,7 +541,7 @@ json runReproduce(const PipelineOptions& options) {
                        {"success", verdict.success()},
                        {"rhs_evaluations", sr.rhs_evaluations}});
       if (!verdict.success()) ++failed_rows;
-      if (obstacle) corners.push_back({name, ol.t, ol.x.topRows(2), sr.x.topRows(2)});
+      if (obstacle) corners.push_back({name, ol.t, ol_x.topRows(2), sr.x.topRows(2)});
       progress.update(++done, 2 * long(starts.size()));
     }
   }
@@ -541,6 +560,7 @@ json runReproduce(const PipelineOptions& options) {
                                   "kfb coverage with a coverage.box runs it");
   const json summary = {{"table1", table},
                         {"table1_failed_rows", failed_rows},
+                        {"reduction", plant.reductionJson()},
                         {"data",
                          [&] {
                            json d = data.summary;

@@ -9,9 +9,13 @@
 
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
+#include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/ocp/bound-constraints.hpp"
 #include "kfb/ocp/gst-ocp.hpp"
+#include "kfb/ocp/reduced-ball-obstacle.hpp"
+#include "kfb/ocp/reduced-gst-ocp.hpp"
 #include "matrix-market.hpp"
+#include "pipeline.hpp"
 #include "resource-check.hpp"
 
 namespace kfb::cli {
@@ -123,11 +127,118 @@ std::optional<StartShorthand> readShorthand(const json& problem, const fs::path&
   return s;
 }
 
+// The full shorthand through the basis: each unit start projected, its non-zero entries with
+// their values as weights. A rigid translation lies in the range of the static modes, so the
+// projection is exact; in orthonormal coordinates it is one entry of weight √(nodes).
+StartShorthand projectedShorthand(const StartShorthand& full,
+                                  const CraigBamptonReductionTpl<double>& reduction,
+                                  Eigen::Index n) {
+  StartShorthand reduced;
+  for (std::size_t k = 0; k < 4; ++k) {
+    std::array<double, 4> unit{};
+    unit[k] = 1;
+    const Eigen::VectorXd x = full.apply(StartSpec{unit[0], unit[1], unit[2], unit[3]}, n);
+    const Eigen::VectorXd z = reduction.projectState(x);
+    if ((reduction.liftState(z) - x).norm() > 1e-10 * x.norm())
+      throw NumericalError("the reduction does not represent the start shorthand's " +
+                           std::string(kShorthandKeys[k]) + " exactly");
+    for (Eigen::Index i = 0; i < z.size(); ++i)
+      if (std::abs(z(i)) > 1e-12 * z.norm()) {
+        reduced.entries[k].push_back(static_cast<int>(i));
+        reduced.weights[k].push_back(z(i));
+      }
+  }
+  return reduced;
+}
+
+// What the reduced coordinates depend on: the mechanics and the reduction (not the pipeline).
+std::string reductionKey(const Config& config) {
+  json j = toJson(config);
+  for (const char* key : {"pipeline", "robustness", "coverage", "model"}) j.erase(key);
+  return hashedKey(std::move(j));
+}
+
 }  // namespace
 
 Plant loadPlant(const Config& config) {
   if (!config.model.matrix_market.empty()) return importPlant(config.model.matrix_market);
-  return gstPlant(assembleModel(config));
+  if (!config.reduction.enabled) return gstPlant(assembleModel(config));
+  return reducedGstPlant(assembleModel(config), config.reduction, reductionKey(config));
+}
+
+Plant reducedGstPlant(const GstModelTpl<double>& model,
+                      const ReductionConfig& config,
+                      const std::string& key) {
+  auto reduction = std::make_shared<PlantReduction>(
+      PlantReduction{reduceGstModel(model, config.modes).orthonormalized(),
+                     makeGstOcp(model),
+                     gstStartShorthand(model),
+                     {}});
+  const auto& basis = reduction->basis;
+  DescriptorOcpTpl<double> ocp = makeReducedGstOcp(model, basis);
+  const double neglected = basis.firstNeglectedOmega();
+  reduction->description = {
+      {"method", config.method},
+      {"coordinates", "orthonormal"},
+      {"modes", config.modes},
+      {"N", model.stateDim()},
+      {"reduced_N", ocp.stateDim()},
+      {"first_neglected_omega", std::isfinite(neglected) ? json(neglected) : json(nullptr)},
+      {"key", key}};
+  StartShorthand shorthand = projectedShorthand(reduction->full_shorthand, basis, model.stateDim());
+  auto constraints = std::make_shared<const ReducedBallObstacleTpl<double>>(
+      makeGstBodyObstacle(model), basis.basis(), static_cast<int>(ocp.stateDim()));
+  Plant plant{std::move(ocp), std::move(shorthand), Plant::kGstSource, std::move(constraints)};
+  plant.reduction = std::move(reduction);
+  return plant;
+}
+
+const DescriptorOcpTpl<double>& Plant::closedLoopOcp() const {
+  return reduction ? reduction->full_ocp : ocp;
+}
+
+Eigen::MatrixXd Plant::lift(const Eigen::MatrixXd& states) const {
+  if (!reduction) return states;
+  Eigen::MatrixXd out(closedLoopOcp().stateDim(), states.cols());
+  for (Eigen::Index j = 0; j < states.cols(); ++j)
+    out.col(j) = reduction->basis.liftState(states.col(j));
+  return out;
+}
+
+Eigen::MatrixXd Plant::project(const Eigen::MatrixXd& states) const {
+  if (!reduction) return states;
+  Eigen::MatrixXd out(ocp.stateDim(), states.cols());
+  for (Eigen::Index j = 0; j < states.cols(); ++j)
+    out.col(j) = reduction->basis.projectState(states.col(j));
+  return out;
+}
+
+json Plant::reductionJson() const { return reduction ? reduction->description : json("none"); }
+
+std::string Plant::coordinates() const {
+  return reduction ? reduction->description.dump() : std::string();
+}
+
+void Plant::requireSurrogateOf(const std::string& coordinates_tag, const std::string& file) const {
+  if (coordinates_tag == coordinates()) return;
+  auto describe = [](const std::string& tag) {
+    return tag.empty() ? std::string("the full-order model's state") : "the reduced model " + tag;
+  };
+  throw InvalidArgument("surrogate '" + file + "' was trained on " + describe(coordinates_tag) +
+                        ", but the config's plant is " + describe(coordinates()) +
+                        " (config key 'reduction')");
+}
+
+MultiStageSurrogateTpl<double> loadSurrogateOf(const Plant& plant, const std::string& file) {
+  std::string coordinates;
+  MultiStageSurrogateTpl<double> surrogate = loadSurrogate(file, &coordinates);
+  plant.requireSurrogateOf(coordinates, file);
+  return surrogate;
+}
+
+ClosedLoopLaw::ClosedLoopLaw(const Plant& plant, const FeedbackLaw& law) : law_(law) {
+  if (plant.reduction)
+    projected_ = std::make_unique<ProjectedFeedbackLaw>(law, plant.reduction->basis.projector(), 2);
 }
 
 Plant gstPlant(const GstModelTpl<double>& model) {
@@ -210,7 +321,12 @@ void exportGstPlant(const GstModelTpl<double>& model, const std::string& dir) {
 Eigen::VectorXd parseStartState(const std::string& text,
                                 const Plant& plant,
                                 const std::string& option) {
-  return parseStartState(text, plant.ocp.stateDim(), plant.shorthand, option);
+  if (!plant.reduction) return parseStartState(text, plant.ocp.stateDim(), plant.shorthand, option);
+  // Four numbers are the shorthand; a full state is the full-order one, projected.
+  if (std::count(text.begin(), text.end(), ',') == 3)
+    return parseStartState(text, plant.ocp.stateDim(), plant.shorthand, option);
+  return plant.reduction->basis.projectState(
+      parseStartState(text, plant.closedLoopOcp().stateDim(), std::nullopt, option));
 }
 
 }  // namespace kfb::cli

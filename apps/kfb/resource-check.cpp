@@ -10,6 +10,7 @@
 #include "kfb/bvp/collocation-solver.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/feedback/closed-loop.hpp"
+#include "kfb/fem/craig-bampton-reduction.hpp"
 #include "kfb/fem/modal-spectrum.hpp"
 #include "kfb/kernels/vkoga.hpp"
 #include "kfb/memory-limit.hpp"
@@ -59,10 +60,19 @@ void checkResources(const Config& config, const Workload& work) {
   const std::string mesh = meshKeys(config, n);
   requireMemoryFor(mesh, "the assembly of the model", Model::assemblyMemoryEstimate(config.gst));
   const long n_q = n / 2;
+  // With a reduction, the offline steps (LQR, open loops, training) are of the reduced size;
+  // the closed loops stay on the full-order plant.
+  const ReductionConfig& reduction = config.reduction;
+  const long n_offline = reduction.enabled ? 2L * (reduction.modes + 2) : n;
+  if (reduction.enabled)
+    requireMemoryFor(mesh + ", reduction.modes = " + std::to_string(reduction.modes),
+                     "the Craig-Bampton reduction (dense fixed-interface eigenproblem)",
+                     CraigBamptonReductionTpl<double>::memoryEstimate(n_q));
   if (work.modal_analysis && n_q <= ModalSpectrumTpl<double>::kMaxDenseSize)
     requireMemoryFor(mesh, "the modal analysis", ModalSpectrumTpl<double>::memoryEstimate(n_q));
   if (work.lqr)
-    requireMemoryFor(mesh, "the LQR (dense Riccati solve)", LqrTpl<double>::memoryEstimate(n));
+    requireMemoryFor(mesh, "the LQR (dense Riccati solve)",
+                     LqrTpl<double>::memoryEstimate(n_offline));
   if (work.open_loop) {
     OpenLoopOptionsTpl<double> ol;
     CollocationOptionsTpl<double> collocation;
@@ -70,13 +80,14 @@ void checkResources(const Config& config, const Workload& work) {
         work.order == 6 ? CollocationFormula::kOrder6 : CollocationFormula::kOrder4;
     const std::string at_once =
         work.parallel_solves > 1 ? " (" + std::to_string(work.parallel_solves) + " at once)" : "";
-    requireMemoryFor(mesh, "the open-loop solves' collocation on the initial mesh" + at_once,
-                     work.parallel_solves * collocation.memoryEstimate(2 * n, ol.initial_nodes));
+    requireMemoryFor(
+        mesh, "the open-loop solves' collocation on the initial mesh" + at_once,
+        work.parallel_solves * collocation.memoryEstimate(2 * n_offline, ol.initial_nodes));
     requireMemoryFor("horizon = " + internal::formatValue(config.gst.horizon),
                      "the open-loop results on the output grid (step " +
-                         internal::formatValue(ol.output_step) + ", N = " + std::to_string(n) +
-                         ")" + at_once,
-                     work.parallel_solves * ol.outputMemoryEstimate(n, config.gst.horizon));
+                         internal::formatValue(ol.output_step) +
+                         ", N = " + std::to_string(n_offline) + ")" + at_once,
+                     work.parallel_solves * ol.outputMemoryEstimate(n_offline, config.gst.horizon));
   }
   if (work.closed_loop)
     requireMemoryFor(mesh + ", horizon = " + internal::formatValue(config.gst.horizon),
@@ -88,10 +99,10 @@ void checkResources(const Config& config, const Workload& work) {
     requireMemoryFor(
         "pipeline.vkoga.centers = " + std::to_string(p.centers) +
             " with pipeline.grid and sample_step (up to " + internal::formatValue(samples) +
-            " samples of N = " + std::to_string(n) + ")",
+            " samples of N = " + std::to_string(n_offline) + ")",
         "the stage-2 VKOGA fit",
-        VkogaTpl<double>::memoryEstimate(static_cast<Eigen::Index>(samples), p.centers, n) +
-            2 * 8.0 * samples * double(n));
+        VkogaTpl<double>::memoryEstimate(static_cast<Eigen::Index>(samples), p.centers, n_offline) +
+            2 * 8.0 * samples * double(n_offline));
   }
 }
 

@@ -295,6 +295,11 @@ void writePlot(const fs::path& dir, const json& summary, json& out) {
 json runRobustness(const RobustnessOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const Config config = loadConfigOrDefaults(options.config_path);
+  if (config.reduction.enabled)
+    throw InvalidArgument(
+        "kfb robustness does not run on a reduced model yet (config key 'reduction.enabled' = "
+        "true): its mismatched plants would need their own reductions; kfb coverage and kfb "
+        "reproduce do run on one");
   const fs::path out(options.out);
   makeDirectory(out);
 

@@ -15,11 +15,16 @@ Eigen::VectorXd StartShorthand::apply(const StartSpec& start, Eigen::Index n) co
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   for (std::size_t k = 0; k < 4; ++k) {
     requireFinite(names[k], values[k]);
-    for (const int i : entries[k]) {
+    const std::vector<double>& w = weights[k];
+    if (!w.empty() && w.size() != entries[k].size())
+      throw InvalidArgument("start shorthand: " + std::to_string(w.size()) + " weights for " +
+                            std::to_string(entries[k].size()) + " entries of " + names[k]);
+    for (std::size_t j = 0; j < entries[k].size(); ++j) {
+      const int i = entries[k][j];
       if (i < 0 || i >= n)
         throw InvalidArgument("start shorthand: state entry " + std::to_string(i) +
                               " outside [0, " + std::to_string(n) + ")");
-      x(i) = values[k];
+      x(i) = w.empty() ? values[k] : w[j] * values[k];
     }
   }
   return x;

@@ -35,14 +35,24 @@ Eigen::MatrixXd readMatrix(io::BinaryReader& r,
 
 }  // namespace
 
-void writeSurrogate(const MultiStageSurrogateTpl<double>& surrogate, std::ostream& out) {
+void writeSurrogate(const MultiStageSurrogateTpl<double>& surrogate,
+                    std::ostream& out,
+                    const std::string& coordinates) {
+  if (coordinates.size() > kMaxCoordinatesTag)
+    throw InvalidArgument("surrogate coordinates tag: " + std::to_string(coordinates.size()) +
+                          " bytes, expected at most " + std::to_string(kMaxCoordinatesTag));
   io::BinaryWriter w(out);
   w.bytes(kMagic, sizeof kMagic);
-  w.u32(kSurrogateFormatVersion);
+  // Version 1 without a tag: files of the model's own coordinates stay readable by older builds.
+  w.u32(coordinates.empty() ? 1 : 2);
   w.u32(0);
   w.u64(static_cast<std::uint64_t>(surrogate.inputDim()));
   w.u64(static_cast<std::uint64_t>(surrogate.outputDim()));
   w.u64(static_cast<std::uint64_t>(surrogate.numStages()));
+  if (!coordinates.empty()) {
+    w.u64(coordinates.size());
+    w.bytes(coordinates.data(), coordinates.size());
+  }
   for (const auto& stage : surrogate.stages()) {
     w.u32(static_cast<std::uint32_t>(stage.kernel().type()));
     w.u32(0);
@@ -54,16 +64,18 @@ void writeSurrogate(const MultiStageSurrogateTpl<double>& surrogate, std::ostrea
   w.finish();
 }
 
-MultiStageSurrogateTpl<double> readSurrogate(std::istream& in, const std::string& source) {
+MultiStageSurrogateTpl<double> readSurrogate(std::istream& in,
+                                             const std::string& source,
+                                             std::string* coordinates) {
   io::BinaryReader r(in, source, io::streamSize(in, source));
   unsigned char magic[8];
   r.bytes(magic, sizeof magic, "magic");
   if (std::memcmp(magic, kMagic, sizeof kMagic) != 0)
     r.fail("is not a KernelFeedback surrogate file (bad magic)");
   const std::uint32_t version = r.u32("format version");
-  if (version != kSurrogateFormatVersion)
-    r.fail("has surrogate format version " + std::to_string(version) + "; this library reads " +
-           std::to_string(kSurrogateFormatVersion));
+  if (version < 1 || version > kSurrogateFormatVersion)
+    r.fail("has surrogate format version " + std::to_string(version) +
+           "; this library reads 1 to " + std::to_string(kSurrogateFormatVersion));
   if (r.u32("reserved") != 0) r.fail("is invalid: reserved header field is not 0");
   const std::uint64_t d = r.u64("input dimension"), q = r.u64("output dimension");
   if (d < 1 || d > kMaxDim || q < 1 || q > kMaxDim)
@@ -73,6 +85,15 @@ MultiStageSurrogateTpl<double> readSurrogate(std::istream& in, const std::string
   if (stages > kMaxStages)
     r.fail("is invalid: " + std::to_string(stages) + " stages (at most " +
            std::to_string(kMaxStages) + ")");
+  std::string tag;
+  if (version >= 2) {
+    const std::uint64_t length = r.u64("coordinates tag length");
+    if (length < 1 || length > kMaxCoordinatesTag || length > r.payloadLeft())
+      r.fail("is invalid: coordinates tag of " + std::to_string(length) + " bytes (expected 1 to " +
+             std::to_string(kMaxCoordinatesTag) + ", within the file)");
+    tag.resize(static_cast<std::size_t>(length));
+    r.bytes(tag.data(), tag.size(), "coordinates tag");
+  }
   MultiStageSurrogateTpl<double> surrogate(static_cast<Eigen::Index>(d),
                                            static_cast<Eigen::Index>(q));
   for (std::uint64_t s = 0; s < stages; ++s) {
@@ -104,17 +125,21 @@ MultiStageSurrogateTpl<double> readSurrogate(std::istream& in, const std::string
           KernelExpansionTpl<double>(kernel, std::move(centers), std::move(coefficients)));
   }
   r.finish();
+  if (coordinates) *coordinates = std::move(tag);
   return surrogate;
 }
 
-void saveSurrogate(const MultiStageSurrogateTpl<double>& surrogate, const std::string& path) {
-  writeFileAtomically(path, [&](std::ostream& out) { writeSurrogate(surrogate, out); });
+void saveSurrogate(const MultiStageSurrogateTpl<double>& surrogate,
+                   const std::string& path,
+                   const std::string& coordinates) {
+  writeFileAtomically(path,
+                      [&](std::ostream& out) { writeSurrogate(surrogate, out, coordinates); });
 }
 
-MultiStageSurrogateTpl<double> loadSurrogate(const std::string& path) {
+MultiStageSurrogateTpl<double> loadSurrogate(const std::string& path, std::string* coordinates) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError("cannot open surrogate file '" + path + "'");
-  return readSurrogate(in, path);
+  return readSurrogate(in, path, coordinates);
 }
 
 }  // namespace kfb

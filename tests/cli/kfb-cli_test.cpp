@@ -942,6 +942,88 @@ TEST_F(KfbCli, PipelineOnAFewStarts) {
   EXPECT_TRUE(slurp(results / "surrogate.kfbs") == slurp(dir_ / "s.kfbs"));
 }
 
+// config `reduction`: the offline steps run on the reduced model, every closed loop on the
+// full-order plant. With every mode kept (16 for the default mesh) the reduced problem is the
+// full one in other coordinates, so the projected LQR law is the full LQR law and the reduced
+// open loop has the full-order cost; with 4 modes both stay close. The surrogate file and the
+// data know their reduction: mixing them up with another plant is refused.
+TEST_F(KfbCli, ReducedPipelineClosesTheLoopOnTheFullOrderPlant) {
+  const std::string pipeline = R"("pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
+      "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
+      "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40}}, "coverage": {"starts": 2})";
+  auto configWith = [&](const std::string& name, const std::string& reduction) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << "{" + pipeline + reduction + "}";
+    return "--config '" + p.string() + "' ";
+  };
+  const std::string full = configWith("full.json", "");
+  const std::string all =
+      configWith("all.json", R"(, "reduction": {"enabled": true, "modes": 16})");
+  const std::string few = configWith("few.json", R"(, "reduction": {"enabled": true, "modes": 4})");
+
+  for (const char* flags : {"--x0 9,0,0,0 --no-obstacle", "--x0 8,4,0,-10"}) {
+    const CliResult f = run("closed-loop --law lqr " + full + flags);
+    const CliResult a = run("closed-loop --law lqr " + all + flags);
+    const CliResult r = run("closed-loop --law lqr " + few + flags);
+    ASSERT_EQ(f.exit_code, 0) << f.err;
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(a.json()["reduction"]["reduced_N"], 36);
+    EXPECT_EQ(r.json()["reduction"]["reduced_N"], 12);
+    const double cost = f.json()["cost"].get<double>();
+    EXPECT_NEAR(a.json()["cost"].get<double>(), cost, 1e-6 * cost) << flags;
+    EXPECT_NEAR(r.json()["cost"].get<double>(), cost, 1e-2 * cost) << flags;
+    const CliResult ol_full = run("open-loop " + full + flags);
+    const CliResult ol_all = run("open-loop " + all + flags);
+    ASSERT_EQ(ol_full.exit_code, 0) << ol_full.err;
+    ASSERT_EQ(ol_all.exit_code, 0) << ol_all.err;
+    const double ol_cost = ol_full.json()["cost"].get<double>();
+    EXPECT_NEAR(ol_all.json()["cost"].get<double>(), ol_cost, 1e-6 * ol_cost) << flags;
+  }
+
+  const fs::path results = dir_ / "results", data = results / "data",
+                 surrogate = dir_ / "reduced.kfbs";
+  CliResult r = run("data " + few + "--out '" + data.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.json()["reduction"]["modes"], 4);
+  expectBadInput("train " + full + "--data '" + data.string() + "' --out '" +
+                     (dir_ / "mixed.kfbs").string() + "'",
+                 "holds samples of the reduction");
+  r = run("train " + few + "--data '" + data.string() + "' --out '" + surrogate.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::string tag;
+  EXPECT_EQ(kfb::loadSurrogate(surrogate.string(), &tag).inputDim(), 12);
+  EXPECT_EQ(nlohmann::json::parse(tag)["modes"], 4);
+  expectBadInput("closed-loop " + full + "--x0 8,4,0,0 --surrogate '" + surrogate.string() + "'",
+                 "was trained on the reduced model");
+  expectBadInput("closed-loop " + all + "--x0 8,4,0,0 --surrogate '" + surrogate.string() + "'",
+                 "was trained on the reduced model");
+  const fs::path loop = dir_ / "loop.csv";
+  r = run("closed-loop " + few + "--x0 8,4,0,0 --surrogate '" + surrogate.string() + "' --out '" +
+          loop.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string header = slurp(loop).substr(0, slurp(loop).find('\n'));
+  EXPECT_NE(header.find(",x35,"), std::string::npos) << "the loop runs on the full state";
+
+  r = run("reproduce " + few + "--out '" + results.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = r.json();
+  EXPECT_EQ(j["data"]["cache"], "reused");
+  EXPECT_EQ(j["reduction"]["modes"], 4);
+  EXPECT_EQ(j["coverage"]["reduction"]["modes"], 4);
+  ASSERT_EQ(j["table1"].size(), 6u);
+  for (const auto& row : j["table1"]) {
+    EXPECT_EQ(row["success"].get<bool>(),
+              row["reached"].get<bool>() && row["penetration_ok"].get<bool>())
+        << row;
+    EXPECT_LT(row["l2_error"].get<double>(), 1.0) << row;
+  }
+  EXPECT_TRUE(slurp(results / "surrogate.kfbs") == slurp(surrogate));
+  EXPECT_NE(slurp(results / "report.md").find("Model order reduction"), std::string::npos);
+  expectBadInput("robustness " + few + "--out '" + (dir_ / "rob").string() + "'",
+                 "does not run on a reduced model yet");
+}
+
 // One aggregation round on a tiny case: the pool's loops run past the ball far from the three
 // rest-start trajectories, so states are picked and solved; the counts in the summary agree,
 // and a second kfb train reuses the cached round and gives the same surrogate.

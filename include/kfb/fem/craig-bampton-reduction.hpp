@@ -62,10 +62,24 @@ class CraigBamptonReductionTpl {
   Eigen::Index reducedDim() const { return basis_.cols(); }
   int numModes() const { return modes_; }
   const std::vector<int>& interfaceDofs() const { return interface_; }
-  /// Position of interface dof k in q_r: r + k.
-  int reducedInterfaceDof(int k) const { return modes_ + k; }
+  /// Position of interface dof k in q_r: r + k. \throws InvalidArgument for the coordinates of
+  /// orthonormalized(), where no coordinate is an interface dof
+  int reducedInterfaceDof(int k) const;
 
-  /// T (n × (r + n_i)): the r modes' columns, then one static constraint mode per interface dof.
+  /// \brief The same subspace in coordinates orthonormal in the Euclidean inner product of q:
+  /// T' = T U⁻¹ with T'ᵀ T' = I (TᵀT = UᵀU, U upper triangular, the interface columns first).
+  /// Then ‖T' z‖ = ‖z‖: reduced states lie as far apart as the full states they lift to, which a
+  /// kernel surrogate trained on reduced states needs to see the full problem's geometry (the
+  /// Gaussian widths of the full-order pipeline carry over, and Q_r = q_pos I as in the full
+  /// problem). The first coordinates are the interface dofs' static modes normalised (for the
+  /// GST model the rigid translations divided by √(free nodes + 1)), then the fixed-interface
+  /// modes orthogonalised against them. Same lift/projection subspace, same frequencies.
+  CraigBamptonReductionTpl orthonormalized() const;
+  /// Whether these are the coordinates of orthonormalized().
+  bool orthonormal() const { return orthonormal_; }
+
+  /// T (n × (r + n_i)): the r modes' columns, then one static constraint mode per interface dof
+  /// (in the coordinates of orthonormalized(): T').
   const MatrixXs& basis() const { return basis_; }
   /// Tᵀ A T for an operator A of the full system (M, C, K).
   MatrixXs reduce(const SparseMatrixXs& a) const;
@@ -90,6 +104,7 @@ class CraigBamptonReductionTpl {
   VectorXs omega_;
   std::vector<int> interface_;
   int modes_;
+  bool orthonormal_ = false;
 };
 
 }  // namespace kfb

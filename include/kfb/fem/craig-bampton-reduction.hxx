@@ -77,9 +77,17 @@ CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs&
   const MatrixXs psi = -kbb_llt.solve(kbi);  // static constraint modes
   omega_ = eigen.eigenvalues().cwiseMax(Scalar(0)).cwiseSqrt();
 
+  // Each mode's sign fixed (its largest entry positive), so that the reduced coordinates — and a
+  // surrogate trained in them — do not depend on the eigensolver's arbitrary choice.
+  MatrixXs phi = eigen.eigenvectors().leftCols(modes);
+  for (Eigen::Index c = 0; c < modes; ++c) {
+    Eigen::Index largest = 0;
+    phi.col(c).cwiseAbs().maxCoeff(&largest);
+    if (phi(largest, c) < Scalar(0)) phi.col(c) = -phi.col(c);
+  }
   basis_ = MatrixXs::Zero(n, modes + ni);
   for (Eigen::Index row = 0; row < nb; ++row) {
-    basis_.row(internal[std::size_t(row)]).head(modes) = eigen.eigenvectors().row(row).head(modes);
+    basis_.row(internal[std::size_t(row)]).head(modes) = phi.row(row);
     basis_.row(internal[std::size_t(row)]).tail(ni) = psi.row(row);
   }
   for (Eigen::Index c = 0; c < ni; ++c) basis_(interface_[std::size_t(c)], modes + c) = Scalar(1);
@@ -130,6 +138,41 @@ typename CraigBamptonReductionTpl<Scalar>::VectorXs CraigBamptonReductionTpl<Sca
   VectorXs reduced(2 * reducedDim());
   reduced << projector_ * x.head(fullDim()), projector_ * x.tail(fullDim());
   return reduced;
+}
+
+template <typename Scalar>
+int CraigBamptonReductionTpl<Scalar>::reducedInterfaceDof(int k) const {
+  if (orthonormal_)
+    throw InvalidArgument(
+        "Craig-Bampton reduction: in orthonormalized coordinates no coordinate is an interface "
+        "dof");
+  if (k < 0 || k >= int(interface_.size()))
+    internal::throwOutOfRange("interface dof index", k,
+                              "[0, " + std::to_string(interface_.size()) + ")");
+  return modes_ + k;
+}
+
+template <typename Scalar>
+CraigBamptonReductionTpl<Scalar> CraigBamptonReductionTpl<Scalar>::orthonormalized() const {
+  if (orthonormal_) return *this;
+  // Interface columns first: Gram–Schmidt then keeps their directions (the rigid translations
+  // for the GST model) and orthogonalises the modes against them.
+  const Eigen::Index ni = Eigen::Index(interface_.size()), r = reducedDim();
+  Eigen::VectorXi order(r);
+  for (Eigen::Index c = 0; c < ni; ++c) order(c) = int(modes_ + c);
+  for (Eigen::Index c = 0; c < modes_; ++c) order(ni + c) = int(c);
+  const MatrixXs t = basis_(Eigen::all, order);
+  const Eigen::LLT<MatrixXs> gram(t.transpose() * t);
+  if (gram.info() != Eigen::Success)
+    throw NumericalError(
+        "Craig-Bampton reduction: the basis T has dependent columns (TᵀT is "
+        "not positive definite)");
+  CraigBamptonReductionTpl out = *this;
+  const MatrixXs l = gram.matrixL();  // TᵀT = L Lᵀ, U = Lᵀ
+  out.basis_ = l.template triangularView<Eigen::Lower>().solve(t.transpose()).transpose();
+  out.projector_ = l.transpose() * projector_(order, Eigen::all);
+  out.orthonormal_ = true;
+  return out;
 }
 
 template <typename Scalar>

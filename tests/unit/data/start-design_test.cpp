@@ -40,6 +40,18 @@ TEST(StartDesign, HaltonPointsFillEachCoordinateEvenly) {
   EXPECT_EQ(y_cells.size(), 81u);
 }
 
+// Weighted entries: the value times the weight; without weights every weight is 1.
+TEST(StartShorthand, WeightedEntriesScaleTheValue) {
+  kfb::StartShorthand s{{{{0, 2}, {1}, {}, {3}}}};
+  EXPECT_EQ(s.apply({2, 3, 4, 5}, 4), Eigen::Vector4d(2, 3, 2, 5));
+  s.weights[0] = {0.5, -1};
+  s.weights[3] = {3};
+  EXPECT_EQ(s.apply({2, 3, 4, 5}, 4), Eigen::Vector4d(1, 3, -2, 15));
+  EXPECT_EQ(s.atRest(Eigen::Vector4d(1, 3, -2, 15)), Eigen::Vector4d(1, 3, -2, 0));
+  s.weights[1] = {1, 2};
+  EXPECT_THROW(s.apply({2, 3, 4, 5}, 4), kfb::InvalidArgument);
+}
+
 TEST(StartDesign, UniformDrawsAreUniformStartsAndSkipStartsInTheBall) {
   const kfb::GstModel model;
   const auto body = kfb::makeGstBodyObstacle(model);

@@ -95,8 +95,8 @@ TEST(SurrogateFile, CorruptFilesAreRejectedWithTheReason) {
   magic[1] = 'X';
   EXPECT_NE(errorOf(magic).find("magic"), std::string::npos);
   std::string version = good;
-  version[8] = 2;
-  EXPECT_NE(errorOf(withChecksum(version)).find("version 2"), std::string::npos);
+  version[8] = 3;
+  EXPECT_NE(errorOf(withChecksum(version)).find("version 3"), std::string::npos);
   std::string kernel = good;
   kernel[40] = 7;  // the first stage's kernel type
   EXPECT_NE(errorOf(withChecksum(kernel)).find("kernel type 7"), std::string::npos);
@@ -116,6 +116,38 @@ TEST(SurrogateFile, CorruptFilesAreRejectedWithTheReason) {
   std::memset(&dims[16], 0, 8);  // d = 0
   EXPECT_NE(errorOf(withChecksum(dims)).find("dimensions"), std::string::npos);
   EXPECT_THROW(kfb::loadSurrogate("/nonexistent/dir/s.kfbs"), kfb::FileError);
+}
+
+TEST(SurrogateFile, TheCoordinatesTagRoundTripsAndAnUntaggedFileStaysVersionOne) {
+  const MultiStageSurrogate s = twoStages();
+  const std::string untagged = bytesOf(s);
+  EXPECT_EQ(untagged[8], 1) << "a surrogate in the model's own coordinates is a version 1 file";
+  const std::string tag = R"({"reduction":"craig-bampton","modes":6})";
+  std::ostringstream out(std::ios::binary);
+  kfb::writeSurrogate(s, out, tag);
+  const std::string tagged = out.str();
+  EXPECT_EQ(tagged[8], 2);
+  EXPECT_EQ(tagged.size(), untagged.size() + 8 + tag.size());
+  std::istringstream in(tagged, std::ios::binary);
+  std::string read_tag = "not read";
+  const MultiStageSurrogate back = kfb::readSurrogate(in, "tagged.kfbs", &read_tag);
+  EXPECT_EQ(read_tag, tag);
+  const Eigen::VectorXd x = Eigen::VectorXd::Random(5);
+  EXPECT_EQ((back.evaluate(x) - s.evaluate(x)).norm(), 0.0);
+  std::istringstream in_untagged(untagged, std::ios::binary);
+  kfb::readSurrogate(in_untagged, "untagged.kfbs", &read_tag);
+  EXPECT_EQ(read_tag, "");
+  for (std::size_t size = 40; size < 48 + tag.size(); ++size)
+    EXPECT_NE(errorOf(tagged.substr(0, size)), "accepted") << "truncated to " << size;
+  std::string empty_tag = tagged;  // a version 2 file must carry a tag
+  std::memset(&empty_tag[40], 0, 8);
+  EXPECT_NE(errorOf(withChecksum(empty_tag)).find("coordinates tag"), std::string::npos);
+  std::string long_tag = tagged;
+  long_tag[41] = 0x20;  // 8192 + the tag's length
+  EXPECT_NE(errorOf(withChecksum(long_tag)).find("coordinates tag"), std::string::npos);
+  std::ostringstream sink(std::ios::binary);
+  EXPECT_THROW(kfb::writeSurrogate(s, sink, std::string(kfb::kMaxCoordinatesTag + 1, 'x')),
+               kfb::InvalidArgument);
 }
 
 TEST(SurrogateFile, AFailedSaveLeavesTheOldFileIntact) {
