@@ -124,8 +124,11 @@ std::string table1Markdown(const json& rows) {
   for (const auto& r : rows)
     md << "| " << r["start"].get<std::string>() << " | "
        << (r["obstacle"].get<bool>() ? "yes" : "no") << " | "
-       << format(r["l2_error"].get<double>(), "%.3e") << " | "
-       << format(r["ex_time_ol"].get<double>(), "%.3f") << " | "
+       << format(r["l2_error"].get<double>(), "%.3e")
+       << (r.contains("l2_error_projected")
+               ? " (projected " + format(r["l2_error_projected"].get<double>(), "%.3e") + ")"
+               : std::string())
+       << " | " << format(r["ex_time_ol"].get<double>(), "%.3f") << " | "
        << format(r["ex_time_sr"].get<double>(), "%.4f") << " | "
        << format(r["cost_ol"].get<double>(), "%.7g") << " | "
        << format(r["cost_sr"].get<double>(), "%.7g") << " | "
@@ -164,7 +167,12 @@ std::string reductionNote(const json& reduction) {
          reduction["reduced_N"].dump() +
          ". The open loops, the data and the surrogate are of the reduced model; every closed "
          "loop runs on the full-order plant, the law acting on the projected state, and x_OL "
-         "is the reduced open loop lifted to the full state.\n\n";
+         "is the reduced open loop lifted to the full state. That reference lacks the deformation "
+         "the "
+         "reduction truncates, so its L2-Error includes the reduction's own state error; "
+         "\"projected\" compares the projected loop W x_SR with the reduced open loop: what the "
+         "law is answerable for. A full-order reference: `kfb open-loop` without the reduction, "
+         "then `kfb closed-loop --reference` (docs/math/model-reduction.md).\n\n";
 }
 
 }  // namespace

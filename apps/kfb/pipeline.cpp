@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <mutex>
 #include <sstream>
 
 #include "aggregation.hpp"
@@ -216,6 +217,54 @@ Trained train(const Config& config, const Plant& plant, const DataSets& data) {
   out.summary["reduction"] = plant.reductionJson();
   out.summary["center_corners"] = centers;
   return out;
+}
+
+// One row of Table 1: the open loop from `s` (with or without the obstacle) and the closed loop
+// of `law` on the plant closed loops run on; `corner` receives the lower-left corner paths.
+json table1Row(const Config& config,
+               const Plant& plant,
+               const FeedbackLaw& law,
+               const std::string& name,
+               const StartSpec& s,
+               bool obstacle,
+               const ClosedLoopVerdictRuleTpl<double>& rule,
+               TrajectoryPair* corner) {
+  const Eigen::VectorXd x0 = plant.shorthand->apply(s, plant.ocp.stateDim());
+  const Eigen::VectorXd x0_plant = plant.lift(x0);
+  const OpenLoopSolverTpl<double> solver(plant.ocp, openLoopOptions(config, obstacle));
+  const auto ol = solver.solve(x0);
+  if (!ol.converged())
+    throw NumericalError("reproduce: the open-loop solve from " + name + " failed: " + ol.message);
+  const Eigen::MatrixXd ol_x = plant.lift(ol.x);
+  ClosedLoopOptions cl_options;
+  cl_options.with_obstacle = obstacle;
+  const ClosedLoopSimulator simulator(plant.closedLoopOcp(), cl_options);
+  const auto sr = simulator.simulate(law, x0_plant);
+  const auto verdict = judgeClosedLoop(x0_plant, sr.x.col(sr.x.cols() - 1), sr.max_penetration,
+                                       ol.max_penetration, rule);
+  json row = {{"start", name},
+              {"x0", s.array()},
+              {"obstacle", obstacle},
+              {"l2_error", l2Error(ol_x, sr.x)},
+              {"ex_time_ol", ol.seconds},
+              {"ex_time_sr", sr.seconds},
+              {"cost_ol", ol.cost},
+              {"cost_sr", sr.cost},
+              {"max_penetration_ol", ol.max_penetration},
+              {"max_penetration_sr", sr.max_penetration},
+              {"final_state_norm_sr", sr.x.col(sr.x.cols() - 1).norm()},
+              {"x0_norm", x0_plant.norm()},
+              {"final_state_ratio", verdict.final_state_ratio},
+              {"cost_ratio", sr.cost / ol.cost},
+              {"reached", verdict.reached},
+              {"penetration_ok", verdict.penetration_ok},
+              {"success", verdict.success()},
+              {"rhs_evaluations", sr.rhs_evaluations}};
+  // The lifted reference lacks what the reduction truncates; the projected loop against the
+  // reduced open loop is what the law itself is answerable for.
+  if (plant.reduction) row["l2_error_projected"] = l2Error(ol.x, plant.project(sr.x));
+  *corner = {name, ol.t, ol_x.topRows(2), sr.x.topRows(2)};
+  return row;
 }
 
 // The paper's test starts (docs/benchmark.md §5); for an imported model those of the config
@@ -499,51 +548,32 @@ json runReproduce(const PipelineOptions& options) {
   // reference is the reduced open loop lifted to the full state.
   const ClosedLoopLaw full_on_plant(plant, full_law), linear_on_plant(plant, linear_law);
 
-  json table = json::array();
   const ClosedLoopVerdictRuleTpl<double> rule = verdictRule(config);
+  const auto starts = testStarts(config, plant);
+  // The rows are independent (one open loop, one closed loop each): shared out to threads, kept
+  // in their fixed order.
+  const long rows = 2 * long(starts.size());
+  std::vector<json> table_rows(static_cast<std::size_t>(rows));
+  std::vector<TrajectoryPair> corner_of(static_cast<std::size_t>(rows));
+  std::mutex progress_mutex;
+  long done = 0;
+  ProgressLine progress("online tests");
+  parallelFor(rows, config.pipeline.threads, [&](long k) {
+    const auto& [name, s] = starts[std::size_t(k / 2)];
+    const bool obstacle = k % 2 == 1;
+    table_rows[std::size_t(k)] =
+        table1Row(config, plant, obstacle ? *full_on_plant : *linear_on_plant, name, s, obstacle,
+                  rule, &corner_of[std::size_t(k)]);
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress.update(++done, rows);
+  });
+  json table = json::array();
   int failed_rows = 0;
   std::vector<TrajectoryPair> corners;
-  ProgressLine progress("online tests");
-  int done = 0;
-  const auto starts = testStarts(config, plant);
-  for (const auto& [name, s] : starts) {
-    const Eigen::VectorXd x0 = plant.shorthand->apply(s, ocp.stateDim());
-    const Eigen::VectorXd x0_plant = plant.lift(x0);
-    for (bool obstacle : {false, true}) {
-      const OpenLoopSolverTpl<double> solver(ocp, openLoopOptions(config, obstacle));
-      const auto ol = solver.solve(x0);
-      if (!ol.converged())
-        throw NumericalError("reproduce: the open-loop solve from " + name +
-                             " failed: " + ol.message);
-      const Eigen::MatrixXd ol_x = plant.lift(ol.x);
-      ClosedLoopOptions cl_options;
-      cl_options.with_obstacle = obstacle;
-      const ClosedLoopSimulator simulator(plant.closedLoopOcp(), cl_options);
-      const auto sr = simulator.simulate(obstacle ? *full_on_plant : *linear_on_plant, x0_plant);
-      const auto verdict = judgeClosedLoop(x0_plant, sr.x.col(sr.x.cols() - 1), sr.max_penetration,
-                                           ol.max_penetration, rule);
-      table.push_back({{"start", name},
-                       {"x0", s.array()},
-                       {"obstacle", obstacle},
-                       {"l2_error", l2Error(ol_x, sr.x)},
-                       {"ex_time_ol", ol.seconds},
-                       {"ex_time_sr", sr.seconds},
-                       {"cost_ol", ol.cost},
-                       {"cost_sr", sr.cost},
-                       {"max_penetration_ol", ol.max_penetration},
-                       {"max_penetration_sr", sr.max_penetration},
-                       {"final_state_norm_sr", sr.x.col(sr.x.cols() - 1).norm()},
-                       {"x0_norm", x0_plant.norm()},
-                       {"final_state_ratio", verdict.final_state_ratio},
-                       {"cost_ratio", sr.cost / ol.cost},
-                       {"reached", verdict.reached},
-                       {"penetration_ok", verdict.penetration_ok},
-                       {"success", verdict.success()},
-                       {"rhs_evaluations", sr.rhs_evaluations}});
-      if (!verdict.success()) ++failed_rows;
-      if (obstacle) corners.push_back({name, ol.t, ol_x.topRows(2), sr.x.topRows(2)});
-      progress.update(++done, 2 * long(starts.size()));
-    }
+  for (long k = 0; k < rows; ++k) {
+    table.push_back(table_rows[std::size_t(k)]);
+    if (!table.back()["success"].get<bool>()) ++failed_rows;
+    if (k % 2 == 1) corners.push_back(std::move(corner_of[std::size_t(k)]));
   }
   // Figures 2 and 3 draw the GST's lower-left corner and its ball.
   const json figures = plant.isGst()

@@ -129,7 +129,7 @@ std::optional<StartShorthand> readShorthand(const json& problem, const fs::path&
 
 // The full shorthand through the basis: each unit start projected, its non-zero entries with
 // their values as weights. A rigid translation lies in the range of the static modes, so the
-// projection is exact; in orthonormal coordinates it is one entry of weight √(nodes).
+// projection is exact; in mass-orthonormal coordinates it is one entry of weight √(total mass).
 StartShorthand projectedShorthand(const StartShorthand& full,
                                   const CraigBamptonReductionTpl<double>& reduction,
                                   Eigen::Index n) {
@@ -179,7 +179,7 @@ Plant reducedGstPlant(const GstModelTpl<double>& model,
   const double neglected = basis.firstNeglectedOmega();
   reduction->description = {
       {"method", config.method},
-      {"coordinates", "orthonormal"},
+      {"coordinates", "mass-orthonormal"},
       {"modes", config.modes},
       {"N", model.stateDim()},
       {"reduced_N", ocp.stateDim()},

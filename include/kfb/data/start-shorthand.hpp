@@ -18,7 +18,7 @@ namespace kfb {
 /// docs/benchmark.md §5); an imported model defines its own in problem.json (`start_shorthand`).
 /// A direction with no entries (dy and vy of a chain along x) contributes nothing. An entry may
 /// carry a weight (the value times the weight goes to it): how a rigid translation reads in the
-/// orthonormal coordinates of a reduced model (CraigBamptonReductionTpl::orthonormalized()).
+/// mass-orthonormal coordinates of a reduced model (CraigBamptonReductionTpl::orthonormalized()).
 ///
 /// The map is linear, so the obstacle-free trajectories of all starts follow from the four unit
 /// starts (lqrSuperposedSamples()).

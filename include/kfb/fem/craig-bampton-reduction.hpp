@@ -66,14 +66,16 @@ class CraigBamptonReductionTpl {
   /// orthonormalized(), where no coordinate is an interface dof
   int reducedInterfaceDof(int k) const;
 
-  /// \brief The same subspace in coordinates orthonormal in the Euclidean inner product of q:
-  /// T' = T U⁻¹ with T'ᵀ T' = I (TᵀT = UᵀU, U upper triangular, the interface columns first).
-  /// Then ‖T' z‖ = ‖z‖: reduced states lie as far apart as the full states they lift to, which a
-  /// kernel surrogate trained on reduced states needs to see the full problem's geometry (the
-  /// Gaussian widths of the full-order pipeline carry over, and Q_r = q_pos I as in the full
-  /// problem). The first coordinates are the interface dofs' static modes normalised (for the
-  /// GST model the rigid translations divided by √(free nodes + 1)), then the fixed-interface
-  /// modes orthogonalised against them. Same lift/projection subspace, same frequencies.
+  /// \brief The same subspace in coordinates orthonormal in the mass inner product:
+  /// T' = T U⁻¹ with T'ᵀ M T' = I (TᵀMT = UᵀU, U upper triangular, the interface columns
+  /// first). Then ‖z‖² = qᵀ M q for q = T' z, and for velocities twice the kinetic energy: reduced
+  /// states lie as far apart as the motions they lift to, in a metric that does not depend on the
+  /// mesh (a rigid translation by d has ‖z‖ = √(total mass)·d on every mesh). This is what a
+  /// kernel surrogate trained on reduced states needs: the Gaussian widths γ tuned on one mesh
+  /// carry over to the others. The first coordinates are the interface dofs' static modes
+  /// normalised (for the GST model the rigid translations times √(total mass)), then the
+  /// fixed-interface modes M-orthogonalised against them. Same subspace, projection and
+  /// frequencies.
   CraigBamptonReductionTpl orthonormalized() const;
   /// Whether these are the coordinates of orthonormalized().
   bool orthonormal() const { return orthonormal_; }
@@ -100,7 +102,7 @@ class CraigBamptonReductionTpl {
   Scalar firstNeglectedOmega() const;
 
  private:
-  MatrixXs basis_, projector_;  // T and (TᵀMT)⁻¹TᵀM
+  MatrixXs basis_, projector_, reduced_mass_;  // T, (TᵀMT)⁻¹TᵀM and TᵀMT
   VectorXs omega_;
   std::vector<int> interface_;
   int modes_;

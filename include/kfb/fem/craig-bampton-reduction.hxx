@@ -92,7 +92,8 @@ CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs&
   }
   for (Eigen::Index c = 0; c < ni; ++c) basis_(interface_[std::size_t(c)], modes + c) = Scalar(1);
   const MatrixXs mt = mass * basis_;
-  const Eigen::LLT<MatrixXs> mr_llt(basis_.transpose() * mt);
+  reduced_mass_ = basis_.transpose() * mt;
+  const Eigen::LLT<MatrixXs> mr_llt(reduced_mass_);
   if (mr_llt.info() != Eigen::Success)
     throw NumericalError("Craig-Bampton reduction: Tᵀ M T is not positive definite");
   projector_ = mr_llt.solve(mt.transpose());
@@ -161,16 +162,17 @@ CraigBamptonReductionTpl<Scalar> CraigBamptonReductionTpl<Scalar>::orthonormaliz
   Eigen::VectorXi order(r);
   for (Eigen::Index c = 0; c < ni; ++c) order(c) = int(modes_ + c);
   for (Eigen::Index c = 0; c < modes_; ++c) order(ni + c) = int(c);
-  const MatrixXs t = basis_(Eigen::all, order);
-  const Eigen::LLT<MatrixXs> gram(t.transpose() * t);
+  const MatrixXs mr = reduced_mass_(order, order);
+  const Eigen::LLT<MatrixXs> gram(mr);  // TᵀMT = L Lᵀ, U = Lᵀ
   if (gram.info() != Eigen::Success)
-    throw NumericalError(
-        "Craig-Bampton reduction: the basis T has dependent columns (TᵀT is "
-        "not positive definite)");
+    throw NumericalError("Craig-Bampton reduction: Tᵀ M T is not positive definite");
   CraigBamptonReductionTpl out = *this;
-  const MatrixXs l = gram.matrixL();  // TᵀT = L Lᵀ, U = Lᵀ
-  out.basis_ = l.template triangularView<Eigen::Lower>().solve(t.transpose()).transpose();
+  const MatrixXs l = gram.matrixL();
+  out.basis_ = l.template triangularView<Eigen::Lower>()
+                   .solve(basis_(Eigen::all, order).transpose())
+                   .transpose();
   out.projector_ = l.transpose() * projector_(order, Eigen::all);
+  out.reduced_mass_ = MatrixXs::Identity(r, r);
   out.orthonormal_ = true;
   return out;
 }

@@ -48,6 +48,8 @@ inline constexpr std::uint32_t kSurrogateFormatVersion = 2;
 /// Longest coordinates tag a file may carry.
 inline constexpr std::size_t kMaxCoordinatesTag = 4096;
 
+/// \param[in] surrogate what is saved
+/// \param[in] path the file written
 /// \param[in] coordinates the coordinates tag (empty: the model's own state; at most
 ///   kMaxCoordinatesTag bytes)
 /// \throws InvalidArgument for a longer tag; FileError if the file cannot be written (the
@@ -55,6 +57,7 @@ inline constexpr std::size_t kMaxCoordinatesTag = 4096;
 void saveSurrogate(const MultiStageSurrogateTpl<double>& surrogate,
                    const std::string& path,
                    const std::string& coordinates = {});
+/// \param[in] path the file read
 /// \param[out] coordinates if not null, the file's coordinates tag (empty for version 1)
 /// \throws FileError for a missing, truncated, corrupt or invalid file.
 MultiStageSurrogateTpl<double> loadSurrogate(const std::string& path,

@@ -62,28 +62,32 @@ TEST(CraigBamptonReduction, RigidTranslationsAreExactForAnyModes) {
   }
 }
 
-// orthonormalized(): the same subspace (lift ∘ project unchanged on it), T'ᵀT' = I so reduced
-// distances are full ones, the first two coordinates the rigid translations over √(their dofs),
-// the same reduced frequencies; no coordinate is an interface dof any more.
-TEST(CraigBamptonReduction, OrthonormalizedCoordinatesKeepTheSubspaceAndTheDistances) {
+// orthonormalized(): the same subspace (lift ∘ project unchanged on it), T'ᵀMT' = I so reduced
+// distances are those of the mass inner product (mesh-independent), the first two coordinates
+// the rigid translations times √(total mass), the same reduced frequencies; no coordinate is an
+// interface dof any more.
+TEST(CraigBamptonReduction, OrthonormalizedCoordinatesKeepTheSubspaceInTheMassMetric) {
   const kfb::GstModel model;
   const CraigBamptonReduction cb = gstReduction(model, 5);
   const CraigBamptonReduction on = cb.orthonormalized();
   EXPECT_TRUE(on.orthonormal());
   EXPECT_FALSE(cb.orthonormal());
   const Eigen::MatrixXd& t = on.basis();
-  EXPECT_LE((t.transpose() * t - Eigen::MatrixXd::Identity(7, 7)).norm(), 1e-12);
+  const Eigen::MatrixXd m = Eigen::MatrixXd(model.massGS());
+  EXPECT_LE((t.transpose() * m * t - Eigen::MatrixXd::Identity(7, 7)).norm(), 1e-12);
   EXPECT_LE((on.projector() * t - Eigen::MatrixXd::Identity(7, 7)).norm(), 1e-10);
   const Eigen::VectorXd z = Eigen::VectorXd::Random(cb.reducedDim());
   const Eigen::VectorXd q = cb.lift(z);  // in the subspace
   EXPECT_LE((on.lift(on.project(q)) - q).norm(), 1e-10 * q.norm());
-  EXPECT_NEAR(on.project(q).norm(), q.norm(), 1e-10 * q.norm());
+  EXPECT_NEAR(on.project(q).squaredNorm(), q.dot(m * q), 1e-10 * q.dot(m * q));
   const Eigen::VectorXd x = model.startState(8, 4, -2, 3);
   const Eigen::VectorXd xr = on.projectState(x);
-  const double root_dofs = std::sqrt(model.numReducedDofs() / 2.0);  // x dofs = y dofs
-  EXPECT_NEAR(xr(0), 8 * root_dofs, 1e-10);
-  EXPECT_NEAR(xr(1), 4 * root_dofs, 1e-10);
-  EXPECT_NEAR(xr(on.reducedDim()), -2 * root_dofs, 1e-10);
+  const Eigen::VectorXd unit_x = model.startState(1, 0, 0, 0).head(model.numReducedDofs());
+  const double root_mass = std::sqrt(unit_x.dot(m * unit_x));
+  EXPECT_NEAR(root_mass * root_mass, 7.0, 1e-12);  // the body and the gripper (docs/benchmark.md)
+  EXPECT_NEAR(xr(0), 8 * root_mass, 1e-10);
+  EXPECT_NEAR(xr(1), 4 * root_mass, 1e-10);
+  EXPECT_NEAR(xr(on.reducedDim()), -2 * root_mass, 1e-10);
   EXPECT_LE(xr.segment(2, 5).norm(), 1e-10);
   const Eigen::VectorXd omega = reducedOmega(model, cb), omega_on = reducedOmega(model, on);
   for (Eigen::Index k = 2; k < omega.size(); ++k)
