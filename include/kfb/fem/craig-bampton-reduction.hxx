@@ -87,7 +87,8 @@ CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs&
   }
   basis_ = MatrixXs::Zero(n, modes + ni);
   for (Eigen::Index row = 0; row < nb; ++row) {
-    basis_.row(internal[std::size_t(row)]).head(modes) = phi.row(row);
+    if (modes > 0)  // no modes: phi has no storage, and a row of it would offset a null pointer
+      basis_.row(internal[std::size_t(row)]).head(modes) = phi.row(row);
     basis_.row(internal[std::size_t(row)]).tail(ni) = psi.row(row);
   }
   for (Eigen::Index c = 0; c < ni; ++c) basis_(interface_[std::size_t(c)], modes + c) = Scalar(1);
