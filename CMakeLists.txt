@@ -54,7 +54,7 @@ else()
 endif()
 message(STATUS "KernelFeedback: MPI-distributed kfb data: ${KFB_WITH_MPI}")
 find_package(SUNDIALS 6.4 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
-             sunnonlinsolfixedpoint)
+             sunlinsolspgmr sunnonlinsolfixedpoint)
 set(KFB_SUITESPARSE_COMPONENTS KLU)
 find_package(SuiteSparse REQUIRED COMPONENTS ${KFB_SUITESPARSE_COMPONENTS})
 
@@ -146,7 +146,7 @@ set_target_properties(kfb PROPERTIES EXPORT_NAME kfb
 target_link_libraries(kfb
   PUBLIC kfb_headers
   PRIVATE SUNDIALS::cvode SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
-          SUNDIALS::sunnonlinsolfixedpoint
+          SUNDIALS::sunlinsolspgmr SUNDIALS::sunnonlinsolfixedpoint
           SuiteSparse::KLU)
 if(KFB_WITH_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)

@@ -23,6 +23,16 @@
 #include "trajectory-csv.hpp"
 
 namespace kfb::cli {
+namespace {
+
+// Which solver took BDF's Newton systems ("auto" resolved for the plant's N).
+std::string newtonSolverName(const ClosedLoopOptions& settings, long n) {
+  if (settings.method == ClosedLoopOptions::Method::kAdams) return "none (adams)";
+  return settings.newtonSolverFor(n) == ClosedLoopOptions::NewtonSolver::kDense ? "dense"
+                                                                                : "krylov";
+}
+
+}  // namespace
 
 nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   if (options.surrogate.empty() == options.law.empty())
@@ -55,6 +65,13 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   else if (options.method != "bdf")
     throw InvalidArgument("--method = \"" + options.method +
                           "\" is unknown: expected bdf or adams");
+  if (options.newton_solver == "dense")
+    settings.newton_solver = ClosedLoopOptions::NewtonSolver::kDense;
+  else if (options.newton_solver == "krylov")
+    settings.newton_solver = ClosedLoopOptions::NewtonSolver::kKrylov;
+  else if (options.newton_solver != "auto")
+    throw InvalidArgument("--newton-solver = \"" + options.newton_solver +
+                          "\" is unknown: expected auto, dense or krylov");
   const ClosedLoopSimulator simulator(plant.closedLoopOcp(), settings);
   const Stage stage("the closed-loop simulation");
   const ClosedLoopResult result = simulator.simulate(*law_on_plant, plant.lift(x0));
@@ -66,6 +83,9 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
                         {"steps", result.steps},
                         {"rhs_evaluations", result.rhs_evaluations},
                         {"jacobian_evaluations", result.jacobian_evaluations},
+                        {"nonlinear_iterations", result.nonlinear_iterations},
+                        {"linear_iterations", result.linear_iterations},
+                        {"newton_solver", newtonSolverName(settings, simulator.stateDim())},
                         {"seconds", result.seconds},
                         {"total_seconds", result.total_seconds},
                         {"reduction", plant.reductionJson()}};

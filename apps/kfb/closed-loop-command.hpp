@@ -19,6 +19,7 @@ struct ClosedLoopCommandOptions {
   bool no_obstacle = false;  ///< metrics without the penalty
   double rel_tol = 1e-6, abs_tol = 1e-8;
   std::string method = "bdf";
+  std::string newton_solver = "auto";
 };
 
 nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options);

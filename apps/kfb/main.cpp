@@ -130,6 +130,9 @@ void addClosedLoopOptions(CLI::App& sub, ClosedLoopCommandOptions& closed) {
   sub.add_option("--atol", closed.abs_tol, "CVODE absolute tolerance")
       ->check(CLI::Range(1e-16, 1.0));
   sub.add_option("--method", closed.method, "bdf or adams")->check(CLI::IsMember({"bdf", "adams"}));
+  sub.add_option("--newton-solver", closed.newton_solver,
+                 "BDF's Newton systems: dense, krylov (sparse LU + GMRES) or auto (by N)")
+      ->check(CLI::IsMember({"auto", "dense", "krylov"}));
 }
 
 void addAllowFailures(CLI::App& sub, bool& allow) {

@@ -6,6 +6,7 @@
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
@@ -14,9 +15,12 @@
 #include <cmath>
 #include <cstdlib>
 #include <exception>
+#include <mutex>
 #include <optional>
 #include <sstream>
 #include <utility>
+
+#include <Eigen/LU>
 
 #include "kfb/errors.hpp"
 #include "kfb/linalg/klu-solver.hpp"
@@ -121,39 +125,62 @@ void ClosedLoopOptions::validate() const {
 
 struct ClosedLoopSimulator::Impl {
   ClosedLoopOptions options;
-  DescriptorOcpTpl<double>::SparseMatrixXs a, d, q;
+  DescriptorOcpTpl<double>::SparseMatrixXs e, a, d, q;
   Eigen::MatrixXd r;
   KluSolver e_lu;
   std::optional<ExponentialPenaltyTpl<double>> penalty;  // of the constraints, if any
   int n;
+  ClosedLoopOptions::NewtonSolver newton;  // kDense or kKrylov (BDF only)
 
   double maxConstraint(const Eigen::Ref<const Eigen::VectorXd>& x) const {
     return penalty ? penalty->constraints().maxConstraint(x) : -HUGE_VAL;
   }
-  Eigen::MatrixXd a_tilde, b_tilde;  // E⁻¹A, E⁻¹D (dense, for the Newton Jacobian only)
 
   explicit Impl(const DescriptorOcpTpl<double>& ocp, ClosedLoopOptions opts)
       : options(std::move(opts)),
+        e(ocp.E()),
         a(ocp.A()),
         d(ocp.D()),
         q(ocp.Q()),
         r(ocp.R()),
         penalty(ocp.hasConstraints() ? std::optional(ocp.penalty()) : std::nullopt),
-        n(static_cast<int>(ocp.stateDim())) {
+        n(static_cast<int>(ocp.stateDim())),
+        newton(options.newtonSolverFor(n)) {
     options.with_obstacle = options.with_obstacle && penalty.has_value();
     if (options.horizon <= 0) options.horizon = ocp.horizon();
     options.validate();
-    requireMemory("the closed-loop simulation of N = " + std::to_string(n) +
-                      " states (dense CVODE Newton matrices, output grid of horizon " +
-                      internal::formatValue(options.horizon) + " / output_step " +
-                      internal::formatValue(options.output_step) + ")",
+    const bool dense = options.method == ClosedLoopOptions::Method::kBdf &&
+                       newton == ClosedLoopOptions::NewtonSolver::kDense;
+    requireMemory("the closed-loop simulation of N = " + std::to_string(n) + " states (" +
+                      (dense ? "dense CVODE Newton matrices" : "sparse CVODE Newton solves") +
+                      ", output grid of horizon " + internal::formatValue(options.horizon) +
+                      " / output_step " + internal::formatValue(options.output_step) + ")",
                   options.memoryEstimate(n, options.horizon));
-    e_lu.compute(ocp.E());
-    a_tilde = Eigen::MatrixXd(a);
-    e_lu.solveInPlace(a_tilde);
-    b_tilde = Eigen::MatrixXd(d);
-    e_lu.solveInPlace(b_tilde);
+    e_lu.compute(e);
   }
+
+  // E⁻¹A and E⁻¹D, dense: the dense Newton Jacobian's blocks, formed on first use (the Krylov
+  // solver never needs them).
+  const Eigen::MatrixXd& aTilde() const {
+    formTildes();
+    return a_tilde_;
+  }
+  const Eigen::MatrixXd& bTilde() const {
+    formTildes();
+    return b_tilde_;
+  }
+
+ private:
+  void formTildes() const {
+    std::call_once(tildes_formed_, [this] {
+      a_tilde_ = Eigen::MatrixXd(a);
+      e_lu.solveInPlace(a_tilde_);
+      b_tilde_ = Eigen::MatrixXd(d);
+      e_lu.solveInPlace(b_tilde_);
+    });
+  }
+  mutable std::once_flag tildes_formed_;
+  mutable Eigen::MatrixXd a_tilde_, b_tilde_;
 };
 
 namespace {
@@ -161,24 +188,34 @@ namespace {
 // What the right-hand side needs during one simulate() call.
 // CVODE's work counters (they restart at every CVodeReInit).
 struct SolverCounters {
-  long steps = 0, rhs = 0, jacobians = 0, linear_rhs = 0, setups = 0;
-  static SolverCounters of(void* mem, ClosedLoopOptions::Method method) {
+  long steps = 0, rhs = 0, jacobians = 0, linear_rhs = 0, setups = 0, linear_iterations = 0,
+       nonlinear_iterations = 0;
+  static SolverCounters of(void* mem, const ClosedLoopSimulator::Impl& m) {
     SolverCounters c;
     CVodeGetNumSteps(mem, &c.steps);
     CVodeGetNumRhsEvals(mem, &c.rhs);
-    if (method == ClosedLoopOptions::Method::kBdf) {
-      CVodeGetNumJacEvals(mem, &c.jacobians);
+    CVodeGetNumNonlinSolvIters(mem, &c.nonlinear_iterations);
+    if (m.options.method == ClosedLoopOptions::Method::kBdf) {
+      // The Krylov solver's Jacobians are the preconditioner's (psetup with jok false).
+      if (m.newton == ClosedLoopOptions::NewtonSolver::kDense)
+        CVodeGetNumJacEvals(mem, &c.jacobians);
+      else
+        CVodeGetNumPrecEvals(mem, &c.jacobians);
       CVodeGetNumLinRhsEvals(mem, &c.linear_rhs);
       CVodeGetNumLinSolvSetups(mem, &c.setups);
+      CVodeGetNumLinIters(mem, &c.linear_iterations);
     }
     return c;
   }
   SolverCounters& operator+=(const SolverCounters& o) {
     steps += o.steps, rhs += o.rhs, jacobians += o.jacobians;
-    linear_rhs += o.linear_rhs, setups += o.setups;
+    linear_rhs += o.linear_rhs, setups += o.setups, linear_iterations += o.linear_iterations;
+    nonlinear_iterations += o.nonlinear_iterations;
     return *this;
   }
 };
+
+struct NewtonPreconditioner;
 
 struct RhsData {
   const ClosedLoopSimulator::Impl* model;
@@ -222,31 +259,90 @@ struct RhsData {
     return measured;
   }
 
-  // J = [[Ã + B̃ ∂u/∂x, 0], [2xᵀQ + 2uᵀR ∂u/∂x + ∇Π(x)ᵀ, 0]]. With a measurement hook, ∂u/∂x
-  // is taken at the measured state (exact for additive noise; Newton tolerates the rest).
-  bool jacobian(double t,
-                const Eigen::Ref<const Eigen::VectorXd>& y,
-                Eigen::Ref<Eigen::MatrixXd> j) {
+  // The Jacobian J = [[E⁻¹(A + D ∂u/∂x), 0], [gᵀ, 0]] with the cost gradient
+  // g = 2Qx + 2(∂u/∂x)ᵀRu + ∇Π(x): this sets du_dx and cost_gradient at y. With a measurement
+  // hook, ∂u/∂x is taken at the measured state (exact for additive noise; Newton tolerates the
+  // rest). A law without a Jacobian gets ∂u/∂x = 0 if `zero_without` (a preconditioner only
+  // needs to be close), else this returns false.
+  bool linearize(double t, const Eigen::Ref<const Eigen::VectorXd>& y, bool zero_without = false) {
     const int n = model->n;
     const auto x = y.head(n);
     const auto xm = measure(t, x);
-    if (!law->jacobian(xm, du_dx, workspace)) return false;
+    if (!law->hasJacobian() || !law->jacobian(xm, du_dx, workspace)) {
+      if (!zero_without) return false;
+      du_dx.setZero();
+    }
     law->evaluate(xm, u, workspace);
-    j.setZero();
-    j.topLeftCorner(n, n) = model->a_tilde;
-    j.topLeftCorner(n, n).noalias() += model->b_tilde * du_dx;
-    Eigen::VectorXd cost_gradient = 2.0 * (model->q * x);
+    cost_gradient.noalias() = 2.0 * (model->q * x);
     cost_gradient.noalias() += 2.0 * du_dx.transpose() * (model->r * u);
     if (model->options.with_obstacle) {
-      Eigen::VectorXd penalty_gradient(n);
       model->penalty->gradient(x, penalty_gradient);
       cost_gradient += penalty_gradient;
     }
+    return true;
+  }
+
+  // J as a dense matrix: [[Ã + B̃ ∂u/∂x, 0], [gᵀ, 0]].
+  bool jacobian(double t,
+                const Eigen::Ref<const Eigen::VectorXd>& y,
+                Eigen::Ref<Eigen::MatrixXd> j) {
+    if (!linearize(t, y)) return false;
+    const int n = model->n;
+    j.setZero();
+    j.topLeftCorner(n, n) = model->aTilde();
+    j.topLeftCorner(n, n).noalias() += model->bTilde() * du_dx;
     j.block(n, 0, 1, n) = cost_gradient.transpose();
     return true;
   }
 
   Eigen::MatrixXd du_dx;
+  Eigen::VectorXd cost_gradient, penalty_gradient;
+  NewtonPreconditioner* preconditioner;  // the Krylov Newton solver's (owned by the session)
+};
+
+// The Krylov Newton solver's preconditioner: the exact inverse of the Newton matrix I − γJ at
+// the Jacobian J = [[E⁻¹(A + DK), 0], [gᵀ, 0]] of its last setup (K = ∂u/∂x, g the cost
+// gradient). (I − γJ)[z; ζ] = [r; ρ] means (E − γA − γDK) z = E r and ζ = ρ + γ gᵀz; with
+// F = E − γA (KLU: its pattern is analysed once, only the values change with γ) and Y = F⁻¹D,
+// the Woodbury formula gives z = v + γ Y (I − γKY)⁻¹ K v with v = F⁻¹E r. So GMRES meets an
+// operator that differs from the identity only by how far J moved since the setup.
+struct NewtonPreconditioner {
+  KluSolver f_lu;
+  Eigen::MatrixXd k, y;  // K (m × N), F⁻¹D (N × m)
+  Eigen::VectorXd g, v;
+  Eigen::PartialPivLU<Eigen::MatrixXd> capacitance;  // I − γKY (m × m)
+  double gamma = 0;
+
+  // Takes a new Jacobian unless CVODE says the saved one will do (jok).
+  void setup(RhsData& data,
+             double t,
+             const Eigen::Ref<const Eigen::VectorXd>& state,
+             bool jok,
+             double new_gamma) {
+    const ClosedLoopSimulator::Impl& m = *data.model;
+    if (!jok || k.size() == 0) {
+      data.linearize(t, state, /*zero_without=*/true);
+      k = data.du_dx;
+      g = data.cost_gradient;
+    }
+    gamma = new_gamma;
+    const DescriptorOcpTpl<double>::SparseMatrixXs f = m.e - gamma * m.a;
+    f_lu.factorize(f);
+    y = Eigen::MatrixXd(m.d);
+    f_lu.solveInPlace(y);
+    capacitance.compute(Eigen::MatrixXd::Identity(k.rows(), k.rows()) - gamma * (k * y));
+  }
+
+  void solve(const ClosedLoopSimulator::Impl& m,
+             const Eigen::Ref<const Eigen::VectorXd>& r,
+             Eigen::Ref<Eigen::VectorXd> z) {
+    const int n = m.n;
+    v.noalias() = m.e * r.head(n);
+    f_lu.solveInPlace(v);
+    z.head(n) = v;
+    z.head(n).noalias() += gamma * (y * capacitance.solve(k * v));
+    z(n) = r(n) + gamma * g.dot(z.head(n));
+  }
 };
 
 int rhsCallback(sunrealtype t, N_Vector y, N_Vector ydot, void* user_data) {
@@ -288,6 +384,41 @@ int jacobianCallback(sunrealtype t,
   return jm.allFinite() ? 0 : 1;
 }
 
+int preconditionerSetup(sunrealtype t,
+                        N_Vector y,
+                        N_Vector,
+                        sunbooleantype jok,
+                        sunbooleantype* jacobian_current,
+                        sunrealtype gamma,
+                        void* user_data) {
+  auto* data = static_cast<RhsData*>(user_data);
+  const Eigen::Map<const Eigen::VectorXd> yv(N_VGetArrayPointer(y), N_VGetLength(y));
+  try {
+    data->preconditioner->setup(*data, t, yv, jok, gamma);
+  } catch (...) {
+    data->error = std::current_exception();
+    return -1;
+  }
+  *jacobian_current = jok ? SUNFALSE : SUNTRUE;
+  return 0;
+}
+
+int preconditionerSolve(sunrealtype,
+                        N_Vector,
+                        N_Vector,
+                        N_Vector r,
+                        N_Vector z,
+                        sunrealtype,
+                        sunrealtype,
+                        int,
+                        void* user_data) {
+  auto* data = static_cast<RhsData*>(user_data);
+  const Eigen::Map<const Eigen::VectorXd> rv(N_VGetArrayPointer(r), N_VGetLength(r));
+  Eigen::Map<Eigen::VectorXd> zv(N_VGetArrayPointer(z), N_VGetLength(z));
+  data->preconditioner->solve(*data->model, rv, zv);
+  return zv.allFinite() ? 0 : 1;
+}
+
 // The right-hand side's data for one law, with the hooks given (empty ones: none).
 RhsData rhsData(const ClosedLoopSimulator::Impl& m,
                 const FeedbackLawTpl<double>& law,
@@ -303,7 +434,10 @@ RhsData rhsData(const ClosedLoopSimulator::Impl& m,
                  Eigen::VectorXd(m.n),
                  Eigen::VectorXd(m.n),
                  nullptr,
-                 Eigen::MatrixXd(m.d.cols(), m.n)};
+                 Eigen::MatrixXd(m.d.cols(), m.n),
+                 Eigen::VectorXd(m.n),
+                 Eigen::VectorXd(m.n),
+                 nullptr};
 }
 
 void requireLawFits(const ClosedLoopSimulator::Impl& m, const FeedbackLawTpl<double>& law) {
@@ -324,9 +458,15 @@ RhsData probeData(const ClosedLoopSimulator::Impl& m,
   return rhsData(m, law, none, exact);
 }
 
+// GMRES's Krylov dimension: the preconditioned Newton operator is the identity plus the rank-m
+// (+ 1 for the cost row) change of J since the last setup, so a few iterations are exact.
+constexpr int kKrylovDimension = 10;
+
 // One CVODE integration of y = [x; cost] from (x0, 0): the context, the state, the integrator
-// and its solvers — BDF with Newton on a dense matrix (the law's analytic Jacobian if it has one,
-// CVODE's difference quotients otherwise), or Adams with fixed-point iteration — freed together.
+// and its solvers, freed together: BDF with Newton on a dense matrix (the law's analytic
+// Jacobian if it has one, CVODE's difference quotients otherwise) or by GMRES with the
+// NewtonPreconditioner (Jacobian-vector products by CVODE's difference quotients), or Adams with
+// fixed-point iteration.
 struct CvodeSession {
   SundialsContext context;
   Vector y;
@@ -334,7 +474,8 @@ struct CvodeSession {
   Matrix jacobian;
   LinearSolver linear;
   NonlinearSolver fixed_point;
-  std::string message;  // CVODE's last error text
+  std::optional<NewtonPreconditioner> preconditioner;  // of the Krylov Newton solver
+  std::string message;                                 // CVODE's last error text
 
   CvodeSession(const ClosedLoopSimulator::Impl& m,
                RhsData& data,
@@ -350,8 +491,16 @@ struct CvodeSession {
     check(mem, "CVodeInit", CVodeInit(mem, rhsCallback, 0.0, y.v));
     check(mem, "CVodeSStolerances", CVodeSStolerances(mem, o.rel_tol, o.abs_tol));
     check(mem, "CVodeSetUserData", CVodeSetUserData(mem, &data));
-    if (o.method == ClosedLoopOptions::Method::kBdf) {
-      // Newton on a dense matrix: N + 1 ≤ a few hundred unknowns.
+    if (o.method == ClosedLoopOptions::Method::kBdf &&
+        m.newton == ClosedLoopOptions::NewtonSolver::kKrylov) {
+      preconditioner.emplace();
+      data.preconditioner = &*preconditioner;
+      linear.s = SUNLinSol_SPGMR(y.v, SUN_PREC_LEFT, kKrylovDimension, context.ctx);
+      if (!linear.s) throw NumericalError("CVODE: cannot create the GMRES solver");
+      check(mem, "CVodeSetLinearSolver", CVodeSetLinearSolver(mem, linear.s, nullptr));
+      check(mem, "CVodeSetPreconditioner",
+            CVodeSetPreconditioner(mem, preconditionerSetup, preconditionerSolve));
+    } else if (o.method == ClosedLoopOptions::Method::kBdf) {
       jacobian.m = SUNDenseMatrix(m.n + 1, m.n + 1, context.ctx);
       linear.s = SUNLinSol_Dense(y.v, jacobian.m, context.ctx);
       if (!jacobian.m || !linear.s) throw NumericalError("CVODE: cannot create the dense solver");
@@ -419,18 +568,20 @@ ClosedLoopResult integrateOnGrid(CvodeSession& session,
       result.x.col(next) = grid_state.map().head(n);
     }
     if (at_stop && !at_end) {
-      before += SolverCounters::of(mem, o.method);
+      before += SolverCounters::of(mem, *data.model);
       check(mem, "CVodeReInit", CVodeReInit(mem, reached, session.y.v));
       check(mem, "CVodeSetStopTime", CVodeSetStopTime(mem, stops[++stop]));
     }
   }
   SolverCounters total = before;
-  total += SolverCounters::of(mem, o.method);
+  total += SolverCounters::of(mem, *data.model);
   result.steps = total.steps;
   // The difference-quotient Jacobian's evaluations count too.
   result.rhs_evaluations = total.rhs + total.linear_rhs;
   result.jacobian_evaluations = total.jacobians;
   result.linear_solver_setups = total.setups;
+  result.linear_iterations = total.linear_iterations;
+  result.nonlinear_iterations = total.nonlinear_iterations;
   return result;
 }
 

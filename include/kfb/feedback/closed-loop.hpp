@@ -28,9 +28,24 @@ struct ClosedLoopOptions {
   double abs_tol = 1e-8;
   /// Step budget over [0, T] (≥ 1): more steps are a NumericalError.
   long max_steps = 100000;
-  /// BDF with Newton iteration and a dense direct solver (the system is mildly stiff), or Adams
-  /// with fixed-point iteration.
+  /// BDF with Newton iteration (the system is mildly stiff), or Adams with fixed-point iteration.
   Method method = Method::kBdf;
+  /// How BDF solves its Newton systems (I − γJ) δ = r:
+  /// - kDense: a dense LU of the (N + 1)² matrix (O(N³) per setup);
+  /// - kKrylov: GMRES preconditioned by the exact inverse of the Newton matrix at the last
+  ///   Jacobian, E − γA by a sparse LU (KLU) and the law's rank-m term D ∂u/∂x by the Woodbury
+  ///   formula (O(nnz) per setup), so GMRES needs one or two iterations;
+  /// - kAuto: kDense up to kDenseNewtonMaxStates states, kKrylov above.
+  enum class NewtonSolver { kAuto, kDense, kKrylov };
+  NewtonSolver newton_solver = NewtonSolver::kAuto;
+  /// kAuto's switch. Measured (docs/math/model-reduction.md): the two cost the same at N = 36,
+  /// the Krylov solver is 2.6× faster at N = 116 and 170× at N = 1604.
+  static constexpr long kDenseNewtonMaxStates = 64;
+  /// \brief The solver kAuto picks for N states (the others are returned as they are).
+  NewtonSolver newtonSolverFor(long n) const {
+    if (newton_solver != NewtonSolver::kAuto) return newton_solver;
+    return n <= kDenseNewtonMaxStates ? NewtonSolver::kDense : NewtonSolver::kKrylov;
+  }
   /// Cost with the obstacle penalty and report penetration (false: the LQ cost only).
   bool with_obstacle = true;
   /// Times where the disturbance or the measurement jumps (pulse edges: pulseEdges()). The
@@ -42,14 +57,18 @@ struct ClosedLoopOptions {
   /// \throws InvalidArgument naming the option.
   void validate() const;
 
-  /// \brief Peak memory of a simulation of N states, in bytes: the dense E⁻¹A and E⁻¹D, CVODE's
-  /// dense Newton matrix, its saved copy and the Jacobian probe (about 5 N²), and x, u on the
-  /// output grid. ClosedLoopSimulator checks it against the memory limit
-  /// (kfb/memory-limit.hpp) on construction.
+  /// \brief Peak memory of a simulation of N states, in bytes: x, u on the output grid and,
+  /// with the dense Newton solver, the dense E⁻¹A and E⁻¹D, CVODE's dense Newton matrix, its
+  /// saved copy and the Jacobian probe (about 5 N²). The Krylov solver's sparse factors and
+  /// vectors are O(N) (the GST matrices have a bounded number of entries per row).
+  /// ClosedLoopSimulator checks it against the memory limit (kfb/memory-limit.hpp) on
+  /// construction.
   double memoryEstimate(long n, double horizon) const {
-    const double nn = double(n + 1) * double(n + 1);
     const double points = std::floor(horizon / output_step) + 1;
-    return 8.0 * (5.0 * nn + points * double(n + 3));
+    const double newton = method == Method::kBdf && newtonSolverFor(n) == NewtonSolver::kDense
+                              ? 5.0 * double(n + 1) * double(n + 1)
+                              : 400.0 * double(n + 1);
+    return 8.0 * (newton + points * double(n + 3));
   }
 };
 
@@ -61,8 +80,10 @@ struct ClosedLoopResult {
   double cost = 0;         ///< ∫₀ᵀ r_pen(x, u) dt (integrated by CVODE as an extra state)
   double max_penetration;  ///< max over the grid and the nodes of C_i (≤ 0: no contact)
   long steps = 0, rhs_evaluations = 0, jacobian_evaluations = 0, linear_solver_setups = 0;
-  double seconds = 0;        ///< wall time of the ODE solve (the paper's ExTimeSR)
-  double total_seconds = 0;  ///< including setup and the post-processing on the grid
+  long nonlinear_iterations = 0;  ///< Newton (BDF) or fixed-point (Adams) iterations
+  long linear_iterations = 0;     ///< GMRES iterations (the Krylov Newton solver; 0 otherwise)
+  double seconds = 0;             ///< wall time of the ODE solve (the paper's ExTimeSR)
+  double total_seconds = 0;       ///< including setup and the post-processing on the grid
 };
 
 /// \brief An external disturbance d(t) ∈ R^N added to the right-hand side:

@@ -193,6 +193,65 @@ TEST_F(ClosedLoop, NewtonJacobianMatchesFiniteDifferencesOfTheRightHandSide) {
   EXPECT_THROW(sim.rightHandSide(lqr_law, 0, y.head(36)), kfb::InvalidArgument);
 }
 
+// The Krylov Newton solver (sparse LU of E − γA, Woodbury for the law's rank-2 term, GMRES)
+// against the closed form, and against the dense solver for a nonlinear law with the penalty.
+TEST_F(ClosedLoop, KrylovNewtonSolverMatchesTheClosedFormAndTheDenseSolver) {
+  ClosedLoopOptions krylov = lqOptions(), dense = lqOptions();
+  krylov.newton_solver = ClosedLoopOptions::NewtonSolver::kKrylov;
+  dense.newton_solver = ClosedLoopOptions::NewtonSolver::kDense;
+  const kfb::LqrFeedbackLaw lqr_law(*lqr_);
+  const Eigen::VectorXd x0 = model_->startState(8, 4, 0, -10);
+  const auto r = ClosedLoopSimulator(*model_, krylov).simulate(lqr_law, x0);
+  const Eigen::MatrixXd acl = closedLoopMatrix();
+  double worst = 0;
+  for (Eigen::Index k = 0; k < r.t.size(); k += 50)
+    worst = std::max(worst, (r.x.col(k) - (acl * r.t(k)).exp() * x0).norm() / x0.norm());
+  EXPECT_LT(worst, 1e-6);
+  // The loop is linear and the preconditioner inverts its Newton matrix exactly up to the change
+  // of γ since the last setup, so GMRES needs about one iteration per Newton iteration.
+  EXPECT_GT(r.linear_iterations, 0);
+  EXPECT_LE(r.linear_iterations, 1.5 * r.nonlinear_iterations)
+      << r.linear_iterations << " GMRES for " << r.nonlinear_iterations << " Newton iterations";
+
+  // A law with a nonlinear (linear×Gaussian) stage, from a moving start that meets the penalty.
+  krylov.with_obstacle = dense.with_obstacle = true;
+  kfb::MultiStageSurrogate surrogate(36, 36);
+  surrogate.addStage(kfb::KernelExpansion(kfb::Kernel::linear(), Eigen::MatrixXd::Identity(36, 36),
+                                          2 * lqr_->p()));
+  const Eigen::VectorXd start = model_->startState(6, 2, -6, -4);
+  surrogate.addStage(kfb::KernelExpansion(kfb::Kernel::linearGaussian(0.05), start.transpose(),
+                                          0.1 * Eigen::MatrixXd::Random(1, 36)));
+  const kfb::SurrogateFeedbackLaw surrogate_law(surrogate, *model_);
+  const auto with_krylov = ClosedLoopSimulator(*model_, krylov).simulate(surrogate_law, start);
+  const auto with_dense = ClosedLoopSimulator(*model_, dense).simulate(surrogate_law, start);
+  ASSERT_GT(with_dense.max_penetration, -0.5);  // close enough for the penalty to matter
+  EXPECT_LT(kfb::l2Error(with_dense.x, with_krylov.x), 1e-6);
+  EXPECT_NEAR(with_krylov.cost, with_dense.cost, 1e-6 * with_dense.cost);
+  EXPECT_NEAR(with_krylov.max_penetration, with_dense.max_penetration, 1e-6);
+  EXPECT_GT(with_krylov.jacobian_evaluations, 0);
+
+  // A law without a Jacobian: the preconditioner leaves its term out, GMRES makes up for it.
+  const Eigen::MatrixXd g = lqr_->gain();
+  const kfb::FunctionFeedbackLaw lambda(model_->stateDim(), 2,
+                                        [&g](const Eigen::Ref<const Eigen::VectorXd>& x,
+                                             Eigen::Ref<Eigen::VectorXd> u) { u = -g * x; });
+  krylov.with_obstacle = false;
+  EXPECT_LT(kfb::l2Error(r.x, ClosedLoopSimulator(*model_, krylov).simulate(lambda, x0).x), 1e-7);
+}
+
+TEST(ClosedLoopOptions, AutoPicksTheDenseNewtonSolverOnlyForSmallModels) {
+  ClosedLoopOptions o;
+  const long small = ClosedLoopOptions::kDenseNewtonMaxStates, large = small + 1;
+  EXPECT_EQ(o.newtonSolverFor(small), ClosedLoopOptions::NewtonSolver::kDense);
+  EXPECT_EQ(o.newtonSolverFor(large), ClosedLoopOptions::NewtonSolver::kKrylov);
+  o.newton_solver = ClosedLoopOptions::NewtonSolver::kDense;
+  EXPECT_EQ(o.newtonSolverFor(large), ClosedLoopOptions::NewtonSolver::kDense);
+  // The dense solver's (N + 1)² matrices dominate its memory; the Krylov solver's is linear in N.
+  const double dense_bytes = o.memoryEstimate(1604, 22);
+  o.newton_solver = ClosedLoopOptions::NewtonSolver::kKrylov;
+  EXPECT_GT(dense_bytes - o.memoryEstimate(1604, 22), 0.9 * 5 * 8.0 * 1605 * 1605);
+}
+
 TEST_F(ClosedLoop, FailuresAreReportedWithTheirCause) {
   const kfb::LqrFeedbackLaw law(*lqr_);
   const Eigen::VectorXd x0 = model_->startState(8, 4, 0, 0);
