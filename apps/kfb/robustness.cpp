@@ -35,7 +35,9 @@ namespace {
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
-// A plant the closed loop runs on; the laws always know only the nominal one.
+// A plant the closed loop runs on; the laws always know only the nominal one. Under a reduction
+// its `ocp` is its own reduced model (for its open-loop optimum) and the loops run on its full
+// model (closedLoopOcp()), with the nominal reduction's projection in the law.
 struct PlantVariant {
   std::string name;
   Plant plant;
@@ -47,14 +49,17 @@ struct Scenario {
   bool pulses, noise;
 };
 
-// The nominal plant, and for the GST model the mismatched ones (Young's modulus, both masses).
+// The nominal plant, and for the GST model the mismatched ones (Young's modulus, both masses),
+// reduced as the nominal one is.
 std::vector<PlantVariant> makePlants(const Config& config) {
   std::vector<PlantVariant> plants;
   plants.push_back({"nominal", loadPlant(config)});
   if (!plants.front().plant.isGst()) return plants;
   const double m = config.robustness.mismatch;
   auto add = [&](std::string name, const GstParametersTpl<double>& p) {
-    plants.push_back({std::move(name), gstPlant(GstModelTpl<double>(p))});
+    Config mismatched = config;
+    mismatched.gst = p;
+    plants.push_back({std::move(name), loadPlant(mismatched)});
   };
   for (double factor : {1 - m, 1 + m}) {
     GstParametersTpl<double> young = config.gst;
@@ -166,7 +171,7 @@ json closedLoopRow(const Plant& plant,
                    const FeedbackLaw& law,
                    const Perturbations& perturbations,
                    const ClosedLoopVerdictRuleTpl<double>& rule) {
-  const Eigen::VectorXd x0 = plant.shorthand->apply(s, plant.ocp.stateDim());
+  const Eigen::VectorXd x0 = plant.lift(plant.shorthand->apply(s, plant.ocp.stateDim()));
   json row = {{"start", s.array()},
               {"scenario", scenario.name},
               {"open_loop_converged", ol.converged},
@@ -176,7 +181,7 @@ json closedLoopRow(const Plant& plant,
   if (scenario.pulses) settings.breakpoints = pulseEdges(perturbations.pulses);
   if (scenario.noise)
     settings.breakpoints = heldNoiseBreakpoints(perturbations.noise_hold, perturbations.horizon);
-  row.update(judgedClosedLoop(plant.ocp, x0, ol, law, settings, rule,
+  row.update(judgedClosedLoop(plant.closedLoopOcp(), x0, ol, law, settings, rule,
                               scenario.pulses ? perturbations.push : nullptr,
                               scenario.noise ? perturbations.noise : nullptr));
   return row;
@@ -295,11 +300,6 @@ void writePlot(const fs::path& dir, const json& summary, json& out) {
 json runRobustness(const RobustnessOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   const Config config = loadConfigOrDefaults(options.config_path);
-  if (config.reduction.enabled)
-    throw InvalidArgument(
-        "kfb robustness does not run on a reduced model yet (config key 'reduction.enabled' = "
-        "true): its mismatched plants would need their own reductions; kfb coverage and kfb "
-        "reproduce do run on one");
   const fs::path out(options.out);
   makeDirectory(out);
 
@@ -308,7 +308,8 @@ json runRobustness(const RobustnessOptions& options) {
   checkResources(config, work);
   const std::vector<PlantVariant> plants = makePlants(config);
   const Plant& nominal = plants.front().plant;
-  const Perturbations perturbations(config.robustness, nominal.ocp);
+  // The perturbations act on the plant the loops run on: with a reduction the full-order one.
+  const Perturbations perturbations(config.robustness, nominal.closedLoopOcp());
   const std::vector<Scenario> scenarios = makeScenarios(plants, perturbations.pulses_fit);
   json skipped;
   const std::vector<StartSpec> starts = testStarts(config.robustness, nominal, skipped);
@@ -317,10 +318,13 @@ json runRobustness(const RobustnessOptions& options) {
   const MultiStageSurrogateTpl<double> surrogate =
       options.surrogate.empty()
           ? trainSurrogate(config, options.data_dir, false, options.allow_failures, &training)
-          : loadSurrogate(options.surrogate);
-  if (options.surrogate.empty()) saveSurrogate(surrogate, (out / "surrogate.kfbs").string());
+          : loadSurrogateOf(nominal, options.surrogate);
+  if (options.surrogate.empty())
+    saveSurrogate(surrogate, (out / "surrogate.kfbs").string(), nominal.coordinates());
   const SurrogateFeedbackLaw surrogate_law(surrogate, nominal.ocp);
   const LqrFeedbackLaw lqr_law{solveLqr(nominal.ocp)};
+  // The controller knows the nominal plant only: its projection too (with a reduction).
+  const ClosedLoopLaw surrogate_on_plant(nominal, surrogate_law), lqr_on_plant(nominal, lqr_law);
 
   const std::vector<OpenLoopBatchResult> optimum =
       openLoopOptima(config, plants, starts, out / "reference-parts");
@@ -328,7 +332,7 @@ json runRobustness(const RobustnessOptions& options) {
   for (std::size_t i = 0; i < starts.size(); ++i)
     for (std::size_t s = 0; s < scenarios.size(); ++s)
       for (bool sr : {true, false}) runs.push_back({i, s, sr, json()});
-  const Laws laws{surrogate_law, lqr_law};
+  const Laws laws{*surrogate_on_plant, *lqr_on_plant};
   runClosedLoops(config, plants, scenarios, starts, optimum, perturbations, laws, runs);
 
   json rows = json::array();
@@ -342,6 +346,7 @@ json runRobustness(const RobustnessOptions& options) {
   json result = {
       {"summary", summary},
       {"model", nominal.source},
+      {"reduction", nominal.reductionJson()},
       {"starts", starts.size()},
       {"skipped_inside_obstacle", skipped},
       {"open_loop", open_loop},

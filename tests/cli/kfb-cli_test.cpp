@@ -950,7 +950,9 @@ TEST_F(KfbCli, PipelineOnAFewStarts) {
 TEST_F(KfbCli, ReducedPipelineClosesTheLoopOnTheFullOrderPlant) {
   const std::string pipeline = R"("pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
       "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
-      "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40}}, "coverage": {"starts": 2})";
+      "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40}}, "coverage": {"starts": 2},
+      "robustness": {"starts": [[10, 4, 0, 0]], "noise": {"sigma": 0, "hold": 0.05},
+                     "grid": {"dx": [6, 6, 1], "dy": [3, 3, 1], "vx": [-2, -2, 1], "vy": [1, 1, 1]}})";
   auto configWith = [&](const std::string& name, const std::string& reduction) {
     const fs::path p = dir_ / name;
     std::ofstream(p) << "{" + pipeline + reduction + "}";
@@ -1020,8 +1022,38 @@ TEST_F(KfbCli, ReducedPipelineClosesTheLoopOnTheFullOrderPlant) {
   }
   EXPECT_TRUE(slurp(results / "surrogate.kfbs") == slurp(surrogate));
   EXPECT_NE(slurp(results / "report.md").find("Model order reduction"), std::string::npos);
-  expectBadInput("robustness " + few + "--out '" + (dir_ / "rob").string() + "'",
-                 "does not run on a reduced model yet");
+
+  // kfb robustness: the mismatched plants' optima on reductions of their own, every loop on the
+  // full plant with the nominal projection. With every mode kept, the projected LQR law's rows
+  // are the full-order study's.
+  auto robustness = [&](const std::string& config, const std::string& name,
+                        const std::string& source) {
+    const CliResult rob =
+        run("robustness " + config + source + " --out '" + (dir_ / name).string() + "'");
+    EXPECT_EQ(rob.exit_code, 0) << rob.err;
+    return nlohmann::json::parse(slurp(dir_ / name / "robustness.json"));
+  };
+  const auto rob_full = robustness(full, "rob-full", "--data '" + (dir_ / "d-full").string() + "'");
+  const auto rob_all = robustness(all, "rob-all", "--data '" + (dir_ / "d-all").string() + "'");
+  const auto rob_few = robustness(few, "rob-few", "--surrogate '" + surrogate.string() + "'");
+  EXPECT_EQ(rob_all["reduction"]["modes"], 16);
+  EXPECT_EQ(rob_few["reduction"]["modes"], 4);
+  ASSERT_EQ(rob_full["runs"].size(), 2u * 7u * 2u);
+  ASSERT_EQ(rob_all["runs"].size(), rob_full["runs"].size());
+  for (std::size_t k = 0; k < rob_full["runs"].size(); ++k) {
+    const auto &f = rob_full["runs"][k], &a = rob_all["runs"][k];
+    ASSERT_EQ(a["scenario"], f["scenario"]);
+    ASSERT_EQ(a["law"], f["law"]);
+    // The optima are solved to pipeline.open_loop_tol = 1e-3 here: their costs agree to ~2e-6.
+    const double cost = f["open_loop_cost"].get<double>();
+    EXPECT_NEAR(a["open_loop_cost"].get<double>(), cost, 1e-5 * cost) << f["scenario"];
+    if (f["law"] != "lqr") continue;
+    EXPECT_NEAR(a["cost"].get<double>(), f["cost"].get<double>(), 1e-6 * f["cost"].get<double>())
+        << f["scenario"];
+    EXPECT_EQ(a["success"], f["success"]) << f["scenario"];
+  }
+  for (const auto& row : rob_few["runs"]) EXPECT_FALSE(row.contains("message")) << row;
+  EXPECT_EQ(rob_few["summary"].size(), 7u);
 }
 
 // One aggregation round on a tiny case: the pool's loops run past the ball far from the three
