@@ -128,6 +128,25 @@ Setter count(long& target, long min, long max) {
     target = value;
   };
 }
+// null unsets an optional key (what toJson() prints for one that is not set).
+Setter optionalCount(std::optional<int>& target, int min, int max) {
+  return [&target, min, max](const json& v, const std::string& key) {
+    if (v.is_null()) return target.reset();
+    int value = 0;
+    count(value, min, max)(v, key);
+    target = value;
+  };
+}
+Setter optionalFraction(std::optional<double>& target) {
+  return [&target](const json& v, const std::string& key) {
+    if (v.is_null()) return target.reset();
+    const double value = readNumber(v, key);
+    if (!(value > 0 && value < 1))
+      throw InvalidArgument("config key '" + key + "' = " + v.dump() +
+                            " is out of range: expected a number in (0, 1)");
+    target = value;
+  };
+}
 Setter boolean(bool& target) {
   return [&target](const json& v, const std::string& key) {
     if (!v.is_boolean()) wrongType(key, v, "true or false");
@@ -296,7 +315,8 @@ Config parseConfig(const std::string& text, const std::string& source) {
                               {"penetration_tolerance", nonNegative(r.penetration_tolerance)}})},
        {"reduction", object({{"enabled", boolean(config.reduction.enabled)},
                              {"method", stringValue(config.reduction.method)},
-                             {"modes", count(config.reduction.modes, 0, 100000)}})},
+                             {"modes", optionalCount(config.reduction.modes, 0, 100000)},
+                             {"tol", optionalFraction(config.reduction.tol)}})},
        {"coverage", object({{"starts", count(c.starts, 1, 1000000)},
                             {"seed", seed(c.seed)},
                             {"box", startBox(c.box)},
@@ -312,6 +332,10 @@ Config parseConfig(const std::string& text, const std::string& source) {
   if (config.reduction.method != "craig-bampton")
     throw InvalidArgument("config key 'reduction.method' = \"" + config.reduction.method +
                           "\" is unknown: expected craig-bampton");
+  if (config.reduction.modes && config.reduction.tol)
+    throw InvalidArgument(
+        "config keys 'reduction.modes' and 'reduction.tol' both set: give the number of modes "
+        "or the tolerance that picks it, not both");
   if (config.reduction.enabled && !config.model.matrix_market.empty())
     throw InvalidArgument(
         "config key 'reduction.enabled' = true needs the GST model's mesh, but "
@@ -462,7 +486,8 @@ json toJson(const Config& config) {
           {"reduction",
            {{"enabled", config.reduction.enabled},
             {"method", config.reduction.method},
-            {"modes", config.reduction.modes}}}};
+            {"modes", config.reduction.modes ? json(*config.reduction.modes) : json(nullptr)},
+            {"tol", config.reduction.modes ? json(nullptr) : json(config.reduction.tolerance())}}}};
 }
 
 }  // namespace kfb::cli

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "kfb/data/start-design.hpp"
@@ -108,7 +109,16 @@ struct ModelSourceConfig {
 struct ReductionConfig {
   bool enabled = false;
   std::string method = "craig-bampton";  ///< the only method so far
-  int modes = 20;                        ///< r, the fixed-interface modes kept
+  /// r, the fixed-interface modes kept; unset: the smallest r whose neglected effective mass
+  /// (CraigBamptonReductionTpl::neglectedEffectiveMass) is at most `tol`.
+  std::optional<int> modes;
+  std::optional<double> tol;  ///< in (0, 1); unset: kDefaultTol (exclusive with `modes`)
+  /// 90 % of the effective mass kept: the structural-dynamics rule of thumb. It gives r = 6 at
+  /// N = 116 and 12 at N = 420 (docs/math/model-reduction.md).
+  static constexpr double kDefaultTol = 0.1;
+  /// The most modes `tol` may pick (a reduced open-loop solve grows as r³: 30 s at r = 80).
+  static constexpr int kMaxModesFromTol = 80;
+  double tolerance() const { return tol.value_or(kDefaultTol); }
 };
 
 /// Everything a config file can set. Every key is optional and defaults to docs/benchmark.md.

@@ -166,11 +166,30 @@ Plant loadPlant(const Config& config) {
   return reducedGstPlant(assembleModel(config), config.reduction, reductionKey(config));
 }
 
+namespace {
+
+// r as the config gives it, or the fewest modes that leave at most reduction.tol of the
+// effective mass out.
+int reductionModes(const GstModelTpl<double>& model, const ReductionConfig& config) {
+  if (config.modes) return *config.modes;
+  const auto all = reduceGstModel(model, 0);
+  const int modes = all.modesForNeglectedEffectiveMass(config.tolerance());
+  if (modes > ReductionConfig::kMaxModesFromTol)
+    throw InvalidArgument("config key 'reduction.tol' = " + json(config.tolerance()).dump() +
+                          " needs " + std::to_string(modes) + " modes, more than the " +
+                          std::to_string(ReductionConfig::kMaxModesFromTol) +
+                          " a tolerance may pick: give a larger tol, or reduction.modes");
+  return modes;
+}
+
+}  // namespace
+
 Plant reducedGstPlant(const GstModelTpl<double>& model,
                       const ReductionConfig& config,
                       const std::string& key) {
+  const int modes = reductionModes(model, config);
   auto reduction = std::make_shared<PlantReduction>(
-      PlantReduction{reduceGstModel(model, config.modes).orthonormalized(),
+      PlantReduction{reduceGstModel(model, modes).orthonormalized(),
                      makeGstOcp(model),
                      gstStartShorthand(model),
                      {}});
@@ -180,7 +199,10 @@ Plant reducedGstPlant(const GstModelTpl<double>& model,
   reduction->description = {
       {"method", config.method},
       {"coordinates", "mass-orthonormal"},
-      {"modes", config.modes},
+      {"modes", modes},
+      {"modes_from", config.modes ? "reduction.modes" : "reduction.tol"},
+      {"tol", config.modes ? json(nullptr) : json(config.tolerance())},
+      {"neglected_effective_mass", basis.neglectedEffectiveMass(modes)},
       {"N", model.stateDim()},
       {"reduced_N", ocp.stateDim()},
       {"first_neglected_omega", std::isfinite(neglected) ? json(neglected) : json(nullptr)},

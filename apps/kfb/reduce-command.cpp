@@ -122,6 +122,7 @@ json reductionRow(const Config& config,
   json row = {{"modes", modes},
               {"reduced_N", reduced_ocp.stateDim()},
               {"first_neglected_omega", std::isfinite(neglected) ? json(neglected) : json(nullptr)},
+              {"neglected_effective_mass", reduction.neglectedEffectiveMass(modes)},
               {"omega", {{"reduced", reduced_omega}, {"relative_error", omega_error}}},
               {"lqr", values},
               {"seconds", {{"reduction", reduce_seconds}, {"lqr", lqr_seconds}}}};

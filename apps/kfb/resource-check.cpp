@@ -63,9 +63,16 @@ void checkResources(const Config& config, const Workload& work) {
   // With a reduction, the offline steps (LQR, open loops, training) are of the reduced size;
   // the closed loops stay on the full-order plant.
   const ReductionConfig& reduction = config.reduction;
-  const long n_offline = reduction.enabled ? 2L * (reduction.modes + 2) : n;
+  // A tolerance picks r from the spectrum, known only after the eigenproblem: its cap here.
+  const long modes = reduction.modes ? *reduction.modes
+                                     : std::min<long>(ReductionConfig::kMaxModesFromTol, n_q - 2);
+  const long n_offline = reduction.enabled ? 2L * (modes + 2) : n;
+  const std::string modes_keys =
+      reduction.modes ? ", reduction.modes = " + std::to_string(modes)
+                      : ", reduction.tol = " + nlohmann::json(reduction.tolerance()).dump() +
+                            " (at most " + std::to_string(modes) + " modes)";
   if (reduction.enabled)
-    requireMemoryFor(mesh + ", reduction.modes = " + std::to_string(reduction.modes),
+    requireMemoryFor(mesh + modes_keys,
                      "the Craig-Bampton reduction (dense fixed-interface eigenproblem)",
                      CraigBamptonReductionTpl<double>::memoryEstimate(n_q));
   if (work.modal_analysis && n_q <= ModalSpectrumTpl<double>::kMaxDenseSize)

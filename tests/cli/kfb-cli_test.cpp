@@ -963,6 +963,23 @@ TEST_F(KfbCli, ReducedPipelineClosesTheLoopOnTheFullOrderPlant) {
       configWith("all.json", R"(, "reduction": {"enabled": true, "modes": 16})");
   const std::string few = configWith("few.json", R"(, "reduction": {"enabled": true, "modes": 4})");
 
+  // With `enabled` alone, r is the fewest modes that leave at most reduction.tol (default 0.1) of
+  // the effective mass out, as kfb reduce reports it per r.
+  const std::string by_tol = configWith("tol.json", R"(, "reduction": {"enabled": true})");
+  const CliResult lqr_by_tol = run("lqr " + by_tol + "--x0 8,4,0,0");
+  ASSERT_EQ(lqr_by_tol.exit_code, 0) << lqr_by_tol.err;
+  const auto picked = lqr_by_tol.json()["reduction"];
+  EXPECT_EQ(picked["modes_from"], "reduction.tol");
+  const int r_tol = picked["modes"].get<int>();
+  ASSERT_GT(r_tol, 0);
+  const CliResult reduce = run("reduce " + by_tol + "--modes " + std::to_string(r_tol - 1) + "," +
+                               std::to_string(r_tol));
+  ASSERT_EQ(reduce.exit_code, 0) << reduce.err;
+  const auto rows = reduce.json()["reductions"];
+  EXPECT_GT(rows[0]["neglected_effective_mass"].get<double>(), 0.1);
+  EXPECT_LE(rows[1]["neglected_effective_mass"].get<double>(), 0.1);
+  EXPECT_EQ(picked["neglected_effective_mass"], rows[1]["neglected_effective_mass"]);
+
   for (const char* flags : {"--x0 9,0,0,0 --no-obstacle", "--x0 8,4,0,-10"}) {
     const CliResult f = run("closed-loop --law lqr " + full + flags);
     const CliResult a = run("closed-loop --law lqr " + all + flags);

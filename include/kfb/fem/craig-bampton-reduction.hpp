@@ -100,10 +100,24 @@ class CraigBamptonReductionTpl {
   const VectorXs& fixedInterfaceOmega() const { return omega_; }
   /// ω_{r+1}, the lowest frequency left out (+∞ if every mode is kept): the error indicator.
   Scalar firstNeglectedOmega() const;
+  /// \brief Each fixed-interface mode's effective mass (ascending ω, size n − n_i): m_j = ‖L_j‖²
+  /// with the participation L_j = φ_jᵀ(M_bb Ψ + M_bi) of mode j in the inertial load that an
+  /// acceleration of the interface puts on the body.
+  const VectorXs& effectiveMasses() const { return effective_mass_; }
+  /// \brief ε(r) = Σ_{j>r} m_j / Σ_j m_j, the fraction of the effective mass that `modes` = r
+  /// modes leave out (0 with every mode). Together with ω_{r+1} it bounds the error of the
+  /// reduced body's response to an interface motion of frequency ω < ω_{r+1} (summed over the
+  /// interface directions, each of unit amplitude):
+  /// ‖q_b − q_b,r‖²_{M_bb} ≤ (ω² / (ω_{r+1}² − ω²))² · ε(r) · Σ_j m_j.
+  /// \throws InvalidArgument unless 0 ≤ modes ≤ n − n_i
+  Scalar neglectedEffectiveMass(int modes) const;
+  /// \brief The smallest r with ε(r) ≤ tolerance (the config's `reduction.tol`).
+  /// \throws InvalidArgument unless 0 < tolerance < 1
+  int modesForNeglectedEffectiveMass(Scalar tolerance) const;
 
  private:
   MatrixXs basis_, projector_, reduced_mass_;  // T, (TᵀMT)⁻¹TᵀM and TᵀMT
-  VectorXs omega_;
+  VectorXs omega_, effective_mass_;            // of every fixed-interface mode
   std::vector<int> interface_;
   int modes_;
   bool orthonormal_ = false;

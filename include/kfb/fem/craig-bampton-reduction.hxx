@@ -57,7 +57,7 @@ CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs&
 
   const MatrixXs k = MatrixXs(stiffness), m = MatrixXs(mass);
   const MatrixXs kbb = k(internal, internal), mbb = m(internal, internal),
-                 kbi = k(internal, interface_);
+                 kbi = k(internal, interface_), mbi = m(internal, interface_);
   Eigen::GeneralizedSelfAdjointEigenSolver<MatrixXs> eigen(kbb, mbb, Eigen::ComputeEigenvectors);
   if (eigen.info() != Eigen::Success)
     throw NumericalError(
@@ -76,6 +76,8 @@ CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs&
     throw NumericalError("Craig-Bampton reduction: K_bb is not positive definite");
   const MatrixXs psi = -kbb_llt.solve(kbi);  // static constraint modes
   omega_ = eigen.eigenvalues().cwiseMax(Scalar(0)).cwiseSqrt();
+  // Mode j's participation in the interface's inertial load F = M_bb Ψ + M_bi: L_j = φ_jᵀF.
+  effective_mass_ = (eigen.eigenvectors().transpose() * (mbb * psi + mbi)).rowwise().squaredNorm();
 
   // Each mode's sign fixed (its largest entry positive), so that the reduced coordinates — and a
   // surrogate trained in them — do not depend on the eigensolver's arbitrary choice.
@@ -176,6 +178,26 @@ CraigBamptonReductionTpl<Scalar> CraigBamptonReductionTpl<Scalar>::orthonormaliz
   out.reduced_mass_ = MatrixXs::Identity(r, r);
   out.orthonormal_ = true;
   return out;
+}
+
+template <typename Scalar>
+Scalar CraigBamptonReductionTpl<Scalar>::neglectedEffectiveMass(int modes) const {
+  if (modes < 0 || modes > effective_mass_.size())
+    internal::throwOutOfRange(
+        "reduction modes", modes,
+        "an integer in [0, " + std::to_string(effective_mass_.size()) + "] (the internal dofs)");
+  const Scalar total = effective_mass_.sum();
+  return total > Scalar(0) ? effective_mass_.tail(effective_mass_.size() - modes).sum() / total
+                           : Scalar(0);
+}
+
+template <typename Scalar>
+int CraigBamptonReductionTpl<Scalar>::modesForNeglectedEffectiveMass(Scalar tolerance) const {
+  if (!(tolerance > Scalar(0) && tolerance < Scalar(1)))
+    internal::throwOutOfRange("reduction.tol", double(tolerance), "a number in (0, 1)");
+  int modes = 0;
+  while (neglectedEffectiveMass(modes) > tolerance) ++modes;
+  return modes;
 }
 
 template <typename Scalar>

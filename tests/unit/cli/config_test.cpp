@@ -50,6 +50,13 @@ TEST(CliConfig, DefaultJsonRoundTrips) {
   EXPECT_EQ(printed, reparsed);
   EXPECT_EQ(printed["obstacle"]["radius"], 2.0);
   EXPECT_EQ(printed["cost"]["r_u"], 0.1);
+  // Without reduction.modes, r comes from the default tolerance; with it, the tolerance is unused.
+  EXPECT_EQ(printed["reduction"]["tol"], kfb::cli::ReductionConfig::kDefaultTol);
+  EXPECT_TRUE(printed["reduction"]["modes"].is_null());
+  const auto fixed = kfb::cli::toJson(parseConfig(R"({"reduction": {"modes": 4}})", "<test>"));
+  EXPECT_EQ(fixed["reduction"]["modes"], 4);
+  EXPECT_TRUE(fixed["reduction"]["tol"].is_null());
+  EXPECT_EQ(kfb::cli::toJson(parseConfig(fixed.dump(), "<test>")), fixed);
 }
 
 TEST(CliConfig, ValuesAreRead) {
@@ -91,6 +98,10 @@ TEST(CliConfig, ErrorsNameTheKey) {
       {R"({"obstacle": {"center": [1, null]}})", "'obstacle.center[1]' must be a number"},
       {R"({"horizon": null})", "'horizon' must be a number, got null"},
       {R"({"horizon": -22})", "horizon = -22 is out of range"},
+      {R"({"reduction": {"tol": 1}})",
+       "'reduction.tol' = 1 is out of range: expected a number in (0, 1)"},
+      {R"({"reduction": {"modes": 4, "tol": 0.01}})",
+       "'reduction.modes' and 'reduction.tol' both set"},
   };
   for (const auto& [text, expected] : cases)
     EXPECT_NE(errorOf(text).find(expected), std::string::npos)

@@ -120,6 +120,70 @@ TEST(CraigBamptonReduction, ReducedFrequenciesBoundTheFullOnesAndConverge) {
   EXPECT_LT(previous_error, 1e-3);
 }
 
+// The effective-mass indicator against its claim: the body's response to a harmonic motion of
+// the gripper, solved on the full model and on the reduced one (Galerkin on T, not through the
+// modal formula), differs by at most (ω²/(ω_{r+1}² − ω²))² ε(r) Σ m_j in the M_bb-norm.
+TEST(CraigBamptonReduction, NeglectedEffectiveMassBoundsTheHarmonicResponseError) {
+  kfb::GstParameters p;
+  p.mesh.nx = 6;
+  p.mesh.ny = 4;
+  const kfb::GstModel model(p);
+  const Eigen::MatrixXd k = Eigen::MatrixXd(model.stiffnessGS()),
+                        m = Eigen::MatrixXd(model.massGS());
+  const int gripper = model.coupling().gripperDof(), n = int(k.rows());
+  std::vector<int> internal;
+  for (int d = 0; d < n; ++d)
+    if (d != gripper && d != gripper + 1) internal.push_back(d);
+  const std::vector<int> interface = {gripper, gripper + 1};
+  const Eigen::MatrixXd kbb = k(internal, internal), mbb = m(internal, internal);
+  const Eigen::MatrixXd psi = -kbb.llt().solve(k(internal, interface));
+  const Eigen::MatrixXd f = mbb * psi + m(internal, interface);
+  // Σ_j m_j = tr(Fᵀ M_bb⁻¹ F): the modes' masses add up to the load's.
+  const double total = (f.transpose() * mbb.llt().solve(f)).trace();
+
+  double previous = 2;  // ε(0) = 1
+  for (int modes : {0, 2, 6, 12}) {
+    const CraigBamptonReduction cb = gstReduction(model, modes);
+    EXPECT_NEAR(cb.effectiveMasses().sum(), total, 1e-9 * total);
+    const double eps = cb.neglectedEffectiveMass(modes);
+    EXPECT_LT(eps, previous) << modes;
+    previous = eps;
+    const double omega_next = cb.firstNeglectedOmega();
+    const Eigen::MatrixXd kr = cb.reduce(model.stiffnessGS()), mr = cb.reduce(model.massGS());
+    for (double fraction : {0.3, 0.7, 0.95}) {
+      const double w2 = std::pow(fraction * omega_next, 2);
+      const Eigen::MatrixXd full_dynamic = (kbb - w2 * mbb).partialPivLu().solve(w2 * f);
+      double error2 = 0;
+      for (int dir = 0; dir < 2; ++dir) {
+        Eigen::VectorXd q_full = Eigen::VectorXd::Zero(n);
+        q_full(internal) = psi.col(dir) + full_dynamic.col(dir);
+        q_full(interface[std::size_t(dir)]) = 1;
+        // Reduced: the modes' rows of (K_r − ω²M_r) z = 0 with the interface coordinate given.
+        const Eigen::MatrixXd s = kr - w2 * mr;
+        Eigen::VectorXd z = Eigen::VectorXd::Zero(modes + 2);
+        z(modes + dir) = 1;
+        if (modes > 0)
+          z.head(modes) =
+              -s.topLeftCorner(modes, modes).partialPivLu().solve(s.col(modes + dir).head(modes));
+        const Eigen::VectorXd e = q_full - cb.lift(z);
+        error2 += e.dot(m * e);
+      }
+      const double bound = std::pow(w2 / (omega_next * omega_next - w2), 2) * eps * total;
+      EXPECT_LE(error2, bound * (1 + 1e-8)) << modes << " modes, ω = " << fraction << " ω_{r+1}";
+      EXPECT_GT(error2, 1e-3 * bound) << "the bound is not vacuous";
+    }
+  }
+  const CraigBamptonReduction all = gstReduction(model, int(internal.size()));
+  EXPECT_EQ(all.neglectedEffectiveMass(int(internal.size())), 0.0);
+  // r from a tolerance: the smallest r with ε(r) ≤ tol.
+  const int r = all.modesForNeglectedEffectiveMass(1e-3);
+  EXPECT_LE(all.neglectedEffectiveMass(r), 1e-3);
+  ASSERT_GT(r, 0);
+  EXPECT_GT(all.neglectedEffectiveMass(r - 1), 1e-3);
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { all.modesForNeglectedEffectiveMass(0); }, {"reduction.tol", "(0, 1)"}));
+}
+
 TEST(CraigBamptonReduction, BadInputIsRefusedWithItsName) {
   const kfb::GstModel model;
   const int internal = model.numReducedDofs() - 2;
