@@ -505,7 +505,8 @@ json runTrain(const PipelineOptions& options) {
   // Sample sets of a reduced model and of the full one must never be mixed up.
   const json data_reduction =
       data.summary.is_object() ? data.summary.value("reduction", json("none")) : json("none");
-  if (data_reduction != plant.reductionJson() || data.lqr.inputDim() != plant.ocp.stateDim())
+  if (reductionIdentity(data_reduction) != reductionIdentity(plant.reductionJson()) ||
+      data.lqr.inputDim() != plant.ocp.stateDim())
     throw InvalidArgument("--data '" + options.data_dir + "' holds samples of the reduction " +
                           data_reduction.dump() + " (states of dimension " +
                           std::to_string(data.lqr.inputDim()) + "), but the config's plant is " +

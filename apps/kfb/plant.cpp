@@ -151,10 +151,11 @@ StartShorthand projectedShorthand(const StartShorthand& full,
   return reduced;
 }
 
-// What the reduced coordinates depend on: the mechanics and the reduction (not the pipeline).
+// The mechanics the reduction is of (not the pipeline, nor how r was chosen: the description
+// says which r).
 std::string reductionKey(const Config& config) {
   json j = toJson(config);
-  for (const char* key : {"pipeline", "robustness", "coverage", "model"}) j.erase(key);
+  for (const char* key : {"pipeline", "robustness", "coverage", "model", "reduction"}) j.erase(key);
   return hashedKey(std::move(j));
 }
 
@@ -237,8 +238,16 @@ Eigen::MatrixXd Plant::project(const Eigen::MatrixXd& states) const {
 
 json Plant::reductionJson() const { return reduction ? reduction->description : json("none"); }
 
+json reductionIdentity(const json& description) {
+  if (!description.is_object()) return description;
+  json identity = json::object();
+  for (const char* key : {"method", "coordinates", "modes", "N", "reduced_N", "key"})
+    identity[key] = description.value(key, json());
+  return identity;
+}
+
 std::string Plant::coordinates() const {
-  return reduction ? reduction->description.dump() : std::string();
+  return reduction ? reductionIdentity(reduction->description).dump() : std::string();
 }
 
 void Plant::requireSurrogateOf(const std::string& coordinates_tag, const std::string& file) const {

@@ -30,8 +30,9 @@ struct PlantReduction {
   CraigBamptonReductionTpl<double> basis;
   DescriptorOcpTpl<double> full_ocp;
   StartShorthand full_shorthand;
-  /// method, modes, N, reduced_N, first_neglected_omega and key (a hash of the mechanics and the
-  /// reduction): what every summary reports, and the coordinates tag of its surrogates.
+  /// method, coordinates, modes (and whether from reduction.modes or .tol), N, reduced_N, the
+  /// error indicators and key (a hash of the mechanics): what every summary reports; its
+  /// reductionIdentity() is the coordinates tag of its surrogates.
   nlohmann::json description;
 };
 
@@ -80,6 +81,11 @@ class ClosedLoopLaw {
   const FeedbackLaw& law_;
   std::unique_ptr<ProjectedFeedbackLaw> projected_;
 };
+
+/// \brief What of a reduction's description (Plant::reductionJson()) fixes its coordinates:
+/// method, coordinates, modes, N, reduced_N and the key of the mechanics — not the indicators or
+/// how r was chosen. "none" stays "none".
+nlohmann::json reductionIdentity(const nlohmann::json& description);
 
 /// \brief The surrogate in `file`, checked to be of `plant.ocp`'s coordinates.
 /// \throws FileError as loadSurrogate(); InvalidArgument if it is of other coordinates

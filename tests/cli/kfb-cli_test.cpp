@@ -1017,6 +1017,19 @@ TEST_F(KfbCli, ReducedPipelineClosesTheLoopOnTheFullOrderPlant) {
                  "was trained on the reduced model");
   expectBadInput("closed-loop " + all + "--x0 8,4,0,0 --surrogate '" + surrogate.string() + "'",
                  "was trained on the reduced model");
+  // The coordinates are the same however r was chosen: a tolerance that picks 4 modes takes the
+  // surrogate of `modes: 4`.
+  const CliResult masses = run("reduce " + few + "--modes 3,4");
+  ASSERT_EQ(masses.exit_code, 0) << masses.err;
+  const double tol =
+      std::sqrt(masses.json()["reductions"][0]["neglected_effective_mass"].get<double>() *
+                masses.json()["reductions"][1]["neglected_effective_mass"].get<double>());
+  const std::string four_by_tol = configWith(
+      "four.json", R"(, "reduction": {"enabled": true, "tol": )" + std::to_string(tol) + "}");
+  r = run("closed-loop " + four_by_tol + "--x0 8,4,0,0 --surrogate '" + surrogate.string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.json()["reduction"]["modes"], 4);
+  EXPECT_EQ(r.json()["reduction"]["modes_from"], "reduction.tol");
   const fs::path loop = dir_ / "loop.csv";
   r = run("closed-loop " + few + "--x0 8,4,0,0 --surrogate '" + surrogate.string() + "' --out '" +
           loop.string() + "'");
