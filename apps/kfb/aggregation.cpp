@@ -111,7 +111,14 @@ AggregatedStage aggregatedResidualStage(const Config& config,
                       p.sample_until, p.threads);
   AggregationOptions options = p.aggregation;
   options.threads = p.threads;
-  const ClosedLoopAggregation aggregation(std::move(batch), ClosedLoopOptions(), options);
+  // Under a reduction the pool's loops run on the full-order plant, as every closed loop does.
+  std::shared_ptr<const FullOrderPlant> full_plant;
+  if (plant.reduction)
+    full_plant = std::make_shared<const FullOrderPlant>(
+        FullOrderPlant{plant.closedLoopOcp(), plant.reduction->basis.basis(),
+                       plant.reduction->basis.projector(), 2});
+  const ClosedLoopAggregation aggregation(std::move(batch), ClosedLoopOptions(), options,
+                                          full_plant);
   // Each round's solves are checkpointed: an interrupted aggregation refits the rounds before
   // from their saved solves and goes on where it stopped.
   const fs::path parts = dir / "aggregation-parts";

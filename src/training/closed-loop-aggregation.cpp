@@ -4,9 +4,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <mutex>
 
 #include "kfb/errors.hpp"
+#include "kfb/feedback/projected-feedback-law.hpp"
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/kernels/power-function.hpp"
 #include "kfb/parallel-for.hpp"
@@ -80,12 +82,53 @@ void AggregationOptions::validate() const {
   workerThreads(threads, 1);  // validates the count
 }
 
+namespace {
+
+// diag(m, …, m) · states, with `blocks` copies of m.
+Eigen::MatrixXd blockDiagonalTimes(const Eigen::MatrixXd& m,
+                                   int blocks,
+                                   const Eigen::MatrixXd& states) {
+  Eigen::MatrixXd out(blocks * m.rows(), states.cols());
+  for (int b = 0; b < blocks; ++b)
+    out.middleRows(b * m.rows(), m.rows()).noalias() =
+        m * states.middleRows(b * m.cols(), m.cols());
+  return out;
+}
+
+}  // namespace
+
+Eigen::MatrixXd FullOrderPlant::project(const Eigen::MatrixXd& states) const {
+  return blockDiagonalTimes(projector, blocks, states);
+}
+
+Eigen::MatrixXd FullOrderPlant::lift(const Eigen::MatrixXd& states) const {
+  return blockDiagonalTimes(basis, blocks, states);
+}
+
 ClosedLoopAggregation::ClosedLoopAggregation(OpenLoopBatch batch,
                                              ClosedLoopOptions simulation,
-                                             AggregationOptions options)
-    : batch_(std::move(batch)), simulation_(std::move(simulation)), options_(options) {
+                                             AggregationOptions options,
+                                             std::shared_ptr<const FullOrderPlant> plant)
+    : batch_(std::move(batch)),
+      simulation_(std::move(simulation)),
+      options_(options),
+      plant_(std::move(plant)) {
   options_.validate();
   simulation_.validate();
+  if (plant_) {
+    const Eigen::Index n = plant_->ocp.stateDim(), k = batch_.ocp().stateDim();
+    const Eigen::Index b = plant_->blocks;
+    if (b < 1 || plant_->basis.rows() * b != n || plant_->basis.cols() * b != k ||
+        plant_->projector.rows() != plant_->basis.cols() ||
+        plant_->projector.cols() != plant_->basis.rows())
+      throw InvalidArgument("aggregation: the full-order plant's basis (" +
+                            std::to_string(plant_->basis.rows()) + "x" +
+                            std::to_string(plant_->basis.cols()) + ") and projector (" +
+                            std::to_string(plant_->projector.rows()) + "x" +
+                            std::to_string(plant_->projector.cols()) + ") in " + std::to_string(b) +
+                            " blocks do not map its N = " + std::to_string(n) +
+                            " to the problem's " + std::to_string(k));
+  }
   candidate_stride_ = requireMultipleOf("aggregation candidate_step", options_.candidate_step,
                                         "the closed loop's output step", simulation_.output_step);
 }
@@ -100,6 +143,14 @@ std::vector<AggregationPick> ClosedLoopAggregation::select(
     throw InvalidArgument("aggregation: the surrogate has no stage to measure the data by");
   for (const auto& x0 : pool) requireSize("aggregation pool start", x0, ocp.stateDim());
   const SurrogateFeedbackLawTpl<double> law(surrogate, ocp);
+  // With a full-order plant the loops run on it, the law on the projected state.
+  std::unique_ptr<ProjectedFeedbackLawTpl<double>> projected;
+  if (plant_)
+    projected =
+        std::make_unique<ProjectedFeedbackLawTpl<double>>(law, plant_->projector, plant_->blocks);
+  const FeedbackLawTpl<double>& loop_law =
+      projected ? static_cast<const FeedbackLawTpl<double>&>(*projected) : law;
+  const DescriptorOcpTpl<double>& loop_ocp = plant_ ? plant_->ocp : ocp;
   const PowerFunctionTpl<double> power(surrogate.stages().back());
   const long count = static_cast<long>(pool.size());
   std::vector<std::vector<AggregationPick>> per_loop(pool.size());
@@ -111,7 +162,10 @@ std::vector<AggregationPick> ClosedLoopAggregation::select(
     std::vector<AggregationPick>& picks = per_loop[std::size_t(i)];
     try {
       // One simulator per loop: CVODE and KLU keep per-solve state.
-      const ClosedLoopResult loop = ClosedLoopSimulator(ocp, simulation_).simulate(law, x0);
+      ClosedLoopResult loop =
+          ClosedLoopSimulator(loop_ocp, simulation_)
+              .simulate(loop_law, plant_ ? plant_->lift(x0) : Eigen::MatrixXd(x0));
+      if (plant_) loop.x = plant_->project(loop.x);  // picks are states of the problem
       const bool reached =
           loop.x.col(loop.x.cols() - 1).norm() <= options_.target_ratio * x0.norm();
       missed[std::size_t(i)] = reached ? 0 : 1;

@@ -61,6 +61,21 @@ struct AggregationOptions {
   void validate() const;
 };
 
+/// \brief The full-order plant that the loops of a reduced problem run on: its problem and the
+/// maps between the states, x = diag(T, …, T) z and z = diag(P, …, P) x with `blocks` copies of
+/// the n × k basis T and the k × n projector P (2 for x = [q; q̇]), as for
+/// ProjectedFeedbackLawTpl. The law acts on the projected state, so the loops meet what the law
+/// will meet online.
+struct FullOrderPlant {
+  DescriptorOcpTpl<double> ocp;
+  Eigen::MatrixXd basis, projector;
+  int blocks = 2;
+  /// \brief z = diag(P, …) x for the columns of `states`.
+  Eigen::MatrixXd project(const Eigen::MatrixXd& states) const;
+  /// \brief x = diag(T, …) z for the columns of `states`.
+  Eigen::MatrixXd lift(const Eigen::MatrixXd& states) const;
+};
+
 /// \brief A state chosen to be solved: the pool start whose loop visited it, the time, and why.
 struct AggregationPick {
   long loop = 0;    ///< index of the pool start
@@ -127,11 +142,14 @@ class ClosedLoopAggregation {
   /// \param[in] batch the open-loop solves (its problem is the plant the loops run on)
   /// \param[in] simulation the closed loops' settings (their horizon, tolerances, output grid)
   /// \param[in] options the rounds and the selection rule
-  /// \throws InvalidArgument for bad options or a candidate step that is not a multiple of the
-  /// output step
+  /// \param[in] plant if the batch's problem is a reduced model: the full-order plant its loops
+  /// run on (null: they run on the batch's problem). Picks and pool starts stay reduced states.
+  /// \throws InvalidArgument for bad options, a candidate step that is not a multiple of the
+  /// output step, or a plant whose maps do not fit the problem
   ClosedLoopAggregation(OpenLoopBatch batch,
                         ClosedLoopOptions simulation,
-                        AggregationOptions options = AggregationOptions());
+                        AggregationOptions options = AggregationOptions(),
+                        std::shared_ptr<const FullOrderPlant> plant = nullptr);
 
   /// \param[in] base the stages kept as they are (e.g. the linear stage)
   /// \param[in] stage how the last stage is fitted on top of `base` (its γ grid is used by the
@@ -162,6 +180,7 @@ class ClosedLoopAggregation {
   OpenLoopBatch batch_;
   ClosedLoopOptions simulation_;
   AggregationOptions options_;
+  std::shared_ptr<const FullOrderPlant> plant_;
   Eigen::Index candidate_stride_ = 1;
 };
 

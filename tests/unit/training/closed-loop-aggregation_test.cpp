@@ -15,6 +15,8 @@
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/power-function.hpp"
 #include "kfb/ocp/gst-ocp.hpp"
+#include "kfb/ocp/lqr.hpp"
+#include "kfb/ocp/reduced-gst-ocp.hpp"
 #include "kfb/training/closed-loop-aggregation.hpp"
 #include "kfb/training/relative-power-along-loop.hpp"
 #include "kfb_test/expect-error.hpp"
@@ -125,6 +127,57 @@ TEST(ClosedLoopAggregation, PicksTheEarliestUncoveredStateApproachingTheBallOfEa
   ASSERT_EQ(top.size(), 1u);
   for (const auto& p : picks) EXPECT_LE(p.relative_power, top[0].relative_power);
   EXPECT_EQ(capped_round.qualifying_states, long(picks.size()));
+}
+
+// With every mode kept the reduced model is the full one in other coordinates: its loops on the
+// full-order plant, projected, are its own loops, so the picks agree — the loop, the time, the
+// state and its relative power — to the integrator's tolerance.
+TEST(ClosedLoopAggregation, LoopsOnTheFullOrderPlantPickWhatTheEquivalentReducedModelPicks) {
+  const kfb::GstModel model;
+  const auto cb = kfb::reduceGstModel(model, model.numReducedDofs() - 2).orthonormalized();
+  const kfb::DescriptorOcp reduced = kfb::makeReducedGstOcp(model, cb);
+  const Eigen::Index k = reduced.stateDim();
+  const kfb::OpenLoopBatch batch(reduced, kfb::StartShorthand{}, kfb::OpenLoopOptions(), 0.5, 1.5,
+                                 2);
+  // A surrogate in reduced coordinates: the LQR gradient, and a Gaussian stage on two rest states.
+  const kfb::Lqr lqr(reduced);
+  kfb::MultiStageSurrogate surrogate(k, k);
+  surrogate.addStage(
+      kfb::KernelExpansion(kfb::Kernel::linear(), Eigen::MatrixXd::Identity(k, k), 2 * lqr.p()));
+  Eigen::MatrixXd centres(2, k);
+  centres.row(0) = cb.projectState(model.startState(8, 4, 0, 0)).transpose();
+  centres.row(1) = cb.projectState(model.startState(9, 0, 0, 0)).transpose();
+  surrogate.addStage(kfb::KernelExpansion(kfb::Kernel::linearGaussian(0.1), centres,
+                                          1e-3 * Eigen::MatrixXd::Random(2, k)));
+  std::vector<Eigen::VectorXd> pool;
+  for (const auto& s :
+       {kfb::StartSpec{7.5, 4, 0, -9}, kfb::StartSpec{9.5, 3, -2, -8}, kfb::StartSpec{6, 5, 3, -6}})
+    pool.push_back(cb.projectState(model.startState(s.dx, s.dy, s.vx, s.vy)));
+  const auto plant = std::make_shared<const kfb::FullOrderPlant>(
+      kfb::FullOrderPlant{kfb::makeGstOcp(model), cb.basis(), cb.projector(), 2});
+
+  kfb::AggregationRound on_reduced, on_full;
+  const auto own = kfb::ClosedLoopAggregation(batch, kfb::ClosedLoopOptions(), oneRound())
+                       .select(surrogate, pool, on_reduced);
+  const auto full = kfb::ClosedLoopAggregation(batch, kfb::ClosedLoopOptions(), oneRound(), plant)
+                        .select(surrogate, pool, on_full);
+  ASSERT_FALSE(own.empty());
+  ASSERT_EQ(full.size(), own.size());
+  for (std::size_t j = 0; j < own.size(); ++j) {
+    EXPECT_EQ(full[j].loop, own[j].loop);
+    EXPECT_DOUBLE_EQ(full[j].time, own[j].time);
+    EXPECT_LE((full[j].state - own[j].state).norm(), 1e-5 * own[j].state.norm()) << j;
+    EXPECT_NEAR(full[j].relative_power, own[j].relative_power, 1e-5) << j;
+  }
+  EXPECT_EQ(on_full.missed_target, on_reduced.missed_target);
+  EXPECT_EQ(on_full.failed_loops, on_reduced.failed_loops);
+
+  // Maps of q alone (one block) do not fit states [q; q̇].
+  const auto one_block = std::make_shared<const kfb::FullOrderPlant>(
+      kfb::FullOrderPlant{kfb::makeGstOcp(model), cb.basis(), cb.projector(), 1});
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { kfb::ClosedLoopAggregation(batch, kfb::ClosedLoopOptions(), oneRound(), one_block); },
+      {"full-order plant's basis", "do not map"}));
 }
 
 // One round adds exactly the picked states' optimal trajectories (a direct solve from each
