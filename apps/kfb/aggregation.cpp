@@ -112,13 +112,8 @@ AggregatedStage aggregatedResidualStage(const Config& config,
   AggregationOptions options = p.aggregation;
   options.threads = p.threads;
   // Under a reduction the pool's loops run on the full-order plant, as every closed loop does.
-  std::shared_ptr<const FullOrderPlant> full_plant;
-  if (plant.reduction)
-    full_plant = std::make_shared<const FullOrderPlant>(
-        FullOrderPlant{plant.closedLoopOcp(), plant.reduction->basis.basis(),
-                       plant.reduction->basis.projector(), 2});
   const ClosedLoopAggregation aggregation(std::move(batch), ClosedLoopOptions(), options,
-                                          full_plant);
+                                          plant.reduction ? plant.reduction->full_plant : nullptr);
   // Each round's solves are checkpointed: an interrupted aggregation refits the rounds before
   // from their saved solves and goes on where it stopped.
   const fs::path parts = dir / "aggregation-parts";

@@ -189,11 +189,11 @@ Plant reducedGstPlant(const GstModelTpl<double>& model,
                       const ReductionConfig& config,
                       const std::string& key) {
   const int modes = reductionModes(model, config);
-  auto reduction = std::make_shared<PlantReduction>(
-      PlantReduction{reduceGstModel(model, modes).orthonormalized(),
-                     makeGstOcp(model),
-                     gstStartShorthand(model),
-                     {}});
+  CraigBamptonReductionTpl<double> basis_of_modes = reduceGstModel(model, modes).orthonormalized();
+  auto full_plant = std::make_shared<const FullOrderPlant>(
+      FullOrderPlant{makeGstOcp(model), basis_of_modes.basis(), basis_of_modes.projector(), 2});
+  auto reduction = std::make_shared<PlantReduction>(PlantReduction{
+      std::move(basis_of_modes), std::move(full_plant), gstStartShorthand(model), {}});
   const auto& basis = reduction->basis;
   DescriptorOcpTpl<double> ocp = makeReducedGstOcp(model, basis);
   const double neglected = basis.firstNeglectedOmega();
@@ -217,23 +217,15 @@ Plant reducedGstPlant(const GstModelTpl<double>& model,
 }
 
 const DescriptorOcpTpl<double>& Plant::closedLoopOcp() const {
-  return reduction ? reduction->full_ocp : ocp;
+  return reduction ? reduction->full_plant->ocp : ocp;
 }
 
 Eigen::MatrixXd Plant::lift(const Eigen::MatrixXd& states) const {
-  if (!reduction) return states;
-  Eigen::MatrixXd out(closedLoopOcp().stateDim(), states.cols());
-  for (Eigen::Index j = 0; j < states.cols(); ++j)
-    out.col(j) = reduction->basis.liftState(states.col(j));
-  return out;
+  return reduction ? reduction->full_plant->lift(states) : states;
 }
 
 Eigen::MatrixXd Plant::project(const Eigen::MatrixXd& states) const {
-  if (!reduction) return states;
-  Eigen::MatrixXd out(ocp.stateDim(), states.cols());
-  for (Eigen::Index j = 0; j < states.cols(); ++j)
-    out.col(j) = reduction->basis.projectState(states.col(j));
-  return out;
+  return reduction ? reduction->full_plant->project(states) : states;
 }
 
 json Plant::reductionJson() const { return reduction ? reduction->description : json("none"); }

@@ -20,6 +20,7 @@
 #include "kfb/kernels/multi-stage-surrogate.hpp"
 #include "kfb/ocp/descriptor-ocp.hpp"
 #include "kfb/ocp/state-constraints.hpp"
+#include "kfb/training/closed-loop-aggregation.hpp"
 #include "start-state.hpp"
 
 namespace kfb::cli {
@@ -28,7 +29,8 @@ namespace kfb::cli {
 /// runs on (config `reduction`, docs/math/model-reduction.md).
 struct PlantReduction {
   CraigBamptonReductionTpl<double> basis;
-  DescriptorOcpTpl<double> full_ocp;
+  /// The full-order problem and the basis's maps between the states (diag(T, T), diag(P, P)).
+  std::shared_ptr<const FullOrderPlant> full_plant;
   StartShorthand full_shorthand;
   /// method, coordinates, modes (and whether from reduction.modes or .tol), N, reduced_N, the
   /// error indicators and key (a hash of the mechanics): what every summary reports; its
