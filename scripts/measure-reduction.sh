@@ -44,7 +44,8 @@ for nx, ny in meshes:
         omega = max(r["omega"]["relative_error"]) if r["omega"]["relative_error"] else 0.0
         neglected = r["first_neglected_omega"]
         rows.append(f"| {nx} × {ny} | {full['N']} | {r['modes']} | {r['reduced_N']} | "
-                    f"{'–' if neglected is None else f'{neglected:.1f}'} | {omega:.1e} | "
+                    f"{'–' if neglected is None else f'{neglected:.1f}'} | "
+                    f"{r['neglected_effective_mass']:.3f} | {omega:.1e} | "
                     f"{lqr:.1e} | {full['seconds']['lqr']:.3f} s | {r['seconds']['lqr']:.4f} s | "
                     f"{r['seconds']['reduction']:.3f} s |")
         compared = "open_loop" in full and all(o["converged"] for o in r["open_loop"])
@@ -74,9 +75,10 @@ gp.append("plot " + ", ".join(plots))
 (work / "plot.gp").write_text("\n".join(gp) + "\n")
 subprocess.run(["gnuplot", str(work / "plot.gp")], check=True)
 
-body = ("| mesh | N | modes r | reduced N | ω_{r+1} | max rel. error of the lowest min(r, 10) elastic ω | "
+body = ("| mesh | N | modes r | reduced N | ω_{r+1} | ε(r), neglected effective mass | "
+        "max rel. error of the lowest min(r, 10) elastic ω | "
         "max rel. error, LQR value of x0,1–x0,3 | full LQR | reduced LQR | reduction |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n" + "\n".join(rows) +
+        "|---|---|---|---|---|---|---|---|---|---|---|\n" + "\n".join(rows) +
         f"\n\nMeasured {stamp()}, by `bash scripts/measure-reduction.sh` (`kfb reduce`). "
         "The LQR times are the dense Riccati solves (CARE by matrix sign + Newton) of the full and "
         "the reduced problem; the reduction includes the fixed-interface eigenproblem.\n")
