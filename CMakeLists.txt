@@ -11,6 +11,9 @@ option(KFB_BUILD_TESTS "Unit, integration, CLI and package tests" ${PROJECT_IS_T
 option(KFB_BUILD_CLI "The kfb command-line program (needs CLI11, nlohmann-json)" ${PROJECT_IS_TOP_LEVEL})
 option(KFB_BUILD_EXAMPLES "The example programs (run as tests)" ${PROJECT_IS_TOP_LEVEL})
 option(KFB_BUILD_BENCHMARKS "Google Benchmark programs (not tests)" OFF)
+set(KFB_BUILD_PYTHON "AUTO" CACHE STRING
+    "The Python module kernelfeedback (pybind11, numpy): ON, OFF or AUTO (if both are found)")
+set_property(CACHE KFB_BUILD_PYTHON PROPERTY STRINGS AUTO ON OFF)
 option(KFB_INSTALL "Install rules" ${PROJECT_IS_TOP_LEVEL})
 option(KFB_CHECK_RUNTIME_MALLOC "Define EIGEN_RUNTIME_NO_MALLOC for allocation checks" OFF)
 option(KFB_NATIVE_ARCH "Compile for this machine's CPU (-march=native); the build is then not portable" OFF)
@@ -205,6 +208,11 @@ if(KFB_BUILD_CLI OR KFB_BUILD_FUZZERS)  # the fuzzers drive the CLI's config and
   # Found here, not in apps/kfb, so that the CLI's tests see the same imported target.
   find_package(nlohmann_json 3.10 REQUIRED)
   add_subdirectory(apps/kfb)
+endif()
+if(NOT KFB_BUILD_PYTHON STREQUAL "OFF" AND (KFB_BUILD_CLI OR KFB_BUILD_FUZZERS))
+  add_subdirectory(python)  # on kfb_cli_core: the config, the plant and the pipeline steps
+elseif(KFB_BUILD_PYTHON STREQUAL "ON")
+  message(FATAL_ERROR "KFB_BUILD_PYTHON needs the CLI's library (KFB_BUILD_CLI=ON)")
 endif()
 if(KFB_BUILD_EXAMPLES)
   add_subdirectory(examples)

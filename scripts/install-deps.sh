@@ -4,7 +4,8 @@
 # main:     what the library, kfb and the main job need (compilers, Eigen, SUNDIALS, SuiteSparse,
 #           CLI11, nlohmann-json, gnuplot; GoogleTest so that the build tree configures as is)
 # tests:    + clang-format, Doxygen, Open MPI and python3 (the format, docs and mpi tests),
-#           Google Benchmark
+#           Google Benchmark, and pybind11, numpy, scipy, pytest, matplotlib (the Python module,
+#           its tests and examples)
 # sanitize: + clang with its sanitizer and OpenMP runtimes (only recommended by clang-14, and
 #           this script installs without recommendations)
 set -euo pipefail
@@ -12,7 +13,8 @@ profile=${1:-all}
 main=(cmake g++ make ninja-build pkg-config
       libeigen3-dev libsundials-dev libsuitesparse-dev
       libgtest-dev libcli11-dev nlohmann-json3-dev gnuplot-nox)
-tests=(clang-format doxygen libopenmpi-dev openmpi-bin python3 libbenchmark-dev)
+tests=(clang-format doxygen libopenmpi-dev openmpi-bin python3 libbenchmark-dev
+       python3-dev pybind11-dev python3-numpy python3-scipy python3-pytest python3-matplotlib)
 sanitize=(clang libclang-rt-14-dev libomp-14-dev)
 case "$profile" in
   main) packages=("${main[@]}") ;;

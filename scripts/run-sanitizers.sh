@@ -4,9 +4,10 @@
 # (-fno-sanitize-recover, halt_on_error). Not included: the package tests (an instrumented
 # library cannot link into uninstrumented consumers), the e2e run (the full-size pipeline, about
 # ten times slower instrumented; its code — kfb data, train, reproduce, the figures and the
-# report — runs instrumented in cli.KfbCli.PipelineOnAFewStarts on three starts) and the mpi test
+# report — runs instrumented in cli.KfbCli.PipelineOnAFewStarts on three starts), the mpi test
 # (Open MPI's own allocations would be reported as leaks; the shard and merge code it drives runs
-# in the CLI tests).
+# in the CLI tests) and the Python module (an instrumented extension needs the sanitizer runtime
+# preloaded into the interpreter; the library code it calls runs instrumented in the C++ tests).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install-deps.sh sanitize
@@ -14,7 +15,7 @@ bash scripts/install-deps.sh sanitize
 # suite, and with line numbers in the reports; assertions stay on (no NDEBUG).
 CC=clang CXX=clang++ cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=Debug -DKFB_WITH_MPI=OFF \
   -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" \
-  -DKFB_SANITIZE=ON -DKFB_BUILD_FUZZERS=ON -DKFB_FUZZ_SECONDS="${KFB_FUZZ_SECONDS:-30}" "$@"
+  -DKFB_SANITIZE=ON -DKFB_BUILD_FUZZERS=ON -DKFB_BUILD_PYTHON=OFF -DKFB_FUZZ_SECONDS="${KFB_FUZZ_SECONDS:-30}" "$@"
 cmake --build build-sanitize -j "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

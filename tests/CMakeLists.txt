@@ -90,7 +90,8 @@ if(KFB_CLANG_FORMAT)
        "${PROJECT_SOURCE_DIR}/src/*.cpp" "${PROJECT_SOURCE_DIR}/tests/*.cpp"
        "${PROJECT_SOURCE_DIR}/tests/*.hpp" "${PROJECT_SOURCE_DIR}/examples/*.cpp"
        "${PROJECT_SOURCE_DIR}/examples/*.hpp" "${PROJECT_SOURCE_DIR}/apps/*.cpp"
-       "${PROJECT_SOURCE_DIR}/apps/*.hpp"
+       "${PROJECT_SOURCE_DIR}/apps/*.hpp" "${PROJECT_SOURCE_DIR}/python/*.cpp"
+       "${PROJECT_SOURCE_DIR}/python/*.hpp"
        "${PROJECT_SOURCE_DIR}/benchmarks/*.cpp" "${PROJECT_SOURCE_DIR}/fuzz/*.cpp")
   add_test(NAME format.clang-format
            COMMAND ${KFB_CLANG_FORMAT} --dry-run -Werror ${_kfb_format_sources})

@@ -10,6 +10,8 @@ add_library(kfb_cli_core STATIC config.cpp commands.cpp start-state.cpp trajecto
                                 aggregation.cpp part-directory.cpp interruption.cpp
                                 reduce-command.cpp)
 target_include_directories(kfb_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# PIC: the Python module (a shared object) links it too.
+set_target_properties(kfb_cli_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(kfb_cli_core PUBLIC KernelFeedback::kfb nlohmann_json::nlohmann_json)
 if(KFB_WITH_MPI)
   target_sources(kfb_cli_core PRIVATE mpi-data.cpp)
@@ -36,6 +38,10 @@ if(KFB_BUILD_CLI)
   target_link_libraries(kfb_cli PRIVATE kfb_cli_core CLI11::CLI11)
   if(KFB_PRECOMPILE_HEADERS)
     target_precompile_headers(kfb_cli REUSE_FROM kfb_cli_core)
+    # The reused header was compiled with -fPIC (kfb_cli_core is PIC); so must main.cpp be.
+    if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+      target_compile_options(kfb_cli PRIVATE -fPIC)
+    endif()
   endif()
   if(KFB_INSTALL)
     install(TARGETS kfb_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -45,6 +45,7 @@ double since(Clock::time_point t0) {
 }
 
 Config configOf(const PipelineOptions& options) {
+  if (!options.config_text.empty()) return parseConfig(options.config_text, "<config dict>");
   return loadConfigOrDefaults(options.config_path);
 }
 

@@ -25,9 +25,11 @@ namespace kfb::cli {
 
 struct PipelineOptions {
   std::string config_path;  ///< empty: the default config
-  std::string out;          ///< output directory (data, reproduce) or surrogate file (train)
-  std::string data_dir;     ///< train: the directory `kfb data` wrote
-  bool force = false;       ///< recompute the data even if the cache matches
+  /// The config's JSON text itself (the Python module's dicts); overrides config_path.
+  std::string config_text;
+  std::string out;       ///< output directory (data, reproduce) or surrogate file (train)
+  std::string data_dir;  ///< train: the directory `kfb data` wrote
+  bool force = false;    ///< recompute the data even if the cache matches
   /// Go on when some training solves failed (train on the others). Without it kfb data exits 3
   /// and the commands that train stop before training.
   bool allow_failures = false;

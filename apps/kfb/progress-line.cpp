@@ -8,6 +8,15 @@
 
 namespace kfb::cli {
 
+namespace {
+ProgressLine::Observer& observer() {
+  static ProgressLine::Observer o;
+  return o;
+}
+}  // namespace
+
+void ProgressLine::setObserver(Observer o) { observer() = std::move(o); }
+
 ProgressLine::ProgressLine(std::string label)
     : label_(std::move(label)),
       stage_(label_),
@@ -32,6 +41,7 @@ void ProgressLine::update(const std::string& label, long long done, long long to
 }
 
 void ProgressLine::update(long long done, long long total) {
+  if (observer() && total > 0) observer()(label_, done, total);
   if (!enabled_ || total <= 0) return;
   const double elapsed = std::chrono::duration<double>(Clock::now() - start_).count();
   const double fraction = double(done) / double(total);

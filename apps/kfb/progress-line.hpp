@@ -6,6 +6,7 @@
 #define KFB_CLI_PROGRESS_LINE_HPP_
 
 #include <chrono>
+#include <functional>
 #include <string>
 
 #include "stage.hpp"
@@ -14,6 +15,11 @@ namespace kfb::cli {
 
 class ProgressLine {
  public:
+  /// Sees every update (label, done, total) whether or not stderr is a terminal: how the Python
+  /// module's progress callbacks hear of the pipeline. Set it while no work runs.
+  using Observer = std::function<void(const std::string& label, long long done, long long total)>;
+  static void setObserver(Observer observer);
+
   explicit ProgressLine(std::string label);
   ~ProgressLine();  ///< ends the line (if one was drawn)
   ProgressLine(const ProgressLine&) = delete;
