@@ -60,9 +60,11 @@ foreach(_file IN LISTS _kfb_python_files)
 endforeach()
 
 if(KFB_INSTALL)
-  # Python3_SITEARCH below CMAKE_INSTALL_PREFIX stays relative, so that
-  # `cmake --install build --prefix P` puts the module below P.
-  set(_kfb_site "${Python3_SITEARCH}")
+  # The interpreter's own site directory (on Debian /usr/local/lib/python3.X/dist-packages), as
+  # a path below CMAKE_INSTALL_PREFIX so that `cmake --install build --prefix P` puts the module
+  # below P; for a prefix the interpreter does not search, lib/python3.X/site-packages.
+  execute_process(COMMAND "${Python3_EXECUTABLE}" -c "import sysconfig; print(sysconfig.get_path('platlib'))"
+                  OUTPUT_VARIABLE _kfb_site OUTPUT_STRIP_TRAILING_WHITESPACE)
   cmake_path(IS_PREFIX CMAKE_INSTALL_PREFIX "${_kfb_site}" NORMALIZE _kfb_below_prefix)
   if(_kfb_below_prefix)
     cmake_path(RELATIVE_PATH _kfb_site BASE_DIRECTORY "${CMAKE_INSTALL_PREFIX}")
@@ -71,9 +73,11 @@ if(KFB_INSTALL)
   endif()
   set(KFB_PYTHON_INSTALL_DIR "${_kfb_site}" CACHE STRING
       "Where `cmake --install` puts kernelfeedback (relative: below CMAKE_INSTALL_PREFIX)")
-  install(TARGETS kfb_python LIBRARY DESTINATION "${KFB_PYTHON_INSTALL_DIR}/kernelfeedback")
+  install(TARGETS kfb_python LIBRARY DESTINATION "${KFB_PYTHON_INSTALL_DIR}/kernelfeedback"
+          COMPONENT python)
   list(TRANSFORM _kfb_python_files PREPEND kernelfeedback/)
-  install(FILES ${_kfb_python_files} DESTINATION "${KFB_PYTHON_INSTALL_DIR}/kernelfeedback")
+  install(FILES ${_kfb_python_files} DESTINATION "${KFB_PYTHON_INSTALL_DIR}/kernelfeedback"
+          COMPONENT python)
 endif()
 
 if(KFB_BUILD_TESTS AND TARGET kfb_cli)
@@ -87,6 +91,6 @@ if(KFB_BUILD_TESTS AND TARGET kfb_cli)
              COMMAND "${Python3_EXECUTABLE}" -m pytest -q -p no:cacheprovider "${_test}"
              WORKING_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/tests")
     set_tests_properties(python.${_name} PROPERTIES LABELS python
-      ENVIRONMENT "PYTHONPATH=${KFB_PYTHON_DIR};KFB_CLI=$<TARGET_FILE:kfb_cli>;OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1")
+      ENVIRONMENT "PYTHONPATH=${KFB_PYTHON_DIR};KFB_CLI=$<TARGET_FILE:kfb_cli>;OMP_NUM_THREADS=1;PYTHONDONTWRITEBYTECODE=1;KFB_BUILD_DIR=${PROJECT_BINARY_DIR};KFB_PYTHON_INSTALL_DIR=${KFB_PYTHON_INSTALL_DIR};CMAKE_COMMAND=${CMAKE_COMMAND}")
   endforeach()
 endif()

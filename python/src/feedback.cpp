@@ -178,7 +178,7 @@ one evaluation costs the kernel sums only.)doc");
       [](const LqrTpl<double>& lqr) {
         return std::make_shared<Law>(std::make_shared<LqrFeedbackLawTpl<double>>(lqr));
       },
-      py::arg("lqr"), "u = -K x of an Lqr.");
+      py::arg("lqr"), "The LQR law u = -K x of an Lqr (optimal without the obstacle).");
   m.def("FunctionLaw", &functionLaw, py::arg("function"), py::arg("state_dim"),
         py::arg("control_dim"), R"doc(
 A Python callable u = function(x) as a law. Slow: every evaluation takes the GIL and goes through
