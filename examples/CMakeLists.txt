@@ -27,3 +27,21 @@ if(KFB_BUILD_TESTS)
            WORKING_DIRECTORY "${PROJECT_BINARY_DIR}")
   set_tests_properties(example.custom-model PROPERTIES LABELS example)
 endif()
+
+# Python (python/): the paper's Figure 3 with matplotlib, and kfb side by side with scipy's
+# solvers (and the VKOGA package if installed); the second fails if a pair disagrees.
+if(KFB_BUILD_TESTS AND TARGET kfb_python)
+  set(_kfb_python_example_dir "${PROJECT_BINARY_DIR}/examples/python")
+  file(MAKE_DIRECTORY "${_kfb_python_example_dir}")
+  add_test(NAME example.python-figure3
+           COMMAND sh -c "rm -f fig3-python.png && \"$0\" \"$1\" && test -s fig3-python.png"
+                   "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/python/figure3.py"
+           WORKING_DIRECTORY "${_kfb_python_example_dir}")
+  add_test(NAME example.python-versus-scipy
+           COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/python/versus-scipy.py"
+                   --tol 1e-3
+           WORKING_DIRECTORY "${_kfb_python_example_dir}")
+  set_tests_properties(example.python-figure3 example.python-versus-scipy PROPERTIES
+    LABELS "example;python"
+    ENVIRONMENT "PYTHONPATH=${KFB_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+endif()

@@ -3,6 +3,7 @@
 #include "bindings.hpp"
 #include "kfb/data/start-grid.hpp"
 #include "kfb/errors.hpp"
+#include "resource-check.hpp"
 
 namespace kfb::python {
 namespace {
@@ -77,6 +78,18 @@ Raises ValueError if the model has no shorthand.)doc")
             return ocp.constraints().maxConstraint(x);
           },
           py::arg("x"), "max_i C_i(x): > 0 means a watched node is inside the obstacle.")
+      .def(
+          "export",
+          [](const Model& model, const std::string& directory) {
+            if (!model.plant.isGst() || model.plant.reduction)
+              throw InvalidArgument("export: only the GST model without a reduction is exported (" +
+                                    model.plant.source + ")");
+            cli::exportGstPlant(cli::assembleModel(model.config), directory);
+          },
+          py::arg("directory"), R"doc(
+Writes the problem as `kfb model --export` does: E, A, D, Q, R as Matrix Market files, the
+watched nodes as obstacle.csv, the scalars as problem.json (what import_model and other tools,
+e.g. benchmarks/scipy/solve-bvp-compare.py, read).)doc")
       .def("__repr__", [](const Model& model) {
         return "<kernelfeedback.Model " + model.plant.source +
                ", N = " + std::to_string(model.plant.ocp.stateDim()) + ">";

@@ -32,6 +32,13 @@ def test_matrices_equal_the_cli_export(model, cli, tmp_path):
     np.testing.assert_array_equal(model.R, scipy.io.mmread(tmp_path / "R.mtx").toarray())
 
 
+def test_export_writes_what_the_cli_writes(model, cli, tmp_path):
+    cli.run("model", "--export", tmp_path / "cli")
+    model.export(str(tmp_path / "py"))
+    for name in ("E.mtx", "A.mtx", "D.mtx", "Q.mtx", "R.mtx", "obstacle.csv", "problem.json"):
+        assert (tmp_path / "py" / name).read_bytes() == (tmp_path / "cli" / name).read_bytes()
+
+
 def test_imported_model_equals_the_gst_model(model, cli, tmp_path):
     cli.run("model", "--export", tmp_path)
     imported = kfb.import_model(str(tmp_path))
