@@ -75,3 +75,8 @@ def test_a_request_beyond_the_memory_limit_raises_memory_error():
     # N = 24244 states: the dense Riccati solve would need about 180 GB; refused up front.
     with pytest.raises(MemoryError, match=r"N = 24244 states needs about \d+ GB"):
         kfb.lqr(kfb.GstModel({"mesh": {"nx": 100, "ny": 60}}))
+
+
+def test_a_law_that_gives_no_finite_control_raises_numerical_error(model):
+    with pytest.raises(kfb.NumericalError, match="right-hand side was not finite"):
+        kfb.closed_loop(model, lambda x: np.full(2, np.nan), model.start_state(8, 4))

@@ -97,6 +97,10 @@ void collectError(int, const char*, const char* function, char* message, void* s
     os << " at t = " << t << ", last step " << h << ", after " << steps << " steps";
   }
   if (!detail.empty()) os << " [" << detail << "]";
+  if (flag == CV_REPTD_RHSFUNC_ERR || flag == CV_FIRST_RHSFUNC_ERR)
+    os << ": the right-hand side was not finite at the states CVODE tried — the obstacle's "
+          "penalty exp(beta C) overflows deep inside the ball, or the law's control is not "
+          "finite; the law drove the plant where the problem is not defined";
   throw NumericalError(os.str());
 }
 
