@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Configures and builds KernelFeedback in build/ (Release, tuned for this machine's CPU), after
-# installing the packages the build needs (scripts/install-deps.sh main).
+# installing the packages the build needs (scripts/install-deps.sh main; python too when asked
+# for the Python module with -DKFB_BUILD_PYTHON=ON).
 #   scripts/build.sh [--target T]... [cmake configure arguments, e.g. -DKFB_NATIVE_ARCH=OFF]
 # With --target only those targets (and what they need) are built; without, everything.
 set -euo pipefail
@@ -10,7 +11,11 @@ while (($#)) && [[ $1 == --target ]]; do
   targets+=(--target "$2")
   shift 2
 done
-bash scripts/install-deps.sh main
+profile=main
+for arg in "$@"; do
+  [[ $arg == -DKFB_BUILD_PYTHON=ON ]] && profile=python
+done
+bash scripts/install-deps.sh "$profile"
 # Ninja for a new build tree: it compiles the CLI and the tests while libkfb's last units still
 # build (make waits for each library target), which matters on two cores. An existing tree keeps
 # its generator.
