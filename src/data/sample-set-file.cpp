@@ -2,11 +2,14 @@
 #include "kfb/data/sample-set-file.hpp"
 
 #include <cerrno>
+#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <string_view>
+#include <system_error>
 #include <vector>
 
 #include "../io/binary-format.hpp"
@@ -25,19 +28,83 @@ bool endsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-std::vector<std::string> splitCsvLine(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string::size_type begin = 0;
+// The fields of one CSV line (views into it), a trailing '\r' dropped; `fields` is reused.
+void splitCsvLine(std::string_view line, std::vector<std::string_view>& fields) {
+  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
+  fields.clear();
   for (;;) {
-    const auto comma = line.find(',', begin);
-    fields.push_back(
-        line.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin));
-    if (comma == std::string::npos) break;
-    begin = comma + 1;
+    const auto comma = line.find(',');
+    fields.push_back(line.substr(0, comma));
+    if (comma == std::string_view::npos) break;
+    line.remove_prefix(comma + 1);
   }
-  if (!fields.empty() && !fields.back().empty() && fields.back().back() == '\r')
-    fields.back().pop_back();
-  return fields;
+}
+
+// A field as a number: std::from_chars where it takes the field whole (no locale, no copy);
+// anything else (a leading '+' or blank, hex) goes to C's strtod/strtoll on a copy, so what
+// was accepted before still is. Out of range or not finite is false.
+bool parseNumber(std::string_view field, double& value) {
+  const char* end = field.data() + field.size();
+  const auto [stop, error] = std::from_chars(field.data(), end, value);
+  if (error == std::errc() && stop == end) return std::isfinite(value);
+  if (error == std::errc::result_out_of_range || field.empty()) return false;
+  const std::string copy(field);
+  char* rest = nullptr;
+  errno = 0;
+  value = std::strtod(copy.c_str(), &rest);
+  return *rest == '\0' && errno != ERANGE && std::isfinite(value);
+}
+
+bool parseNumber(std::string_view field, long long& value) {
+  const char* end = field.data() + field.size();
+  const auto [stop, error] = std::from_chars(field.data(), end, value);
+  if (error == std::errc() && stop == end) return true;
+  if (error == std::errc::result_out_of_range || field.empty()) return false;
+  const std::string copy(field);
+  char* rest = nullptr;
+  errno = 0;
+  value = std::strtoll(copy.c_str(), &rest, 10);
+  return *rest == '\0' && errno == 0;
+}
+
+// The bytes left in a seekable stream (0 if it is not: then nothing is reserved ahead).
+std::size_t bytesLeft(std::istream& in) {
+  const auto here = in.tellg();
+  if (here < 0) return in.clear(), 0;
+  in.seekg(0, std::ios::end);
+  const auto end = in.tellg();
+  in.seekg(here);
+  if (end < 0 || !in) return in.clear(), 0;
+  return static_cast<std::size_t>(end - here);
+}
+
+// Calls line(text) for every line of `in` (without its '\n'), reading blocks of 1 MiB: the file
+// is parsed as it streams in, never held whole. False if the stream failed.
+template <typename LineFunction>
+bool forEachLine(std::istream& in, LineFunction&& line) {
+  constexpr std::size_t kBlock = std::size_t(1) << 20;
+  std::string buffer;
+  std::size_t begin = 0;  // start of the first unprocessed line in buffer
+  for (;;) {
+    buffer.erase(0, begin);
+    begin = 0;
+    const std::size_t kept = buffer.size();
+    buffer.resize(kept + kBlock);
+    in.read(buffer.data() + kept, static_cast<std::streamsize>(kBlock));
+    buffer.resize(kept + static_cast<std::size_t>(in.gcount()));
+    const bool last = in.gcount() == 0 || in.eof();
+    for (;;) {
+      const std::size_t newline = buffer.find('\n', begin);
+      if (newline == std::string::npos) break;
+      line(std::string_view(buffer).substr(begin, newline - begin));
+      begin = newline + 1;
+    }
+    if (in.bad()) return false;
+    if (last) {
+      if (begin < buffer.size()) line(std::string_view(buffer).substr(begin));
+      return true;
+    }
+  }
 }
 
 }  // namespace
@@ -126,49 +193,57 @@ SampleSetTpl<double> readSampleSetCsv(std::istream& in, const std::string& sourc
   auto fail = [&](std::size_t line, const std::string& message) -> void {
     throw FileError("'" + source + "' line " + std::to_string(line) + ": " + message);
   };
-  std::string line;
-  if (!std::getline(in, line)) throw FileError("'" + source + "' is empty (no CSV header)");
-  const std::vector<std::string> header = splitCsvLine(line);
-  if (header.size() < 4 || header[0] != "trajectory" || header[1] != "t")
-    fail(1, "the header must start with trajectory,t and name columns x0… and y0…");
+  std::vector<std::string> header;
+  std::vector<std::string_view> fields;
   Eigen::Index d = 0, q = 0;
-  for (std::size_t c = 2; c < header.size(); ++c) {
-    const std::string expected_x = "x" + std::to_string(d), expected_y = "y" + std::to_string(q);
-    if (q == 0 && header[c] == expected_x)
-      ++d;
-    else if (header[c] == expected_y)
-      ++q;
-    else
-      fail(1, "column " + std::to_string(c + 1) + " is '" + header[c] + "', expected '" +
-                  (q == 0 ? expected_x + "' or '" : std::string()) + expected_y + "'");
-  }
-  if (d < 1 || q < 1) fail(1, "the header names no x or no y columns");
+  auto readHeader = [&](std::string_view line) {
+    splitCsvLine(line, fields);
+    header.assign(fields.begin(), fields.end());
+    if (header.size() < 4 || header[0] != "trajectory" || header[1] != "t")
+      fail(1, "the header must start with trajectory,t and name columns x0… and y0…");
+    for (std::size_t c = 2; c < header.size(); ++c) {
+      const std::string expected_x = "x" + std::to_string(d), expected_y = "y" + std::to_string(q);
+      if (q == 0 && header[c] == expected_x)
+        ++d;
+      else if (header[c] == expected_y)
+        ++q;
+      else
+        fail(1, "column " + std::to_string(c + 1) + " is '" + header[c] + "', expected '" +
+                    (q == 0 ? expected_x + "' or '" : std::string()) + expected_y + "'");
+    }
+    if (d < 1 || q < 1) fail(1, "the header names no x or no y columns");
+  };
 
   std::vector<long long> ids;
   std::vector<double> values;  // t, x, y per sample
-  std::size_t number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty() || line == "\r") continue;
-    const std::vector<std::string> fields = splitCsvLine(line);
+  std::size_t number = 0;
+  const std::size_t size = bytesLeft(in);
+  const bool read = forEachLine(in, [&](std::string_view line) {
+    if (++number == 1) return readHeader(line);
+    if (line.empty() || line == "\r") return;
+    splitCsvLine(line, fields);
+    if (ids.empty() && size > 0) {  // as many lines as the first one's length suggests, +10 %
+      const std::size_t lines = size / (line.size() + 1) * 11 / 10 + 16;
+      ids.reserve(lines);
+      values.reserve(lines * (header.size() - 1));
+    }
     if (fields.size() != header.size())
       fail(number, std::to_string(fields.size()) + " fields, the header has " +
                        std::to_string(header.size()));
-    errno = 0;
-    char* end = nullptr;
-    const long long id = std::strtoll(fields[0].c_str(), &end, 10);
-    if (fields[0].empty() || *end != '\0' || errno != 0)
-      fail(number, "trajectory id '" + fields[0] + "' is not an integer");
+    long long id = 0;
+    if (!parseNumber(fields[0], id))
+      fail(number, "trajectory id '" + std::string(fields[0]) + "' is not an integer");
     ids.push_back(id);
     for (std::size_t c = 1; c < fields.size(); ++c) {
-      errno = 0;
-      const double v = std::strtod(fields[c].c_str(), &end);
-      if (fields[c].empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-        fail(number, "column " + header[c] + " = '" + fields[c] + "' is not a finite number");
+      double v = 0;
+      if (!parseNumber(fields[c], v))
+        fail(number,
+             "column " + header[c] + " = '" + std::string(fields[c]) + "' is not a finite number");
       values.push_back(v);
     }
-  }
-  if (in.bad()) throw FileError("'" + source + "' could not be read");
+  });
+  if (!read) throw FileError("'" + source + "' could not be read");
+  if (number == 0) throw FileError("'" + source + "' is empty (no CSV header)");
   const Eigen::Index n = static_cast<Eigen::Index>(ids.size());
   auto samples = SampleSetTpl<double>::empty(d, q);
   if (n == 0) return samples;  // a header alone is an empty set (and no Map of a null pointer)

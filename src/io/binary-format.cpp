@@ -21,6 +21,13 @@ std::uint64_t fromLittleEndian(const unsigned char* in, int n) {
   return v;
 }
 
+bool littleEndianHost() {
+  const std::uint16_t one = 1;
+  unsigned char first;
+  std::memcpy(&first, &one, 1);
+  return first == 1;
+}
+
 }  // namespace
 
 void Checksum::add(const unsigned char* bytes, std::size_t n) {
@@ -124,6 +131,7 @@ double BinaryReader::f64(const char* what) {
 
 void BinaryReader::f64s(double* v, std::size_t n, const char* what) {
   requirePayload(8 * static_cast<std::uint64_t>(n), what);
+  if (littleEndianHost()) return bytes(v, 8 * n, what);  // the file's layout: one read
   std::vector<unsigned char> buffer(8 * 4096);
   for (std::size_t begin = 0; begin < n; begin += 4096) {
     const std::size_t count = std::min<std::size_t>(4096, n - begin);
