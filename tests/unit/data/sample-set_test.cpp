@@ -82,6 +82,41 @@ TEST(SampleSetFile, BinaryAndCsvRoundTripsAreExact) {
   std::filesystem::remove(csv);
 }
 
+// Lines cross the reader's 1 MiB blocks, and a stream that cannot seek (no size to reserve
+// from) reads the same.
+TEST(SampleSetFile, LargeCsvReadsExactlyAcrossBlocksAndWithoutSeeking) {
+  std::srand(3);
+  SampleSet s = SampleSet::empty(7, 5);
+  for (long long k = 0; k < 40; ++k) {
+    const Eigen::MatrixXd x = Eigen::MatrixXd::Random(250, 7);
+    s.appendTrajectory(k, Eigen::VectorXd::LinSpaced(250, 0, 24.9), x, x.leftCols(5) * 1e-7);
+  }
+  std::ostringstream out;
+  kfb::writeSampleSetCsv(s, out);
+  ASSERT_GT(out.str().size(), std::size_t(2) << 20);
+  std::istringstream in(out.str());
+  expectIdentical(kfb::readSampleSetCsv(in, "big.csv"), s);
+
+  struct ForwardOnly : std::stringbuf {  // seekoff fails, as for a pipe
+    using std::stringbuf::stringbuf;
+    pos_type seekoff(off_type, std::ios_base::seekdir, std::ios_base::openmode) override {
+      return pos_type(off_type(-1));
+    }
+  } pipe(out.str());
+  std::istream piped(&pipe);
+  expectIdentical(kfb::readSampleSetCsv(piped, "pipe"), s);
+}
+
+// What C's strtod reads beyond std::from_chars' grammar is still accepted, with its value.
+TEST(SampleSetFile, CsvNumbersInStrtodsOtherFormsAreRead) {
+  std::istringstream in("trajectory,t,x0,y0\n+3,+0.5, 2,0x1p-2\n");
+  const SampleSet s = kfb::readSampleSetCsv(in, "d.csv");
+  EXPECT_EQ(s.trajectory[0], 3);
+  EXPECT_EQ(s.time(0), 0.5);
+  EXPECT_EQ(s.x(0, 0), 2.0);
+  EXPECT_EQ(s.y(0, 0), 0.25);
+}
+
 std::string binaryBytes(const SampleSet& s) {
   std::ostringstream out(std::ios::binary);
   kfb::writeSampleSet(s, out);
