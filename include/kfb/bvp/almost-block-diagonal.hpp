@@ -74,15 +74,25 @@ class AlmostBlockDiagonalSolverTpl {
  private:
   void reduceWindowLu(int i, MatrixXs& rows);
   void checkPivots(int i, const Eigen::Ref<const VectorXs>& pivots) const;
+  /// Makes `store` hold `windows` blocks of rows × n_, keeping it when it is large enough.
+  void reserveWindows(MatrixXs& store, int rows, int windows);
+  auto luBlock(int i) { return lu_store_.middleCols(Eigen::Index(i) * n_, n_); }
+  auto luBlock(int i) const { return lu_store_.middleCols(Eigen::Index(i) * n_, n_); }
+  auto couplingBlock(int i) { return coupling_store_.middleCols(Eigen::Index(i) * n_, n_); }
+  auto couplingBlock(int i) const { return coupling_store_.middleCols(Eigen::Index(i) * n_, n_); }
 
   AbdElimination method_;
   int n_ = 0, na_ = 0, m_ = 0, added_ = 0;
   bool factorized_ = false;
   MatrixXs carried_, window_, right_part_;  // streaming state and scratch
   std::vector<Eigen::HouseholderQR<MatrixXs>> qr_;
-  std::vector<MatrixXs> lu_;              // per window: L (unit lower) and U of the y_i columns
   std::vector<std::vector<int>> pivots_;  // per window: row transpositions, as LAPACK's getrf
-  std::vector<MatrixXs> coupling_;        // top n rows of the reduced [0; R_i]
+  // The windows' factors side by side, in storage kept across factorisations (the continuation
+  // and the Newton iterations refactorise on meshes of similar size) and backed by huge pages:
+  // fresh 4 KB pages cost a fault each on first touch, which was most of a first solve's extra
+  // time (docs/math/bvp-collocation.md, cold solves).
+  MatrixXs lu_store_;        // (n_a + n) × n per window: L (unit lower) and U of the y_i columns
+  MatrixXs coupling_store_;  // n × n per window: the top n rows of the reduced [0; R_i]
   Eigen::PartialPivLU<MatrixXs> last_;
 };
 

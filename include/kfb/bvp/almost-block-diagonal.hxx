@@ -8,6 +8,7 @@
 #include <string>
 
 #include "kfb/errors.hpp"
+#include "kfb/memory-advice.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -58,6 +59,16 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::reduceWindowLu(int i, MatrixXs& rows)
 }
 
 template <typename Scalar>
+void AlmostBlockDiagonalSolverTpl<Scalar>::reserveWindows(MatrixXs& store, int rows, int windows) {
+  const Eigen::Index cols = Eigen::Index(windows) * n_;
+  if (store.rows() == rows && store.cols() >= cols) return;  // the columns beyond are unused
+  store.resize(rows, cols);  // not zeroed: every block is written before it is read
+#ifdef KFB_EXPLICIT_INSTANTIATION
+  internal::adviseHugePages(store.data(), sizeof(Scalar) * std::size_t(store.size()));
+#endif
+}
+
+template <typename Scalar>
 void AlmostBlockDiagonalSolverTpl<Scalar>::factorize(const MatrixXs& left,
                                                      const std::vector<MatrixXs>& s,
                                                      const std::vector<MatrixXs>& r,
@@ -77,15 +88,15 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::begin(const MatrixXs& left, int block
   m_ = blocks;
   added_ = 0;
   factorized_ = false;
-  coupling_.resize(m_);
+  reserveWindows(coupling_store_, n_, m_);
   const bool lu = method_ == AbdElimination::kPivotedLu;
   if (lu) {
-    lu_.resize(m_);
+    reserveWindows(lu_store_, na_ + n_, m_);
     pivots_.resize(m_);
     qr_.clear();
   } else {
     qr_.resize(m_);
-    lu_.clear();
+    lu_store_.resize(0, 0);
     pivots_.clear();
   }
   carried_ = left;                             // n_a rows, in the current y_i columns
@@ -106,8 +117,8 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::addBlockRow(const Eigen::Ref<const Ma
     window_.bottomLeftCorner(n_, n_) = s;
     window_.bottomRightCorner(n_, n_) = r;
     reduceWindowLu(i, window_);
-    lu_[i] = window_.leftCols(n_);
-    coupling_[i] = window_.topRightCorner(n_, n_);
+    luBlock(i) = window_.leftCols(n_);
+    couplingBlock(i) = window_.topRightCorner(n_, n_);
     carried_ = window_.bottomRightCorner(na_, n_);
   } else {
     window_ << carried_, s;
@@ -115,7 +126,7 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::addBlockRow(const Eigen::Ref<const Ma
     right_part_.bottomRows(n_) = r;
     qr_[i].compute(window_);
     right_part_.applyOnTheLeft(qr_[i].householderQ().transpose());
-    coupling_[i] = right_part_.topRows(n_);
+    couplingBlock(i) = right_part_.topRows(n_);
     carried_ = right_part_.bottomRows(na_);
     checkPivots(i, qr_[i].matrixQR().diagonal());
   }
@@ -155,7 +166,7 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::solveInPlace(Eigen::Ref<VectorXs> b) 
     if (lu) {
       const auto& piv = pivots_[static_cast<std::size_t>(i)];
       for (int j = 0; j < n; ++j) std::swap(window(j), window(piv[static_cast<std::size_t>(j)]));
-      const auto& f = lu_[static_cast<std::size_t>(i)];
+      const auto f = luBlock(i);
       f.topRows(n).template triangularView<Eigen::UnitLower>().solveInPlace(window.head(n));
       window.tail(na).noalias() -= f.bottomRows(na) * window.head(n);
     } else {
@@ -168,10 +179,13 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::solveInPlace(Eigen::Ref<VectorXs> b) 
   last << carried, b.tail(n - na);
   b.segment(static_cast<Eigen::Index>(m_) * n, n) = last_.solve(last);
   for (int i = m_ - 1; i >= 0; --i) {
-    const VectorXs rhs = top[i] - coupling_[i] * b.segment(static_cast<Eigen::Index>(i + 1) * n, n);
-    const MatrixXs& upper = lu ? lu_[static_cast<std::size_t>(i)] : qr_[i].matrixQR();
-    b.segment(static_cast<Eigen::Index>(i) * n, n) =
-        upper.topRows(n).template triangularView<Eigen::Upper>().solve(rhs);
+    const VectorXs rhs =
+        top[i] - couplingBlock(i) * b.segment(static_cast<Eigen::Index>(i + 1) * n, n);
+    auto x = b.segment(static_cast<Eigen::Index>(i) * n, n);
+    if (lu)
+      x = luBlock(i).topRows(n).template triangularView<Eigen::Upper>().solve(rhs);
+    else
+      x = qr_[i].matrixQR().topRows(n).template triangularView<Eigen::Upper>().solve(rhs);
   }
 }
 
