@@ -35,6 +35,7 @@ void openLoop(benchmark::State& state) {
   if (!result.converged()) state.SkipWithError(result.message.c_str());
   state.counters["nodes"] = result.bvp.numNodes();
   state.counters["factorizations"] = result.factorizations;
+  state.counters["factorizing_ms"] = 1e3 * result.times.factorizations;
 }
 
 BENCHMARK(openLoop)

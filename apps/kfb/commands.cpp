@@ -53,6 +53,16 @@ json attemptsJson(const std::vector<OpenLoopAttemptTpl<double>>& attempts) {
   return out;
 }
 
+// Where an open-loop solve's time went: the Newton matrices, the meshes, the rest of the
+// collocation (residuals, substitutions) and what lies outside it (setup, output grid).
+json timeJson(const OpenLoopResultTpl<double>& result) {
+  const CollocationTimes& t = result.times;
+  return {{"factorizations", t.factorizations},
+          {"mesh", t.mesh},
+          {"newton_other", t.total - t.factorizations - t.mesh},
+          {"outside_collocation", result.seconds - t.total}};
+}
+
 }  // namespace
 
 LqrTpl<double> solveLqr(const DescriptorOcpTpl<double>& ocp) {
@@ -184,7 +194,8 @@ json runOpenLoop(const Options& options) {
               {"strategy", result.strategy},
               {"local_optima", local_optima},
               {"reduction", plant.reductionJson()},
-              {"seconds", result.seconds}};
+              {"seconds", result.seconds},
+              {"time", timeJson(result)}};
   if (!result.converged()) {
     out["message"] = result.message;
     out[kFailureKey] = "the open-loop solve did not converge (" +

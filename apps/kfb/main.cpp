@@ -7,6 +7,9 @@
 // 130 / 143 stopped by SIGINT / SIGTERM (what was finished is saved: kfb/interruption.hpp).
 #include <functional>
 #include <iostream>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <new>
 #include <string>
 #include <vector>
@@ -210,9 +213,23 @@ int runReportingErrors(const std::function<json()>& run) {
   }
 }
 
+// Large buffers (the collocation's factor storage, the training's matrices) from the heap, and
+// kept there when freed: glibc would map each one afresh and unmap it on free, so that every
+// step of a β continuation faults its factor storage in again, a page at a time (a fault is
+// several µs in a VM). Measured on a cold `kfb open-loop` from x0,1: 0.23 s → 0.17 s
+// (docs/math/bvp-collocation.md §5). Buffers beyond 64 MB are still mapped (VKOGA's basis
+// asks for huge pages on them); free memory above 256 MB is still returned.
+void keepLargeBuffersInTheHeap() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+#endif
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  keepLargeBuffersInTheHeap();
   CLI::App app{"kfb — kernel surrogates for optimal feedback control of the GST benchmark"};
   app.set_version_flag("--version", std::string(KFB_VERSION_STRING));
   app.require_subcommand(1);

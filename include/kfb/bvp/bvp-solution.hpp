@@ -23,6 +23,19 @@ enum class BvpStatus {
 /// \brief Human-readable name: "converged", "max_nodes", "singular", "not_converged".
 const char* toString(BvpStatus status);
 
+/// \brief Where a collocation solve's time went (wall seconds; summed over solves by +=).
+struct CollocationTimes {
+  double factorizations = 0;  ///< assembling and eliminating the Newton matrices
+  double mesh = 0;   ///< error estimation, mesh adaptation, moving the solution onto new meshes
+  double total = 0;  ///< the whole solve: the rest is residuals and Newton (back-)substitutions
+  CollocationTimes& operator+=(const CollocationTimes& other) {
+    factorizations += other.factorizations;
+    mesh += other.mesh;
+    total += other.total;
+    return *this;
+  }
+};
+
 /// \brief Solution of a BVP on a mesh, with its diagnostics and a C¹ piecewise-polynomial
 /// interpolant, the Lobatto IIIA collocation polynomial: for the 3-stage formula the Hermite cubic
 /// through y_i, y_{i+1} with slopes z'(t_i), z'(t_{i+1}); for the 4-stage formula the quartic that
@@ -44,6 +57,7 @@ struct BvpSolutionTpl {
   int newton_iterations = 0;  ///< over all meshes
   int factorizations = 0;     ///< numeric LU factorisations of the Newton matrix
   int mesh_iterations = 0;    ///< meshes tried
+  CollocationTimes times;     ///< of the solve that gave it
 
   bool converged() const { return status == BvpStatus::kConverged; }
   int numNodes() const { return static_cast<int>(t.size()); }

@@ -13,6 +13,7 @@
 #include "kfb/bvp/lobatto-three-stage.hxx"
 #include "kfb/errors.hpp"
 #include "kfb/memory-limit.hpp"
+#include "kfb/stopwatch.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -84,9 +85,12 @@ bool CollocationSolver<Problem>::factorizeNewtonMatrix(Formula& formula,
                                                        State& w,
                                                        const VectorXs& z,
                                                        Solution& out) const {
+  const internal::Stopwatch clock;
   try {
     formula.factorize(w, z);
+    out.times.factorizations += clock.seconds();
   } catch (const NumericalError& e) {
+    out.times.factorizations += clock.seconds();
     out.status = BvpStatus::kSingular;
     out.message = std::string("Newton matrix singular on a mesh of ") + std::to_string(w.m + 1) +
                   " nodes: " + e.what();
@@ -354,7 +358,10 @@ typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solveW
       Formula::stagesFromNodes(guess, z);  // only node values given
     }
   }
-  return adaptMeshAndSolve(formula, w, jacobians, mesh, std::move(z));
+  const internal::Stopwatch clock;
+  Solution out = adaptMeshAndSolve(formula, w, jacobians, mesh, std::move(z));
+  out.times.total = clock.seconds();
+  return out;
 }
 
 template <typename Problem>
@@ -377,13 +384,16 @@ typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::adaptM
       fillSolution(formula, w, z, out);
       return out;
     }
+    const internal::Stopwatch mesh_clock;
     estimateError(formula, w, jacobians, z, out);
+    out.times.mesh += mesh_clock.seconds();
     if (options_.progress) options_.progress(w.m + 1, out.max_error_estimate);
     if (!options_.adapt_mesh || out.max_error_estimate <= options_.rel_tol) {
       out.status = BvpStatus::kConverged;
       out.message.clear();
       return out;
     }
+    const internal::Stopwatch adapt_clock;
     const VectorXs next = adaptMesh(out, allow_removal, Scalar(Formula::kInterpolantOrder));
     const std::string over_cap = meshCapExceeded(w.n, next.size());
     if (!over_cap.empty()) {
@@ -398,6 +408,7 @@ typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::adaptM
       allow_removal = false;
     sizes_seen.push_back(next.size());
     VectorXs next_z = unknownsOn<Formula>(next, out);
+    out.times.mesh += adapt_clock.seconds();
     z.swap(next_z);
     current_mesh = next;
   }

@@ -100,6 +100,9 @@ struct OpenLoopResultTpl {
   int rejected_steps = 0;      ///< continuation steps that failed and were retried smaller
   int newton_iterations = 0, factorizations = 0;
   double seconds = 0;
+  /// Of all its collocation solves (every strategy tried); `seconds − times.total` is the rest:
+  /// setting up the problems, the continuation's predictions, the output on the grid.
+  CollocationTimes times;
   /// solve(x0, anchors): the strategy this solution is from, and every strategy tried in order
   /// (the local optima among them); empty for solve(x0).
   std::string strategy;

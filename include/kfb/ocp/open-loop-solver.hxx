@@ -164,6 +164,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
                   final_step ? 0 : options_.continuation_max_newton);
     result.newton_iterations += trial.newton_iterations;
     result.factorizations += trial.factorizations;
+    result.times += trial.times;
     if (trial.status == BvpStatus::kMaxNodes) {
       return finish(penalised, std::move(trial), std::move(result));
     }
@@ -236,6 +237,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByBet
       free_problem_, x0, options_.with_obstacle ? options_.continuation_tol : final_tol, initial);
   result.newton_iterations += lq.newton_iterations;
   result.factorizations += lq.factorizations;
+  result.times += lq.times;
   if (!options_.with_obstacle || !lq.converged()) {
     result = finish(free_problem_, std::move(lq), std::move(result));
   } else {
@@ -258,6 +260,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     BvpSolutionTpl<Scalar> bvp = collocate(free_problem_, x0, options_.rel_tol, neighbour.bvp);
     result.newton_iterations += bvp.newton_iterations;
     result.factorizations += bvp.factorizations;
+    result.times += bvp.times;
     result = finish(free_problem_, std::move(bvp), std::move(result));
   } else {
     const Scalar beta = neighbour.betas.empty() ? options_.beta_start : neighbour.betas.back();
@@ -302,6 +305,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::startHomot
                   accepted, final_step ? 0 : options_.continuation_max_newton);
     result.newton_iterations += trial.newton_iterations;
     result.factorizations += trial.factorizations;
+    result.times += trial.times;
     if (trial.status == BvpStatus::kMaxNodes || (final_step && trial.converged()))
       return finish(penalised, std::move(trial), std::move(result));
     if (trial.converged()) {
@@ -343,8 +347,10 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   std::optional<Result> best;
   std::vector<OpenLoopAttemptTpl<Scalar>> attempts;
   int spent = 0;
+  CollocationTimes times;  // of every strategy tried, not only the one that is returned
   auto attempt = [&](const std::string& strategy, Result r) {
     spent += r.factorizations;
+    times += r.times;
     OpenLoopAttemptTpl<Scalar>& a = attempts.emplace_back();
     a.strategy = strategy;
     a.status = r.status;
@@ -397,6 +403,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     result.message = why;
   }
   result.attempts = std::move(attempts);
+  result.times = times;
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
