@@ -213,6 +213,13 @@ TEST_F(KfbCli, OpenLoopPrintsSummaryAndWritesTheTrajectoryCsv) {
   EXPECT_GE(j["newton_iterations"].get<int>(), 1);
   EXPECT_GE(j["factorizations"].get<int>(), 1);
   EXPECT_GT(j["seconds"].get<double>(), 0);
+  // The time breakdown: each part is a share of the solve (none counted twice), the
+  // factorisations a positive one.
+  EXPECT_GT(j["time"]["factorizations"].get<double>(), 0);
+  for (const char* part : {"mesh", "newton_other", "outside_collocation"}) {
+    EXPECT_GE(j["time"][part].get<double>(), 0) << part;
+    EXPECT_LT(j["time"][part].get<double>(), j["seconds"].get<double>()) << part;
+  }
   std::istringstream text(slurp(csv));
   std::string header, line;
   std::getline(text, header);
