@@ -34,6 +34,19 @@ std::string newtonSolverName(const ClosedLoopOptions& settings, long n) {
 
 }  // namespace
 
+ClosedLoopOptions::Method closedLoopMethod(const std::string& name, const std::string& option) {
+  if (name == "bdf") return ClosedLoopOptions::Method::kBdf;
+  if (name == "adams") return ClosedLoopOptions::Method::kAdams;
+  throw InvalidArgument(option + " = \"" + name + "\" is unknown: expected bdf or adams");
+}
+
+ClosedLoopOptions::NewtonSolver newtonSolver(const std::string& name, const std::string& option) {
+  if (name == "auto") return ClosedLoopOptions::NewtonSolver::kAuto;
+  if (name == "dense") return ClosedLoopOptions::NewtonSolver::kDense;
+  if (name == "krylov") return ClosedLoopOptions::NewtonSolver::kKrylov;
+  throw InvalidArgument(option + " = \"" + name + "\" is unknown: expected auto, dense or krylov");
+}
+
 nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   if (options.surrogate.empty() == options.law.empty())
     throw InvalidArgument("give exactly one of --surrogate FILE and --law lqr");
@@ -60,18 +73,8 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   settings.rel_tol = options.rel_tol;
   settings.abs_tol = options.abs_tol;
   settings.with_obstacle = !options.no_obstacle;
-  if (options.method == "adams")
-    settings.method = ClosedLoopOptions::Method::kAdams;
-  else if (options.method != "bdf")
-    throw InvalidArgument("--method = \"" + options.method +
-                          "\" is unknown: expected bdf or adams");
-  if (options.newton_solver == "dense")
-    settings.newton_solver = ClosedLoopOptions::NewtonSolver::kDense;
-  else if (options.newton_solver == "krylov")
-    settings.newton_solver = ClosedLoopOptions::NewtonSolver::kKrylov;
-  else if (options.newton_solver != "auto")
-    throw InvalidArgument("--newton-solver = \"" + options.newton_solver +
-                          "\" is unknown: expected auto, dense or krylov");
+  settings.method = closedLoopMethod(options.method, "--method");
+  settings.newton_solver = newtonSolver(options.newton_solver, "--newton-solver");
   const ClosedLoopSimulator simulator(plant.closedLoopOcp(), settings);
   const Stage stage("the closed-loop simulation");
   const ClosedLoopResult result = simulator.simulate(*law_on_plant, plant.lift(x0));

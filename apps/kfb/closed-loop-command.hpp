@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "kfb/feedback/closed-loop.hpp"
+
 namespace kfb::cli {
 
 struct ClosedLoopCommandOptions {
@@ -23,6 +25,11 @@ struct ClosedLoopCommandOptions {
 };
 
 nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options);
+
+/// \brief "bdf" or "adams". \throws InvalidArgument naming `option` (e.g. "--method")
+ClosedLoopOptions::Method closedLoopMethod(const std::string& name, const std::string& option);
+/// \brief "auto", "dense" or "krylov". \throws InvalidArgument naming `option`
+ClosedLoopOptions::NewtonSolver newtonSolver(const std::string& name, const std::string& option);
 
 }  // namespace kfb::cli
 

@@ -120,6 +120,34 @@ json runModel(const Options& options) {
   return out;
 }
 
+OpenLoopOptionsTpl<double> openLoopSettings(
+    double tol, int order, bool with_obstacle, int max_nodes, bool all_strategies) {
+  if (order != 4 && order != 6)
+    throw InvalidArgument("order must be 4 or 6, got " + std::to_string(order));
+  OpenLoopOptionsTpl<double> settings;
+  settings.rel_tol = tol;
+  settings.with_obstacle = with_obstacle;
+  settings.formula = order == 6 ? CollocationFormula::kOrder6 : CollocationFormula::kOrder4;
+  if (max_nodes > 0) {
+    settings.max_nodes = max_nodes;
+    settings.initial_nodes = std::min(settings.initial_nodes, max_nodes);
+  }
+  settings.try_all_strategies = all_strategies;
+  settings.validate();
+  return settings;
+}
+
+// Where the β continuation stalls, the homotopy from the same configuration at rest, then from
+// the user's anchors.
+std::vector<Eigen::VectorXd> homotopyAnchors(const Plant& plant,
+                                             const Eigen::VectorXd& x0,
+                                             std::vector<Eigen::VectorXd> extra) {
+  std::vector<Eigen::VectorXd> anchors;
+  if (plant.shorthand) anchors.push_back(plant.shorthand->atRest(x0));
+  for (auto& a : extra) anchors.push_back(std::move(a));
+  return anchors;
+}
+
 json runLqr(const Options& options) {
   const auto start = Clock::now();
   const Config config = configFrom(options);
@@ -149,24 +177,14 @@ json runOpenLoop(const Options& options) {
   checkResources(config, work);
   const Plant plant = loadPlant(config);
   const Eigen::VectorXd x0 = parseStartState(options.x0, plant);
-  OpenLoopOptionsTpl<double> settings;
-  settings.rel_tol = options.tol;
-  settings.with_obstacle = !options.no_obstacle;
-  settings.formula = options.order == 6 ? CollocationFormula::kOrder6 : CollocationFormula::kOrder4;
-  if (options.max_nodes > 0) {
-    settings.max_nodes = options.max_nodes;
-    settings.initial_nodes = std::min(settings.initial_nodes, options.max_nodes);
-  }
-  settings.try_all_strategies = options.all_strategies;
-  const OpenLoopSolverTpl<double> solver(plant.ocp, settings);
+  const OpenLoopSolverTpl<double> solver(
+      plant.ocp, openLoopSettings(options.tol, options.order, !options.no_obstacle,
+                                  options.max_nodes, options.all_strategies));
   const Stage stage("the open-loop solve");
-  // Where the β continuation stalls, the homotopy from the same configuration at rest, then from
-  // the user's anchors.
-  std::vector<Eigen::VectorXd> anchors;
-  if (plant.shorthand) anchors.push_back(plant.shorthand->atRest(x0));
+  std::vector<Eigen::VectorXd> extra;
   for (const std::string& text : options.anchors)
-    anchors.push_back(parseStartState(text, plant, "--anchor"));
-  const auto result = solver.solve(x0, anchors);
+    extra.push_back(parseStartState(text, plant, "--anchor"));
+  const auto result = solver.solve(x0, homotopyAnchors(plant, x0, std::move(extra)));
   if (!options.out_csv.empty() && (result.converged() || options.write_failed))
     writeTrajectoryCsv(options.out_csv, result.t, result.x, result.p, result.u);
   json local_optima = attemptsJson(result.attempts);

@@ -11,6 +11,7 @@
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/ocp/descriptor-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
+#include "kfb/ocp/open-loop-solver.hpp"
 
 namespace kfb::cli {
 
@@ -32,6 +33,20 @@ struct Options {
 /// solves that failed) sets this key in its JSON to a one-line reason; kfb then prints the JSON
 /// as usual, the reason on stderr, and exits 3.
 inline constexpr const char* kFailureKey = "failure";
+
+struct Plant;
+
+/// \brief The solver settings of `kfb open-loop` (and of the Python module's open_loop): the
+/// collocation tolerance, order 4 or 6, with or without the obstacle, the mesh cap (0: the
+/// solver's default) and whether to try every strategy. \throws InvalidArgument naming the
+/// setting out of range
+OpenLoopOptionsTpl<double> openLoopSettings(
+    double tol, int order, bool with_obstacle, int max_nodes, bool all_strategies);
+/// \brief The start homotopy's anchors for x0: the same configuration at rest (where the plant has
+/// a shorthand), then `extra`.
+std::vector<Eigen::VectorXd> homotopyAnchors(const Plant& plant,
+                                             const Eigen::VectorXd& x0,
+                                             std::vector<Eigen::VectorXd> extra);
 
 /// The LQR of the model, with a progress line while the dense Riccati solve runs.
 LqrTpl<double> solveLqr(const DescriptorOcpTpl<double>& ocp);

@@ -4,6 +4,7 @@
 #include <chrono>
 
 #include "bindings.hpp"
+#include "closed-loop-command.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/feedback/closed-loop.hpp"
 #include "kfb/feedback/function-feedback-law.hpp"
@@ -61,20 +62,6 @@ std::shared_ptr<Law> lawOf(const py::object& law, const Model& model) {
                      model.plant.ocp.controlDim());
 }
 
-ClosedLoopOptions::Method methodOf(const std::string& name) {
-  if (name == "bdf") return ClosedLoopOptions::Method::kBdf;
-  if (name == "adams") return ClosedLoopOptions::Method::kAdams;
-  throw InvalidArgument("method = \"" + name + "\" is unknown: expected bdf or adams");
-}
-
-ClosedLoopOptions::NewtonSolver newtonSolverOf(const std::string& name) {
-  if (name == "auto") return ClosedLoopOptions::NewtonSolver::kAuto;
-  if (name == "dense") return ClosedLoopOptions::NewtonSolver::kDense;
-  if (name == "krylov") return ClosedLoopOptions::NewtonSolver::kKrylov;
-  throw InvalidArgument("newton_solver = \"" + name +
-                        "\" is unknown: expected auto, dense or krylov");
-}
-
 Disturbance disturbanceOf(const py::object& disturbance, Eigen::Index n) {
   if (disturbance.is_none()) return {};
   auto function = std::make_shared<py::function>(disturbance.cast<py::function>());
@@ -112,8 +99,8 @@ ClosedLoopResult closedLoop(const SharedModel& model,
   options.rel_tol = settings.rtol;
   options.abs_tol = settings.atol;
   options.max_steps = settings.max_steps;
-  options.method = methodOf(settings.method);
-  options.newton_solver = newtonSolverOf(settings.newton_solver);
+  options.method = cli::closedLoopMethod(settings.method, "method");
+  options.newton_solver = cli::newtonSolver(settings.newton_solver, "newton_solver");
   options.with_obstacle = settings.with_obstacle;
   options.validate();
   const auto& ocp = plant.closedLoopOcp();

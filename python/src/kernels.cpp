@@ -90,6 +90,13 @@ const StageReport& addStage(Trainer& trainer,
   return trainer.addStage(spec, xs, ys, ids, report);
 }
 
+// One number of every greedy step of a stage's fit, in order.
+std::vector<double> history(const StageReport& report, double VkogaStepTpl<double>::*number) {
+  std::vector<double> out;
+  for (const auto& step : report.fit.history) out.push_back(step.*number);
+  return out;
+}
+
 void bindKernel(py::module_& m) {
   py::class_<Kernel>(m, "Kernel", R"doc(
 A scalar kernel, shared by all outputs: 'linear' <x, y>, 'gauss' exp(-gamma |x - y|^2) or
@@ -136,19 +143,11 @@ void bindReports(py::module_& m) {
           "Rows of X chosen as centres, in the greedy order.")
       .def_property_readonly(
           "max_residual_history",
-          [](const StageReport& r) {
-            std::vector<double> h;
-            for (const auto& step : r.fit.history) h.push_back(step.max_residual);
-            return h;
-          },
+          [](const StageReport& r) { return history(r, &VkogaStepTpl<double>::max_residual); },
           "max |r(x)|_2 over the non-centres before each greedy step.")
       .def_property_readonly(
           "max_power_history",
-          [](const StageReport& r) {
-            std::vector<double> h;
-            for (const auto& step : r.fit.history) h.push_back(step.max_power);
-            return h;
-          },
+          [](const StageReport& r) { return history(r, &VkogaStepTpl<double>::max_power); },
           "max P(x) over the non-centres before each greedy step.")
       .def_property_readonly("max_residual",
                              [](const StageReport& r) { return r.fit.max_residual; })

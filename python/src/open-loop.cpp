@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // kernelfeedback.open_loop: the penalised PMP boundary-value problem of one start.
 #include "bindings.hpp"
+#include "commands.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
 #include "resource-check.hpp"
 
@@ -9,23 +10,6 @@ namespace {
 
 using Result = OpenLoopResultTpl<double>;
 using Attempt = OpenLoopAttemptTpl<double>;
-
-OpenLoopOptionsTpl<double> solverOptions(
-    double tol, int order, bool with_obstacle, int max_nodes, bool all_strategies) {
-  if (order != 4 && order != 6)
-    throw InvalidArgument("open_loop: order must be 4 or 6, got " + std::to_string(order));
-  OpenLoopOptionsTpl<double> options;
-  options.rel_tol = tol;
-  options.with_obstacle = with_obstacle;
-  options.formula = order == 6 ? CollocationFormula::kOrder6 : CollocationFormula::kOrder4;
-  if (max_nodes > 0) {
-    options.max_nodes = max_nodes;
-    options.initial_nodes = std::min(options.initial_nodes, max_nodes);
-  }
-  options.try_all_strategies = all_strategies;
-  options.validate();
-  return options;
-}
 
 Eigen::VectorXd startOf(const Model& model, const Eigen::VectorXd& x0, const char* what) {
   if (x0.size() != model.plant.ocp.stateDim())
@@ -44,15 +28,16 @@ std::shared_ptr<Result> solve(const SharedModel& model,
                               const std::vector<Eigen::VectorXd>& anchors,
                               bool all_strategies) {
   const OpenLoopOptionsTpl<double> options =
-      solverOptions(tol, order, with_obstacle, max_nodes, all_strategies);
+      cli::openLoopSettings(tol, order, with_obstacle, max_nodes, all_strategies);
   cli::Workload work;
   work.open_loop = true;
   work.order = order;
   cli::checkResources(model->config, work);
-  std::vector<Eigen::VectorXd> starts;  // as kfb open-loop: the same start at rest, then the user's
   const Eigen::VectorXd x = startOf(*model, x0, "x0");
-  if (model->plant.shorthand) starts.push_back(model->plant.shorthand->atRest(x));
-  for (const auto& a : anchors) starts.push_back(startOf(*model, a, "an anchor"));
+  std::vector<Eigen::VectorXd> extra;
+  for (const auto& a : anchors) extra.push_back(startOf(*model, a, "an anchor"));
+  const std::vector<Eigen::VectorXd> starts =
+      cli::homotopyAnchors(model->plant, x, std::move(extra));
   auto result = [&] {
     py::gil_scoped_release release;
     const OpenLoopSolverTpl<double> solver(model->plant.ocp, options);
