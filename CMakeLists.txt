@@ -125,6 +125,7 @@ add_library(kfb
   src/feedback/surrogate-feedback-law.cpp
   src/feedback/box-limited-feedback-law.cpp
   src/feedback/projected-feedback-law.cpp
+  src/feedback/plan-tracking-law.cpp
   src/feedback/closed-loop.cpp
   src/feedback/force-pulses.cpp
   src/feedback/measurement-noise.cpp
@@ -136,6 +137,7 @@ add_library(kfb
   src/data/lqr-superposition.cpp
   src/training/closed-loop-aggregation.cpp
   src/training/relative-power-along-loop.cpp
+  src/training/replanning-closed-loop.cpp
   src/io/atomic-file.cpp
   src/io/read-file.cpp
   src/io/binary-format.cpp

@@ -50,10 +50,11 @@ kfb_add_unit_tests(kernels
   unit/kernels/multi-stage-trainer_test.cpp)
 kfb_add_unit_tests(data unit/data/sample-set_test.cpp unit/data/offline-data_test.cpp
                    unit/data/start-design_test.cpp)
-kfb_add_unit_tests(training unit/training/closed-loop-aggregation_test.cpp)
+kfb_add_unit_tests(training unit/training/closed-loop-aggregation_test.cpp
+                   unit/training/replanning-closed-loop_test.cpp)
 kfb_add_unit_tests(feedback unit/feedback/feedback-law_test.cpp unit/feedback/closed-loop_test.cpp
                    unit/feedback/perturbations_test.cpp unit/feedback/closed-loop-verdict_test.cpp
-                   unit/feedback/projected-feedback-law_test.cpp)
+                   unit/feedback/projected-feedback-law_test.cpp unit/feedback/plan-tracking-law_test.cpp)
 
 # Allocation-free feedback evaluation: header-only build with Eigen's runtime malloc check.
 add_executable(kfb-unit-feedback-malloc unit/feedback/allocation-free_test.cpp)

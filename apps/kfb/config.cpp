@@ -317,12 +317,23 @@ Config parseConfig(const std::string& text, const std::string& source) {
                              {"method", stringValue(config.reduction.method)},
                              {"modes", optionalCount(config.reduction.modes, 0, 100000)},
                              {"tol", optionalFraction(config.reduction.tol)}})},
-       {"coverage", object({{"starts", count(c.starts, 1, 1000000)},
-                            {"seed", seed(c.seed)},
-                            {"box", startBox(c.box)},
-                            {"success_factor", positive(c.success_factor)},
-                            {"penetration_tolerance", nonNegative(c.penetration_tolerance)},
-                            {"cost_factor", positive(c.cost_factor)}})}});
+       {"coverage",
+        object({{"starts", count(c.starts, 1, 1000000)},
+                {"seed", seed(c.seed)},
+                {"box", startBox(c.box)},
+                {"success_factor", positive(c.success_factor)},
+                {"penetration_tolerance", nonNegative(c.penetration_tolerance)},
+                {"cost_factor", positive(c.cost_factor)},
+                {"replanning", object({{"enabled", boolean(c.replan)},
+                                       {"threshold", positive(c.replanning.threshold)},
+                                       {"look_ahead", nonNegative(c.replanning.look_ahead)},
+                                       {"check_step", positive(c.replanning.check_step)},
+                                       {"near_obstacle_level",
+                                        nonNegative(c.replanning.near_obstacle_level)}})}})}});
+  if (!(c.replanning.threshold <= 1))
+    throw InvalidArgument(
+        "config key 'coverage.replanning.threshold' = " + json(c.replanning.threshold).dump() +
+        " is out of range: expected a number in (0, 1]");
   if (!(c.cost_factor >= 1))
     throw InvalidArgument("config key 'coverage.cost_factor' = " + json(c.cost_factor).dump() +
                           " is out of range: expected a number >= 1");
@@ -407,7 +418,13 @@ json coverageJson(const CoverageConfig& c) {
           {"box", boxJson(c.box)},
           {"success_factor", c.success_factor},
           {"penetration_tolerance", c.penetration_tolerance},
-          {"cost_factor", c.cost_factor}};
+          {"cost_factor", c.cost_factor},
+          {"replanning",
+           {{"enabled", c.replan},
+            {"threshold", c.replanning.threshold},
+            {"look_ahead", c.replanning.look_ahead},
+            {"check_step", c.replanning.check_step},
+            {"near_obstacle_level", c.replanning.near_obstacle_level}}}};
 }
 
 json pipelineJson(const PipelineConfig& p) {

@@ -18,6 +18,7 @@
 #include "kfb/feedback/closed-loop-verdict.hpp"
 #include "kfb/fem/gst-parameters.hpp"
 #include "kfb/training/closed-loop-aggregation.hpp"
+#include "kfb/training/replanning-closed-loop.hpp"
 
 namespace kfb::cli {
 
@@ -95,6 +96,10 @@ struct CoverageConfig {
   double success_factor = 1e-2;         ///< ‖x(T)‖ ≤ success_factor·‖x0‖ ...
   double penetration_tolerance = 1e-3;  ///< ... max(C, 0) ≤ max(C*, 0) + this·r_ob² ...
   double cost_factor = 1.05;            ///< ... and J ≤ cost_factor·J*
+  /// The surrogate law that replans where its data end (ReplanningClosedLoop), judged as a
+  /// third law; off for a reduced plant (its plan would be the reduced model's).
+  bool replan = true;
+  ReplanningOptions replanning;
 };
 
 /// Where the system comes from: the GST model of the config's mechanics (the default), or a

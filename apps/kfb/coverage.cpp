@@ -20,6 +20,7 @@
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/parallel-for.hpp"
 #include "kfb/training/relative-power-along-loop.hpp"
+#include "kfb/training/replanning-closed-loop.hpp"
 #include "pipeline.hpp"
 #include "progress-line.hpp"
 #include "resource-check.hpp"
@@ -30,7 +31,7 @@ namespace {
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
-constexpr const char* kLaws[] = {"surrogate", "lqr"};
+constexpr const char* kLaws[] = {"surrogate", "lqr", "replanning"};
 
 // The closed loop of every law from every start, shared out to threads (each owns its
 // simulator: CVODE and KLU keep per-solve state). rows[law][start]; the first law's rows also
@@ -70,6 +71,73 @@ std::vector<std::vector<json>> judgeLaws(const Config& config,
     progress.update(++done, total);
   });
   return rows;
+}
+
+// The surrogate law that replans where its data end (ReplanningClosedLoop), from every start:
+// its verdict row with when it replanned and how long the online solve took.
+std::vector<json> judgeReplanning(const Config& config,
+                                  const Plant& plant,
+                                  const std::vector<StartSpec>& starts,
+                                  const OpenLoopBatchResult& optimum,
+                                  const FeedbackLaw& law,
+                                  const PowerFunctionTpl<double>& power,
+                                  const Eigen::MatrixXd& gain) {
+  const ClosedLoopVerdictRuleTpl<double> rule = coverageRule(config);
+  const ReplanningClosedLoop replanning(plant.ocp, ClosedLoopOptions(),
+                                        openLoopOptions(config, true), config.coverage.replanning);
+  const StartShorthand& shorthand = *plant.shorthand;
+  const auto anchors = [&](const Eigen::VectorXd& x) {
+    return std::vector<Eigen::VectorXd>{shorthand.atRest(x)};
+  };
+  std::vector<json> rows(starts.size());
+  long done = 0;
+  std::mutex progress_mutex;
+  ProgressLine progress("replanning loops");
+  parallelFor(static_cast<long>(starts.size()), config.pipeline.threads, [&](long i) {
+    const OpenLoopRecord& ol = optimum.records[std::size_t(i)];
+    const StartSpec& start = starts[std::size_t(i)];
+    json row = {{"start", start.array()},
+                {"speed", std::hypot(start.vx, start.vy)},
+                {"open_loop_converged", ol.converged},
+                {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
+                {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
+    const Eigen::VectorXd x0 = shorthand.apply(start, plant.ocp.stateDim());
+    try {
+      const ReplannedLoop loop = replanning.simulate(law, power, gain, x0, anchors);
+      row.update(judgedLoop(x0, ol, loop.loop, rule));
+      row["replanned_at"] = nullIfNaN(loop.replanned_at);
+      row["trigger_power"] = nullIfNaN(loop.trigger_power);
+      if (!loop.plan_status.empty()) {
+        row["plan_status"] = loop.plan_status;
+        row["plan_seconds"] = loop.plan_seconds;
+      }
+    } catch (const NumericalError& e) {  // CVODE gave up on the law's loop or the plan's
+      row.update({{"success", false}, {"message", e.what()}});
+    }
+    rows[std::size_t(i)] = std::move(row);
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    progress.update(++done, static_cast<long>(starts.size()));
+  });
+  return rows;
+}
+
+// The replanning law's online solves: how many loops replanned, how many solves failed, and
+// the solves' median and largest wall time.
+json summarizeReplans(const std::vector<json>& rows) {
+  int replans = 0, failed = 0;
+  std::vector<double> seconds;
+  for (const json& row : rows) {
+    if (!row.contains("plan_status")) continue;
+    ++replans;
+    failed += row["plan_status"] == "converged" ? 0 : 1;
+    seconds.push_back(row["plan_seconds"].get<double>());
+  }
+  return {{"replans", replans},
+          {"failed_plans", failed},
+          {"median_plan_seconds", nullIfNaN(median(seconds))},
+          {"max_plan_seconds",
+           nullIfNaN(seconds.empty() ? std::nan("")
+                                     : *std::max_element(seconds.begin(), seconds.end()))}};
 }
 
 // Successes of the judged loops that never came near the obstacle, and of those whose largest
@@ -144,8 +212,10 @@ void writeCoveragePlot(const fs::path& dir,
                        const std::vector<std::vector<json>>& rows,
                        json& out) {
   std::ostringstream csv;
+  const bool replanning = rows.size() > 2;
   csv << "dx,dy,vx,vy,speed,open_loop_converged,success_surrogate,cost_ratio_surrogate,"
-         "success_lqr,cost_ratio_lqr\n";
+         "success_lqr,cost_ratio_lqr"
+      << (replanning ? ",success_replanning,cost_ratio_replanning\n" : "\n");
   auto ratio = [](const json& r) {
     return r.contains("cost_ratio") && !r["cost_ratio"].is_null() ? r["cost_ratio"].get<double>()
                                                                   : std::nan("");
@@ -157,12 +227,16 @@ void writeCoveragePlot(const fs::path& dir,
     csv << s[0].get<double>() << "," << s[1].get<double>() << "," << s[2].get<double>() << ","
         << s[3].get<double>() << "," << sr["speed"].get<double>() << ","
         << int(sr["open_loop_converged"].get<bool>()) << "," << int(sr["success"].get<bool>())
-        << "," << ratio(sr) << "," << int(lqr["success"].get<bool>()) << "," << ratio(lqr) << "\n";
+        << "," << ratio(sr) << "," << int(lqr["success"].get<bool>()) << "," << ratio(lqr);
+    if (replanning)
+      csv << "," << int(rows[2][i]["success"].get<bool>()) << "," << ratio(rows[2][i]);
+    csv << "\n";
   }
   writeText(dir / "coverage.csv", csv.str());
   std::ostringstream gp;
   gp << "# kfb coverage: the verdict of each start over the (dx, dy) plane, coloured by speed\n"
-        "set terminal pngcairo size 1300,560 font ',11'\n"
+     << "set terminal pngcairo size " << (replanning ? 1900 : 1300)
+     << ",560 font ',11'\n"
         "set output 'coverage.png'\n"
         "set datafile separator ','\n"
         "set datafile missing 'nan'\n"
@@ -177,10 +251,13 @@ void writeCoveragePlot(const fs::path& dir,
     gp << "set object 1 circle at " << ball.center(0) << "," << ball.center(1) << " size "
        << ball.radius << " fc rgb '#dddddd' fs solid 0.5 border lc rgb '#888888' behind\n";
   }
-  gp << "set multiplot layout 1,2 title 'success: |x(T)| <= " << config.coverage.success_factor
+  gp << "set multiplot layout 1," << rows.size()
+     << " title 'success: |x(T)| <= " << config.coverage.success_factor
      << " |x0|, penetration within the optimum''s + " << config.coverage.penetration_tolerance
      << " r^2, J <= " << config.coverage.cost_factor << " J*' noenhanced\n";
-  for (const auto& [column, name] : {std::pair{7, "surrogate"}, std::pair{9, "LQR"}}) {
+  std::vector<std::pair<int, const char*>> panels = {{7, "surrogate"}, {9, "LQR"}};
+  if (replanning) panels.emplace_back(11, "replanning surrogate");
+  for (const auto& [column, name] : panels) {
     gp << "set title '" << name << " law'\n"
        << "plot 'coverage.csv' every ::1 using 1:($" << column << "==1 && $6==1 ? $2 : 1/0):5 "
        << "with points pt 7 ps 1.1 lc palette title 'success', "
@@ -232,7 +309,11 @@ json coverageStudy(const Config& config,
   if (surrogate.numStages() == 0)
     throw InvalidArgument("coverage: the surrogate has no stages (nothing was fitted)");
   const PowerFunctionTpl<double> power(surrogate.stages().back());
-  const auto rows = judgeLaws(config, plant, starts, optimum, {&surrogate_law, &lqr_law}, power);
+  auto rows = judgeLaws(config, plant, starts, optimum, {&surrogate_law, &lqr_law}, power);
+  const bool replan = config.coverage.replan && !plant.reduction;
+  if (replan)
+    rows.push_back(
+        judgeReplanning(config, plant, starts, optimum, surrogate_law, power, lqr_law.gain()));
 
   json result = {{"model", plant.source},
                  {"reduction", plant.reductionJson()},
@@ -242,6 +323,11 @@ json coverageStudy(const Config& config,
                  {"offline_open_loop_solves", offline_solves},
                  {"settings", toJson(config)["coverage"]}};
   for (std::size_t law = 0; law < rows.size(); ++law) result[kLaws[law]] = summarizeLaw(rows[law]);
+  if (replan)
+    result["replanning"].update(summarizeReplans(rows[2]));
+  else
+    result["replanning"] =
+        plant.reduction ? "not run: a reduced plant" : "off (coverage.replanning.enabled)";
   writeCoveragePlot(out, config, plant, rows, result);
   result["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   json everything = result;
@@ -283,6 +369,7 @@ std::string coverageMarkdown(const json& result) {
   os << "| law | success | rate | median J/J* | p95 J/J* | max excess penetration | "
         "failed integrations |\n|---|---|---|---|---|---|---|\n";
   for (const char* law : kLaws) {
+    if (!result.contains(law) || !result[law].is_object()) continue;
     const json& s = result[law];
     os << "| " << law << " | " << s["successes"] << "/" << s["judged"] << " | "
        << fmt(s["success_rate"].is_null() ? s["success_rate"]
@@ -302,6 +389,13 @@ std::string coverageMarkdown(const json& result) {
                                    : fmt(bin["from"], "%.1f") + "–" + fmt(bin["to"], "%.1f"))
          << " | " << bin["judged"] << " | " << bin["successes"] << " |\n";
   }
+  if (result["replanning"].is_object())
+    os << "\nThe replanning law solved " << result["replanning"]["replans"]
+       << " open loops online (median " << fmt(result["replanning"]["median_plan_seconds"], "%.3g")
+       << " s, at most " << fmt(result["replanning"]["max_plan_seconds"], "%.3g") << " s; "
+       << result["replanning"]["failed_plans"] << " failed).\n";
+  else
+    os << "\nReplanning: " << result["replanning"].get<std::string>() << ".\n";
   os << "\n"
      << result["starts"] << " starts (" << result["draws"]
      << " drawn; those with a node in the obstacle skipped), " << result["open_loop"]["failed"]

@@ -8,6 +8,27 @@
 
 namespace kfb::cli {
 
+nlohmann::json judgedLoop(const Eigen::VectorXd& x0,
+                          const OpenLoopRecord& optimum,
+                          const ClosedLoopResult& cl,
+                          const ClosedLoopVerdictRuleTpl<double>& rule) {
+  const Eigen::VectorXd x_final = cl.x.col(cl.x.cols() - 1);
+  const auto verdict =
+      optimum.converged && optimum.cost > 0
+          ? judgeClosedLoop(x0, x_final, cl.max_penetration, optimum.max_penetration, cl.cost,
+                            optimum.cost, rule)
+          : judgeClosedLoop(x0, x_final, cl.max_penetration, optimum.max_penetration, rule);
+  return {{"final_state_ratio", verdict.final_state_ratio},
+          {"penetration", std::max(0.0, cl.max_penetration)},
+          {"cost", cl.cost},
+          {"cost_ratio", nullIfNaN(verdict.cost_ratio)},
+          {"reached", verdict.reached},
+          {"penetration_ok", verdict.penetration_ok},
+          {"cost_ok", verdict.cost_ok},
+          {"success", verdict.success()},
+          {"seconds", cl.seconds}};
+}
+
 nlohmann::json judgedClosedLoop(const DescriptorOcpTpl<double>& ocp,
                                 const Eigen::VectorXd& x0,
                                 const OpenLoopRecord& optimum,
@@ -17,31 +38,14 @@ nlohmann::json judgedClosedLoop(const DescriptorOcpTpl<double>& ocp,
                                 const Disturbance& push,
                                 const Measurement& noise,
                                 Eigen::MatrixXd* states) {
-  nlohmann::json row;
   try {
     const ClosedLoopSimulator simulator(ocp, settings);
     const ClosedLoopResult cl = simulator.simulate(law, x0, push, noise);
-    const Eigen::VectorXd x_final = cl.x.col(cl.x.cols() - 1);
-    const auto verdict =
-        optimum.converged && optimum.cost > 0
-            ? judgeClosedLoop(x0, x_final, cl.max_penetration, optimum.max_penetration, cl.cost,
-                              optimum.cost, rule)
-            : judgeClosedLoop(x0, x_final, cl.max_penetration, optimum.max_penetration, rule);
-    row["final_state_ratio"] = verdict.final_state_ratio;
-    row["penetration"] = std::max(0.0, cl.max_penetration);
-    row["cost"] = cl.cost;
-    row["cost_ratio"] = nullIfNaN(verdict.cost_ratio);
-    row["reached"] = verdict.reached;
-    row["penetration_ok"] = verdict.penetration_ok;
-    row["cost_ok"] = verdict.cost_ok;
-    row["success"] = verdict.success();
-    row["seconds"] = cl.seconds;
     if (states) *states = cl.x;
+    return judgedLoop(x0, optimum, cl, rule);
   } catch (const NumericalError& e) {  // CVODE gave up: the loop went unstable
-    row["success"] = false;
-    row["message"] = e.what();
+    return {{"success", false}, {"message", e.what()}};
   }
-  return row;
 }
 
 double median(std::vector<double> v) {

@@ -15,6 +15,13 @@
 
 namespace kfb::cli {
 
+/// \brief The verdict row of a simulated loop `cl` from x0 against the optimum from the same
+/// start (the fields of judgedClosedLoop(), which simulates the loop itself).
+nlohmann::json judgedLoop(const Eigen::VectorXd& x0,
+                          const OpenLoopRecord& optimum,
+                          const ClosedLoopResult& cl,
+                          const ClosedLoopVerdictRuleTpl<double>& rule);
+
 /// \brief Simulates `law` on `ocp` from x0 and judges it against the optimum `optimum` from the
 /// same start: final_state_ratio, penetration (max(C, 0)), cost, cost_ratio (null without a
 /// converged optimum), reached, penetration_ok, cost_ok, success, seconds. The cost is judged

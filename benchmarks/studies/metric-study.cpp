@@ -66,7 +66,8 @@ std::vector<double> numbers(const std::string& list) {
 }
 
 // The input map L of the stage.
-Eigen::MatrixXd inputMap(const std::string& input, const kfb::DescriptorOcp& ocp) {
+Eigen::MatrixXd inputMap(const std::string& input, const kfb::DescriptorOcp& ocp,
+                         const Eigen::MatrixXd& states) {
   const Eigen::Index n = ocp.stateDim();
   Eigen::MatrixXd l = Eigen::MatrixXd::Identity(n, n);
   if (input.rfind("velocity:", 0) == 0) {
@@ -76,8 +77,12 @@ Eigen::MatrixXd inputMap(const std::string& input, const kfb::DescriptorOcp& ocp
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(lqr.p());
     l = eig.eigenvectors() * eig.eigenvalues().cwiseMax(0).cwiseSqrt().asDiagonal() *
         eig.eigenvectors().transpose() * std::sqrt(double(n) / lqr.p().trace());
+  } else if (input.rfind("pca:", 0) == 0) {
+    const Eigen::Index k = std::stoi(input.substr(4));
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(states.transpose() * states);
+    l = eig.eigenvectors().rightCols(k).transpose();  // eigenvalues ascend
   } else if (input != "identity") {
-    throw std::invalid_argument("input=" + input + ": expected identity, velocity:A or lqr");
+    throw std::invalid_argument("input=" + input + ": expected identity, velocity:A, lqr or pca:K");
   }
   return l;
 }
@@ -115,7 +120,7 @@ int main(int argc, char** argv) try {
 
   // M = −½ R⁻¹ Dᵀ E⁻ᵀ: the control of a costate.
   const Eigen::MatrixXd m = kfb::SurrogateFeedbackLaw(base, ocp).controlMap();
-  const Eigen::MatrixXd l = inputMap(args.at("input"), ocp);
+  const Eigen::MatrixXd l = inputMap(args.at("input"), ocp, data.x);
   kfb::StageSpecTpl<double> spec;
   spec.kernel = kfb::KernelType::kLinearGaussian;
   if (args.count("gamma"))
@@ -128,7 +133,7 @@ int main(int argc, char** argv) try {
     spec.vkoga.output_weights = m;
   else if (args.at("select") != "costate")
     throw std::invalid_argument("select=" + args.at("select") + ": expected costate or control");
-  kfb::MultiStageTrainer stage_trainer(n, n);
+  kfb::MultiStageTrainer stage_trainer(l.rows(), n);
   const auto& report = stage_trainer.addStage(spec, data.x * l.transpose(),
                                               base.residual(data.x, data.y), data.trajectory);
   const double gamma = report.fit.expansion.kernel().gamma();

@@ -50,6 +50,7 @@
 #include "kfb/feedback/feedback-law.hpp"
 #include "kfb/feedback/function-feedback-law.hpp"
 #include "kfb/feedback/lqr-feedback-law.hpp"
+#include "kfb/feedback/plan-tracking-law.hpp"
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/feedback/trajectory-error.hpp"
 

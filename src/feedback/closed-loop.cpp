@@ -252,7 +252,7 @@ struct RhsData {
   }
 
   void control(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
-    law->evaluate(measure(t, x), u, workspace);
+    law->evaluateAt(t, measure(t, x), u, workspace);
   }
 
   const Eigen::Ref<const Eigen::VectorXd> measure(double t,
@@ -276,7 +276,7 @@ struct RhsData {
       if (!zero_without) return false;
       du_dx.setZero();
     }
-    law->evaluate(xm, u, workspace);
+    law->evaluateAt(t, xm, u, workspace);
     cost_gradient.noalias() = 2.0 * (model->q * x);
     cost_gradient.noalias() += 2.0 * du_dx.transpose() * (model->r * u);
     if (model->options.with_obstacle) {
@@ -627,7 +627,8 @@ ClosedLoopResult ClosedLoopSimulator::simulate(const FeedbackLawTpl<double>& law
   const Impl& m = *impl_;
   requireSize("closed loop: x0", x0, m.n);
   requireAllFinite("closed loop: x0", x0);
-  if (m.options.with_obstacle) m.penalty->constraints().requireFeasible("closed loop: x0", x0);
+  if (m.options.with_obstacle && !m.options.allow_infeasible_start)
+    m.penalty->constraints().requireFeasible("closed loop: x0", x0);
   requireLawFits(m, law);
   const auto start = std::chrono::steady_clock::now();
   RhsData data = rhsData(m, law, disturbance, measurement);

@@ -660,7 +660,24 @@ TEST_F(KfbCli, CoverageJudgesEachStartAgainstItsOpenLoopOptimum) {
     EXPECT_NEAR(row["cost"].get<double>(), twin["cost"].get<double>(),
                 1e-4 * twin["cost"].get<double>());
     EXPECT_EQ(row["success"], twin["success"]);
+    // The replanning law: the surrogate's loop where it did not replan, else a handover at a
+    // check time (every 0.05) to a plan that converged.
+    const auto& replanned = all["rows"]["replanning"][i];
+    EXPECT_EQ(replanned["start"], start);
+    if (replanned["replanned_at"].is_null()) {
+      EXPECT_FALSE(replanned.contains("plan_status")) << replanned;
+      EXPECT_EQ(replanned["cost"], row["cost"]);
+    } else {
+      const double at = replanned["replanned_at"].get<double>();
+      EXPECT_NEAR(at / 0.05, std::round(at / 0.05), 1e-9) << replanned;
+      EXPECT_GE(replanned["trigger_power"].get<double>(), 0.3) << replanned;
+      EXPECT_EQ(replanned["plan_status"], "converged") << replanned;
+      EXPECT_GE(replanned["cost_ratio"].get<double>(), 1 - 1e-5) << replanned;
+    }
   }
+  long replans = 0;
+  for (const auto& row : all["rows"]["replanning"]) replans += row.contains("plan_status");
+  EXPECT_EQ(j["replanning"]["replans"], replans);
   for (const char* file : {"coverage.md", "coverage.csv", "coverage.gp"})
     EXPECT_TRUE(fs::exists(out / file)) << file;
   EXPECT_FALSE(fs::exists(out / "reference-parts"));  // the optima's checkpoint, done with
@@ -678,6 +695,10 @@ TEST_F(KfbCli, CoverageJudgesEachStartAgainstItsOpenLoopOptimum) {
   expectBadInput("coverage --surrogate '" + s.string() + "' --config '" +
                      writeConfig(R"({"coverage": {"cost_factor": 0.9}})").string() + "'",
                  "coverage.cost_factor");
+  expectBadInput("coverage --surrogate '" + s.string() + "' --config '" +
+                     writeConfig(R"({"coverage": {"replanning": {"threshold": 1.5}}})").string() +
+                     "'",
+                 "coverage.replanning.threshold");
 }
 
 // kfb data stopped by SIGTERM keeps the solves it finished (exit 143, one line saying how many

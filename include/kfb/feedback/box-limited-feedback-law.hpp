@@ -35,6 +35,11 @@ class BoxLimitedFeedbackLawTpl : public FeedbackLawTpl<Scalar_> {
   void evaluate(const Eigen::Ref<const VectorXs>& x,
                 Eigen::Ref<VectorXs> u,
                 Workspace& workspace) const override;
+  /// The inner law at time t, clipped (so a time-varying inner law keeps its time).
+  void evaluateAt(Scalar t,
+                  const Eigen::Ref<const VectorXs>& x,
+                  Eigen::Ref<VectorXs> u,
+                  Workspace& workspace) const override;
 
   const VectorXs& lower() const { return lower_; }
   const VectorXs& upper() const { return upper_; }

@@ -35,6 +35,15 @@ void BoxLimitedFeedbackLawTpl<Scalar>::evaluate(const Eigen::Ref<const VectorXs>
 }
 
 template <typename Scalar>
+void BoxLimitedFeedbackLawTpl<Scalar>::evaluateAt(Scalar t,
+                                                  const Eigen::Ref<const VectorXs>& x,
+                                                  Eigen::Ref<VectorXs> u,
+                                                  Workspace& workspace) const {
+  law_->evaluateAt(t, x, u, workspace);
+  u = u.cwiseMax(lower_).cwiseMin(upper_);
+}
+
+template <typename Scalar>
 bool BoxLimitedFeedbackLawTpl<Scalar>::isExactFor(
     const Eigen::Ref<const Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic>>& r) {
   return r.isDiagonal(Scalar(0));

@@ -48,6 +48,9 @@ struct ClosedLoopOptions {
   }
   /// Cost with the obstacle penalty and report penetration (false: the LQ cost only).
   bool with_obstacle = true;
+  /// A start inside the obstacle is refused (a user's start must be outside) unless this is set:
+  /// a loop that continues from where another one already is (ReplanningClosedLoop).
+  bool allow_infeasible_start = false;
   /// Times where the disturbance or the measurement jumps (pulse edges: pulseEdges()). The
   /// integration stops exactly there and restarts, so no jump falls inside a step — otherwise
   /// the error control can smear a jump or step right over a short pulse that starts while the

@@ -47,6 +47,17 @@ class FeedbackLawTpl {
                         Eigen::Ref<VectorXs> u,
                         Workspace& workspace) const = 0;
 
+  /// \brief u = K(t, x) for a law that also depends on time, such as PlanTrackingLawTpl (t is
+  /// the time of the loop: the closed-loop simulator passes its own). The default is a state
+  /// feedback and ignores t: evaluate(x).
+  virtual void evaluateAt(Scalar t,
+                          const Eigen::Ref<const VectorXs>& x,
+                          Eigen::Ref<VectorXs> u,
+                          Workspace& workspace) const {
+    (void)t;
+    evaluate(x, u, workspace);
+  }
+
   /// \brief Whether jacobian() gives ∂K/∂x. The closed-loop integrator asks once per simulation
   /// and then uses it in its Newton iteration instead of N difference quotients. A law that
   /// implements jacobian() says so here (the default: no).

@@ -23,6 +23,8 @@ template <typename Scalar>
 class FunctionFeedbackLawTpl;
 template <typename Scalar>
 class ProjectedFeedbackLawTpl;
+template <typename Scalar>
+class PlanTrackingLawTpl;
 class ClosedLoopSimulator;
 template <typename Scalar>
 struct ClosedLoopVerdictRuleTpl;
@@ -35,6 +37,7 @@ using SurrogateFeedbackLaw = SurrogateFeedbackLawTpl<double>;
 using BoxLimitedFeedbackLaw = BoxLimitedFeedbackLawTpl<double>;
 using FunctionFeedbackLaw = FunctionFeedbackLawTpl<double>;
 using ProjectedFeedbackLaw = ProjectedFeedbackLawTpl<double>;
+using PlanTrackingLaw = PlanTrackingLawTpl<double>;
 using ClosedLoopVerdictRule = ClosedLoopVerdictRuleTpl<double>;
 using ClosedLoopVerdict = ClosedLoopVerdictTpl<double>;
 

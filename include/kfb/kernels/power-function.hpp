@@ -40,6 +40,7 @@ class PowerFunctionTpl {
   Scalar relative(const Eigen::Ref<const VectorXs>& x) const;
 
   Eigen::Index numCenters() const { return centers_.rows(); }
+  Eigen::Index inputDim() const { return centers_.cols(); }
   /// The diagonal shift added to K before the factorisation (0 unless K was singular).
   Scalar shift() const { return shift_; }
 

@@ -4,7 +4,8 @@
 
 /// \file
 /// \brief Forward declarations of training/ (algorithms that combine data, kernels and feedback:
-/// closed-loop-driven aggregation), with those of the modules it builds on.
+/// closed-loop-driven aggregation, and the loop that replans where its surrogate's data end),
+/// with those of the modules it builds on.
 
 #include "kfb/data/fwd.hpp"
 #include "kfb/feedback/fwd.hpp"
@@ -16,6 +17,9 @@ struct AggregationPick;
 struct AggregationRound;
 struct AggregationResult;
 class ClosedLoopAggregation;
+struct ReplanningOptions;
+struct ReplannedLoop;
+class ReplanningClosedLoop;
 
 }  // namespace kfb
 

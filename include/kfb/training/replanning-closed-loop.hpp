@@ -1,0 +1,98 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#ifndef KFB_TRAINING_REPLANNING_CLOSED_LOOP_HPP_
+#define KFB_TRAINING_REPLANNING_CLOSED_LOOP_HPP_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "kfb/feedback/closed-loop.hpp"
+#include "kfb/kernels/power-function.hpp"
+#include "kfb/ocp/descriptor-ocp.hpp"
+#include "kfb/ocp/open-loop-solver.hpp"
+#include "kfb/training/fwd.hpp"
+
+namespace kfb {
+
+/// \brief When a surrogate law hands over to an online open-loop solve (docs/coverage.md, "Acting
+/// on P: replanning").
+struct ReplanningOptions {
+  /// Replan once the relative power P(x)/√k(x, x) of the surrogate's last stage reaches this (in
+  /// (0, 1]) at a predicted state where the penalty is felt (β·max C ≥ −near_obstacle_level).
+  double threshold = 0.3;
+  double near_obstacle_level = 5;
+  /// Every `check_step` (> 0, a multiple of the loop's output step) the controller predicts its
+  /// own loop `look_ahead` (≥ 0) ahead on the nominal model and checks the predicted states.
+  double check_step = 0.05;
+  double look_ahead = 1.5;
+
+  /// \throws InvalidArgument naming the option out of range.
+  void validate() const;
+};
+
+/// \brief A loop of a law that may have handed over to an open-loop plan: on [0, replanned_at]
+/// the law's loop, after it the loop that tracks the plan solved from the state there.
+struct ReplannedLoop {
+  ClosedLoopResult loop;  ///< the whole loop on [0, T] (the cost and penetration of both parts)
+  /// When the plan took over (NaN: never; the loop is the law's alone).
+  double replanned_at;
+  /// The largest predicted relative power near the obstacle at the check that replanned, or
+  /// over the whole loop if none did (NaN: the loop never came near the obstacle).
+  double trigger_power;
+  bool plan_converged = false;  ///< a replan whose solve failed keeps the law's loop
+  std::string plan_status;      ///< the solve's status, or "error: …" (empty: no solve)
+  double plan_seconds = 0;      ///< wall time of the online open-loop solve
+};
+
+/// \brief The closed loop of a surrogate law that knows when it is outside its data: it watches
+/// the relative power of its last stage along its own predicted loop and, when the loop is about
+/// to pass the obstacle where the data do not reach, solves the open-loop problem from the
+/// current state over the remaining horizon and tracks that plan, u = u*(t) − G (x − x*(t))
+/// (PlanTrackingLawTpl), for the rest of the horizon. One replan per loop.
+///
+/// The prediction is the nominal model's: on the nominal plant it is the loop itself, so a
+/// check at t that looks `look_ahead` ahead sees exactly the states the loop would reach. The
+/// online solve is not real-time (0.1–1 s against a loop that moves up to 10 units/s); the
+/// simulation lets the plant wait for it, and its wall time is reported.
+class ReplanningClosedLoop {
+ public:
+  /// Anchors of the start homotopy for a state (StartShorthand::atRest, say); may be empty.
+  using Anchors = std::function<std::vector<Eigen::VectorXd>(const Eigen::VectorXd&)>;
+
+  /// \param[in] ocp the plant, its cost and horizon T
+  /// \param[in] loop the simulator's options (horizon 0: the OCP's)
+  /// \param[in] open_loop the online solves' options (a start inside the obstacle is allowed:
+  ///   the plant is where it is)
+  /// \throws InvalidArgument for options out of range
+  ReplanningClosedLoop(DescriptorOcpTpl<double> ocp,
+                       ClosedLoopOptions loop,
+                       OpenLoopOptionsTpl<double> open_loop,
+                       ReplanningOptions options);
+
+  /// \param[in] law the surrogate's law  \param[in] power its last stage's power function
+  /// \param[in] gain the tracking gain G (m × N; the LQR gain, say)
+  /// \throws InvalidArgument for sizes that do not fit; NumericalError when CVODE fails
+  ReplannedLoop simulate(const FeedbackLawTpl<double>& law,
+                         const PowerFunctionTpl<double>& power,
+                         const Eigen::MatrixXd& gain,
+                         const Eigen::VectorXd& x0,
+                         const Anchors& anchors = {}) const;
+
+ private:
+  /// The first check (a column of the loop's grid) whose look-ahead window reaches the
+  /// threshold, or −1; `worst` gets that window's (or the whole loop's) largest power.
+  Eigen::Index firstTrigger(const PowerFunctionTpl<double>& power,
+                            const Eigen::MatrixXd& states,
+                            double& worst) const;
+
+  DescriptorOcpTpl<double> ocp_;
+  ClosedLoopOptions loop_;
+  OpenLoopOptionsTpl<double> open_loop_;
+  ReplanningOptions options_;
+};
+
+}  // namespace kfb
+
+#endif  // KFB_TRAINING_REPLANNING_CLOSED_LOOP_HPP_

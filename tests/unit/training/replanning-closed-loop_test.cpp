@@ -1,0 +1,149 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The loop that replans where its surrogate's data end, on a small case: a surrogate fitted on
+// two trajectories from rest, a start moving fast onto the ball (outside the data) and a start at
+// rest on them.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "kfb/data/lqr-superposition.hpp"
+#include "kfb/data/open-loop-batch.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/feedback/surrogate-feedback-law.hpp"
+#include "kfb/fem/gst-model.hpp"
+#include "kfb/kernels/multi-stage-trainer.hpp"
+#include "kfb/kernels/power-function.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
+#include "kfb/ocp/lqr.hpp"
+#include "kfb/training/relative-power-along-loop.hpp"
+#include "kfb/training/replanning-closed-loop.hpp"
+#include "kfb_test/expect-error.hpp"
+
+namespace {
+
+struct ReplanningCase {
+  kfb::GstModel model;
+  kfb::DescriptorOcp ocp = kfb::makeGstOcp(model);
+  kfb::MultiStageSurrogate surrogate{1, 1};
+  Eigen::MatrixXd gain = kfb::Lqr(ocp).gain();
+
+  ReplanningCase() {
+    const auto lqr = kfb::lqrSuperposedSamples(
+        model, kfb::OpenLoopOptions(), {{8, 4, 0, 0}, {9, 0, 0, 0}, {3, 5, 1, -1}}, 0.5, 16.0);
+    kfb::MultiStageTrainer trainer(ocp.stateDim(), ocp.stateDim());
+    kfb::StageSpecTpl<double> linear;
+    linear.vkoga.max_centers = 36;
+    trainer.addStage(linear, lqr.x, lqr.y);
+    const auto rest = kfb::OpenLoopBatch(model, kfb::OpenLoopOptions(), 0.1, 3.0, 2)
+                          .run({{8, 4, 0, 0}, {9, 0, 0, 0}})
+                          .samples;
+    kfb::StageSpecTpl<double> stage;
+    stage.kernel = kfb::KernelType::kLinearGaussian;
+    stage.gamma = 0.1;
+    stage.vkoga.max_centers = 40;
+    trainer.addStage(stage, rest.x, rest.y, rest.trajectory);
+    surrogate = trainer.surrogate();
+  }
+};
+
+const ReplanningCase& replanningCase() {
+  static const ReplanningCase c;
+  return c;
+}
+
+kfb::ReplanningClosedLoop replanning(const ReplanningCase& c, kfb::ReplanningOptions options = {}) {
+  return kfb::ReplanningClosedLoop(c.ocp, kfb::ClosedLoopOptions(), kfb::OpenLoopOptions(),
+                                   options);
+}
+
+// From the moving start the law's own loop passes the ball far from the data: the loop replans at
+// the first check (every 0.05) whose next 1.5 time units hold a state near the ball (β·max C ≥ −5)
+// with relative power ≥ 0.3 — found here state by state — and from there it is the open-loop
+// optimum over the rest of the horizon, solved here on its own: the same cost after the seam, and
+// less penetration than the law alone.
+TEST(ReplanningClosedLoop, HandsOverToTheOptimumFromTheFirstCheckThatSeesTheDataEnd) {
+  const ReplanningCase& c = replanningCase();
+  const kfb::SurrogateFeedbackLaw law(c.surrogate, c.ocp);
+  const kfb::PowerFunction power(c.surrogate.stages().back());
+  const Eigen::VectorXd x0 = c.model.startState(7.5, 4, 0, -9);
+  const auto alone = kfb::ClosedLoopSimulator(c.ocp).simulate(law, x0);
+  Eigen::Index expected = -1;
+  for (Eigen::Index k = 0; k < alone.t.size() && expected < 0; k += 5)
+    for (Eigen::Index j = k; j < alone.t.size() && j <= k + 150; ++j)
+      if (kfb::nearObstacle(c.ocp, alone.x.col(j), 5) && power.relative(alone.x.col(j)) >= 0.3) {
+        expected = k;
+        break;
+      }
+  ASSERT_GE(expected, 0) << "the moving start must leave the data near the ball";
+
+  const auto replanned = replanning(c).simulate(law, power, c.gain, x0);
+  ASSERT_TRUE(replanned.plan_converged) << replanned.plan_status;
+  EXPECT_DOUBLE_EQ(replanned.replanned_at, alone.t(expected));
+  EXPECT_GE(replanned.trigger_power, 0.3);
+  EXPECT_GT(replanned.plan_seconds, 0);
+  ASSERT_EQ(replanned.loop.t.size(), alone.t.size());
+  EXPECT_NEAR(replanned.loop.t(replanned.loop.t.size() - 1), c.ocp.horizon(), 1e-12);
+  for (Eigen::Index k = 0; k <= expected; ++k)
+    EXPECT_LE((replanned.loop.x.col(k) - alone.x.col(k)).norm(), 1e-5 * x0.norm()) << k;
+
+  // The optimum from the state at the seam over what remains of the horizon.
+  const double rest = c.ocp.horizon() - replanned.replanned_at;
+  const kfb::DescriptorOcp rest_ocp(c.ocp.E(), c.ocp.A(), c.ocp.D(), c.ocp.Q(), c.ocp.R(), rest,
+                                    c.ocp.penalty());
+  kfb::OpenLoopOptions fine;
+  fine.output_step = 0.001;
+  fine.allow_infeasible_start = true;
+  const auto optimum =
+      kfb::OpenLoopSolver(rest_ocp, fine).solve(Eigen::VectorXd(replanned.loop.x.col(expected)));
+  ASSERT_TRUE(optimum.converged());
+  kfb::ClosedLoopOptions before;
+  before.horizon = replanned.replanned_at;
+  const double prefix_cost =
+      expected > 0 ? kfb::ClosedLoopSimulator(c.ocp, before).simulate(law, x0).cost : 0.0;
+  EXPECT_NEAR(replanned.loop.cost - prefix_cost, optimum.cost, 1e-3 * optimum.cost);
+  for (Eigen::Index k = expected; k < replanned.loop.t.size(); ++k)
+    EXPECT_LE((replanned.loop.x.col(k) - optimum.x.col(10 * (k - expected))).norm(),
+              1e-4 * x0.norm())
+        << k;
+  EXPECT_LT(replanned.loop.max_penetration, alone.max_penetration);
+  EXPECT_LT(replanned.loop.cost, alone.cost);
+}
+
+// Where the data reach, nothing changes: the loop from a training start passes the ball on its
+// data (x0,2 enters it, as its optimum does), so there is no replan and the loop is the law's.
+TEST(ReplanningClosedLoop, LeavesALoopOnItsDataAlone) {
+  const ReplanningCase& c = replanningCase();
+  const kfb::SurrogateFeedbackLaw law(c.surrogate, c.ocp);
+  const kfb::PowerFunction power(c.surrogate.stages().back());
+  const Eigen::VectorXd x0 = c.model.startState(9, 0, 0, 0);
+  const auto replanned = replanning(c).simulate(law, power, c.gain, x0);
+  const auto alone = kfb::ClosedLoopSimulator(c.ocp).simulate(law, x0);
+  EXPECT_TRUE(std::isnan(replanned.replanned_at));
+  EXPECT_TRUE(replanned.plan_status.empty());
+  EXPECT_LT(replanned.trigger_power, 0.3);
+  EXPECT_EQ(replanned.loop.x, alone.x);
+  EXPECT_EQ(replanned.loop.cost, alone.cost);
+}
+
+TEST(ReplanningClosedLoop, RefusesOptionsOutOfRange) {
+  const ReplanningCase& c = replanningCase();
+  kfb::ReplanningOptions o;
+  o.threshold = 0;
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>([&] { replanning(c, o); },
+                                                         {"replanning threshold", "(0, 1]"}));
+  o = {};
+  o.check_step = 0.015;
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { replanning(c, o); }, {"replanning check_step", "multiple", "output_step"}));
+  o = {};
+  o.look_ahead = -1;
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>([&] { replanning(c, o); },
+                                                         {"replanning look_ahead"}));
+  const kfb::SurrogateFeedbackLaw law(c.surrogate, c.ocp);
+  const kfb::PowerFunction wrong(kfb::Kernel::gaussian(1.0), Eigen::MatrixXd::Zero(2, 3));
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { replanning(c).simulate(law, wrong, c.gain, c.model.startState(8, 4, 0, 0)); },
+      {"power function", "input dimension 3"}));
+}
+
+}  // namespace
