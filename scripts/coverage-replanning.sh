@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# The replanning sweep of docs/coverage.md ("Acting on P: replanning"): the default surrogate
+# (kfb reproduce), then kfb coverage per (threshold, look-ahead) of coverage.replanning, judged on
+# the same 200 moving starts. Rewrites the "coverage-replanning" block of docs/coverage.md (dated,
+# with the machine and the commit) and docs/images/coverage-replanning.png (the default's plot).
+# About 4 minutes on two cores.   KFB=path/to/kfb uses a built binary.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+kfb=${KFB:-build/bin/kfb}
+[[ -x $kfb ]] || bash scripts/build.sh --target kfb_cli >&2
+command -v gnuplot >/dev/null || { echo "coverage-replanning: gnuplot is needed" >&2; exit 2; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
+echo "coverage-replanning: the default surrogate" >&2
+"$kfb" reproduce --out "$work/default" >/dev/null 2>&1 || [[ $? == 3 ]]
+variants=("0.5 0.5" "0.5 1.0" "0.3 1.0" "0.3 1.5" "0.1 1.5" "0.3 3.0")
+for v in "${variants[@]}"; do
+  read -r threshold ahead <<<"$v"
+  echo "coverage-replanning: threshold $threshold, look-ahead $ahead" >&2
+  echo "{\"coverage\": {\"replanning\": {\"threshold\": $threshold, \"look_ahead\": $ahead}}}" \
+    >"$work/config.json"
+  "$kfb" coverage --config "$work/config.json" --surrogate "$work/default/surrogate.kfbs" \
+    --out "$work/coverage-$threshold-$ahead" >/dev/null 2>&1
+done
+cp "$work/coverage-0.3-1.5/coverage.png" docs/images/coverage-replanning.png
+
+PYTHONPATH=scripts python3 - "$work" "${variants[@]}" <<'PY'
+import json, pathlib, sys
+from docs_block import replace_block, stamp
+
+work, variants = pathlib.Path(sys.argv[1]), sys.argv[2:]
+rows = []
+for v in variants:
+    threshold, ahead = v.split()
+    c = json.load(open(work / f"coverage-{threshold}-{ahead}" / "coverage.json"))
+    r, s = c["replanning"], c["surrogate"]
+    default = " (default)" if (threshold, ahead) == ("0.3", "1.5") else ""
+    rows.append(f"| {threshold} | {ahead}{default} | {r['successes']}/{r['judged']} | "
+                f"{r['median_cost_ratio']:.4f} | {r['p95_cost_ratio']:.4f} | "
+                f"{r['max_excess_penetration']:.3f} | {r['replans']} | {r['failed_plans']} | "
+                f"{r['median_plan_seconds']:.2f} | {r['max_plan_seconds']:.2f} |")
+body = ("| threshold | look-ahead | success | median J/J* | p95 J/J* | max excess penetration | "
+        "online solves | failed | median s per solve | max s |\n"
+        "|---|---|---|---|---|---|---|---|---|---|\n" + "\n".join(rows) +
+        f"\n\nThe surrogate alone on the same starts: {s['successes']}/{s['judged']}. Measured "
+        f"{stamp()}, by `bash scripts/coverage-replanning.sh`.\n")
+replace_block("docs/coverage.md", "coverage-replanning", body)
+PY
+echo "coverage-replanning: wrote the coverage-replanning block of docs/coverage.md" >&2
