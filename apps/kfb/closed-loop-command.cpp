@@ -16,6 +16,8 @@
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/training/relative-power-along-loop.hpp"
+#include "kfb/training/replanning-closed-loop.hpp"
+#include "pipeline.hpp"
 #include "plant.hpp"
 #include "resource-check.hpp"
 #include "stage.hpp"
@@ -47,6 +49,39 @@ ClosedLoopOptions::NewtonSolver newtonSolver(const std::string& name, const std:
   throw InvalidArgument(option + " = \"" + name + "\" is unknown: expected auto, dense or krylov");
 }
 
+namespace {
+
+// The loop of the surrogate law that replans where its data end (ReplanningClosedLoop, with the
+// config's coverage.replanning settings); `report` gets when it replanned and the solve's
+// status and time.
+ClosedLoopResult replannedLoop(const Config& config,
+                               const Plant& plant,
+                               const FeedbackLaw& law,
+                               const ClosedLoopOptions& settings,
+                               const Eigen::VectorXd& x0,
+                               nlohmann::json& report) {
+  if (plant.reduction)
+    throw InvalidArgument(
+        "--replan is not available with a reduction (the plan would be the reduced model's)");
+  const auto& stages = static_cast<const SurrogateFeedbackLaw&>(law).foldedSurrogate().stages();
+  if (stages.empty()) throw InvalidArgument("--replan: the surrogate has no stages");
+  const ReplanningClosedLoop replanning(plant.ocp, settings, openLoopOptions(config, true),
+                                        config.coverage.replanning);
+  const StartShorthand& shorthand = *plant.shorthand;
+  const ReplannedLoop loop = replanning.simulate(
+      law, PowerFunctionTpl<double>(stages.back()), solveLqr(plant.ocp).gain(), x0,
+      [&](const Eigen::VectorXd& x) { return std::vector<Eigen::VectorXd>{shorthand.atRest(x)}; });
+  auto number = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
+  report = {{"replanned_at", number(loop.replanned_at)},
+            {"trigger_power", number(loop.trigger_power)},
+            {"plan_status",
+             loop.plan_status.empty() ? nlohmann::json() : nlohmann::json(loop.plan_status)},
+            {"plan_seconds", loop.plan_seconds}};
+  return loop.loop;
+}
+
+}  // namespace
+
 nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   if (options.surrogate.empty() == options.law.empty())
     throw InvalidArgument("give exactly one of --surrogate FILE and --law lqr");
@@ -77,7 +112,10 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   settings.newton_solver = newtonSolver(options.newton_solver, "--newton-solver");
   const ClosedLoopSimulator simulator(plant.closedLoopOcp(), settings);
   const Stage stage("the closed-loop simulation");
-  const ClosedLoopResult result = simulator.simulate(*law_on_plant, plant.lift(x0));
+  nlohmann::json replanning;
+  const ClosedLoopResult result = options.replan
+                                      ? replannedLoop(config, plant, *law, settings, x0, replanning)
+                                      : simulator.simulate(*law_on_plant, plant.lift(x0));
 
   nlohmann::json out = {{"law", options.law.empty() ? "surrogate" : "lqr"},
                         {"cost", result.cost},
@@ -92,6 +130,7 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
                         {"seconds", result.seconds},
                         {"total_seconds", result.total_seconds},
                         {"reduction", plant.reductionJson()}};
+  if (options.replan) out["replanning"] = replanning;
   if (!options.surrogate.empty()) {
     out["surrogate"] = options.surrogate;
     // How far from the last stage's data the loop passed the obstacle (docs/coverage.md); the

@@ -19,6 +19,7 @@ struct ClosedLoopCommandOptions {
   std::string reference;     ///< trajectory CSV on the same grid (e.g. from kfb open-loop)
   std::string out_csv;       ///< t, x, u on the grid (empty: none)
   bool no_obstacle = false;  ///< metrics without the penalty
+  bool replan = false;       ///< the surrogate law that replans where its data end
   double rel_tol = 1e-6, abs_tol = 1e-8;
   std::string method = "bdf";
   std::string newton_solver = "auto";

@@ -128,6 +128,10 @@ void addClosedLoopOptions(CLI::App& sub, ClosedLoopCommandOptions& closed) {
       ->check(CLI::ExistingFile);
   sub.add_option("--out", closed.out_csv, "Write t, x, u on the 0.01 grid as CSV");
   sub.add_flag("--no-obstacle", closed.no_obstacle, "Cost without the obstacle penalty");
+  sub.add_flag("--replan", closed.replan,
+               "With --surrogate: replan online where the surrogate's data end "
+               "(coverage.replanning settings; docs/coverage.md)")
+      ->needs(surrogate);
   sub.add_option("--rtol", closed.rel_tol, "CVODE relative tolerance")
       ->check(CLI::Range(1e-14, 1e-1));
   sub.add_option("--atol", closed.abs_tol, "CVODE absolute tolerance")

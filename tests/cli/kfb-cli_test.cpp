@@ -538,6 +538,44 @@ TEST_F(KfbCli, ClosedLoopWithTheLqrLawOrAnExactSurrogateMatchesTheOpenLoop) {
   EXPECT_NEAR(r.json()["l2_error"].get<double>(), j["l2_error"].get<double>(), 1e-6);
 }
 
+// x0,3 moves fast onto the ball, far from a stage of two centres at rest: --replan hands over
+// at a check (every 0.05) to the optimum over the rest of the horizon. The law's loop up to the
+// handover is the same, the rest optimal, so the cost is at most the law's own and at least the
+// optimum's from the start; without a handover nothing would change.
+TEST_F(KfbCli, ClosedLoopReplansWhereTheSurrogatesDataEnd) {
+  const kfb::GstModel model;
+  const kfb::Lqr lqr(model);
+  kfb::MultiStageSurrogate surrogate(36, 36);
+  surrogate.addStage(
+      kfb::KernelExpansion(kfb::Kernel::linear(), Eigen::MatrixXd::Identity(36, 36), 2 * lqr.p()));
+  Eigen::MatrixXd centres(2, 36);
+  centres.row(0) = model.startState(8, 4, 0, 0).transpose();
+  centres.row(1) = model.startState(9, 0, 0, 0).transpose();
+  surrogate.addStage(kfb::KernelExpansion(kfb::Kernel::linearGaussian(0.1), centres,
+                                          Eigen::MatrixXd::Constant(2, 36, 1e-3)));
+  const fs::path s = dir_ / "two-centres.kfbs", reference = dir_ / "x03.csv";
+  kfb::saveSurrogate(surrogate, s.string());
+  const CliResult optimum = run("open-loop --x0 8,4,0,-10 --out '" + reference.string() + "'");
+  ASSERT_EQ(optimum.exit_code, 0) << optimum.err;
+  const std::string args = "closed-loop --surrogate '" + s.string() +
+                           "' --x0 8,4,0,-10 --reference '" + reference.string() + "'";
+  const CliResult alone = run(args), replanned = run(args + " --replan");
+  ASSERT_EQ(alone.exit_code, 0) << alone.err;
+  ASSERT_EQ(replanned.exit_code, 0) << replanned.err;
+  const auto j = replanned.json(), plan = j["replanning"];
+  EXPECT_FALSE(alone.json().contains("replanning"));
+  ASSERT_FALSE(plan["replanned_at"].is_null()) << j;
+  const double at = plan["replanned_at"].get<double>();
+  EXPECT_NEAR(at / 0.05, std::round(at / 0.05), 1e-9);
+  EXPECT_EQ(plan["plan_status"], "converged");
+  EXPECT_GE(plan["trigger_power"].get<double>(), 0.3);
+  const double cost = j["cost"].get<double>(), best = optimum.json()["cost"].get<double>();
+  EXPECT_LE(cost, alone.json()["cost"].get<double>() * (1 + 1e-6));
+  EXPECT_GE(cost, best * (1 - 1e-5));
+  EXPECT_LT(j["l2_error"].get<double>(), alone.json()["l2_error"].get<double>());
+  expectBadInput("closed-loop --law lqr --x0 9,0,0,0 --replan", "--replan");
+}
+
 TEST_F(KfbCli, ClosedLoopRejectsBadInput) {
   const fs::path s = dir_ / "small.kfbs";
   kfb::saveSurrogate(kfb::MultiStageSurrogate(4, 4), s.string());
