@@ -8,7 +8,7 @@ add_library(kfb_cli_core STATIC config.cpp commands.cpp start-state.cpp trajecto
                                 distributed-data.cpp resource-check.cpp stage.cpp training.cpp
                                 plant.cpp matrix-market.cpp coverage.cpp judged-closed-loop.cpp
                                 aggregation.cpp part-directory.cpp interruption.cpp
-                                reduce-command.cpp)
+                                reduce-command.cpp replanning.cpp)
 target_include_directories(kfb_cli_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # PIC: the Python module (a shared object) links it too.
 set_target_properties(kfb_cli_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -21,7 +21,7 @@ else()
 endif()
 # Three units of similar cost (nlohmann::json and Eigen in every one of them).
 kfb_unity_group(kfb_cli_core pipeline pipeline.cpp figures.cpp gnuplot.cpp fit-command.cpp
-                training.cpp aggregation.cpp)
+                training.cpp aggregation.cpp replanning.cpp)
 kfb_unity_group(kfb_cli_core config robustness.cpp config.cpp start-state.cpp trajectory-csv.cpp
                 progress-line.cpp stage.cpp judged-closed-loop.cpp)
 kfb_unity_group(kfb_cli_core commands commands.cpp closed-loop-command.cpp distributed-data.cpp

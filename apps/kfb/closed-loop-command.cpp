@@ -16,9 +16,8 @@
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/training/relative-power-along-loop.hpp"
-#include "kfb/training/replanning-closed-loop.hpp"
-#include "pipeline.hpp"
 #include "plant.hpp"
+#include "replanning.hpp"
 #include "resource-check.hpp"
 #include "stage.hpp"
 #include "start-state.hpp"
@@ -48,39 +47,6 @@ ClosedLoopOptions::NewtonSolver newtonSolver(const std::string& name, const std:
   if (name == "krylov") return ClosedLoopOptions::NewtonSolver::kKrylov;
   throw InvalidArgument(option + " = \"" + name + "\" is unknown: expected auto, dense or krylov");
 }
-
-namespace {
-
-// The loop of the surrogate law that replans where its data end (ReplanningClosedLoop, with the
-// config's coverage.replanning settings); `report` gets when it replanned and the solve's
-// status and time.
-ClosedLoopResult replannedLoop(const Config& config,
-                               const Plant& plant,
-                               const FeedbackLaw& law,
-                               const ClosedLoopOptions& settings,
-                               const Eigen::VectorXd& x0,
-                               nlohmann::json& report) {
-  if (plant.reduction)
-    throw InvalidArgument(
-        "--replan is not available with a reduction (the plan would be the reduced model's)");
-  const auto& stages = static_cast<const SurrogateFeedbackLaw&>(law).foldedSurrogate().stages();
-  if (stages.empty()) throw InvalidArgument("--replan: the surrogate has no stages");
-  const ReplanningClosedLoop replanning(plant.ocp, settings, openLoopOptions(config, true),
-                                        config.coverage.replanning);
-  const StartShorthand& shorthand = *plant.shorthand;
-  const ReplannedLoop loop = replanning.simulate(
-      law, PowerFunctionTpl<double>(stages.back()), solveLqr(plant.ocp).gain(), x0,
-      [&](const Eigen::VectorXd& x) { return std::vector<Eigen::VectorXd>{shorthand.atRest(x)}; });
-  auto number = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
-  report = {{"replanned_at", number(loop.replanned_at)},
-            {"trigger_power", number(loop.trigger_power)},
-            {"plan_status",
-             loop.plan_status.empty() ? nlohmann::json() : nlohmann::json(loop.plan_status)},
-            {"plan_seconds", loop.plan_seconds}};
-  return loop.loop;
-}
-
-}  // namespace
 
 nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   if (options.surrogate.empty() == options.law.empty())
@@ -113,9 +79,16 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   const ClosedLoopSimulator simulator(plant.closedLoopOcp(), settings);
   const Stage stage("the closed-loop simulation");
   nlohmann::json replanning;
-  const ClosedLoopResult result = options.replan
-                                      ? replannedLoop(config, plant, *law, settings, x0, replanning)
-                                      : simulator.simulate(*law_on_plant, plant.lift(x0));
+  ClosedLoopResult result;
+  if (options.replan) {
+    const ReplannedLoop loop =
+        PlantReplanning(config, plant, static_cast<const SurrogateFeedbackLaw&>(*law), settings)
+            .simulate(x0);
+    replanning = PlantReplanning::report(loop);
+    result = loop.loop;
+  } else {
+    result = simulator.simulate(*law_on_plant, plant.lift(x0));
+  }
 
   nlohmann::json out = {{"law", options.law.empty() ? "surrogate" : "lqr"},
                         {"cost", result.cost},

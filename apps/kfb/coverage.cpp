@@ -20,9 +20,9 @@
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/parallel-for.hpp"
 #include "kfb/training/relative-power-along-loop.hpp"
-#include "kfb/training/replanning-closed-loop.hpp"
 #include "pipeline.hpp"
 #include "progress-line.hpp"
+#include "replanning.hpp"
 #include "resource-check.hpp"
 
 namespace kfb::cli {
@@ -73,22 +73,15 @@ std::vector<std::vector<json>> judgeLaws(const Config& config,
   return rows;
 }
 
-// The surrogate law that replans where its data end (ReplanningClosedLoop), from every start:
-// its verdict row with when it replanned and how long the online solve took.
+// The surrogate law that replans where its data end (PlantReplanning), from every start: its
+// verdict row with when it replanned and how long the online solve took.
 std::vector<json> judgeReplanning(const Config& config,
                                   const Plant& plant,
                                   const std::vector<StartSpec>& starts,
                                   const OpenLoopBatchResult& optimum,
-                                  const FeedbackLaw& law,
-                                  const PowerFunctionTpl<double>& power,
-                                  const Eigen::MatrixXd& gain) {
+                                  const SurrogateFeedbackLaw& law) {
   const ClosedLoopVerdictRuleTpl<double> rule = coverageRule(config);
-  const ReplanningClosedLoop replanning(plant.ocp, ClosedLoopOptions(),
-                                        openLoopOptions(config, true), config.coverage.replanning);
-  const StartShorthand& shorthand = *plant.shorthand;
-  const auto anchors = [&](const Eigen::VectorXd& x) {
-    return std::vector<Eigen::VectorXd>{shorthand.atRest(x)};
-  };
+  const PlantReplanning replanning(config, plant, law);
   std::vector<json> rows(starts.size());
   long done = 0;
   std::mutex progress_mutex;
@@ -101,16 +94,14 @@ std::vector<json> judgeReplanning(const Config& config,
                 {"open_loop_converged", ol.converged},
                 {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
                 {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
-    const Eigen::VectorXd x0 = shorthand.apply(start, plant.ocp.stateDim());
+    const Eigen::VectorXd x0 = plant.shorthand->apply(start, plant.ocp.stateDim());
     try {
-      const ReplannedLoop loop = replanning.simulate(law, power, gain, x0, anchors);
+      const ReplannedLoop loop = replanning.simulate(x0);
       row.update(judgedLoop(x0, ol, loop.loop, rule));
-      row["replanned_at"] = nullIfNaN(loop.replanned_at);
-      row["trigger_power"] = nullIfNaN(loop.trigger_power);
-      if (!loop.plan_status.empty()) {
-        row["plan_status"] = loop.plan_status;
-        row["plan_seconds"] = loop.plan_seconds;
-      }
+      const json report = PlantReplanning::report(loop);
+      for (const auto& [key, value] : report.items())
+        if (!value.is_null() || key == "replanned_at") row[key] = value;
+      if (loop.plan_status.empty()) row.erase("plan_seconds");
     } catch (const NumericalError& e) {  // CVODE gave up on the law's loop or the plan's
       row.update({{"success", false}, {"message", e.what()}});
     }
@@ -311,9 +302,7 @@ json coverageStudy(const Config& config,
   const PowerFunctionTpl<double> power(surrogate.stages().back());
   auto rows = judgeLaws(config, plant, starts, optimum, {&surrogate_law, &lqr_law}, power);
   const bool replan = config.coverage.replan && !plant.reduction;
-  if (replan)
-    rows.push_back(
-        judgeReplanning(config, plant, starts, optimum, surrogate_law, power, lqr_law.gain()));
+  if (replan) rows.push_back(judgeReplanning(config, plant, starts, optimum, surrogate_law));
 
   json result = {{"model", plant.source},
                  {"reduction", plant.reductionJson()},

@@ -66,7 +66,8 @@ std::vector<double> numbers(const std::string& list) {
 }
 
 // The input map L of the stage.
-Eigen::MatrixXd inputMap(const std::string& input, const kfb::DescriptorOcp& ocp,
+Eigen::MatrixXd inputMap(const std::string& input,
+                         const kfb::DescriptorOcp& ocp,
                          const Eigen::MatrixXd& states) {
   const Eigen::Index n = ocp.stateDim();
   Eigen::MatrixXd l = Eigen::MatrixXd::Identity(n, n);

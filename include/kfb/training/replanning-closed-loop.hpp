@@ -64,7 +64,9 @@ class ReplanningClosedLoop {
   /// \param[in] ocp the plant, its cost and horizon T
   /// \param[in] loop the simulator's options (horizon 0: the OCP's)
   /// \param[in] open_loop the online solves' options (a start inside the obstacle is allowed:
-  ///   the plant is where it is)
+  ///   the plant is where it is; the plan's grid is a tenth of the loop's output step, for
+  ///   its linear interpolation)
+  /// \param[in] options when to replan
   /// \throws InvalidArgument for options out of range
   ReplanningClosedLoop(DescriptorOcpTpl<double> ocp,
                        ClosedLoopOptions loop,
@@ -73,6 +75,8 @@ class ReplanningClosedLoop {
 
   /// \param[in] law the surrogate's law  \param[in] power its last stage's power function
   /// \param[in] gain the tracking gain G (m × N; the LQR gain, say)
+  /// \param[in] x0 the start (may lie inside the obstacle only if the law's loop allows it)
+  /// \param[in] anchors the start homotopy's anchors for the state where the plan starts
   /// \throws InvalidArgument for sizes that do not fit; NumericalError when CVODE fails
   ReplannedLoop simulate(const FeedbackLawTpl<double>& law,
                          const PowerFunctionTpl<double>& power,

@@ -1,0 +1,54 @@
+// SPDX-License-Identifier: BSD-3-Clause
+#include "replanning.hpp"
+
+#include <cmath>
+
+#include "commands.hpp"
+#include "judged-closed-loop.hpp"
+#include "kfb/errors.hpp"
+#include "kfb/ocp/lqr.hpp"
+#include "pipeline.hpp"
+
+namespace kfb::cli {
+namespace {
+
+const StartShorthand& shorthandOf(const Plant& plant) {
+  if (plant.reduction)
+    throw InvalidArgument(
+        "replanning is not available with a reduction (the plan would be the reduced model's)");
+  return plant.requireShorthand("replanning (the start homotopy from rest)");
+}
+
+const KernelExpansionTpl<double>& lastStage(const SurrogateFeedbackLaw& law) {
+  const auto& stages = law.foldedSurrogate().stages();
+  if (stages.empty()) throw InvalidArgument("replanning: the surrogate has no stages");
+  return stages.back();  // the folded stage has the surrogate's kernel and centres
+}
+
+}  // namespace
+
+PlantReplanning::PlantReplanning(const Config& config,
+                                 const Plant& plant,
+                                 const SurrogateFeedbackLaw& law,
+                                 const ClosedLoopOptions& settings)
+    : law_(law),
+      shorthand_(shorthandOf(plant)),
+      replanning_(plant.ocp, settings, openLoopOptions(config, true), config.coverage.replanning),
+      power_(lastStage(law)),
+      gain_(solveLqr(plant.ocp).gain()) {}
+
+ReplannedLoop PlantReplanning::simulate(const Eigen::VectorXd& x0) const {
+  return replanning_.simulate(law_, power_, gain_, x0, [this](const Eigen::VectorXd& x) {
+    return std::vector<Eigen::VectorXd>{shorthand_.atRest(x)};
+  });
+}
+
+nlohmann::json PlantReplanning::report(const ReplannedLoop& loop) {
+  return {{"replanned_at", nullIfNaN(loop.replanned_at)},
+          {"trigger_power", nullIfNaN(loop.trigger_power)},
+          {"plan_status",
+           loop.plan_status.empty() ? nlohmann::json() : nlohmann::json(loop.plan_status)},
+          {"plan_seconds", loop.plan_seconds}};
+}
+
+}  // namespace kfb::cli

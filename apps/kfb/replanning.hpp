@@ -1,0 +1,46 @@
+// SPDX-License-Identifier: BSD-3-Clause
+// The surrogate law that replans where its data end, on a plant with the config's
+// coverage.replanning settings: what kfb coverage, kfb closed-loop --replan and Python's
+// replanning_closed_loop run (docs/coverage.md, "Acting on P: replanning").
+#ifndef KFB_CLI_REPLANNING_HPP_
+#define KFB_CLI_REPLANNING_HPP_
+
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
+
+#include "config.hpp"
+#include "kfb/feedback/surrogate-feedback-law.hpp"
+#include "kfb/kernels/power-function.hpp"
+#include "kfb/training/replanning-closed-loop.hpp"
+#include "plant.hpp"
+
+namespace kfb::cli {
+
+class PlantReplanning {
+ public:
+  /// \param[in] law the surrogate's law (referenced: it must outlive this)
+  /// \param[in] settings the loop's simulation options
+  /// \throws InvalidArgument for a reduced plant (the plan would be the reduced model's), a
+  /// plant without start shorthand or a surrogate without stages
+  PlantReplanning(const Config& config,
+                  const Plant& plant,
+                  const SurrogateFeedbackLaw& law,
+                  const ClosedLoopOptions& settings = ClosedLoopOptions());
+
+  /// \brief The loop from x0 (thread-safe). \throws NumericalError when CVODE fails
+  ReplannedLoop simulate(const Eigen::VectorXd& x0) const;
+
+  /// replanned_at, trigger_power (null if NaN), plan_status (null: no solve), plan_seconds.
+  static nlohmann::json report(const ReplannedLoop& loop);
+
+ private:
+  const SurrogateFeedbackLaw& law_;
+  const StartShorthand& shorthand_;
+  ReplanningClosedLoop replanning_;
+  PowerFunctionTpl<double> power_;
+  Eigen::MatrixXd gain_;
+};
+
+}  // namespace kfb::cli
+
+#endif  // KFB_CLI_REPLANNING_HPP_
