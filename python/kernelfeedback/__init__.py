@@ -26,6 +26,7 @@ from ._core import (
     Model,
     OpenLoopAttempt,
     OpenLoopResult,
+    ReplannedLoop,
     StageReport,
     SampleSet,
     Surrogate,
@@ -38,6 +39,7 @@ from ._core import (
     import_model,
     lqr,
     open_loop,
+    replanning_closed_loop,
     reproduce,
     train,
 )

@@ -234,6 +234,19 @@ def closed_loop(model: Model, law: Union[FeedbackLaw, Callable[[Array], ArrayLik
                 method: str = "bdf", newton_solver: str = "auto", with_obstacle: bool = True,
                 disturbance: Optional[Callable[[float], ArrayLike]] = None) -> ClosedLoopResult: ...
 
+class ReplannedLoop:
+    loop: ClosedLoopResult
+    replanned_at: float
+    trigger_power: float
+    plan_converged: bool
+    plan_status: str
+    plan_seconds: float
+
+def replanning_closed_loop(model: Model, surrogate: Surrogate, x0: ArrayLike, *,
+                           threshold: Optional[float] = None, look_ahead: Optional[float] = None,
+                           check_step: Optional[float] = None,
+                           near_obstacle_level: Optional[float] = None) -> ReplannedLoop: ...
+
 def data(config: Config = None, out: str = "results/data", *, force: bool = False,
          allow_failures: bool = False, keep_parts: bool = False,
          progress: Optional[Progress] = None) -> dict: ...

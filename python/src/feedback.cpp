@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Feedback laws and closed loops: kernelfeedback.FeedbackLaw (SurrogateLaw, LqrLaw,
-// FunctionLaw) and closed_loop.
+// FunctionLaw), closed_loop and replanning_closed_loop.
 #include <chrono>
 
 #include "bindings.hpp"
@@ -11,6 +11,7 @@
 #include "kfb/feedback/lqr-feedback-law.hpp"
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/ocp/lqr.hpp"
+#include "replanning.hpp"
 #include "surrogate.hpp"
 
 namespace kfb::python {
@@ -109,6 +110,34 @@ ClosedLoopResult closedLoop(const SharedModel& model,
   py::gil_scoped_release release;
   const cli::ClosedLoopLaw acting(plant, *law->law);
   return ClosedLoopSimulator(ocp, options).simulate(*acting, start, d);
+}
+
+struct ReplanningSettings {
+  std::optional<double> threshold, look_ahead, check_step, near_obstacle_level;
+};
+
+// The surrogate law that replans where its data end (kfb closed-loop --replan), with the model
+// config's coverage.replanning settings unless given.
+ReplannedLoop replanningClosedLoop(const SharedModel& model,
+                                   const Surrogate& surrogate,
+                                   const Eigen::VectorXd& x0,
+                                   const ReplanningSettings& settings) {
+  if (!surrogate.coordinates.empty())
+    model->plant.requireSurrogateOf(surrogate.coordinates, "the surrogate");
+  if (x0.size() != model->plant.ocp.stateDim())
+    throw InvalidArgument("replanning_closed_loop: x0 has " + std::to_string(x0.size()) +
+                          " entries, the model's state " +
+                          std::to_string(model->plant.ocp.stateDim()));
+  cli::Config config = model->config;
+  ReplanningOptions& o = config.coverage.replanning;
+  o.threshold = settings.threshold.value_or(o.threshold);
+  o.look_ahead = settings.look_ahead.value_or(o.look_ahead);
+  o.check_step = settings.check_step.value_or(o.check_step);
+  o.near_obstacle_level = settings.near_obstacle_level.value_or(o.near_obstacle_level);
+  const SurrogateFeedbackLawTpl<double> law(surrogate.surrogate, model->plant.ocp);
+  const cli::PlantReplanning replanning(config, model->plant, law);
+  py::gil_scoped_release release;
+  return replanning.simulate(x0);
 }
 
 void bindLaws(py::module_& m) {
@@ -219,6 +248,35 @@ model's T), integrated by SUNDIALS CVODE (`kfb closed-loop`; docs/math/feedback.
 
 Releases the GIL (Python callables take it back). CVODE failures raise
 kernelfeedback.NumericalError.)doc");
+
+  py::class_<ReplannedLoop>(m, "ReplannedLoop", R"doc(
+A loop of the replanning law: `loop` (a ClosedLoopResult on [0, T]); `replanned_at`, the time the
+open-loop plan took over (NaN: never); `trigger_power`, the largest predicted relative power near
+the obstacle at that check (or over the loop); `plan_converged`, `plan_status` ('' without a
+solve) and `plan_seconds`, the online solve's wall time.)doc")
+      .def_readonly("loop", &ReplannedLoop::loop)
+      .def_readonly("replanned_at", &ReplannedLoop::replanned_at)
+      .def_readonly("trigger_power", &ReplannedLoop::trigger_power)
+      .def_readonly("plan_converged", &ReplannedLoop::plan_converged)
+      .def_readonly("plan_status", &ReplannedLoop::plan_status)
+      .def_readonly("plan_seconds", &ReplannedLoop::plan_seconds);
+
+  m.def(
+      "replanning_closed_loop",
+      [](const SharedModel& model, const Surrogate& surrogate, const Eigen::VectorXd& x0,
+         std::optional<double> threshold, std::optional<double> look_ahead,
+         std::optional<double> check_step, std::optional<double> near_obstacle_level) {
+        return replanningClosedLoop(model, surrogate, x0,
+                                    {threshold, look_ahead, check_step, near_obstacle_level});
+      },
+      py::arg("model"), py::arg("surrogate"), py::arg("x0"), py::kw_only(),
+      py::arg("threshold") = py::none(), py::arg("look_ahead") = py::none(),
+      py::arg("check_step") = py::none(), py::arg("near_obstacle_level") = py::none(), R"doc(
+The closed loop of the surrogate's law that replans where its data end (`kfb closed-loop
+--replan`; docs/coverage.md, "Acting on P: replanning"): every check_step it predicts its own
+loop look_ahead ahead; when a predicted state near the obstacle has relative power P/sqrt(k) >=
+threshold, it solves the open-loop problem from the current state and tracks that plan. Settings
+default to the model config's coverage.replanning. Not for a reduced model. Releases the GIL.)doc");
 }
 
 }  // namespace

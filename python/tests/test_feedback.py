@@ -84,3 +84,24 @@ def test_closed_loop_equals_the_clis(model, surrogate, cli, tmp_path):
     assert loop.cost == pytest.approx(out["cost"], rel=1e-12)
     assert loop.max_penetration == pytest.approx(out["max_penetration"], rel=1e-9, abs=1e-12)
     assert loop.steps == out["steps"]
+
+
+def test_replanning_loop_equals_the_clis(model, surrogate, cli, tmp_path):
+    surrogate.save(str(tmp_path / "s.kfbs"))
+    # Moving down onto the ball, far from the data of the two starts at rest.
+    out = cli.json("closed-loop", "--surrogate", tmp_path / "s.kfbs", "--x0", "5,3,0,-10",
+                   "--replan")
+    x0 = model.start_state(5, 3, 0, -10)
+    r = kfb.replanning_closed_loop(model, surrogate, x0)
+    assert out["replanning"]["replanned_at"] is not None, out
+    assert r.replanned_at == pytest.approx(out["replanning"]["replanned_at"], abs=1e-12)
+    assert r.plan_status == out["replanning"]["plan_status"] == "converged"
+    assert r.loop.cost == pytest.approx(out["cost"], rel=1e-9)
+    # A shorter look-ahead sees less of the predicted loop at each check: it hands over no
+    # earlier, and never with a window of nothing but the current state far from the ball.
+    late = kfb.replanning_closed_loop(model, surrogate, x0, look_ahead=0.2)
+    assert np.isnan(late.replanned_at) or late.replanned_at >= r.replanned_at
+    plain = kfb.closed_loop(model, kfb.SurrogateLaw(surrogate, model), x0)
+    assert r.loop.cost <= plain.cost * (1 + 1e-6)
+    with pytest.raises(ValueError, match="replanning threshold"):
+        kfb.replanning_closed_loop(model, surrogate, x0, threshold=0.0)
