@@ -102,37 +102,46 @@ Eigen::Index ReplanningClosedLoop::firstTrigger(const PowerFunctionTpl<double>& 
   return -1;
 }
 
-ReplannedLoop ReplanningClosedLoop::simulate(const FeedbackLawTpl<double>& law,
-                                             const PowerFunctionTpl<double>& power,
-                                             const Eigen::MatrixXd& gain,
-                                             const Eigen::VectorXd& x0,
-                                             const Anchors& anchors) const {
-  if (power.inputDim() != ocp_.stateDim())
-    throw InvalidArgument("replanning: the power function has input dimension " +
-                          std::to_string(power.inputDim()) + ", expected the problem's " +
-                          std::to_string(ocp_.stateDim()));
-  ReplannedLoop result;
-  result.loop = ClosedLoopSimulator(ocp_, loop_).simulate(law, x0);  // the nominal prediction
-  const Eigen::Index k = firstTrigger(power, result.loop.x, result.trigger_power);
-  result.replanned_at = std::nan("");
-  const double horizon = result.loop.t(result.loop.t.size() - 1);
-  if (k < 0 || k + 1 >= result.loop.t.size()) return result;
-  const double t_plan = result.loop.t(k);
-  result.replanned_at = t_plan;
+double ReplanningClosedLoop::nearPower(const PowerFunctionTpl<double>& power,
+                                       const Eigen::Ref<const Eigen::VectorXd>& x) const {
+  return nearObstacle(ocp_, x, options_.near_obstacle_level) ? power.relative(x) : std::nan("");
+}
 
-  // The law's loop up to the check, simulated again to that time for its exact cost.
-  ClosedLoopOptions before = loop_;
-  before.horizon = t_plan;
-  std::optional<ClosedLoopResult> prefix;
-  if (k > 0) prefix = ClosedLoopSimulator(ocp_, before).simulate(law, x0);
-  const Eigen::VectorXd x_plan = prefix ? Eigen::VectorXd(prefix->x.rightCols(1)) : x0;
+ClosedLoopResult ReplanningClosedLoop::run(const FeedbackLawTpl<double>& law,
+                                           const DescriptorOcpTpl<double>& ocp,
+                                           const Eigen::VectorXd& x,
+                                           double t0,
+                                           double duration,
+                                           const Disturbance& disturbance,
+                                           const Measurement& measurement,
+                                           bool from_anywhere) const {
+  ClosedLoopOptions options = loop_;
+  options.horizon = duration;
+  options.allow_infeasible_start = from_anywhere;
+  options.breakpoints.clear();
+  for (double b : loop_.breakpoints)
+    if (b > t0 && b < t0 + duration) options.breakpoints.push_back(b - t0);
+  Disturbance d;
+  if (disturbance)
+    d = [&disturbance, t0](double t, Eigen::Ref<Eigen::VectorXd> out) { disturbance(t0 + t, out); };
+  Measurement m;
+  if (measurement)
+    m = [&measurement, t0](double t, const Eigen::Ref<const Eigen::VectorXd>& state,
+                           Eigen::Ref<Eigen::VectorXd> out) { measurement(t0 + t, state, out); };
+  return ClosedLoopSimulator(ocp, options).simulate(law, x, d, m);
+}
 
-  const DescriptorOcpTpl<double> rest = withHorizon(ocp_, horizon - t_plan);
-  const OpenLoopSolverTpl<double> solver(rest, open_loop_);
+bool ReplanningClosedLoop::replan(const Eigen::VectorXd& x,
+                                  double t,
+                                  double horizon,
+                                  const Anchors& anchors,
+                                  ReplannedLoop& result,
+                                  OpenLoopResultTpl<double>& plan) const {
+  result.replanned_at = t;
+  const OpenLoopSolverTpl<double> solver(withHorizon(ocp_, horizon - t), open_loop_);
   const auto t0 = std::chrono::steady_clock::now();
-  OpenLoopResultTpl<double> plan;
   try {
-    plan = anchors ? solver.solve(x_plan, anchors(x_plan)) : solver.solve(x_plan);
+    plan = anchors ? solver.solve(x, anchors(x)) : solver.solve(x);
     result.plan_status = toString(plan.status);
     result.plan_converged = plan.converged();
   } catch (const NumericalError& e) {
@@ -140,14 +149,91 @@ ReplannedLoop ReplanningClosedLoop::simulate(const FeedbackLawTpl<double>& law,
   }
   result.plan_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  if (!result.plan_converged) return result;  // no plan: the law goes on
+  return result.plan_converged;
+}
 
-  ClosedLoopOptions after = loop_;
-  after.horizon = horizon - t_plan;
-  after.allow_infeasible_start = true;  // the plant may already be inside
+ReplannedLoop ReplanningClosedLoop::simulate(const FeedbackLawTpl<double>& law,
+                                             const PowerFunctionTpl<double>& power,
+                                             const Eigen::MatrixXd& gain,
+                                             const Eigen::VectorXd& x0,
+                                             const Anchors& anchors,
+                                             const Disturbance& disturbance,
+                                             const Measurement& measurement) const {
+  if (power.inputDim() != ocp_.stateDim())
+    throw InvalidArgument("replanning: the power function has input dimension " +
+                          std::to_string(power.inputDim()) + ", expected the problem's " +
+                          std::to_string(ocp_.stateDim()));
+  if (disturbance || measurement)
+    return simulatePerturbed(law, power, gain, x0, anchors, disturbance, measurement);
+  // On the nominal plant the law's loop is its own prediction: simulated once, it tells every
+  // check what that check would predict.
+  ReplannedLoop result;
+  result.loop = ClosedLoopSimulator(ocp_, loop_).simulate(law, x0);
+  const Eigen::Index k = firstTrigger(power, result.loop.x, result.trigger_power);
+  result.replanned_at = std::nan("");
+  const double horizon = result.loop.t(result.loop.t.size() - 1);
+  if (k < 0 || k + 1 >= result.loop.t.size()) return result;
+  const double t_plan = result.loop.t(k);
+  // The law's loop up to the check, simulated again to that time for its exact cost.
+  std::optional<ClosedLoopResult> prefix;
+  if (k > 0) prefix = run(law, ocp_, x0, 0, t_plan, {}, {}, false);
+  const Eigen::VectorXd x_plan = prefix ? Eigen::VectorXd(prefix->x.rightCols(1)) : x0;
+  OpenLoopResultTpl<double> plan;
+  if (!replan(x_plan, t_plan, horizon, anchors, result, plan)) return result;  // the law goes on
   const PlanTrackingLawTpl<double> tracking(plan.t, plan.x, plan.u, gain);
-  const ClosedLoopResult tracked = ClosedLoopSimulator(rest, after).simulate(tracking, x_plan);
+  const ClosedLoopResult tracked = run(tracking, withHorizon(ocp_, horizon - t_plan), x_plan,
+                                       t_plan, horizon - t_plan, {}, {}, true);
   result.loop = prefix ? concatenated(*prefix, tracked) : tracked;
+  return result;
+}
+
+ReplannedLoop ReplanningClosedLoop::simulatePerturbed(const FeedbackLawTpl<double>& law,
+                                                      const PowerFunctionTpl<double>& power,
+                                                      const Eigen::MatrixXd& gain,
+                                                      const Eigen::VectorXd& x0,
+                                                      const Anchors& anchors,
+                                                      const Disturbance& disturbance,
+                                                      const Measurement& measurement) const {
+  const double horizon = loop_.horizon > 0 ? loop_.horizon : double(ocp_.horizon());
+  const auto checks = requireMultipleOf("the loop's horizon", horizon, "replanning check_step",
+                                        options_.check_step);
+  ReplannedLoop result;
+  result.replanned_at = result.trigger_power = std::nan("");
+  std::optional<ClosedLoopResult> done;  // the loop so far
+  auto append = [&done](ClosedLoopResult&& part) {
+    done = done ? concatenated(*done, part) : std::move(part);
+  };
+  Eigen::VectorXd x = x0, seen(x0.size());
+  for (Eigen::Index k = 0; k < checks; ++k) {
+    const double t = double(k) * options_.check_step;
+    // The controller's view of the state, and its nominal prediction from there.
+    seen = x;
+    if (measurement) measurement(t, x, seen);
+    const double ahead = std::min(options_.look_ahead, horizon - t);
+    double window = nearPower(power, seen);
+    if (ahead >= loop_.output_step) {
+      const Eigen::MatrixXd predicted = run(law, ocp_, seen, t, ahead, {}, {}, true).x;
+      for (Eigen::Index j = 0; j < predicted.cols(); ++j)
+        window = std::fmax(window, nearPower(power, predicted.col(j)));
+    }
+    result.trigger_power = std::fmax(result.trigger_power, window);
+    if (window >= options_.threshold) {
+      result.trigger_power = window;
+      OpenLoopResultTpl<double> plan;
+      if (replan(seen, t, horizon, anchors, result, plan)) {
+        const PlanTrackingLawTpl<double> tracking(plan.t, plan.x, plan.u, gain);
+        append(run(tracking, withHorizon(ocp_, horizon - t), x, t, horizon - t, disturbance,
+                   measurement, t > 0));
+      } else {  // no plan: the law goes on for the rest of the loop
+        append(run(law, ocp_, x, t, horizon - t, disturbance, measurement, t > 0));
+      }
+      result.loop = std::move(*done);
+      return result;
+    }
+    append(run(law, ocp_, x, t, options_.check_step, disturbance, measurement, t > 0));
+    x = done->x.rightCols(1);
+  }
+  result.loop = std::move(*done);
   return result;
 }
 

@@ -77,14 +77,51 @@ class ReplanningClosedLoop {
   /// \param[in] gain the tracking gain G (m × N; the LQR gain, say)
   /// \param[in] x0 the start (may lie inside the obstacle only if the law's loop allows it)
   /// \param[in] anchors the start homotopy's anchors for the state where the plan starts
-  /// \throws InvalidArgument for sizes that do not fit; NumericalError when CVODE fails
+  /// \param[in] disturbance, measurement perturb the plant and what the controller sees, as
+  ///   for ClosedLoopSimulator::simulate (empty: none). With either, the loop runs check by
+  ///   check: each check predicts from the measured state on the nominal model, and the plant
+  ///   moves on under the disturbance. Without, the law's loop is its own prediction and is
+  ///   simulated once (the same loop, cheaper).
+  /// \throws InvalidArgument for sizes that do not fit or a horizon that is not a multiple of
+  /// check_step (with a perturbation); NumericalError when CVODE fails
   ReplannedLoop simulate(const FeedbackLawTpl<double>& law,
                          const PowerFunctionTpl<double>& power,
                          const Eigen::MatrixXd& gain,
                          const Eigen::VectorXd& x0,
-                         const Anchors& anchors = {}) const;
+                         const Anchors& anchors = {},
+                         const Disturbance& disturbance = {},
+                         const Measurement& measurement = {}) const;
 
  private:
+  /// simulate() with a disturbance or a measurement hook: check by check.
+  ReplannedLoop simulatePerturbed(const FeedbackLawTpl<double>& law,
+                                  const PowerFunctionTpl<double>& power,
+                                  const Eigen::MatrixXd& gain,
+                                  const Eigen::VectorXd& x0,
+                                  const Anchors& anchors,
+                                  const Disturbance& disturbance,
+                                  const Measurement& measurement) const;
+  /// P(x)/√k(x, x) where the penalty is felt, NaN elsewhere.
+  double nearPower(const PowerFunctionTpl<double>& power,
+                   const Eigen::Ref<const Eigen::VectorXd>& x) const;
+  /// The loop of `law` on `ocp` from x at time t0 for `duration`, the hooks and breakpoints
+  /// shifted by t0; a start inside the obstacle is allowed if `from_anywhere`.
+  ClosedLoopResult run(const FeedbackLawTpl<double>& law,
+                       const DescriptorOcpTpl<double>& ocp,
+                       const Eigen::VectorXd& x,
+                       double t0,
+                       double duration,
+                       const Disturbance& disturbance,
+                       const Measurement& measurement,
+                       bool from_anywhere) const;
+  /// Solves the open loop from x at time t over the rest of the horizon into `plan`; records
+  /// the time, status and wall time in `result`; whether it converged.
+  bool replan(const Eigen::VectorXd& x,
+              double t,
+              double horizon,
+              const Anchors& anchors,
+              ReplannedLoop& result,
+              OpenLoopResultTpl<double>& plan) const;
   /// The first check (a column of the loop's grid) whose look-ahead window reaches the
   /// threshold, or −1; `worst` gets that window's (or the whole loop's) largest power.
   Eigen::Index firstTrigger(const PowerFunctionTpl<double>& power,

@@ -9,6 +9,7 @@
 #include "kfb/data/lqr-superposition.hpp"
 #include "kfb/data/open-loop-batch.hpp"
 #include "kfb/errors.hpp"
+#include "kfb/feedback/force-pulses.hpp"
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/multi-stage-trainer.hpp"
@@ -123,6 +124,54 @@ TEST(ReplanningClosedLoop, LeavesALoopOnItsDataAlone) {
   EXPECT_LT(replanned.trigger_power, 0.3);
   EXPECT_EQ(replanned.loop.x, alone.x);
   EXPECT_EQ(replanned.loop.cost, alone.cost);
+}
+
+kfb::ReplanningClosedLoop shortReplanning(const ReplanningCase& c,
+                                          std::vector<double> breakpoints = {}) {
+  kfb::ClosedLoopOptions loop;
+  loop.horizon = 4;  // long enough to pass the ball, short enough for a check-by-check run
+  loop.breakpoints = std::move(breakpoints);
+  return kfb::ReplanningClosedLoop(c.ocp, loop, kfb::OpenLoopOptions(), {});
+}
+
+// Check by check (the path a disturbance takes; here one that is zero) and the nominal shortcut
+// (the law's loop as its own prediction) are the same loop.
+TEST(ReplanningClosedLoop, ChecksOneByOneAgreeWithTheNominalShortcut) {
+  const ReplanningCase& c = replanningCase();
+  const kfb::SurrogateFeedbackLaw law(c.surrogate, c.ocp);
+  const kfb::PowerFunction power(c.surrogate.stages().back());
+  const Eigen::VectorXd x0 = c.model.startState(7.5, 4, 0, -9);
+  const auto replanning = shortReplanning(c);
+  const auto nominal = replanning.simulate(law, power, c.gain, x0);
+  const kfb::Disturbance zero = [](double, Eigen::Ref<Eigen::VectorXd>) {};
+  const auto checked = replanning.simulate(law, power, c.gain, x0, {}, zero);
+  ASSERT_TRUE(nominal.plan_converged);
+  ASSERT_TRUE(checked.plan_converged);
+  EXPECT_DOUBLE_EQ(checked.replanned_at, nominal.replanned_at);
+  EXPECT_NEAR(checked.trigger_power, nominal.trigger_power, 1e-6);
+  ASSERT_EQ(checked.loop.t.size(), nominal.loop.t.size());
+  EXPECT_LE((checked.loop.t - nominal.loop.t).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LE((checked.loop.x - nominal.loop.x).cwiseAbs().maxCoeff(), 1e-5 * x0.norm());
+  EXPECT_NEAR(checked.loop.cost, nominal.loop.cost, 1e-5 * nominal.loop.cost);
+}
+
+// A push the controller cannot foresee: from a training start, which never replans, a downward
+// pulse on the gripper at t = 0.5 drives the body onto the ball away from the data. The loop
+// replans after the push began, not before, and from the pushed state.
+TEST(ReplanningClosedLoop, ReplansAfterAnUnforeseenPush) {
+  const ReplanningCase& c = replanningCase();
+  const kfb::SurrogateFeedbackLaw law(c.surrogate, c.ocp);
+  const kfb::PowerFunction power(c.surrogate.stages().back());
+  const Eigen::VectorXd x0 = c.model.startState(8, 4, 0, 0);
+  const std::vector<kfb::ForcePulse> pulses = {{0.5, 0.3, Eigen::Vector2d(-20, -250)}};
+  const auto replanning = shortReplanning(c, kfb::pulseEdges(pulses));
+  ASSERT_TRUE(std::isnan(replanning.simulate(law, power, c.gain, x0).replanned_at));
+  const auto pushed =
+      replanning.simulate(law, power, c.gain, x0, {}, kfb::forcePulses(c.ocp.D(), pulses));
+  ASSERT_FALSE(std::isnan(pushed.replanned_at)) << "the push must drive the loop off its data";
+  EXPECT_GT(pushed.replanned_at, 0.5);
+  EXPECT_TRUE(pushed.plan_converged) << pushed.plan_status;
+  EXPECT_NEAR(pushed.loop.t(pushed.loop.t.size() - 1), 4.0, 1e-12);
 }
 
 TEST(ReplanningClosedLoop, RefusesOptionsOutOfRange) {
