@@ -30,17 +30,25 @@ const KernelExpansionTpl<double>& lastStage(const SurrogateFeedbackLaw& law) {
 PlantReplanning::PlantReplanning(const Config& config,
                                  const Plant& plant,
                                  const SurrogateFeedbackLaw& law,
-                                 const ClosedLoopOptions& settings)
+                                 const ClosedLoopOptions& settings,
+                                 const DescriptorOcpTpl<double>* loop_plant)
     : law_(law),
       shorthand_(shorthandOf(plant)),
-      replanning_(plant.ocp, settings, openLoopOptions(config, true), config.coverage.replanning),
+      replanning_(plant.ocp,
+                  settings,
+                  openLoopOptions(config, true),
+                  config.coverage.replanning,
+                  loop_plant ? std::optional(*loop_plant) : std::nullopt),
       power_(lastStage(law)),
       gain_(solveLqr(plant.ocp).gain()) {}
 
-ReplannedLoop PlantReplanning::simulate(const Eigen::VectorXd& x0) const {
-  return replanning_.simulate(law_, power_, gain_, x0, [this](const Eigen::VectorXd& x) {
+ReplannedLoop PlantReplanning::simulate(const Eigen::VectorXd& x0,
+                                        const Disturbance& disturbance,
+                                        const Measurement& measurement) const {
+  const auto anchors = [this](const Eigen::VectorXd& x) {
     return std::vector<Eigen::VectorXd>{shorthand_.atRest(x)};
-  });
+  };
+  return replanning_.simulate(law_, power_, gain_, x0, anchors, disturbance, measurement);
 }
 
 nlohmann::json PlantReplanning::report(const ReplannedLoop& loop) {

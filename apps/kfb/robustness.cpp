@@ -28,6 +28,7 @@
 #include "pipeline.hpp"
 #include "plant.hpp"
 #include "progress-line.hpp"
+#include "replanning.hpp"
 
 namespace kfb::cli {
 namespace {
@@ -118,10 +119,14 @@ std::vector<StartSpec> testStarts(const RobustnessConfig& r, const Plant& nomina
   return starts;
 }
 
+// The laws of the study: the surrogate's, the LQR law and the surrogate's that replans where
+// its data end (not for a reduced plant).
+constexpr const char* kLaws[] = {"surrogate", "lqr", "replanning"};
+enum LawIndex : std::size_t { kSurrogate, kLqr, kReplanning };
+
 // One closed loop and its verdict.
 struct Run {
-  std::size_t start, scenario;
-  bool surrogate;
+  std::size_t start, scenario, law;
   json row;
 };
 
@@ -142,8 +147,9 @@ struct Perturbations {
 };
 
 struct Laws {
-  const FeedbackLaw& surrogate;
+  const FeedbackLaw& surrogate;  // on the plant (projected, with a reduction)
   const FeedbackLaw& lqr;
+  const SurrogateFeedbackLaw& replanning;  // the surrogate's own law, which replanning runs
 };
 
 // The reference: the open-loop optimum of every plant from every start.
@@ -163,12 +169,38 @@ std::vector<OpenLoopBatchResult> openLoopOptima(const Config& config,
   return optimum;
 }
 
+// The loop of the replanning law on `plant` (the controller knows `nominal`), judged.
+json replannedRow(const Config& config,
+                  const Plant& nominal,
+                  const Plant& plant,
+                  const Eigen::VectorXd& x0,
+                  const OpenLoopRecord& ol,
+                  const SurrogateFeedbackLaw& law,
+                  const ClosedLoopOptions& settings,
+                  const Disturbance& push,
+                  const Measurement& noise,
+                  const ClosedLoopVerdictRuleTpl<double>& rule) {
+  try {
+    const PlantReplanning replanning(config, nominal, law, settings,
+                                     &plant == &nominal ? nullptr : &plant.ocp);
+    const ReplannedLoop loop = replanning.simulate(x0, push, noise);
+    json row = judgedLoop(x0, ol, loop.loop, rule);
+    row.update(PlantReplanning::report(loop));
+    return row;
+  } catch (const NumericalError& e) {  // CVODE gave up on the law's loop or the plan's
+    return {{"success", false}, {"message", e.what()}};
+  }
+}
+
 // The closed loop of one run against the open-loop optimum `ol` of its plant.
-json closedLoopRow(const Plant& plant,
+json closedLoopRow(const Config& config,
+                   const Plant& nominal,
+                   const Plant& plant,
                    const Scenario& scenario,
                    const StartSpec& s,
                    const OpenLoopRecord& ol,
-                   const FeedbackLaw& law,
+                   const Laws& laws,
+                   std::size_t law,
                    const Perturbations& perturbations,
                    const ClosedLoopVerdictRuleTpl<double>& rule) {
   const Eigen::VectorXd x0 = plant.lift(plant.shorthand->apply(s, plant.ocp.stateDim()));
@@ -181,9 +213,15 @@ json closedLoopRow(const Plant& plant,
   if (scenario.pulses) settings.breakpoints = pulseEdges(perturbations.pulses);
   if (scenario.noise)
     settings.breakpoints = heldNoiseBreakpoints(perturbations.noise_hold, perturbations.horizon);
-  row.update(judgedClosedLoop(plant.closedLoopOcp(), x0, ol, law, settings, rule,
-                              scenario.pulses ? perturbations.push : nullptr,
-                              scenario.noise ? perturbations.noise : nullptr));
+  const Disturbance push = scenario.pulses ? perturbations.push : nullptr;
+  const Measurement noise = scenario.noise ? perturbations.noise : nullptr;
+  if (law == kReplanning)
+    row.update(
+        replannedRow(config, nominal, plant, x0, ol, laws.replanning, settings, push, noise, rule));
+  else
+    row.update(judgedClosedLoop(plant.closedLoopOcp(), x0, ol,
+                                law == kSurrogate ? laws.surrogate : laws.lqr, settings, rule, push,
+                                noise));
   return row;
 }
 
@@ -204,10 +242,10 @@ void runClosedLoops(const Config& config,
   parallelFor(static_cast<long>(runs.size()), config.pipeline.threads, [&](long k) {
     Run& run = runs[static_cast<std::size_t>(k)];
     const Scenario& scenario = scenarios[run.scenario];
-    json row = closedLoopRow(plants[scenario.plant].plant, scenario, starts[run.start],
-                             optimum[scenario.plant].records[run.start],
-                             run.surrogate ? laws.surrogate : laws.lqr, perturbations, rule);
-    row["law"] = run.surrogate ? "surrogate" : "lqr";
+    json row = closedLoopRow(config, plants.front().plant, plants[scenario.plant].plant, scenario,
+                             starts[run.start], optimum[scenario.plant].records[run.start], laws,
+                             run.law, perturbations, rule);
+    row["law"] = kLaws[run.law];
     run.row = std::move(row);
     std::lock_guard<std::mutex> lock(progress_mutex);
     progress.update(static_cast<long long>(++done), static_cast<long long>(runs.size()));
@@ -219,13 +257,14 @@ json summarize(const std::vector<Scenario>& scenarios, const std::vector<Run>& r
   json summary = json::array();
   for (std::size_t s = 0; s < scenarios.size(); ++s) {
     json entry = {{"scenario", scenarios[s].name}, {"description", scenarios[s].description}};
-    for (bool sr : {true, false}) {
-      int successes = 0, runs_here = 0, failed_integrations = 0;
+    for (std::size_t law = 0; law < std::size(kLaws); ++law) {
+      int successes = 0, runs_here = 0, failed_integrations = 0, replans = 0;
       std::vector<double> ratios;
       double worst_penetration = 0, worst_ratio = 0;
       for (const Run& run : runs) {
-        if (run.scenario != s || run.surrogate != sr) continue;
+        if (run.scenario != s || run.law != law) continue;
         ++runs_here;
+        replans += run.row.contains("replanned_at") && !run.row["replanned_at"].is_null();
         successes += run.row["success"].get<bool>() ? 1 : 0;
         if (run.row.contains("message")) {
           ++failed_integrations;
@@ -237,13 +276,14 @@ json summarize(const std::vector<Scenario>& scenarios, const std::vector<Run>& r
           worst_ratio = std::max(worst_ratio, ratios.back());
         }
       }
-      entry[sr ? "surrogate" : "lqr"] = {
-          {"runs", runs_here},
-          {"successes", successes},
-          {"failed_integrations", failed_integrations},
-          {"median_cost_ratio", nullIfNaN(median(ratios))},
-          {"max_cost_ratio", nullIfNaN(ratios.empty() ? NAN : worst_ratio)},
-          {"max_penetration", worst_penetration}};
+      if (runs_here == 0) continue;  // not run (replanning on a reduced plant)
+      entry[kLaws[law]] = {{"runs", runs_here},
+                           {"successes", successes},
+                           {"failed_integrations", failed_integrations},
+                           {"median_cost_ratio", nullIfNaN(median(ratios))},
+                           {"max_cost_ratio", nullIfNaN(ratios.empty() ? NAN : worst_ratio)},
+                           {"max_penetration", worst_penetration}};
+      if (law == kReplanning) entry[kLaws[law]]["replans"] = replans;
     }
     summary.push_back(entry);
   }
@@ -329,10 +369,11 @@ json runRobustness(const RobustnessOptions& options) {
   const std::vector<OpenLoopBatchResult> optimum =
       openLoopOptima(config, plants, starts, out / "reference-parts");
   std::vector<Run> runs;
+  const std::size_t laws_run = nominal.reduction ? 2 : 3;  // replanning: not on a reduced plant
   for (std::size_t i = 0; i < starts.size(); ++i)
     for (std::size_t s = 0; s < scenarios.size(); ++s)
-      for (bool sr : {true, false}) runs.push_back({i, s, sr, json()});
-  const Laws laws{*surrogate_on_plant, *lqr_on_plant};
+      for (std::size_t law = 0; law < laws_run; ++law) runs.push_back({i, s, law, json()});
+  const Laws laws{*surrogate_on_plant, *lqr_on_plant, surrogate_law};
   runClosedLoops(config, plants, scenarios, starts, optimum, perturbations, laws, runs);
 
   json rows = json::array();
@@ -385,6 +426,16 @@ std::string robustnessMarkdown(const json& result) {
        << " | " << fmt(b["median_cost_ratio"]) << " | " << fmt(a["max_cost_ratio"]) << " | "
        << fmt(b["max_cost_ratio"]) << " | " << fmt(a["max_penetration"]) << " | "
        << fmt(b["max_penetration"]) << " |\n";
+  }
+  if (result["summary"].empty() || !result["summary"][0].contains("replanning")) return os.str();
+  os << "\nThe surrogate law that replans where its data end (docs/coverage.md):\n\n"
+        "| scenario | success | replans | median J/J* | max J/J* | max pen. |\n"
+        "|---|---|---|---|---|---|\n";
+  for (const auto& s : result["summary"]) {
+    const auto& r = s["replanning"];
+    os << "| " << s["scenario"].get<std::string>() << " | " << r["successes"] << "/" << r["runs"]
+       << " | " << r["replans"] << " | " << fmt(r["median_cost_ratio"]) << " | "
+       << fmt(r["max_cost_ratio"]) << " | " << fmt(r["max_penetration"]) << " |\n";
   }
   return os.str();
 }

@@ -62,8 +62,10 @@ ClosedLoopResult concatenated(const ClosedLoopResult& first, const ClosedLoopRes
 ReplanningClosedLoop::ReplanningClosedLoop(DescriptorOcpTpl<double> ocp,
                                            ClosedLoopOptions loop,
                                            OpenLoopOptionsTpl<double> open_loop,
-                                           ReplanningOptions options)
+                                           ReplanningOptions options,
+                                           std::optional<DescriptorOcpTpl<double>> plant)
     : ocp_(std::move(ocp)),
+      plant_(std::move(plant)),
       loop_(std::move(loop)),
       open_loop_(std::move(open_loop)),
       options_(options) {
@@ -71,6 +73,12 @@ ReplanningClosedLoop::ReplanningClosedLoop(DescriptorOcpTpl<double> ocp,
   options_.validate();
   requireMultipleOf("replanning check_step", options_.check_step, "the loop's output_step",
                     loop_.output_step);
+  if (plant_ &&
+      (plant_->stateDim() != ocp_.stateDim() || plant_->controlDim() != ocp_.controlDim()))
+    throw InvalidArgument("replanning: the plant has " + std::to_string(plant_->stateDim()) +
+                          " states and " + std::to_string(plant_->controlDim()) +
+                          " inputs, the model " + std::to_string(ocp_.stateDim()) + " and " +
+                          std::to_string(ocp_.controlDim()));
   open_loop_.allow_infeasible_start = true;
   open_loop_.output_step = loop_.output_step / 10;
 }
@@ -163,7 +171,7 @@ ReplannedLoop ReplanningClosedLoop::simulate(const FeedbackLawTpl<double>& law,
     throw InvalidArgument("replanning: the power function has input dimension " +
                           std::to_string(power.inputDim()) + ", expected the problem's " +
                           std::to_string(ocp_.stateDim()));
-  if (disturbance || measurement)
+  if (disturbance || measurement || plant_)
     return simulatePerturbed(law, power, gain, x0, anchors, disturbance, measurement);
   // On the nominal plant the law's loop is its own prediction: simulated once, it tells every
   // check what that check would predict.
@@ -222,15 +230,15 @@ ReplannedLoop ReplanningClosedLoop::simulatePerturbed(const FeedbackLawTpl<doubl
       OpenLoopResultTpl<double> plan;
       if (replan(seen, t, horizon, anchors, result, plan)) {
         const PlanTrackingLawTpl<double> tracking(plan.t, plan.x, plan.u, gain);
-        append(run(tracking, withHorizon(ocp_, horizon - t), x, t, horizon - t, disturbance,
+        append(run(tracking, withHorizon(plant(), horizon - t), x, t, horizon - t, disturbance,
                    measurement, t > 0));
       } else {  // no plan: the law goes on for the rest of the loop
-        append(run(law, ocp_, x, t, horizon - t, disturbance, measurement, t > 0));
+        append(run(law, plant(), x, t, horizon - t, disturbance, measurement, t > 0));
       }
       result.loop = std::move(*done);
       return result;
     }
-    append(run(law, ocp_, x, t, options_.check_step, disturbance, measurement, t > 0));
+    append(run(law, plant(), x, t, options_.check_step, disturbance, measurement, t > 0));
     x = done->x.rightCols(1);
   }
   result.loop = std::move(*done);

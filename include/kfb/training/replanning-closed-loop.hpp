@@ -3,6 +3,7 @@
 #define KFB_TRAINING_REPLANNING_CLOSED_LOOP_HPP_
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,11 +68,14 @@ class ReplanningClosedLoop {
   ///   the plant is where it is; the plan's grid is a tenth of the loop's output step, for
   ///   its linear interpolation)
   /// \param[in] options when to replan
-  /// \throws InvalidArgument for options out of range
+  /// \param[in] plant the plant the loop runs on, if not `ocp` (a mismatched one: the
+  ///   controller predicts and plans on `ocp`, the model it knows); of `ocp`'s sizes
+  /// \throws InvalidArgument for options out of range or a plant of other sizes
   ReplanningClosedLoop(DescriptorOcpTpl<double> ocp,
                        ClosedLoopOptions loop,
                        OpenLoopOptionsTpl<double> open_loop,
-                       ReplanningOptions options);
+                       ReplanningOptions options,
+                       std::optional<DescriptorOcpTpl<double>> plant = std::nullopt);
 
   /// \param[in] law the surrogate's law  \param[in] power its last stage's power function
   /// \param[in] gain the tracking gain G (m × N; the LQR gain, say)
@@ -81,7 +85,7 @@ class ReplanningClosedLoop {
   ///   for ClosedLoopSimulator::simulate (empty: none). With either, the loop runs check by
   ///   check: each check predicts from the measured state on the nominal model, and the plant
   ///   moves on under the disturbance. Without, the law's loop is its own prediction and is
-  ///   simulated once (the same loop, cheaper).
+  ///   simulated once (the same loop, cheaper) — unless the plant is not the model.
   /// \throws InvalidArgument for sizes that do not fit or a horizon that is not a multiple of
   /// check_step (with a perturbation); NumericalError when CVODE fails
   ReplannedLoop simulate(const FeedbackLawTpl<double>& law,
@@ -93,7 +97,7 @@ class ReplanningClosedLoop {
                          const Measurement& measurement = {}) const;
 
  private:
-  /// simulate() with a disturbance or a measurement hook: check by check.
+  /// simulate() with a disturbance, a measurement hook or another plant: check by check.
   ReplannedLoop simulatePerturbed(const FeedbackLawTpl<double>& law,
                                   const PowerFunctionTpl<double>& power,
                                   const Eigen::MatrixXd& gain,
@@ -128,7 +132,11 @@ class ReplanningClosedLoop {
                             const Eigen::MatrixXd& states,
                             double& worst) const;
 
+  /// The plant the loop runs on.
+  const DescriptorOcpTpl<double>& plant() const { return plant_ ? *plant_ : ocp_; }
+
   DescriptorOcpTpl<double> ocp_;
+  std::optional<DescriptorOcpTpl<double>> plant_;
   ClosedLoopOptions loop_;
   OpenLoopOptionsTpl<double> open_loop_;
   ReplanningOptions options_;
