@@ -38,7 +38,7 @@ for v in variants:
     default = " (default)" if (threshold, ahead) == ("0.3", "1.5") else ""
     rows.append(f"| {threshold} | {ahead}{default} | {r['successes']}/{r['judged']} | "
                 f"{r['median_cost_ratio']:.4f} | {r['p95_cost_ratio']:.4f} | "
-                f"{r['max_excess_penetration']:.3f} | {r['replans']} | {r['failed_plans']} | "
+                f"{r['max_excess_penetration']:.3f} | {r['online_solves']} | {r['failed_plans']} | "
                 f"{r['median_plan_seconds']:.2f} | {r['max_plan_seconds']:.2f} |")
 body = ("| threshold | look-ahead | success | median J/J* | p95 J/J* | max excess penetration | "
         "online solves | failed | median s per solve | max s |\n"

@@ -328,6 +328,8 @@ Config parseConfig(const std::string& text, const std::string& source) {
                                        {"threshold", positive(c.replanning.threshold)},
                                        {"look_ahead", nonNegative(c.replanning.look_ahead)},
                                        {"check_step", positive(c.replanning.check_step)},
+                                       {"deviation", positive(c.replanning.deviation)},
+                                       {"max_replans", count(c.replanning.max_replans, 1, 1000)},
                                        {"near_obstacle_level",
                                         nonNegative(c.replanning.near_obstacle_level)}})}})}});
   if (!(c.replanning.threshold <= 1))
@@ -424,6 +426,8 @@ json coverageJson(const CoverageConfig& c) {
             {"threshold", c.replanning.threshold},
             {"look_ahead", c.replanning.look_ahead},
             {"check_step", c.replanning.check_step},
+            {"deviation", c.replanning.deviation},
+            {"max_replans", c.replanning.max_replans},
             {"near_obstacle_level", c.replanning.near_obstacle_level}}}};
 }
 

@@ -112,18 +112,20 @@ std::vector<json> judgeReplanning(const Config& config,
   return rows;
 }
 
-// The replanning law's online solves: how many loops replanned, how many solves failed, and
-// the solves' median and largest wall time.
+// The replanning law's online solves: how many loops replanned, how many solves they made, how
+// many loops' last solve failed, and the median and largest wall time of a solve (per loop).
 json summarizeReplans(const std::vector<json>& rows) {
-  int replans = 0, failed = 0;
+  int loops = 0, solves = 0, failed = 0;
   std::vector<double> seconds;
   for (const json& row : rows) {
     if (!row.contains("plan_status")) continue;
-    ++replans;
+    ++loops;
+    solves += row["replans"].get<int>();
     failed += row["plan_status"] == "converged" ? 0 : 1;
-    seconds.push_back(row["plan_seconds"].get<double>());
+    seconds.push_back(row["plan_seconds"].get<double>() / row["replans"].get<double>());
   }
-  return {{"replans", replans},
+  return {{"replanned_loops", loops},
+          {"online_solves", solves},
           {"failed_plans", failed},
           {"median_plan_seconds", nullIfNaN(median(seconds))},
           {"max_plan_seconds",
@@ -379,9 +381,10 @@ std::string coverageMarkdown(const json& result) {
          << " | " << bin["judged"] << " | " << bin["successes"] << " |\n";
   }
   if (result["replanning"].is_object())
-    os << "\nThe replanning law solved " << result["replanning"]["replans"]
-       << " open loops online (median " << fmt(result["replanning"]["median_plan_seconds"], "%.3g")
-       << " s, at most " << fmt(result["replanning"]["max_plan_seconds"], "%.3g") << " s; "
+    os << "\nThe replanning law solved " << result["replanning"]["online_solves"]
+       << " open loops online on " << result["replanning"]["replanned_loops"] << " loops (median "
+       << fmt(result["replanning"]["median_plan_seconds"], "%.3g") << " s, at most "
+       << fmt(result["replanning"]["max_plan_seconds"], "%.3g") << " s; "
        << result["replanning"]["failed_plans"] << " failed).\n";
   else
     os << "\nReplanning: " << result["replanning"].get<std::string>() << ".\n";

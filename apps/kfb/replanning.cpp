@@ -53,6 +53,7 @@ ReplannedLoop PlantReplanning::simulate(const Eigen::VectorXd& x0,
 
 nlohmann::json PlantReplanning::report(const ReplannedLoop& loop) {
   return {{"replanned_at", nullIfNaN(loop.replanned_at)},
+          {"replans", loop.replans},
           {"trigger_power", nullIfNaN(loop.trigger_power)},
           {"plan_status",
            loop.plan_status.empty() ? nlohmann::json() : nlohmann::json(loop.plan_status)},

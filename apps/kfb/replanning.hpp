@@ -36,7 +36,8 @@ class PlantReplanning {
                          const Disturbance& disturbance = {},
                          const Measurement& measurement = {}) const;
 
-  /// replanned_at, trigger_power (null if NaN), plan_status (null: no solve), plan_seconds.
+  /// replanned_at, replans, trigger_power (null if NaN), plan_status (the last solve's; null:
+  /// none), plan_seconds (of all solves).
   static nlohmann::json report(const ReplannedLoop& loop);
 
  private:

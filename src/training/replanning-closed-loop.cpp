@@ -20,6 +20,9 @@ void ReplanningOptions::validate() const {
   requireNonNegative("replanning near_obstacle_level", near_obstacle_level);
   requirePositive("replanning check_step", check_step);
   requireNonNegative("replanning look_ahead", look_ahead);
+  requirePositive("replanning deviation", deviation);
+  if (max_replans < 1)
+    internal::throwOutOfRange("replanning max_replans", max_replans, "an integer >= 1");
 }
 
 namespace {
@@ -56,6 +59,36 @@ ClosedLoopResult concatenated(const ClosedLoopResult& first, const ClosedLoopRes
   out.total_seconds = first.total_seconds + second.total_seconds;
   return out;
 }
+
+// A time-varying law seen from a loop that starts `offset` into it: K(t + offset, x).
+class TimeShiftedLaw : public FeedbackLawTpl<double> {
+ public:
+  TimeShiftedLaw(const FeedbackLawTpl<double>& law, double offset) : law_(law), offset_(offset) {}
+  Eigen::Index stateDim() const override { return law_.stateDim(); }
+  Eigen::Index controlDim() const override { return law_.controlDim(); }
+  Workspace makeWorkspace() const override { return law_.makeWorkspace(); }
+  void evaluate(const Eigen::Ref<const VectorXs>& x,
+                Eigen::Ref<VectorXs> u,
+                Workspace& workspace) const override {
+    law_.evaluateAt(offset_, x, u, workspace);
+  }
+  void evaluateAt(double t,
+                  const Eigen::Ref<const VectorXs>& x,
+                  Eigen::Ref<VectorXs> u,
+                  Workspace& workspace) const override {
+    law_.evaluateAt(t + offset_, x, u, workspace);
+  }
+  bool hasJacobian() const override { return law_.hasJacobian(); }
+  bool jacobian(const Eigen::Ref<const VectorXs>& x,
+                Eigen::Ref<MatrixXs> du_dx,
+                Workspace& workspace) const override {
+    return law_.jacobian(x, du_dx, workspace);
+  }
+
+ private:
+  const FeedbackLawTpl<double>& law_;
+  double offset_;
+};
 
 }  // namespace
 
@@ -127,8 +160,11 @@ ClosedLoopResult ReplanningClosedLoop::run(const FeedbackLawTpl<double>& law,
   options.horizon = duration;
   options.allow_infeasible_start = from_anywhere;
   options.breakpoints.clear();
+  // Edges on the segment's ends (a noise hold of the check step, say) are its ends already; a
+  // rounding error must not make them a step of zero length.
+  const double margin = 1e-9 * (1 + t0 + duration);
   for (double b : loop_.breakpoints)
-    if (b > t0 && b < t0 + duration) options.breakpoints.push_back(b - t0);
+    if (b - t0 > margin && b - t0 < duration - margin) options.breakpoints.push_back(b - t0);
   Disturbance d;
   if (disturbance)
     d = [&disturbance, t0](double t, Eigen::Ref<Eigen::VectorXd> out) { disturbance(t0 + t, out); };
@@ -146,6 +182,8 @@ bool ReplanningClosedLoop::replan(const Eigen::VectorXd& x,
                                   ReplannedLoop& result,
                                   OpenLoopResultTpl<double>& plan) const {
   result.replanned_at = t;
+  ++result.replans;
+  result.plan_converged = false;
   const OpenLoopSolverTpl<double> solver(withHorizon(ocp_, horizon - t), open_loop_);
   const auto t0 = std::chrono::steady_clock::now();
   try {
@@ -155,7 +193,7 @@ bool ReplanningClosedLoop::replan(const Eigen::VectorXd& x,
   } catch (const NumericalError& e) {
     result.plan_status = std::string("error: ") + e.what();
   }
-  result.plan_seconds =
+  result.plan_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return result.plan_converged;
 }
@@ -208,37 +246,46 @@ ReplannedLoop ReplanningClosedLoop::simulatePerturbed(const FeedbackLawTpl<doubl
   ReplannedLoop result;
   result.replanned_at = result.trigger_power = std::nan("");
   std::optional<ClosedLoopResult> done;  // the loop so far
-  auto append = [&done](ClosedLoopResult&& part) {
-    done = done ? concatenated(*done, part) : std::move(part);
-  };
+  std::optional<PlanTrackingLawTpl<double>> tracking;
+  double plan_start = 0, plan_scale = 0;  // when the plan began, and the norm of its start
   Eigen::VectorXd x = x0, seen(x0.size());
   for (Eigen::Index k = 0; k < checks; ++k) {
     const double t = double(k) * options_.check_step;
-    // The controller's view of the state, and its nominal prediction from there.
-    seen = x;
+    seen = x;  // the controller's view of the state
     if (measurement) measurement(t, x, seen);
-    const double ahead = std::min(options_.look_ahead, horizon - t);
-    double window = nearPower(power, seen);
-    if (ahead >= loop_.output_step) {
-      const Eigen::MatrixXd predicted = run(law, ocp_, seen, t, ahead, {}, {}, true).x;
-      for (Eigen::Index j = 0; j < predicted.cols(); ++j)
-        window = std::fmax(window, nearPower(power, predicted.col(j)));
-    }
-    result.trigger_power = std::fmax(result.trigger_power, window);
-    if (window >= options_.threshold) {
-      result.trigger_power = window;
-      OpenLoopResultTpl<double> plan;
-      if (replan(seen, t, horizon, anchors, result, plan)) {
-        const PlanTrackingLawTpl<double> tracking(plan.t, plan.x, plan.u, gain);
-        append(run(tracking, withHorizon(plant(), horizon - t), x, t, horizon - t, disturbance,
-                   measurement, t > 0));
-      } else {  // no plan: the law goes on for the rest of the loop
-        append(run(law, plant(), x, t, horizon - t, disturbance, measurement, t > 0));
+    bool replan_now = false;
+    if (tracking) {  // off the plan: a disturbance or the model's error pushed the plant away
+      replan_now =
+          result.replans < options_.max_replans &&
+          (seen - tracking->stateAt(t - plan_start)).norm() > options_.deviation * plan_scale;
+    } else if (result.replans == 0) {  // the law's nominal prediction from the measured state
+      double window = nearPower(power, seen);
+      const double ahead = std::min(options_.look_ahead, horizon - t);
+      if (ahead >= loop_.output_step) {
+        const Eigen::MatrixXd predicted = run(law, ocp_, seen, t, ahead, {}, {}, true).x;
+        for (Eigen::Index j = 0; j < predicted.cols(); ++j)
+          window = std::fmax(window, nearPower(power, predicted.col(j)));
       }
-      result.loop = std::move(*done);
-      return result;
+      replan_now = window >= options_.threshold;
+      result.trigger_power = replan_now ? window : std::fmax(result.trigger_power, window);
     }
-    append(run(law, plant(), x, t, options_.check_step, disturbance, measurement, t > 0));
+    if (replan_now) {
+      OpenLoopResultTpl<double> plan;
+      const double first = result.replanned_at;
+      const bool converged = replan(seen, t, horizon, anchors, result, plan);
+      if (!std::isnan(first)) result.replanned_at = first;
+      tracking.reset();
+      if (converged) {
+        tracking.emplace(plan.t, plan.x, plan.u, gain);
+        plan_start = t;
+        plan_scale = seen.norm();
+      }
+    }
+    ClosedLoopResult part =
+        tracking ? run(TimeShiftedLaw(*tracking, t - plan_start), plant(), x, t,
+                       options_.check_step, disturbance, measurement, t > 0)
+                 : run(law, plant(), x, t, options_.check_step, disturbance, measurement, t > 0);
+    done = done ? concatenated(*done, part) : std::move(part);
     x = done->x.rightCols(1);
   }
   result.loop = std::move(*done);

@@ -715,7 +715,7 @@ TEST_F(KfbCli, CoverageJudgesEachStartAgainstItsOpenLoopOptimum) {
   }
   long replans = 0;
   for (const auto& row : all["rows"]["replanning"]) replans += row.contains("plan_status");
-  EXPECT_EQ(j["replanning"]["replans"], replans);
+  EXPECT_EQ(j["replanning"]["replanned_loops"], replans);
   for (const char* file : {"coverage.md", "coverage.csv", "coverage.gp"})
     EXPECT_TRUE(fs::exists(out / file)) << file;
   EXPECT_FALSE(fs::exists(out / "reference-parts"));  // the optima's checkpoint, done with

@@ -49,10 +49,15 @@ class PlanTrackingLawTpl : public FeedbackLawTpl<Scalar_> {
                 Eigen::Ref<MatrixXs> du_dx,
                 Workspace& workspace) const override;
 
+  /// \brief x*(t), interpolated as evaluateAt() does (allocates: for monitoring, not the loop).
+  VectorXs stateAt(Scalar t) const;
   const VectorXs& times() const { return t_; }
   const MatrixXs& gain() const { return gain_; }
 
  private:
+  /// The interval i of t (t_i ≤ t ≤ t_{i+1}, clamped to the span) and the weight w of t_{i+1}.
+  void locate(Scalar t, Eigen::Index& i, Scalar& w) const;
+
   VectorXs t_;
   MatrixXs x_, u_, gain_;
 };

@@ -51,23 +51,38 @@ void PlanTrackingLawTpl<Scalar>::evaluate(const Eigen::Ref<const VectorXs>& x,
 }
 
 template <typename Scalar>
+void PlanTrackingLawTpl<Scalar>::locate(Scalar t, Eigen::Index& i, Scalar& w) const {
+  const Eigen::Index last = t_.size() - 1;
+  i = std::clamp<Eigen::Index>(
+      std::upper_bound(t_.data(), t_.data() + t_.size(), t) - t_.data() - 1, 0,
+      std::max<Eigen::Index>(last - 1, 0));
+  const Eigen::Index j = std::min(i + 1, last);
+  w = j == i ? Scalar(0) : std::clamp((t - t_(i)) / (t_(j) - t_(i)), Scalar(0), Scalar(1));
+}
+
+template <typename Scalar>
 void PlanTrackingLawTpl<Scalar>::evaluateAt(Scalar t,
                                             const Eigen::Ref<const VectorXs>& x,
                                             Eigen::Ref<VectorXs> u,
                                             Workspace& workspace) const {
   VectorXs& deviation = workspace.buffers[0];
   VectorXs& correction = workspace.buffers[1];
-  const Eigen::Index last = t_.size() - 1;
-  // The interval [t_i, t_{i+1}] holding t, and the weight of t_{i+1} (0 or 1 outside the span).
-  const Eigen::Index i = std::clamp<Eigen::Index>(
-      std::upper_bound(t_.data(), t_.data() + t_.size(), t) - t_.data() - 1, 0,
-      std::max<Eigen::Index>(last - 1, 0));
-  const Eigen::Index j = std::min(i + 1, last);
-  const Scalar w =
-      j == i ? Scalar(0) : std::clamp((t - t_(i)) / (t_(j) - t_(i)), Scalar(0), Scalar(1));
+  Eigen::Index i;
+  Scalar w;
+  locate(t, i, w);
+  const Eigen::Index j = std::min<Eigen::Index>(i + 1, t_.size() - 1);
   deviation = x - (1 - w) * x_.col(i) - w * x_.col(j);
   correction.noalias() = gain_ * deviation;
   u = (1 - w) * u_.col(i) + w * u_.col(j) - correction;
+}
+
+template <typename Scalar>
+typename PlanTrackingLawTpl<Scalar>::VectorXs PlanTrackingLawTpl<Scalar>::stateAt(Scalar t) const {
+  Eigen::Index i;
+  Scalar w;
+  locate(t, i, w);
+  const Eigen::Index j = std::min<Eigen::Index>(i + 1, t_.size() - 1);
+  return (1 - w) * x_.col(i) + w * x_.col(j);
 }
 
 template <typename Scalar>

@@ -28,6 +28,12 @@ struct ReplanningOptions {
   /// own loop `look_ahead` (≥ 0) ahead on the nominal model and checks the predicted states.
   double check_step = 0.05;
   double look_ahead = 1.5;
+  /// Once a plan is tracked, a check that finds the measured state further than
+  /// deviation·‖x(t_plan)‖ (> 0) from the plan replans from there, up to max_replans (≥ 1)
+  /// solves per loop — a disturbance or a model error the plan did not foresee. The nominal
+  /// plant stays on its plan (to the interpolation error) and replans once.
+  double deviation = 0.05;
+  int max_replans = 5;
 
   /// \throws InvalidArgument naming the option out of range.
   void validate() const;
@@ -37,21 +43,23 @@ struct ReplanningOptions {
 /// the law's loop, after it the loop that tracks the plan solved from the state there.
 struct ReplannedLoop {
   ClosedLoopResult loop;  ///< the whole loop on [0, T] (the cost and penetration of both parts)
-  /// When the plan took over (NaN: never; the loop is the law's alone).
+  /// When the first plan took over (NaN: never; the loop is the law's alone).
   double replanned_at;
+  int replans = 0;  ///< online solves (plans started from a check)
   /// The largest predicted relative power near the obstacle at the check that replanned, or
   /// over the whole loop if none did (NaN: the loop never came near the obstacle).
   double trigger_power;
-  bool plan_converged = false;  ///< a replan whose solve failed keeps the law's loop
-  std::string plan_status;      ///< the solve's status, or "error: …" (empty: no solve)
-  double plan_seconds = 0;      ///< wall time of the online open-loop solve
+  bool plan_converged = false;  ///< of the last solve; a failed first solve keeps the law's loop
+  std::string plan_status;      ///< the last solve's status, or "error: …" (empty: no solve)
+  double plan_seconds = 0;      ///< wall time of the online open-loop solves
 };
 
 /// \brief The closed loop of a surrogate law that knows when it is outside its data: it watches
 /// the relative power of its last stage along its own predicted loop and, when the loop is about
 /// to pass the obstacle where the data do not reach, solves the open-loop problem from the
 /// current state over the remaining horizon and tracks that plan, u = u*(t) − G (x − x*(t))
-/// (PlanTrackingLawTpl), for the rest of the horizon. One replan per loop.
+/// (PlanTrackingLawTpl), for the rest of the horizon — replanning when the plant leaves the plan
+/// (ReplanningOptions::deviation).
 ///
 /// The prediction is the nominal model's: on the nominal plant it is the loop itself, so a
 /// check at t that looks `look_ahead` ahead sees exactly the states the loop would reach. The
