@@ -3,7 +3,8 @@
 # (kfb reproduce), then kfb coverage per (threshold, look-ahead) of coverage.replanning, judged on
 # the same 200 moving starts. Rewrites the "coverage-replanning" block of docs/coverage.md (dated,
 # with the machine and the commit) and docs/images/coverage-replanning.png (the default's plot).
-# About 4 minutes on two cores.   KFB=path/to/kfb uses a built binary.
+# Also the surrogate of two aggregation rounds with the default settings. About 6 minutes on two
+# cores.   KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 kfb=${KFB:-build/bin/kfb}
@@ -23,6 +24,12 @@ for v in "${variants[@]}"; do
   "$kfb" coverage --config "$work/config.json" --surrogate "$work/default/surrogate.kfbs" \
     --out "$work/coverage-$threshold-$ahead" >/dev/null 2>&1
 done
+echo "coverage-replanning: the surrogate of two aggregation rounds, default settings" >&2
+echo '{"pipeline": {"aggregation": {"rounds": 2}}}' >"$work/aggregation.json"
+"$kfb" train --config "$work/aggregation.json" --data "$work/default/data" \
+  --out "$work/aggregation.kfbs" >/dev/null 2>&1
+"$kfb" coverage --surrogate "$work/aggregation.kfbs" --out "$work/coverage-aggregation" \
+  >/dev/null 2>&1
 cp "$work/coverage-0.3-1.5/coverage.png" docs/images/coverage-replanning.png
 
 PYTHONPATH=scripts python3 - "$work" "${variants[@]}" <<'PY'
@@ -31,20 +38,21 @@ from docs_block import replace_block, stamp
 
 work, variants = pathlib.Path(sys.argv[1]), sys.argv[2:]
 rows = []
-for v in variants:
-    threshold, ahead = v.split()
-    c = json.load(open(work / f"coverage-{threshold}-{ahead}" / "coverage.json"))
+runs = [(f"coverage-{t}-{a}", "default", t, a) for t, a in (v.split() for v in variants)]
+runs.append(("coverage-aggregation", "two aggregation rounds", "0.3", "1.5"))
+for directory, surrogate, threshold, ahead in runs:
+    c = json.load(open(work / directory / "coverage.json"))
     r, s = c["replanning"], c["surrogate"]
     default = " (default)" if (threshold, ahead) == ("0.3", "1.5") else ""
-    rows.append(f"| {threshold} | {ahead}{default} | {r['successes']}/{r['judged']} | "
+    rows.append(f"| {surrogate} ({s['successes']}/{s['judged']} alone) | {threshold} | "
+                f"{ahead}{default} | {r['successes']}/{r['judged']} | "
                 f"{r['median_cost_ratio']:.4f} | {r['p95_cost_ratio']:.4f} | "
                 f"{r['max_excess_penetration']:.3f} | {r['online_solves']} | {r['failed_plans']} | "
                 f"{r['median_plan_seconds']:.2f} | {r['max_plan_seconds']:.2f} |")
-body = ("| threshold | look-ahead | success | median J/J* | p95 J/J* | max excess penetration | "
-        "online solves | failed | median s per solve | max s |\n"
-        "|---|---|---|---|---|---|---|---|---|---|\n" + "\n".join(rows) +
-        f"\n\nThe surrogate alone on the same starts: {s['successes']}/{s['judged']}. Measured "
-        f"{stamp()}, by `bash scripts/coverage-replanning.sh`.\n")
+body = ("| surrogate | threshold | look-ahead | success | median J/J* | p95 J/J* | "
+        "max excess penetration | online solves | failed | median s per solve | max s |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n" + "\n".join(rows) +
+        f"\n\nMeasured {stamp()}, by `bash scripts/coverage-replanning.sh`.\n")
 replace_block("docs/coverage.md", "coverage-replanning", body)
 PY
 echo "coverage-replanning: wrote the coverage-replanning block of docs/coverage.md" >&2

@@ -238,6 +238,7 @@ class ReplannedLoop:
     loop: ClosedLoopResult
     replanned_at: float
     trigger_power: float
+    replans: int
     plan_converged: bool
     plan_status: str
     plan_seconds: float
@@ -245,7 +246,10 @@ class ReplannedLoop:
 def replanning_closed_loop(model: Model, surrogate: Surrogate, x0: ArrayLike, *,
                            threshold: Optional[float] = None, look_ahead: Optional[float] = None,
                            check_step: Optional[float] = None,
-                           near_obstacle_level: Optional[float] = None) -> ReplannedLoop: ...
+                           near_obstacle_level: Optional[float] = None,
+                           deviation: Optional[float] = None, max_replans: Optional[int] = None,
+                           disturbance: Optional[Callable[[float], ArrayLike]] = None
+                           ) -> ReplannedLoop: ...
 
 def data(config: Config = None, out: str = "results/data", *, force: bool = False,
          allow_failures: bool = False, keep_parts: bool = False,

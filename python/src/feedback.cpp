@@ -113,7 +113,8 @@ ClosedLoopResult closedLoop(const SharedModel& model,
 }
 
 struct ReplanningSettings {
-  std::optional<double> threshold, look_ahead, check_step, near_obstacle_level;
+  std::optional<double> threshold, look_ahead, check_step, near_obstacle_level, deviation;
+  std::optional<int> max_replans;
 };
 
 // The surrogate law that replans where its data end (kfb closed-loop --replan), with the model
@@ -121,7 +122,8 @@ struct ReplanningSettings {
 ReplannedLoop replanningClosedLoop(const SharedModel& model,
                                    const Surrogate& surrogate,
                                    const Eigen::VectorXd& x0,
-                                   const ReplanningSettings& settings) {
+                                   const ReplanningSettings& settings,
+                                   const py::object& disturbance) {
   if (!surrogate.coordinates.empty())
     model->plant.requireSurrogateOf(surrogate.coordinates, "the surrogate");
   if (x0.size() != model->plant.ocp.stateDim())
@@ -134,10 +136,13 @@ ReplannedLoop replanningClosedLoop(const SharedModel& model,
   o.look_ahead = settings.look_ahead.value_or(o.look_ahead);
   o.check_step = settings.check_step.value_or(o.check_step);
   o.near_obstacle_level = settings.near_obstacle_level.value_or(o.near_obstacle_level);
+  o.deviation = settings.deviation.value_or(o.deviation);
+  o.max_replans = settings.max_replans.value_or(o.max_replans);
   const SurrogateFeedbackLawTpl<double> law(surrogate.surrogate, model->plant.ocp);
   const cli::PlantReplanning replanning(config, model->plant, law);
+  const Disturbance d = disturbanceOf(disturbance, x0.size());
   py::gil_scoped_release release;
-  return replanning.simulate(x0);
+  return replanning.simulate(x0, d);
 }
 
 void bindLaws(py::module_& m) {
@@ -252,11 +257,12 @@ kernelfeedback.NumericalError.)doc");
   py::class_<ReplannedLoop>(m, "ReplannedLoop", R"doc(
 A loop of the replanning law: `loop` (a ClosedLoopResult on [0, T]); `replanned_at`, the time the
 open-loop plan took over (NaN: never); `trigger_power`, the largest predicted relative power near
-the obstacle at that check (or over the loop); `plan_converged`, `plan_status` ('' without a
-solve) and `plan_seconds`, the online solve's wall time.)doc")
+the obstacle at that check (or over the loop); `replans`, the online solves; `plan_converged` and
+`plan_status` of the last one ('' without a solve); `plan_seconds`, their wall time.)doc")
       .def_readonly("loop", &ReplannedLoop::loop)
       .def_readonly("replanned_at", &ReplannedLoop::replanned_at)
       .def_readonly("trigger_power", &ReplannedLoop::trigger_power)
+      .def_readonly("replans", &ReplannedLoop::replans)
       .def_readonly("plan_converged", &ReplannedLoop::plan_converged)
       .def_readonly("plan_status", &ReplannedLoop::plan_status)
       .def_readonly("plan_seconds", &ReplannedLoop::plan_seconds);
@@ -265,18 +271,26 @@ solve) and `plan_seconds`, the online solve's wall time.)doc")
       "replanning_closed_loop",
       [](const SharedModel& model, const Surrogate& surrogate, const Eigen::VectorXd& x0,
          std::optional<double> threshold, std::optional<double> look_ahead,
-         std::optional<double> check_step, std::optional<double> near_obstacle_level) {
-        return replanningClosedLoop(model, surrogate, x0,
-                                    {threshold, look_ahead, check_step, near_obstacle_level});
+         std::optional<double> check_step, std::optional<double> near_obstacle_level,
+         std::optional<double> deviation, std::optional<int> max_replans,
+         const py::object& disturbance) {
+        return replanningClosedLoop(
+            model, surrogate, x0,
+            {threshold, look_ahead, check_step, near_obstacle_level, deviation, max_replans},
+            disturbance);
       },
       py::arg("model"), py::arg("surrogate"), py::arg("x0"), py::kw_only(),
       py::arg("threshold") = py::none(), py::arg("look_ahead") = py::none(),
-      py::arg("check_step") = py::none(), py::arg("near_obstacle_level") = py::none(), R"doc(
+      py::arg("check_step") = py::none(), py::arg("near_obstacle_level") = py::none(),
+      py::arg("deviation") = py::none(), py::arg("max_replans") = py::none(),
+      py::arg("disturbance") = py::none(), R"doc(
 The closed loop of the surrogate's law that replans where its data end (`kfb closed-loop
 --replan`; docs/coverage.md, "Acting on P: replanning"): every check_step it predicts its own
 loop look_ahead ahead; when a predicted state near the obstacle has relative power P/sqrt(k) >=
-threshold, it solves the open-loop problem from the current state and tracks that plan. Settings
-default to the model config's coverage.replanning. Not for a reduced model. Releases the GIL.)doc");
+threshold, it solves the open-loop problem from the current state and tracks that plan, and
+replans when the state leaves the plan by more than deviation (relative; at most max_replans
+solves). disturbance: as for closed_loop (the loop then runs check by check). Settings default to
+the model config's coverage.replanning. Not for a reduced model. Releases the GIL.)doc");
 }
 
 }  // namespace

@@ -103,5 +103,10 @@ def test_replanning_loop_equals_the_clis(model, surrogate, cli, tmp_path):
     assert np.isnan(late.replanned_at) or late.replanned_at >= r.replanned_at
     plain = kfb.closed_loop(model, kfb.SurrogateLaw(surrogate, model), x0)
     assert r.loop.cost <= plain.cost * (1 + 1e-6)
+    # A zero disturbance runs the loop check by check: the same loop.
+    checked = kfb.replanning_closed_loop(model, surrogate, x0, disturbance=lambda t: np.zeros(36))
+    assert checked.replanned_at == pytest.approx(r.replanned_at, abs=1e-12)
+    assert checked.replans == r.replans == 1
+    assert checked.loop.cost == pytest.approx(r.loop.cost, rel=1e-5)
     with pytest.raises(ValueError, match="replanning threshold"):
         kfb.replanning_closed_loop(model, surrogate, x0, threshold=0.0)
