@@ -1134,10 +1134,16 @@ TEST_F(KfbCli, ReducedPipelineClosesTheLoopOnTheFullOrderPlant) {
   const auto rob_few = robustness(few, "rob-few", "--surrogate '" + surrogate.string() + "'");
   EXPECT_EQ(rob_all["reduction"]["modes"], 16);
   EXPECT_EQ(rob_few["reduction"]["modes"], 4);
-  ASSERT_EQ(rob_full["runs"].size(), 2u * 7u * 2u);
-  ASSERT_EQ(rob_all["runs"].size(), rob_full["runs"].size());
-  for (std::size_t k = 0; k < rob_full["runs"].size(); ++k) {
-    const auto &f = rob_full["runs"][k], &a = rob_all["runs"][k];
+  // The full-order study also runs the replanning law (not on a reduced plant).
+  nlohmann::json full_runs = nlohmann::json::array();
+  for (const auto& row : rob_full["runs"])
+    if (row["law"] != "replanning") full_runs.push_back(row);
+  ASSERT_EQ(rob_full["runs"].size(), 2u * 7u * 3u);
+  ASSERT_EQ(full_runs.size(), 2u * 7u * 2u);
+  ASSERT_EQ(rob_all["runs"].size(), full_runs.size());
+  for (const auto& row : rob_all["runs"]) EXPECT_NE(row["law"], "replanning");
+  for (std::size_t k = 0; k < full_runs.size(); ++k) {
+    const auto &f = full_runs[k], &a = rob_all["runs"][k];
     ASSERT_EQ(a["scenario"], f["scenario"]);
     ASSERT_EQ(a["law"], f["law"]);
     // The optima are solved to pipeline.open_loop_tol = 1e-3 here: their costs agree to ~2e-6.
