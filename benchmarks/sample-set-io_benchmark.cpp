@@ -51,11 +51,14 @@ void BM_ReadCsv(benchmark::State& state) {
 }
 BENCHMARK(BM_ReadCsv)->Unit(benchmark::kMillisecond);
 
+// Format version 2 (the checksum over words) and 1 (over bytes), as the argument.
 void BM_ReadBinary(benchmark::State& state) {
-  static const std::string bytes = bytesOf(kfb::writeSampleSet);
+  const auto version = static_cast<std::uint32_t>(state.range(0));
+  const std::string bytes = bytesOf(
+      [version](const auto& s, std::ostream& out) { kfb::writeSampleSet(s, out, version); });
   readBack(state, bytes, kfb::readSampleSet);
 }
-BENCHMARK(BM_ReadBinary)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReadBinary)->Arg(2)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -107,13 +107,21 @@ bool forEachLine(std::istream& in, LineFunction&& line) {
   }
 }
 
+// Version 1 checksums bytes, version 2 64-bit words (the same FNV-1a, 8× fewer multiplies).
+io::Checksum::Kind checksumOf(std::uint32_t version) {
+  return version == 1 ? io::Checksum::Kind::kBytes : io::Checksum::Kind::kWords;
+}
+
 }  // namespace
 
-void writeSampleSet(const SampleSetTpl<double>& samples, std::ostream& out) {
+void writeSampleSet(const SampleSetTpl<double>& samples, std::ostream& out, std::uint32_t version) {
+  if (version != 1 && version != 2)
+    throw InvalidArgument("sample-set format version " + std::to_string(version) +
+                          ": expected 1 or 2");
   samples.validate();
-  io::BinaryWriter w(out);
+  io::BinaryWriter w(out, checksumOf(version));
   w.bytes(kMagic, sizeof kMagic);
-  w.u32(kSampleSetFormatVersion);
+  w.u32(version);
   w.u32(0);
   w.u64(static_cast<std::uint64_t>(samples.size()));
   w.u64(static_cast<std::uint64_t>(samples.inputDim()));
@@ -133,9 +141,10 @@ SampleSetTpl<double> readSampleSet(std::istream& in, const std::string& source) 
   if (std::memcmp(magic, kMagic, sizeof kMagic) != 0)
     r.fail("is not a KernelFeedback sample-set file (bad magic)");
   const std::uint32_t version = r.u32("format version");
-  if (version != kSampleSetFormatVersion)
-    r.fail("has sample-set format version " + std::to_string(version) + "; this library reads " +
-           std::to_string(kSampleSetFormatVersion));
+  if (version != 1 && version != 2)
+    r.fail("has sample-set format version " + std::to_string(version) +
+           "; this library reads 1 and 2");
+  r.useChecksum(checksumOf(version));
   if (r.u32("reserved") != 0) r.fail("is invalid: reserved header field is not 0");
   const std::uint64_t n = r.u64("sample count"), d = r.u64("input dimension"),
                       q = r.u64("output dimension");

@@ -31,10 +31,44 @@ bool littleEndianHost() {
 }  // namespace
 
 void Checksum::add(const unsigned char* bytes, std::size_t n) {
-  for (std::size_t i = 0; i < n; ++i) {
-    hash_ ^= bytes[i];
-    hash_ *= 1099511628211ull;
+  if (kind_ != static_cast<int>(Kind::kWords))
+    for (std::size_t i = 0; i < n; ++i) {
+      byte_hash_ ^= bytes[i];
+      byte_hash_ *= kPrime;
+    }
+  if (kind_ != static_cast<int>(Kind::kBytes)) addWords(bytes, n);
+}
+
+void Checksum::addWords(const unsigned char* bytes, std::size_t n) {
+  count_ += n;
+  while (n > 0 && pending_size_ > 0) {  // complete the pending word first
+    pending_[pending_size_++] = *bytes++;
+    --n;
+    if (pending_size_ == 8) {
+      word_hash_ = (word_hash_ ^ fromLittleEndian(pending_, 8)) * kPrime;
+      pending_size_ = 0;
+    }
   }
+  std::uint64_t hash = word_hash_;
+  const bool little = littleEndianHost();
+  for (; n >= 8; bytes += 8, n -= 8) {
+    std::uint64_t word;
+    std::memcpy(&word, bytes, 8);
+    if (!little) word = fromLittleEndian(bytes, 8);
+    hash = (hash ^ word) * kPrime;
+  }
+  word_hash_ = hash;
+  std::memcpy(pending_, bytes, n);
+  pending_size_ = n;
+}
+
+std::uint64_t Checksum::value() const {
+  if (kind_ != static_cast<int>(Kind::kWords)) return byte_hash_;
+  unsigned char last[8] = {};  // the incomplete word, zero-padded, then the byte count
+  std::memcpy(last, pending_, pending_size_);
+  std::uint64_t hash = word_hash_;
+  if (pending_size_ > 0) hash = (hash ^ fromLittleEndian(last, 8)) * kPrime;
+  return (hash ^ count_) * kPrime;
 }
 
 void BinaryWriter::bytes(const void* data, std::size_t n) {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Private helpers of the binary file formats (surrogate and sample-set files): little-endian
-// fixed-width fields and an FNV-1a 64 checksum over every byte before the trailer.
+// fixed-width fields and an FNV-1a 64 checksum over everything before the trailer.
 #ifndef KFB_SRC_IO_BINARY_FORMAT_HPP_
 #define KFB_SRC_IO_BINARY_FORMAT_HPP_
 
@@ -11,19 +11,34 @@
 
 namespace kfb::io {
 
-/// FNV-1a, 64 bit: detects truncation, bit flips and edits (not malice).
+/// FNV-1a, 64 bit: detects truncation, bit flips and edits (not malice). Over bytes (the
+/// surrogate files, sample sets of version 1) or over 64-bit little-endian words (sample sets of
+/// version 2: one multiply per 8 bytes instead of per byte, and the byte count folded in last).
+/// Until select() both are kept, so a reader can checksum the header that tells it which.
 class Checksum {
  public:
+  enum class Kind { kBytes, kWords };
+  Checksum() = default;
+  explicit Checksum(Kind kind) { select(kind); }
+  void select(Kind kind) { kind_ = static_cast<int>(kind); }
   void add(const unsigned char* bytes, std::size_t n);
-  std::uint64_t value() const { return hash_; }
+  std::uint64_t value() const;
 
  private:
-  std::uint64_t hash_ = 14695981039346656037ull;
+  static constexpr std::uint64_t kOffset = 14695981039346656037ull, kPrime = 1099511628211ull;
+  void addWords(const unsigned char* bytes, std::size_t n);
+
+  enum { kBoth = -1 };
+  int kind_ = kBoth;
+  std::uint64_t byte_hash_ = kOffset, word_hash_ = kOffset, count_ = 0;
+  unsigned char pending_[8] = {};  // the bytes of an incomplete word
+  std::size_t pending_size_ = 0;
 };
 
 class BinaryWriter {
  public:
-  explicit BinaryWriter(std::ostream& out) : out_(out) {}
+  explicit BinaryWriter(std::ostream& out, Checksum::Kind kind = Checksum::Kind::kBytes)
+      : out_(out), checksum_(kind) {}
   void bytes(const void* data, std::size_t n);
   void u32(std::uint32_t v);
   void u64(std::uint64_t v);
@@ -55,6 +70,8 @@ class BinaryReader {
   std::uint64_t payloadLeft() const { return size_ - 8 - offset_; }
   /// Requires n more bytes before the trailer (check before allocating).
   void requirePayload(std::uint64_t n, const std::string& what) const;
+  /// The checksum the file uses, once its header has said which (bytes until then: both).
+  void useChecksum(Checksum::Kind kind) { checksum_.select(kind); }
   /// Reads and verifies the trailer, and that nothing follows it.
   void finish();
   [[noreturn]] void fail(const std::string& message) const;

@@ -117,10 +117,53 @@ TEST(SampleSetFile, CsvNumbersInStrtodsOtherFormsAreRead) {
   EXPECT_EQ(s.y(0, 0), 0.25);
 }
 
-std::string binaryBytes(const SampleSet& s) {
+std::string binaryBytes(const SampleSet& s, std::uint32_t version = kfb::kSampleSetFormatVersion) {
   std::ostringstream out(std::ios::binary);
-  kfb::writeSampleSet(s, out);
+  kfb::writeSampleSet(s, out, version);
   return out.str();
+}
+
+std::uint64_t littleEndian(const std::string& bytes, std::size_t at, std::size_t n) {
+  std::uint64_t v = 0;
+  for (std::size_t i = 0; i < n && at + i < bytes.size(); ++i)
+    v |= std::uint64_t(static_cast<unsigned char>(bytes[at + i])) << (8 * i);
+  return v;
+}
+
+// The trailers as docs/file-formats.md defines them, computed here from the bytes: FNV-1a-64 over
+// the bytes (version 1), over the 64-bit little-endian words — the last one zero-padded — and
+// then the byte count (version 2).
+std::uint64_t byteChecksum(const std::string& body) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (unsigned char c : body) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+std::uint64_t wordChecksum(const std::string& body) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (std::size_t at = 0; at < body.size(); at += 8)
+    h = (h ^ littleEndian(body, at, 8)) * 1099511628211ull;
+  return (h ^ body.size()) * 1099511628211ull;
+}
+
+TEST(SampleSetFile, BothFormatVersionsReadBackWithTheirChecksums) {
+  const SampleSet s = threeTrajectories();
+  const std::string v1 = binaryBytes(s, 1), v2 = binaryBytes(s, 2);
+  ASSERT_EQ(v1.size(), v2.size());
+  EXPECT_EQ(littleEndian(v1, 8, 4), 1u);
+  EXPECT_EQ(littleEndian(v2, 8, 4), 2u);
+  const std::size_t body = v1.size() - 8;
+  EXPECT_EQ(v1.substr(12, body - 12), v2.substr(12, body - 12));  // the same layout
+  EXPECT_EQ(littleEndian(v1, body, 8), byteChecksum(v1.substr(0, body)));
+  EXPECT_EQ(littleEndian(v2, body, 8), wordChecksum(v2.substr(0, body)));
+  for (const std::string* bytes : {&v1, &v2}) {
+    std::istringstream in(*bytes, std::ios::binary);
+    expectIdentical(kfb::readSampleSet(in, "d.kfbd"), s);
+  }
+  // An odd-sized body, as a future field would make: the zero-padded last word counts, and so
+  // does the length (a trailing zero byte changes the checksum).
+  EXPECT_NE(wordChecksum("abcdefghi"), wordChecksum(std::string("abcdefghi\0", 10)));
+  std::ostringstream out;
+  EXPECT_THROW(kfb::writeSampleSet(s, out, 3), kfb::InvalidArgument);
 }
 
 std::string binaryError(const std::string& bytes) {
@@ -137,9 +180,17 @@ TEST(SampleSetFile, TruncatedOrCorruptBinaryFilesAreRejected) {
   const std::string bytes = binaryBytes(threeTrajectories());
   for (std::size_t size = 0; size < bytes.size(); size += 13)
     EXPECT_NE(binaryError(bytes.substr(0, size)), "accepted") << size;
-  std::string flipped = bytes;
-  flipped[bytes.size() / 2] ^= 1;
-  EXPECT_NE(binaryError(flipped).find("checksum"), std::string::npos);
+  for (std::uint32_t version : {1u, 2u}) {  // a flipped bit anywhere in the body, either checksum
+    const std::string original = binaryBytes(threeTrajectories(), version);
+    for (std::size_t at = 40; at + 8 < original.size(); at += 97) {  // after the header
+      std::string flipped = original;
+      flipped[at] ^= char(1 << (at % 8));
+      EXPECT_NE(binaryError(flipped).find("checksum"), std::string::npos) << version << " " << at;
+    }
+  }
+  std::string version3 = bytes;
+  version3[8] = 3;
+  EXPECT_NE(binaryError(version3).find("reads 1 and 2"), std::string::npos);
   std::string huge = bytes;  // the sample count at offset 16
   huge[23] = 0x40;
   EXPECT_NE(binaryError(huge).find("claims"), std::string::npos);
