@@ -42,6 +42,8 @@ inline constexpr std::uint32_t kSampleSetFormatVersion = 2;
 
 void saveSampleSet(const SampleSetTpl<double>& samples, const std::string& path);
 SampleSetTpl<double> loadSampleSet(const std::string& path);
+/// \brief Writes `samples` to `out` in the binary format.
+/// \param[in] samples the set  \param[out] out the stream
 /// \param[in] version 2, or 1 for a reader of an older library. \throws InvalidArgument else
 void writeSampleSet(const SampleSetTpl<double>& samples,
                     std::ostream& out,
