@@ -135,7 +135,8 @@ void writeSampleSet(const SampleSetTpl<double>& samples, std::ostream& out, std:
 }
 
 SampleSetTpl<double> readSampleSet(std::istream& in, const std::string& source) {
-  io::BinaryReader r(in, source, io::streamSize(in, source));
+  // Both checksums over the header, until its version says which the file has.
+  io::BinaryReader r(in, source, io::streamSize(in, source), io::Checksum());
   unsigned char magic[8];
   r.bytes(magic, sizeof magic, "magic");
   if (std::memcmp(magic, kMagic, sizeof kMagic) != 0)

@@ -58,7 +58,7 @@ void Checksum::addWords(const unsigned char* bytes, std::size_t n) {
     hash = (hash ^ word) * kPrime;
   }
   word_hash_ = hash;
-  std::memcpy(pending_, bytes, n);
+  if (n > 0) std::memcpy(pending_, bytes, n);  // an empty array's data() may be null
   pending_size_ = n;
 }
 
@@ -116,8 +116,11 @@ void BinaryWriter::finish() {
   out_.write(reinterpret_cast<const char*>(b), 8);
 }
 
-BinaryReader::BinaryReader(std::istream& in, std::string source, std::uint64_t size)
-    : in_(in), source_(std::move(source)), size_(size) {
+BinaryReader::BinaryReader(std::istream& in,
+                           std::string source,
+                           std::uint64_t size,
+                           Checksum checksum)
+    : in_(in), source_(std::move(source)), size_(size), checksum_(checksum) {
   if (size_ < 8)
     fail("is too short (" + std::to_string(size_) + " bytes) for a KernelFeedback file");
 }

@@ -58,7 +58,11 @@ class BinaryWriter {
 class BinaryReader {
  public:
   /// \param[in] source the file name for messages  \param[in] size total bytes in the stream
-  BinaryReader(std::istream& in, std::string source, std::uint64_t size);
+  /// \param[in] checksum the file's checksum; Checksum() keeps both kinds until useChecksum()
+  BinaryReader(std::istream& in,
+               std::string source,
+               std::uint64_t size,
+               Checksum checksum = Checksum(Checksum::Kind::kBytes));
   void bytes(void* data, std::size_t n, const char* what);
   std::uint32_t u32(const char* what);
   std::uint64_t u64(const char* what);

@@ -162,6 +162,11 @@ TEST(SampleSetFile, BothFormatVersionsReadBackWithTheirChecksums) {
   // An odd-sized body, as a future field would make: the zero-padded last word counts, and so
   // does the length (a trailing zero byte changes the checksum).
   EXPECT_NE(wordChecksum("abcdefghi"), wordChecksum(std::string("abcdefghi\0", 10)));
+  // An empty set (a failed solve's part): arrays without storage, in both versions.
+  for (std::uint32_t version : {1u, 2u}) {
+    std::istringstream in(binaryBytes(SampleSet::empty(3, 2), version), std::ios::binary);
+    EXPECT_EQ(kfb::readSampleSet(in, "empty.kfbd").size(), 0) << version;
+  }
   std::ostringstream out;
   EXPECT_THROW(kfb::writeSampleSet(s, out, 3), kfb::InvalidArgument);
 }
