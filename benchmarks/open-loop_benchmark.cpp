@@ -4,9 +4,17 @@
 // row-pivoted block LU (elimination 0, the default) or block QR (1), by the 3-stage order-4
 // formula (order 4, the default) or the 4-stage one (order 6). Counters: mesh nodes,
 // factorisations.
+//
+// replan: the solve a receding plan makes (docs/math/bvp-collocation.md §4.5). The plan from x0,3
+// is solved once; at t1 = 0.2, 0.6 or 1.5 the state is moved off it by `deviation` per mille of
+// its norm (a fixed direction), and the problem over the time that remains is solved from there
+// warm-started by the plan's remainder (warm 1) or by the cold strategies (warm 0: β continuation,
+// then the start homotopy from rest), to tol 1e-6, 1e-4 or 1e-3 (tol_exp 6, 4, 3).
 #include <benchmark/benchmark.h>
 
 #include <array>
+#include <cmath>
+#include <vector>
 
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
@@ -41,6 +49,41 @@ void openLoop(benchmark::State& state) {
 BENCHMARK(openLoop)
     ->ArgNames({"start", "obstacle", "elimination", "order"})
     ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}, {4, 6}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
+void replan(benchmark::State& state) {
+  const kfb::GstModel model;
+  kfb::OpenLoopOptions options;
+  options.rel_tol = std::pow(10.0, -double(state.range(3)));
+  options.allow_infeasible_start = true;
+  const kfb::OpenLoopSolver whole(model, options);
+  const auto plan = whole.solve(model.startState(8, 4, 0, -10));
+  const double t1 = std::array<double, 3>{0.2, 0.6, 1.5}[static_cast<std::size_t>(state.range(0))];
+  const kfb::OpenLoopSolver rest(whole.ocp().withHorizon(whole.ocp().horizon() - t1), options);
+  kfb::OpenLoopResult remainder;
+  remainder.status = plan.status;
+  remainder.bvp = plan.bvp.tailFrom(t1);
+  remainder.betas = plan.betas;
+  const Eigen::VectorXd on_plan = plan.bvp.evaluate(t1).head(model.stateDim());
+  const Eigen::VectorXd direction =
+      Eigen::VectorXd::LinSpaced(on_plan.size(), -1, 1).array().sin().matrix().normalized();
+  const Eigen::VectorXd x1 = on_plan + 1e-3 * double(state.range(1)) * on_plan.norm() * direction;
+  const std::vector<Eigen::VectorXd> anchors = {model.startState(8, 4, 0, 0)};
+  kfb::OpenLoopResult result;
+  for (auto _ : state) {
+    result = state.range(2) ? rest.solve(x1, remainder, anchors) : rest.solve(x1, anchors);
+    benchmark::DoNotOptimize(result.cost);
+  }
+  if (!result.converged()) state.SkipWithError(result.message.c_str());
+  state.counters["nodes"] = result.bvp.numNodes();
+  state.counters["factorizations"] = result.factorizations;
+  state.counters["from_remainder"] = result.strategy == kfb::OpenLoopSolver::kWarmStartStrategy;
+}
+
+BENCHMARK(replan)
+    ->ArgNames({"t1", "deviation", "warm", "tol_exp"})
+    ->ArgsProduct({{0, 1, 2}, {0, 20, 50, 100}, {0, 1}, {6, 4}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 

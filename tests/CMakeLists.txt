@@ -99,7 +99,7 @@ if(KFB_CLANG_FORMAT)
   set_tests_properties(format.clang-format PROPERTIES LABELS format)
 endif()
 
-kfb_add_unit_tests(bvp unit/bvp/collocation-solver_test.cpp)
+kfb_add_unit_tests(bvp unit/bvp/collocation-solver_test.cpp unit/bvp/bvp-solution_test.cpp)
 kfb_add_unit_tests(bad-input unit/bad-input_test.cpp unit/memory-limit_test.cpp)
 
 # kfb data distributed: mpirun -np 2 and 3, shards + merge, a killed rank and the resumed rerun

@@ -328,10 +328,16 @@ Config parseConfig(const std::string& text, const std::string& source) {
                                        {"threshold", positive(c.replanning.threshold)},
                                        {"look_ahead", nonNegative(c.replanning.look_ahead)},
                                        {"check_step", positive(c.replanning.check_step)},
-                                       {"deviation", positive(c.replanning.deviation)},
+                                       {"deviation", nonNegative(c.replanning.deviation)},
+                                       {"warm_start", boolean(c.replanning.warm_start)},
                                        {"max_replans", count(c.replanning.max_replans, 1, 1000)},
+                                       {"plan_tol", positive(c.plan_tol)},
                                        {"near_obstacle_level",
                                         nonNegative(c.replanning.near_obstacle_level)}})}})}});
+  if (!(c.plan_tol >= 1e-13 && c.plan_tol <= 1e-3))
+    throw InvalidArgument("config key 'coverage.replanning.plan_tol' = " + json(c.plan_tol).dump() +
+                          " is out of range: expected a number in [1e-13, 1e-3] (at most the "
+                          "continuation's tolerance)");
   if (!(c.replanning.threshold <= 1))
     throw InvalidArgument(
         "config key 'coverage.replanning.threshold' = " + json(c.replanning.threshold).dump() +
@@ -427,7 +433,9 @@ json coverageJson(const CoverageConfig& c) {
             {"look_ahead", c.replanning.look_ahead},
             {"check_step", c.replanning.check_step},
             {"deviation", c.replanning.deviation},
+            {"warm_start", c.replanning.warm_start},
             {"max_replans", c.replanning.max_replans},
+            {"plan_tol", c.plan_tol},
             {"near_obstacle_level", c.replanning.near_obstacle_level}}}};
 }
 

@@ -100,6 +100,9 @@ struct CoverageConfig {
   /// third law; off for a reduced plant (its plan would be the reduced model's).
   bool replan = true;
   ReplanningOptions replanning;
+  /// Collocation tolerance of its online plans: looser than the training's (the plan is tracked
+  /// by the LQR gain, and its mesh, hence each Newton step, is 3× smaller at 1e-4 than at 1e-6).
+  double plan_tol = 1e-4;
 };
 
 /// Where the system comes from: the GST model of the config's mechanics (the default), or a

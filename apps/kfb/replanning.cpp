@@ -19,6 +19,14 @@ const StartShorthand& shorthandOf(const Plant& plant) {
   return plant.requireShorthand("replanning (the start homotopy from rest)");
 }
 
+// The online plans' solver: the training's, to the replanning's own tolerance.
+OpenLoopOptionsTpl<double> planOptions(const Config& config) {
+  OpenLoopOptionsTpl<double> o = openLoopOptions(config, true);
+  o.rel_tol = config.coverage.plan_tol;
+  o.validate();
+  return o;
+}
+
 const KernelExpansionTpl<double>& lastStage(const SurrogateFeedbackLaw& law) {
   const auto& stages = law.foldedSurrogate().stages();
   if (stages.empty()) throw InvalidArgument("replanning: the surrogate has no stages");
@@ -36,7 +44,7 @@ PlantReplanning::PlantReplanning(const Config& config,
       shorthand_(shorthandOf(plant)),
       replanning_(plant.ocp,
                   settings,
-                  openLoopOptions(config, true),
+                  planOptions(config),
                   config.coverage.replanning,
                   loop_plant ? std::optional(*loop_plant) : std::nullopt),
       power_(lastStage(law)),
@@ -57,7 +65,8 @@ nlohmann::json PlantReplanning::report(const ReplannedLoop& loop) {
           {"trigger_power", nullIfNaN(loop.trigger_power)},
           {"plan_status",
            loop.plan_status.empty() ? nlohmann::json() : nlohmann::json(loop.plan_status)},
-          {"plan_seconds", loop.plan_seconds}};
+          {"plan_seconds", loop.plan_seconds},
+          {"warm_replans", loop.warm_replans}};
 }
 
 }  // namespace kfb::cli

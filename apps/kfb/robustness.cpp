@@ -259,12 +259,19 @@ json summarize(const std::vector<Scenario>& scenarios, const std::vector<Run>& r
     json entry = {{"scenario", scenarios[s].name}, {"description", scenarios[s].description}};
     for (std::size_t law = 0; law < std::size(kLaws); ++law) {
       int successes = 0, runs_here = 0, failed_integrations = 0, replans = 0;
-      std::vector<double> ratios;
+      int solves = 0, warm_solves = 0;
+      std::vector<double> ratios, solve_seconds;
       double worst_penetration = 0, worst_ratio = 0;
       for (const Run& run : runs) {
         if (run.scenario != s || run.law != law) continue;
         ++runs_here;
         replans += run.row.contains("replanned_at") && !run.row["replanned_at"].is_null();
+        if (run.row.contains("replans") && run.row["replans"].get<int>() > 0) {
+          solves += run.row["replans"].get<int>();
+          warm_solves += run.row["warm_replans"].get<int>();
+          solve_seconds.push_back(run.row["plan_seconds"].get<double>() /
+                                  run.row["replans"].get<double>());
+        }
         successes += run.row["success"].get<bool>() ? 1 : 0;
         if (run.row.contains("message")) {
           ++failed_integrations;
@@ -283,7 +290,12 @@ json summarize(const std::vector<Scenario>& scenarios, const std::vector<Run>& r
                            {"median_cost_ratio", nullIfNaN(median(ratios))},
                            {"max_cost_ratio", nullIfNaN(ratios.empty() ? NAN : worst_ratio)},
                            {"max_penetration", worst_penetration}};
-      if (law == kReplanning) entry[kLaws[law]]["replans"] = replans;
+      if (law == kReplanning) {
+        entry[kLaws[law]]["replans"] = replans;
+        entry[kLaws[law]]["online_solves"] = solves;
+        entry[kLaws[law]]["warm_solves"] = warm_solves;
+        entry[kLaws[law]]["median_plan_seconds"] = nullIfNaN(median(solve_seconds));
+      }
     }
     summary.push_back(entry);
   }
@@ -429,12 +441,14 @@ std::string robustnessMarkdown(const json& result) {
   }
   if (result["summary"].empty() || !result["summary"][0].contains("replanning")) return os.str();
   os << "\nThe surrogate law that replans where its data end (docs/coverage.md):\n\n"
-        "| scenario | success | replans | median J/J* | max J/J* | max pen. |\n"
-        "|---|---|---|---|---|---|\n";
+        "| scenario | success | loops that replanned | online solves (warm) | median s per solve | "
+        "median J/J* | max J/J* | max pen. |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   for (const auto& s : result["summary"]) {
     const auto& r = s["replanning"];
     os << "| " << s["scenario"].get<std::string>() << " | " << r["successes"] << "/" << r["runs"]
-       << " | " << r["replans"] << " | " << fmt(r["median_cost_ratio"]) << " | "
+       << " | " << r["replans"] << " | " << r["online_solves"] << " (" << r["warm_solves"] << ") | "
+       << fmt(r["median_plan_seconds"]) << " | " << fmt(r["median_cost_ratio"]) << " | "
        << fmt(r["max_cost_ratio"]) << " | " << fmt(r["max_penetration"]) << " |\n";
   }
   return os.str();

@@ -242,12 +242,14 @@ class ReplannedLoop:
     plan_converged: bool
     plan_status: str
     plan_seconds: float
+    warm_replans: int
 
 def replanning_closed_loop(model: Model, surrogate: Surrogate, x0: ArrayLike, *,
                            threshold: Optional[float] = None, look_ahead: Optional[float] = None,
                            check_step: Optional[float] = None,
                            near_obstacle_level: Optional[float] = None,
                            deviation: Optional[float] = None, max_replans: Optional[int] = None,
+                           warm_start: Optional[bool] = None,
                            disturbance: Optional[Callable[[float], ArrayLike]] = None
                            ) -> ReplannedLoop: ...
 

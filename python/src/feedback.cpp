@@ -115,6 +115,7 @@ ClosedLoopResult closedLoop(const SharedModel& model,
 struct ReplanningSettings {
   std::optional<double> threshold, look_ahead, check_step, near_obstacle_level, deviation;
   std::optional<int> max_replans;
+  std::optional<bool> warm_start;
 };
 
 // The surrogate law that replans where its data end (kfb closed-loop --replan), with the model
@@ -138,6 +139,7 @@ ReplannedLoop replanningClosedLoop(const SharedModel& model,
   o.near_obstacle_level = settings.near_obstacle_level.value_or(o.near_obstacle_level);
   o.deviation = settings.deviation.value_or(o.deviation);
   o.max_replans = settings.max_replans.value_or(o.max_replans);
+  o.warm_start = settings.warm_start.value_or(o.warm_start);
   const SurrogateFeedbackLawTpl<double> law(surrogate.surrogate, model->plant.ocp);
   const cli::PlantReplanning replanning(config, model->plant, law);
   const Disturbance d = disturbanceOf(disturbance, x0.size());
@@ -258,14 +260,16 @@ kernelfeedback.NumericalError.)doc");
 A loop of the replanning law: `loop` (a ClosedLoopResult on [0, T]); `replanned_at`, the time the
 open-loop plan took over (NaN: never); `trigger_power`, the largest predicted relative power near
 the obstacle at that check (or over the loop); `replans`, the online solves; `plan_converged` and
-`plan_status` of the last one ('' without a solve); `plan_seconds`, their wall time.)doc")
+`plan_status` of the last one ('' without a solve); `plan_seconds`, their wall time;
+`warm_replans`, the replans that converged from the last plan's remainder.)doc")
       .def_readonly("loop", &ReplannedLoop::loop)
       .def_readonly("replanned_at", &ReplannedLoop::replanned_at)
       .def_readonly("trigger_power", &ReplannedLoop::trigger_power)
       .def_readonly("replans", &ReplannedLoop::replans)
       .def_readonly("plan_converged", &ReplannedLoop::plan_converged)
       .def_readonly("plan_status", &ReplannedLoop::plan_status)
-      .def_readonly("plan_seconds", &ReplannedLoop::plan_seconds);
+      .def_readonly("plan_seconds", &ReplannedLoop::plan_seconds)
+      .def_readonly("warm_replans", &ReplannedLoop::warm_replans);
 
   m.def(
       "replanning_closed_loop",
@@ -273,23 +277,24 @@ the obstacle at that check (or over the loop); `replans`, the online solves; `pl
          std::optional<double> threshold, std::optional<double> look_ahead,
          std::optional<double> check_step, std::optional<double> near_obstacle_level,
          std::optional<double> deviation, std::optional<int> max_replans,
-         const py::object& disturbance) {
-        return replanningClosedLoop(
-            model, surrogate, x0,
-            {threshold, look_ahead, check_step, near_obstacle_level, deviation, max_replans},
-            disturbance);
+         std::optional<bool> warm_start, const py::object& disturbance) {
+        return replanningClosedLoop(model, surrogate, x0,
+                                    {threshold, look_ahead, check_step, near_obstacle_level,
+                                     deviation, max_replans, warm_start},
+                                    disturbance);
       },
       py::arg("model"), py::arg("surrogate"), py::arg("x0"), py::kw_only(),
       py::arg("threshold") = py::none(), py::arg("look_ahead") = py::none(),
       py::arg("check_step") = py::none(), py::arg("near_obstacle_level") = py::none(),
       py::arg("deviation") = py::none(), py::arg("max_replans") = py::none(),
-      py::arg("disturbance") = py::none(), R"doc(
+      py::arg("warm_start") = py::none(), py::arg("disturbance") = py::none(), R"doc(
 The closed loop of the surrogate's law that replans where its data end (`kfb closed-loop
 --replan`; docs/coverage.md, "Acting on P: replanning"): every check_step it predicts its own
 loop look_ahead ahead; when a predicted state near the obstacle has relative power P/sqrt(k) >=
 threshold, it solves the open-loop problem from the current state and tracks that plan, and
 replans when the state leaves the plan by more than deviation (relative; at most max_replans
-solves). disturbance: as for closed_loop (the loop then runs check by check). Settings default to
+solves; deviation 0: at every check, a receding-horizon controller), each replan warm-started
+by the last plan's remainder unless warm_start is False. disturbance: as for closed_loop (the loop then runs check by check). Settings default to
 the model config's coverage.replanning. Not for a reduced model. Releases the GIL.)doc");
 }
 

@@ -20,20 +20,12 @@ void ReplanningOptions::validate() const {
   requireNonNegative("replanning near_obstacle_level", near_obstacle_level);
   requirePositive("replanning check_step", check_step);
   requireNonNegative("replanning look_ahead", look_ahead);
-  requirePositive("replanning deviation", deviation);
+  requireNonNegative("replanning deviation", deviation);
   if (max_replans < 1)
     internal::throwOutOfRange("replanning max_replans", max_replans, "an integer >= 1");
 }
 
 namespace {
-
-// The same problem over another horizon (the time that remains when the plan starts).
-DescriptorOcpTpl<double> withHorizon(const DescriptorOcpTpl<double>& ocp, double horizon) {
-  std::optional<ExponentialPenaltyTpl<double>> penalty;
-  if (ocp.hasConstraints()) penalty = ocp.penalty();
-  return DescriptorOcpTpl<double>(ocp.E(), ocp.A(), ocp.D(), ocp.Q(), ocp.R(), horizon,
-                                  std::move(penalty));
-}
 
 // `first` on its grid up to its end, then `second` (which starts where `first` ends) shifted by
 // that time: one loop of both parts.
@@ -58,6 +50,16 @@ ClosedLoopResult concatenated(const ClosedLoopResult& first, const ClosedLoopRes
   out.seconds = first.seconds + second.seconds;
   out.total_seconds = first.total_seconds + second.total_seconds;
   return out;
+}
+
+// What remains of `plan` `elapsed` after its start, as the warm start of the solve over the time
+// that remains: its interpolant shifted, and its β.
+OpenLoopResultTpl<double> remainderOf(const OpenLoopResultTpl<double>& plan, double elapsed) {
+  OpenLoopResultTpl<double> rest;
+  rest.status = plan.status;
+  rest.bvp = plan.bvp.tailFrom(elapsed);
+  rest.betas = plan.betas;
+  return rest;
 }
 
 // A time-varying law seen from a loop that starts `offset` into it: K(t + offset, x).
@@ -179,17 +181,22 @@ bool ReplanningClosedLoop::replan(const Eigen::VectorXd& x,
                                   double t,
                                   double horizon,
                                   const Anchors& anchors,
+                                  const OpenLoopResultTpl<double>* previous,
                                   ReplannedLoop& result,
                                   OpenLoopResultTpl<double>& plan) const {
   result.replanned_at = t;
   ++result.replans;
   result.plan_converged = false;
-  const OpenLoopSolverTpl<double> solver(withHorizon(ocp_, horizon - t), open_loop_);
+  const OpenLoopSolverTpl<double> solver(ocp_.withHorizon(horizon - t), open_loop_);
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    plan = anchors ? solver.solve(x, anchors(x)) : solver.solve(x);
+    const std::vector<Eigen::VectorXd> starts =
+        anchors ? anchors(x) : std::vector<Eigen::VectorXd>{};
+    plan = previous ? solver.solve(x, *previous, starts) : solver.solve(x, starts);
     result.plan_status = toString(plan.status);
     result.plan_converged = plan.converged();
+    if (plan.converged() && plan.strategy == OpenLoopSolverTpl<double>::kWarmStartStrategy)
+      ++result.warm_replans;
   } catch (const NumericalError& e) {
     result.plan_status = std::string("error: ") + e.what();
   }
@@ -225,10 +232,11 @@ ReplannedLoop ReplanningClosedLoop::simulate(const FeedbackLawTpl<double>& law,
   if (k > 0) prefix = run(law, ocp_, x0, 0, t_plan, {}, {}, false);
   const Eigen::VectorXd x_plan = prefix ? Eigen::VectorXd(prefix->x.rightCols(1)) : x0;
   OpenLoopResultTpl<double> plan;
-  if (!replan(x_plan, t_plan, horizon, anchors, result, plan)) return result;  // the law goes on
+  if (!replan(x_plan, t_plan, horizon, anchors, nullptr, result, plan))
+    return result;  // the law goes on
   const PlanTrackingLawTpl<double> tracking(plan.t, plan.x, plan.u, gain);
-  const ClosedLoopResult tracked = run(tracking, withHorizon(ocp_, horizon - t_plan), x_plan,
-                                       t_plan, horizon - t_plan, {}, {}, true);
+  const ClosedLoopResult tracked = run(tracking, ocp_.withHorizon(horizon - t_plan), x_plan, t_plan,
+                                       horizon - t_plan, {}, {}, true);
   result.loop = prefix ? concatenated(*prefix, tracked) : tracked;
   return result;
 }
@@ -247,6 +255,7 @@ ReplannedLoop ReplanningClosedLoop::simulatePerturbed(const FeedbackLawTpl<doubl
   result.replanned_at = result.trigger_power = std::nan("");
   std::optional<ClosedLoopResult> done;  // the loop so far
   std::optional<PlanTrackingLawTpl<double>> tracking;
+  std::optional<OpenLoopResultTpl<double>> last_plan;  // the plan `tracking` follows
   double plan_start = 0, plan_scale = 0;  // when the plan began, and the norm of its start
   Eigen::VectorXd x = x0, seen(x0.size());
   for (Eigen::Index k = 0; k < checks; ++k) {
@@ -272,13 +281,18 @@ ReplannedLoop ReplanningClosedLoop::simulatePerturbed(const FeedbackLawTpl<doubl
     if (replan_now) {
       OpenLoopResultTpl<double> plan;
       const double first = result.replanned_at;
-      const bool converged = replan(seen, t, horizon, anchors, result, plan);
+      std::optional<OpenLoopResultTpl<double>> remainder;
+      if (last_plan && options_.warm_start) remainder = remainderOf(*last_plan, t - plan_start);
+      const bool converged =
+          replan(seen, t, horizon, anchors, remainder ? &*remainder : nullptr, result, plan);
       if (!std::isnan(first)) result.replanned_at = first;
       tracking.reset();
+      last_plan.reset();
       if (converged) {
         tracking.emplace(plan.t, plan.x, plan.u, gain);
         plan_start = t;
         plan_scale = seen.norm();
+        last_plan = std::move(plan);
       }
     }
     ClosedLoopResult part =

@@ -69,6 +69,12 @@ struct BvpSolutionTpl {
   MatrixXs evaluate(const VectorXs& times) const;
   /// \brief z'(τ) from the interpolant.
   VectorXs evaluateDerivative(Scalar tau) const;
+  /// \brief The solution on [t0, T] as one on [0, T − t0]: the same interpolant, shifted in time.
+  /// The interval that holds t0 is cut there (its piece is again a polynomial of the same kind,
+  /// so the interpolant is reproduced exactly); its diagnostics are kept. This is the warm start
+  /// of the same problem over the time that remains (a receding plan).
+  /// \param[in] t0 the new start, in [t_0, t_M) \throws InvalidArgument outside that range
+  BvpSolutionTpl tailFrom(Scalar t0) const;
 
  private:
   Eigen::Index intervalOf(Scalar tau) const;

@@ -3,6 +3,9 @@
 #define KFB_BVP_BVP_SOLUTION_HXX_
 
 #include <algorithm>
+#include <cmath>
+
+#include "kfb/validation.hpp"
 
 /// \cond INTERNAL
 namespace kfb {
@@ -78,6 +81,45 @@ typename BvpSolutionTpl<Scalar>::MatrixXs BvpSolutionTpl<Scalar>::evaluate(
     const VectorXs& times) const {
   MatrixXs out(y.rows(), times.size());
   for (Eigen::Index k = 0; k < times.size(); ++k) out.col(k) = evaluate(times(k));
+  return out;
+}
+
+template <typename Scalar>
+BvpSolutionTpl<Scalar> BvpSolutionTpl<Scalar>::tailFrom(Scalar t0) const {
+  const Scalar end = t(t.size() - 1);
+  if (!(t0 >= t(0) && t0 < end))
+    internal::throwOutOfRange(
+        "tailFrom t0", t0,
+        "in [" + internal::formatValue(t(0)) + ", " + internal::formatValue(end) + ")");
+  const bool has_mid = y_mid.cols() == t.size() - 1;
+  const bool has_errors = error_estimate.size() == t.size() - 1;
+  Eigen::Index first = intervalOf(t0) + 1;  // the first node after t0
+  // t0 on a node (up to rounding): that node becomes the start, no interval is cut.
+  const Scalar tiny = Scalar(1e-12) * (std::abs(end) + Scalar(1));
+  const bool on_node = t(first) - t0 <= tiny && first + 1 < t.size();
+  if (on_node) ++first;
+  const Eigen::Index kept = t.size() - first;  // nodes after the new start
+  BvpSolutionTpl out = *this;
+  out.t.resize(kept + 1);
+  out.t << Scalar(0), t.tail(kept).array() - t0;
+  out.y.resize(y.rows(), kept + 1);
+  out.dy.resize(dy.rows(), kept + 1);
+  if (on_node) {
+    out.y << y.col(first - 1), y.rightCols(kept);
+    out.dy << dy.col(first - 1), dy.rightCols(kept);
+  } else {
+    out.y << evaluate(t0), y.rightCols(kept);
+    out.dy << evaluateDerivative(t0), dy.rightCols(kept);
+  }
+  // The intervals kept are the last `kept` ones, the first of them cut unless t0 is on a node.
+  if (has_mid) {
+    out.y_mid = y_mid.rightCols(kept);
+    if (!on_node) out.y_mid.col(0) = evaluate((t0 + t(first)) / Scalar(2));
+  }
+  if (has_errors) {
+    out.error_estimate = error_estimate.tail(kept);
+    out.max_error_estimate = out.error_estimate.maxCoeff();
+  }
   return out;
 }
 

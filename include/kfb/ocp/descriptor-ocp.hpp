@@ -58,6 +58,9 @@ class DescriptorOcpTpl {
   const SparseMatrixXs& Q() const { return q_; }
   const MatrixXs& R() const { return r_; }
   Scalar horizon() const { return horizon_; }
+  /// \brief The same problem on [0, T'] (the time that remains of a plan, say); E's LU is shared.
+  /// \throws InvalidArgument unless T' is finite and > 0
+  DescriptorOcpTpl withHorizon(Scalar horizon) const;
   /// \brief The sparse LU of E, factorised when the problem was built (shared by copies).
   const DescriptorLuTpl<Scalar>& eLu() const { return e_lu_; }
 

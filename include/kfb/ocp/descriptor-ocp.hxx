@@ -103,6 +103,14 @@ void DescriptorOcpTpl<Scalar>::requireFeasible(const std::string& name,
   if (penalty_) penalty_->constraints().requireFeasible(name, x);
 }
 
+template <typename Scalar>
+DescriptorOcpTpl<Scalar> DescriptorOcpTpl<Scalar>::withHorizon(Scalar horizon) const {
+  requirePositive("horizon", horizon);
+  DescriptorOcpTpl out = *this;
+  out.horizon_ = horizon;
+  return out;
+}
+
 }  // namespace kfb
 /// \endcond
 

@@ -138,7 +138,8 @@ class OpenLoopSolverTpl {
   /// the output grid or the initial collocation mesh would not fit into the memory limit.
   Result solve(const VectorXs& x0) const;
   /// \brief Solves from x0 warm-started by a neighbouring solution (its mesh and trajectory; the
-  /// continuation starts at the neighbour's β if it had the obstacle).
+  /// continuation starts at the neighbour's β if it had the obstacle); where that fails, solve(x0).
+  /// \throws InvalidArgument also if the neighbour's horizon differs from the problem's.
   Result solve(const VectorXs& x0, const Result& neighbour) const;
   /// \brief Solves from x0 by several strategies, for starts where the β continuation alone
   /// stalls (a path through the obstacle at small β cannot move around it as β grows): first the
@@ -149,6 +150,19 @@ class OpenLoopSolverTpl {
   /// at the first converged strategy; with it, it returns the cheapest. Every strategy tried is
   /// in Result::attempts; the effort is bounded by max_factorizations. Deterministic.
   Result solve(const VectorXs& x0, const std::vector<VectorXs>& anchors) const;
+  /// \brief solve(x0, anchors) with one strategy before the others: the warm start from a
+  /// neighbouring solution of solve(x0, neighbour), given up after a few rejected β steps. A
+  /// receding plan passes the remainder of its last plan (bvp = BvpSolution::tailFrom(t) over the
+  /// time that remains), and the solve is then one Newton sequence at the final β if the state
+  /// is near that plan's. \throws InvalidArgument also if the neighbour's horizon differs from
+  /// the problem's.
+  Result solve(const VectorXs& x0,
+               const Result& neighbour,
+               const std::vector<VectorXs>& anchors) const;
+
+  /// Result::strategy of a solve that converged from its warm start (solve(x0, neighbour,
+  /// anchors)).
+  static constexpr const char* kWarmStartStrategy = "warm start from the neighbour";
 
   const Options& options() const { return options_; }
   const DescriptorOcpTpl<Scalar>& ocp() const { return ocp_; }
@@ -172,6 +186,16 @@ class OpenLoopSolverTpl {
   /// strategy: on the hard-start box every β continuation that converged needed at most 2, and a
   /// stalling one goes on for 8 more (about 1 s).
   static constexpr int kRejectionsBeforeAnotherStrategy = 3;
+  /// Whether `neighbour` can warm-start this problem (converged, of its size); throws for another
+  /// horizon.
+  bool usableNeighbour(const Result& neighbour) const;
+  /// The continuation from the neighbour's solution and β, with at most `max_rejections` rejected
+  /// β steps; no fallback.
+  Result warmStart(const VectorXs& x0, const Result& neighbour, int max_rejections) const;
+  /// The strategies of solve(x0, anchors), after the warm start from `neighbour` if not null.
+  Result solveByStrategies(const VectorXs& x0,
+                           const Result* neighbour,
+                           const std::vector<VectorXs>& anchors) const;
   /// The homotopy from `anchor` to x0 at the target β (see solve(x0, anchors)).
   Result startHomotopy(const VectorXs& x0, const VectorXs& anchor, int budget) const;
   /// solve(x0) with at most `max_rejections` rejected β steps, to `final_tol` at the target β.

@@ -250,11 +250,22 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByBet
 }
 
 template <typename Scalar>
-typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
-    const VectorXs& x0, const Result& neighbour) const {
+bool OpenLoopSolverTpl<Scalar>::usableNeighbour(const Result& neighbour) const {
+  if (!neighbour.converged() || neighbour.bvp.y.rows() != 2 * ocp_.stateDim()) return false;
+  // The mesh's end is the horizon the collocation solves on: another horizon would be solved
+  // silently (a plan's remainder must be shifted to start at 0 first: BvpSolution::tailFrom).
+  const Scalar end = neighbour.bvp.t(neighbour.bvp.t.size() - 1), horizon = ocp_.horizon();
+  if (std::abs(end - horizon) > Scalar(1e-9) * horizon)
+    throw InvalidArgument("open-loop warm start: the neighbour's horizon is " +
+                          internal::formatValue(end) + ", expected the problem's " +
+                          internal::formatValue(horizon));
+  return true;
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::warmStart(
+    const VectorXs& x0, const Result& neighbour, int max_rejections) const {
   const auto start = std::chrono::steady_clock::now();
-  requireStart(x0);
-  if (!neighbour.converged() || neighbour.bvp.y.rows() != 2 * ocp_.stateDim()) return solve(x0);
   Result result;
   if (!options_.with_obstacle) {
     BvpSolutionTpl<Scalar> bvp = collocate(free_problem_, x0, options_.rel_tol, neighbour.bvp);
@@ -265,13 +276,24 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   } else {
     const Scalar beta = neighbour.betas.empty() ? options_.beta_start : neighbour.betas.back();
     Problem penalised(ocp_, true);
-    result = continuation(penalised, x0, neighbour.bvp, beta, std::move(result),
-                          std::numeric_limits<int>::max(), options_.rel_tol);
-    if (!result.converged()) {
-      Result cold = solve(x0);
-      cold.rejected_steps += result.rejected_steps;
-      result = std::move(cold);
-    }
+    result = continuation(penalised, x0, neighbour.bvp, beta, std::move(result), max_rejections,
+                          options_.rel_tol);
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
+    const VectorXs& x0, const Result& neighbour) const {
+  const auto start = std::chrono::steady_clock::now();
+  requireStart(x0);
+  if (!usableNeighbour(neighbour)) return solve(x0);
+  Result result = warmStart(x0, neighbour, std::numeric_limits<int>::max());
+  if (!result.converged()) {
+    Result cold = solve(x0);
+    cold.rejected_steps += result.rejected_steps;
+    result = std::move(cold);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -338,6 +360,18 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::startHomot
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     const VectorXs& x0, const std::vector<VectorXs>& anchors) const {
+  return solveByStrategies(x0, nullptr, anchors);
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
+    const VectorXs& x0, const Result& neighbour, const std::vector<VectorXs>& anchors) const {
+  return solveByStrategies(x0, &neighbour, anchors);
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByStrategies(
+    const VectorXs& x0, const Result* neighbour, const std::vector<VectorXs>& anchors) const {
   const auto start = std::chrono::steady_clock::now();
   requireStart(x0);
   for (const VectorXs& anchor : anchors) {
@@ -376,10 +410,13 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   };
   // With another strategy to come, a stalling β continuation is given up early.
   const bool alternatives = std::any_of(anchors.begin(), anchors.end(), usable);
-  attempt("beta continuation",
-          solveByBeta(
-              x0, alternatives ? kRejectionsBeforeAnotherStrategy : std::numeric_limits<int>::max(),
-              options_.rel_tol));
+  if (neighbour && usableNeighbour(*neighbour))
+    attempt(kWarmStartStrategy, warmStart(x0, *neighbour, kRejectionsBeforeAnotherStrategy));
+  if (!best || !best->converged() || options_.try_all_strategies)
+    attempt("beta continuation", solveByBeta(x0,
+                                             alternatives ? kRejectionsBeforeAnotherStrategy
+                                                          : std::numeric_limits<int>::max(),
+                                             options_.rel_tol));
   for (std::size_t k = 0; k < anchors.size(); ++k) {
     if (best->converged() && !options_.try_all_strategies) break;
     if (spent >= options_.max_factorizations) break;

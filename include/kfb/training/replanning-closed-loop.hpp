@@ -29,11 +29,19 @@ struct ReplanningOptions {
   double check_step = 0.05;
   double look_ahead = 1.5;
   /// Once a plan is tracked, a check that finds the measured state further than
-  /// deviation·‖x(t_plan)‖ (> 0) from the plan replans from there, up to max_replans (≥ 1)
-  /// solves per loop — a disturbance or a model error the plan did not foresee. The nominal
-  /// plant stays on its plan (to the interpolation error) and replans once.
-  double deviation = 0.05;
-  int max_replans = 5;
+  /// deviation·‖x(t_plan)‖ (≥ 0) from the plan replans from there, up to max_replans (≥ 1)
+  /// solves per loop — a disturbance or a model error the plan did not foresee. The default,
+  /// 0.1 % (above the tracking's own error on the nominal plant), replans at nearly every check
+  /// of a perturbed plant: a receding-horizon controller, each solve warm-started (below), for
+  /// the first max_replans checks after the handover (5 time units at the default), then the
+  /// last plan is tracked to the end; 0 replans at every check. The nominal plant stays on its
+  /// plan and replans once.
+  double deviation = 1e-3;
+  int max_replans = 100;
+  /// Such a replan is first warm-started by the last plan's remainder (BvpSolution::tailFrom):
+  /// near the new optimum when the deviation is small, one Newton sequence at the final β. The
+  /// cold strategies (β continuation, start homotopy) follow if it fails, or alone if false.
+  bool warm_start = true;
 
   /// \throws InvalidArgument naming the option out of range.
   void validate() const;
@@ -52,6 +60,9 @@ struct ReplannedLoop {
   bool plan_converged = false;  ///< of the last solve; a failed first solve keeps the law's loop
   std::string plan_status;      ///< the last solve's status, or "error: …" (empty: no solve)
   double plan_seconds = 0;      ///< wall time of the online open-loop solves
+  /// Replans (after the first plan) that converged from the warm start by the last plan's
+  /// remainder, without the cold strategies.
+  int warm_replans = 0;
 };
 
 /// \brief The closed loop of a surrogate law that knows when it is outside its data: it watches
@@ -126,12 +137,14 @@ class ReplanningClosedLoop {
                        const Disturbance& disturbance,
                        const Measurement& measurement,
                        bool from_anywhere) const;
-  /// Solves the open loop from x at time t over the rest of the horizon into `plan`; records
-  /// the time, status and wall time in `result`; whether it converged.
+  /// Solves the open loop from x at time t over the rest of the horizon into `plan` — first
+  /// from `previous`, if given (the last plan's remainder over that time); records the time,
+  /// status and wall time in `result`; whether it converged.
   bool replan(const Eigen::VectorXd& x,
               double t,
               double horizon,
               const Anchors& anchors,
+              const OpenLoopResultTpl<double>* previous,
               ReplannedLoop& result,
               OpenLoopResultTpl<double>& plan) const;
   /// The first check (a column of the loop's grid) whose look-ahead window reaches the

@@ -102,6 +102,11 @@ TEST(CliConfig, ErrorsNameTheKey) {
        "'reduction.tol' = 1 is out of range: expected a number in (0, 1)"},
       {R"({"reduction": {"modes": 4, "tol": 0.01}})",
        "'reduction.modes' and 'reduction.tol' both set"},
+      {R"({"coverage": {"replanning": {"plan_tol": 0.01}}})",
+       "'coverage.replanning.plan_tol' = 0.01 is out of range: expected a number in [1e-13, 1e-3]"},
+      {R"({"coverage": {"replanning": {"deviation": -0.1}}})", "coverage.replanning.deviation"},
+      {R"({"coverage": {"replanning": {"warm_start": 1}}})",
+       "'coverage.replanning.warm_start' must be true or false"},
   };
   for (const auto& [text, expected] : cases)
     EXPECT_NE(errorOf(text).find(expected), std::string::npos)

@@ -105,6 +105,52 @@ TEST(OpenLoop, WarmStartFromANeighbourConverges) {
   EXPECT_NEAR(second.cost, cold.cost, 1e-6 * cold.cost);
 }
 
+// Bellman's principle: the optimum from x*(t1) over the time that remains is the tail of the
+// optimum from x0. The plan's remainder warm-starts that solve, which then needs no β
+// continuation, and lands on the same tail as the cold solve.
+TEST(OpenLoop, ThePlansRemainderWarmStartsTheSolveOverTheTimeThatRemains) {
+  const kfb::GstModel model;
+  const OpenLoopSolver whole(model);
+  const auto plan = whole.solve(model.startState(8, 4, 0, -10));
+  ASSERT_TRUE(plan.converged()) << plan.message;
+  const Eigen::Index k1 = 60;  // t1 = 0.6, on the output grid, just before the approach
+  const double t1 = plan.t(k1);
+  const OpenLoopSolver rest(whole.ocp().withHorizon(whole.ocp().horizon() - t1));
+  kfb::OpenLoopResult remainder;
+  remainder.status = plan.status;
+  remainder.bvp = plan.bvp.tailFrom(t1);
+  remainder.betas = plan.betas;
+  const Eigen::VectorXd x1 = plan.x.col(k1);
+  const auto warm = rest.solve(x1, remainder, {});
+  const auto cold = rest.solve(x1);
+  ASSERT_TRUE(warm.converged()) << warm.message;
+  ASSERT_TRUE(cold.converged()) << cold.message;
+  EXPECT_EQ(warm.strategy, OpenLoopSolver::kWarmStartStrategy);
+  EXPECT_EQ(warm.betas.size(), 1u) << "one solve at the final beta";
+  EXPECT_LT(warm.factorizations, cold.factorizations);
+  // The tail of the whole plan, the warm and the cold solve: one trajectory (to the tolerance).
+  const Eigen::MatrixXd tail = plan.x.rightCols(plan.x.cols() - k1);
+  ASSERT_EQ(warm.x.cols(), tail.cols());
+  const double scale = tail.cwiseAbs().maxCoeff();
+  EXPECT_LT((warm.x - tail).cwiseAbs().maxCoeff(), 1e-4 * scale);
+  EXPECT_LT((warm.x - cold.x).cwiseAbs().maxCoeff(), 1e-4 * scale);
+  EXPECT_NEAR(warm.cost, cold.cost, 1e-6 * cold.cost);
+  // The ball is passed after t1: the remainder's deepest point is the plan's.
+  EXPECT_NEAR(warm.max_penetration, plan.max_penetration, 1e-4);
+}
+
+TEST(OpenLoop, ANeighbourOnAnotherHorizonIsRefused) {
+  const kfb::GstModel model;
+  const OpenLoopSolver whole(model);
+  const auto plan = whole.solve(model.startState(8, 4, 0, 0));
+  ASSERT_TRUE(plan.converged()) << plan.message;
+  const OpenLoopSolver rest(whole.ocp().withHorizon(whole.ocp().horizon() - 1));
+  const Eigen::VectorXd x1 = plan.x.col(100);
+  EXPECT_THROW(rest.solve(x1, plan), kfb::InvalidArgument);  // not shifted: the old horizon
+  EXPECT_THROW(rest.solve(x1, plan, {}), kfb::InvalidArgument);
+  EXPECT_THROW(whole.ocp().withHorizon(0), kfb::InvalidArgument);
+}
+
 TEST(OpenLoop, BadStartIsRejected) {
   const kfb::GstModel model;
   const OpenLoopSolver solver(model);

@@ -126,12 +126,23 @@ TEST(ReplanningClosedLoop, LeavesALoopOnItsDataAlone) {
   EXPECT_EQ(replanned.loop.cost, alone.cost);
 }
 
+// Replans only when the plant is 5 % off its plan (not at every check), at most 5 times: a few
+// solves per loop.
+kfb::ReplanningOptions onDeviation(bool warm_start = true) {
+  kfb::ReplanningOptions o;
+  o.deviation = 0.05;
+  o.max_replans = 5;
+  o.warm_start = warm_start;
+  return o;
+}
+
 kfb::ReplanningClosedLoop shortReplanning(const ReplanningCase& c,
-                                          std::vector<double> breakpoints = {}) {
+                                          std::vector<double> breakpoints = {},
+                                          kfb::ReplanningOptions options = onDeviation()) {
   kfb::ClosedLoopOptions loop;
   loop.horizon = 4;  // long enough to pass the ball, short enough for a check-by-check run
   loop.breakpoints = std::move(breakpoints);
-  return kfb::ReplanningClosedLoop(c.ocp, loop, kfb::OpenLoopOptions(), {});
+  return kfb::ReplanningClosedLoop(c.ocp, loop, kfb::OpenLoopOptions(), options);
 }
 
 // Check by check (the path a disturbance takes; here one that is zero) and the nominal shortcut
@@ -141,12 +152,14 @@ TEST(ReplanningClosedLoop, ChecksOneByOneAgreeWithTheNominalShortcut) {
   const kfb::SurrogateFeedbackLaw law(c.surrogate, c.ocp);
   const kfb::PowerFunction power(c.surrogate.stages().back());
   const Eigen::VectorXd x0 = c.model.startState(7.5, 4, 0, -9);
-  const auto replanning = shortReplanning(c);
+  // The default options: the tracking's own error on the nominal plant is below their deviation.
+  const auto replanning = shortReplanning(c, {}, {});
   const auto nominal = replanning.simulate(law, power, c.gain, x0);
   const kfb::Disturbance zero = [](double, Eigen::Ref<Eigen::VectorXd>) {};
   const auto checked = replanning.simulate(law, power, c.gain, x0, {}, zero);
   ASSERT_TRUE(nominal.plan_converged);
   ASSERT_TRUE(checked.plan_converged);
+  EXPECT_EQ(checked.replans, 1);
   EXPECT_DOUBLE_EQ(checked.replanned_at, nominal.replanned_at);
   EXPECT_NEAR(checked.trigger_power, nominal.trigger_power, 1e-6);
   ASSERT_EQ(checked.loop.t.size(), nominal.loop.t.size());
@@ -172,6 +185,68 @@ TEST(ReplanningClosedLoop, ReplansAfterAnUnforeseenPush) {
   EXPECT_GT(pushed.replanned_at, 0.5);
   EXPECT_TRUE(pushed.plan_converged) << pushed.plan_status;
   EXPECT_NEAR(pushed.loop.t(pushed.loop.t.size() - 1), 4.0, 1e-12);
+}
+
+// A second push while the plan is tracked moves the plant off it: the loop replans from the
+// pushed state, warm-started by the plan's remainder (BvpSolution::tailFrom), which converges
+// without the cold strategies; the first plan had no plan before it and was solved cold.
+TEST(ReplanningClosedLoop, ASecondPushReplansWarmFromThePlansRemainder) {
+  const ReplanningCase& c = replanningCase();
+  const kfb::SurrogateFeedbackLaw law(c.surrogate, c.ocp);
+  const kfb::PowerFunction power(c.surrogate.stages().back());
+  const Eigen::VectorXd x0 = c.model.startState(8, 4, 0, 0);
+  const std::vector<kfb::ForcePulse> pulses = {{0.5, 0.3, Eigen::Vector2d(-20, -250)},
+                                               {2.0, 0.1, Eigen::Vector2d(60, 60)}};
+  const auto replanning = shortReplanning(c, kfb::pulseEdges(pulses));
+  const auto pushed =
+      replanning.simulate(law, power, c.gain, x0, {}, kfb::forcePulses(c.ocp.D(), pulses));
+  EXPECT_GT(pushed.replanned_at, 0.5);
+  ASSERT_GE(pushed.replans, 2) << "the second push must move the plant off its plan";
+  EXPECT_TRUE(pushed.plan_converged) << pushed.plan_status;
+  EXPECT_GE(pushed.warm_replans, 1);
+  EXPECT_EQ(pushed.warm_replans, pushed.replans - 1);
+  // Cold replans reach the same plans: the same loop.
+  const auto cold = shortReplanning(c, kfb::pulseEdges(pulses), onDeviation(false))
+                        .simulate(law, power, c.gain, x0, {}, kfb::forcePulses(c.ocp.D(), pulses));
+  EXPECT_EQ(cold.warm_replans, 0);
+  ASSERT_EQ(cold.replans, pushed.replans);
+  ASSERT_EQ(cold.loop.x.cols(), pushed.loop.x.cols());
+  EXPECT_LE((cold.loop.x - pushed.loop.x).cwiseAbs().maxCoeff(), 1e-4 * x0.norm());
+  EXPECT_NEAR(cold.loop.cost, pushed.loop.cost, 1e-4 * cold.loop.cost);
+}
+
+// deviation 0 replans at every check, a receding-horizon controller: from the handover after the
+// push on, each check replans — from the last plan's remainder — until max_replans solves. The
+// default, 0.1 %, replans while the push acts and leaves the plant on its plan once it is over.
+TEST(ReplanningClosedLoop, ARecedingPlanReplansAtEveryCheckFromItsRemainder) {
+  const ReplanningCase& c = replanningCase();
+  const kfb::SurrogateFeedbackLaw law(c.surrogate, c.ocp);
+  const kfb::PowerFunction power(c.surrogate.stages().back());
+  const Eigen::VectorXd x0 = c.model.startState(8, 4, 0, 0);
+  const std::vector<kfb::ForcePulse> pulses = {{0.5, 0.3, Eigen::Vector2d(-20, -250)}};
+  const kfb::Disturbance push = kfb::forcePulses(c.ocp.D(), pulses);
+  kfb::ReplanningOptions every_check;
+  every_check.deviation = 0;
+  every_check.max_replans = 8;
+  const auto receding = shortReplanning(c, kfb::pulseEdges(pulses), every_check)
+                            .simulate(law, power, c.gain, x0, {}, push);
+  EXPECT_GT(receding.replanned_at, 0.5);
+  EXPECT_EQ(receding.replans, 8);
+  EXPECT_EQ(receding.warm_replans, 7);
+  EXPECT_TRUE(receding.plan_converged) << receding.plan_status;
+  kfb::ReplanningOptions defaults;
+  defaults.max_replans = 8;
+  const auto while_pushed = shortReplanning(c, kfb::pulseEdges(pulses), defaults)
+                                .simulate(law, power, c.gain, x0, {}, push);
+  EXPECT_DOUBLE_EQ(while_pushed.replanned_at, receding.replanned_at);
+  EXPECT_GE(while_pushed.replans, 2);
+  EXPECT_LT(while_pushed.replans, 8);
+  EXPECT_EQ(while_pushed.warm_replans, while_pushed.replans - 1);
+  // Both follow the push more closely than replanning on a 5 % deviation.
+  const auto on_deviation =
+      shortReplanning(c, kfb::pulseEdges(pulses)).simulate(law, power, c.gain, x0, {}, push);
+  EXPECT_LE(receding.loop.max_penetration, on_deviation.loop.max_penetration + 1e-6);
+  EXPECT_LE(while_pushed.loop.max_penetration, on_deviation.loop.max_penetration + 1e-6);
 }
 
 TEST(ReplanningClosedLoop, RefusesOptionsOutOfRange) {
