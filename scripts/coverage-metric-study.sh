@@ -2,8 +2,9 @@
 # The metric and budget study of docs/coverage.md: the default pipeline's data and coverage study
 # (kfb reproduce), an aggregation of two rounds on the same data (kfb train), then
 # kfb-study-metric per variant — the linear×Gaussian stage in transformed inputs, with more
-# centres, or as a third stage — judged on the same 200 starts. Rewrites the "coverage-metric"
-# block of docs/coverage.md (dated, with the machine and the commit). About 15 minutes on two cores.
+# centres, or as a third stage (gated by the grid stage's power or not) — judged on the same 200
+# starts. Rewrites the "coverage-metric" block of docs/coverage.md (dated, with the machine and
+# the commit). About 10 minutes on two cores.
 #   bash scripts/coverage-metric-study.sh     (BUILD=dir: a build with -DKFB_BUILD_BENCHMARKS=ON)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -30,6 +31,8 @@ variants=(
   "aggregated data, 1100 centres, γ = 0.3|$extra gamma=0.3 centers=1100"
   "aggregated data, velocities × 0.3, 1100 centres|$extra input=velocity:0.3 gammas=0.1,0.3 centers=1100"
   "aggregated data as a third stage (300 centres)|$extra stage=new gammas=0.03,0.1 centers=300"
+  "third stage gated off where ρ ≤ 0.2, on where ρ ≥ 0.4 (300 centres)|$extra stage=new gamma=0.1 centers=300 gate=0.2,0.4"
+  "third stage gated off where ρ ≤ 0.3, on where ρ ≥ 0.5 (300 centres)|$extra stage=new gamma=0.1 centers=300 gate=0.3,0.5"
 )
 for i in "${!variants[@]}"; do
   echo "coverage-metric-study: ${variants[$i]%%|*}" >&2

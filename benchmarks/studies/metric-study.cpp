@@ -7,20 +7,24 @@
 //
 //   kfb-study-metric data=DIR coverage=FILE [extra=FILE] [input=identity|velocity:A|lqr]
 //                    [gamma=G | gammas=G1,G2,...] [centers=N] [stage=refit|new]
-//                    [select=costate|control] [threads=T]
+//                    [select=costate|control] [gate=A,B] [threads=T]
 //
 // input: velocity:A scales the velocity half of the state by A; lqr is L = P^{1/2}
 // (the Riccati solution, scaled to mean square 1 per coordinate: distances in cost-to-go).
 // stage=new keeps stage 2 as the pipeline fits it on the grid data (566 centres, γ = 0.1) and fits
 // a third stage on all the data instead of refitting stage 2. select=control makes the greedy
 // step maximise the control error ‖M r‖ (VkogaOptions::output_weights = M) instead of the
-// costate error ‖r‖. Prints one JSON object.
+// costate error ‖r‖. gate=A,B (with stage=new) multiplies the third stage by a smoothstep of the
+// grid stage's relative power ρ(x) = P(x)/√k(x, x), 0 for ρ ≤ A and 1 for ρ ≥ B: the third stage
+// acts only where the grid data do not reach, so that the rest starts keep the grid stage's law.
+// Prints one JSON object.
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
@@ -33,6 +37,7 @@
 #include "kfb/feedback/trajectory-error.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/multi-stage-trainer.hpp"
+#include "kfb/kernels/power-function.hpp"
 #include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
@@ -56,6 +61,12 @@ std::map<std::string, std::string> parseArguments(int argc, char** argv) {
   for (const char* required : {"data", "coverage"})
     if (!args.count(required)) throw std::invalid_argument(std::string(required) + "= is required");
   return args;
+}
+
+// The smoothstep gate of gate=A,B on ρ: 0 below A, 1 above B, C¹ between.
+double gateOf(double rho, double a, double b) {
+  const double t = std::clamp((rho - a) / (b - a), 0.0, 1.0);
+  return t * t * (3 - 2 * t);
 }
 
 std::vector<double> numbers(const std::string& list) {
@@ -143,9 +154,23 @@ int main(int argc, char** argv) try {
   // u = M (s_base(x) + s_stage(L x)), M folded into the coefficients.
   const kfb::MultiStageSurrogate folded_base = base.transformed(m);
   const kfb::MultiStageSurrogate folded_stage = stage_trainer.surrogate().transformed(m);
+  // u = M (s_base(x) + g(ρ(x)) s_stage(L x)) with gate=A,B, g = 1 without.
+  std::optional<kfb::PowerFunction> grid_power;
+  double gate_a = 0, gate_b = 0;
+  if (args.count("gate")) {
+    if (args.at("stage") != "new") throw std::invalid_argument("gate= needs stage=new");
+    const auto bounds = numbers(args.at("gate"));
+    if (bounds.size() != 2 || !(bounds[0] < bounds[1]))
+      throw std::invalid_argument("gate=" + args.at("gate") + ": expected A,B with A < B");
+    gate_a = bounds[0];
+    gate_b = bounds[1];
+    grid_power.emplace(base.stages().back());
+  }
   const kfb::FunctionFeedbackLaw law(
       n, m.rows(), [&](const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> u) {
-        u = folded_base.evaluate(x) + folded_stage.evaluate(l * x);
+        const double g = grid_power ? gateOf(grid_power->relative(x), gate_a, gate_b) : 1.0;
+        u = folded_base.evaluate(x);
+        if (g > 0) u += g * folded_stage.evaluate(l * x);
       });
 
   json table1 = json::array();
@@ -198,6 +223,7 @@ int main(int argc, char** argv) try {
       {"input", args.at("input")},
       {"stage", args.at("stage")},
       {"select", args.at("select")},
+      {"gate", args.count("gate") ? json(args.at("gate")) : json()},
       {"data_samples", data.size()},
       {"gamma", gamma},
       {"centers", centers},

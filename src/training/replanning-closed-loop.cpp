@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <utility>
+#include <vector>
 
 #include "kfb/errors.hpp"
 #include "kfb/feedback/plan-tracking-law.hpp"
@@ -27,28 +29,35 @@ void ReplanningOptions::validate() const {
 
 namespace {
 
-// `first` on its grid up to its end, then `second` (which starts where `first` ends) shifted by
-// that time: one loop of both parts.
-ClosedLoopResult concatenated(const ClosedLoopResult& first, const ClosedLoopResult& second) {
-  const Eigen::Index k1 = first.t.size(), k2 = second.t.size() - 1;  // the seam once
+// The parts on one grid, each shifted to start where the one before ends and every seam once:
+// one loop. At a seam the later part's control is kept (the plan's u where a plan begins).
+ClosedLoopResult concatenated(const std::vector<ClosedLoopResult>& parts) {
+  Eigen::Index columns = 1;
+  for (const ClosedLoopResult& part : parts) columns += part.t.size() - 1;
   ClosedLoopResult out;
-  const double seam = first.t(k1 - 1);
-  out.t.resize(k1 + k2);
-  out.t << first.t, second.t.tail(k2).array() + seam;
-  out.x.resize(first.x.rows(), k1 + k2);
-  out.x << first.x, second.x.rightCols(k2);
-  out.u.resize(first.u.rows(), k1 + k2);
-  out.u << first.u.leftCols(k1 - 1), second.u.leftCols(k2 + 1);  // the plan's u at the seam
-  out.cost = first.cost + second.cost;
-  out.max_penetration = std::max(first.max_penetration, second.max_penetration);
-  out.steps = first.steps + second.steps;
-  out.rhs_evaluations = first.rhs_evaluations + second.rhs_evaluations;
-  out.jacobian_evaluations = first.jacobian_evaluations + second.jacobian_evaluations;
-  out.linear_solver_setups = first.linear_solver_setups + second.linear_solver_setups;
-  out.nonlinear_iterations = first.nonlinear_iterations + second.nonlinear_iterations;
-  out.linear_iterations = first.linear_iterations + second.linear_iterations;
-  out.seconds = first.seconds + second.seconds;
-  out.total_seconds = first.total_seconds + second.total_seconds;
+  out.t.resize(columns);
+  out.x.resize(parts.front().x.rows(), columns);
+  out.u.resize(parts.front().u.rows(), columns);
+  out.max_penetration = -std::numeric_limits<double>::infinity();
+  Eigen::Index at = 0;
+  for (const ClosedLoopResult& part : parts) {
+    const Eigen::Index k = part.t.size();
+    const double seam = at > 0 ? out.t(at) : 0.0;
+    out.t.segment(at, k) = part.t.array() + seam;
+    out.x.middleCols(at, k) = part.x;
+    out.u.middleCols(at, k) = part.u;
+    at += k - 1;
+    out.cost += part.cost;
+    out.max_penetration = std::max(out.max_penetration, part.max_penetration);
+    out.steps += part.steps;
+    out.rhs_evaluations += part.rhs_evaluations;
+    out.jacobian_evaluations += part.jacobian_evaluations;
+    out.linear_solver_setups += part.linear_solver_setups;
+    out.nonlinear_iterations += part.nonlinear_iterations;
+    out.linear_iterations += part.linear_iterations;
+    out.seconds += part.seconds;
+    out.total_seconds += part.total_seconds;
+  }
   return out;
 }
 
@@ -123,10 +132,7 @@ Eigen::Index ReplanningClosedLoop::firstTrigger(const PowerFunctionTpl<double>& 
                                                 double& worst) const {
   const Eigen::Index count = states.cols();
   Eigen::VectorXd near_power(count);  // P/√k where the penalty is felt, NaN elsewhere
-  for (Eigen::Index k = 0; k < count; ++k)
-    near_power(k) = nearObstacle(ocp_, states.col(k), options_.near_obstacle_level)
-                        ? power.relative(states.col(k))
-                        : std::nan("");
+  for (Eigen::Index k = 0; k < count; ++k) near_power(k) = nearPower(power, states.col(k));
   const auto stride =
       static_cast<Eigen::Index>(std::llround(options_.check_step / loop_.output_step));
   const auto ahead =
@@ -237,7 +243,7 @@ ReplannedLoop ReplanningClosedLoop::simulate(const FeedbackLawTpl<double>& law,
   const PlanTrackingLawTpl<double> tracking(plan.t, plan.x, plan.u, gain);
   const ClosedLoopResult tracked = run(tracking, ocp_.withHorizon(horizon - t_plan), x_plan, t_plan,
                                        horizon - t_plan, {}, {}, true);
-  result.loop = prefix ? concatenated(*prefix, tracked) : tracked;
+  result.loop = prefix ? concatenated({*prefix, tracked}) : tracked;
   return result;
 }
 
@@ -253,7 +259,7 @@ ReplannedLoop ReplanningClosedLoop::simulatePerturbed(const FeedbackLawTpl<doubl
                                         options_.check_step);
   ReplannedLoop result;
   result.replanned_at = result.trigger_power = std::nan("");
-  std::optional<ClosedLoopResult> done;  // the loop so far
+  std::vector<ClosedLoopResult> done;  // the loop so far, check by check
   std::optional<PlanTrackingLawTpl<double>> tracking;
   std::optional<OpenLoopResultTpl<double>> last_plan;  // the plan `tracking` follows
   double plan_start = 0, plan_scale = 0;  // when the plan began, and the norm of its start
@@ -299,10 +305,10 @@ ReplannedLoop ReplanningClosedLoop::simulatePerturbed(const FeedbackLawTpl<doubl
         tracking ? run(TimeShiftedLaw(*tracking, t - plan_start), plant(), x, t,
                        options_.check_step, disturbance, measurement, t > 0)
                  : run(law, plant(), x, t, options_.check_step, disturbance, measurement, t > 0);
-    done = done ? concatenated(*done, part) : std::move(part);
-    x = done->x.rightCols(1);
+    x = part.x.rightCols(1);
+    done.push_back(std::move(part));
   }
-  result.loop = std::move(*done);
+  result.loop = concatenated(done);
   return result;
 }
 

@@ -136,13 +136,16 @@ kfb::ReplanningOptions onDeviation(bool warm_start = true) {
   return o;
 }
 
+// Plans to the online tolerance of kfb robustness (coverage.replanning.plan_tol), 1e-4.
 kfb::ReplanningClosedLoop shortReplanning(const ReplanningCase& c,
                                           std::vector<double> breakpoints = {},
                                           kfb::ReplanningOptions options = onDeviation()) {
   kfb::ClosedLoopOptions loop;
   loop.horizon = 4;  // long enough to pass the ball, short enough for a check-by-check run
   loop.breakpoints = std::move(breakpoints);
-  return kfb::ReplanningClosedLoop(c.ocp, loop, kfb::OpenLoopOptions(), options);
+  kfb::OpenLoopOptions online;
+  online.rel_tol = 1e-4;
+  return kfb::ReplanningClosedLoop(c.ocp, loop, online, options);
 }
 
 // Check by check (the path a disturbance takes; here one that is zero) and the nominal shortcut
@@ -187,10 +190,11 @@ TEST(ReplanningClosedLoop, ReplansAfterAnUnforeseenPush) {
   EXPECT_NEAR(pushed.loop.t(pushed.loop.t.size() - 1), 4.0, 1e-12);
 }
 
-// A second push while the plan is tracked moves the plant off it: the loop replans from the
-// pushed state, warm-started by the plan's remainder (BvpSolution::tailFrom), which converges
-// without the cold strategies; the first plan had no plan before it and was solved cold.
-TEST(ReplanningClosedLoop, ASecondPushReplansWarmFromThePlansRemainder) {
+// Pushes while a plan is tracked (the first one goes on after the handover, a second one comes
+// later) move the plant off it: the loop replans from the pushed state, warm-started by the plan's
+// remainder (BvpSolution::tailFrom), which converges without the cold strategies; the first plan
+// had no plan before it and was solved cold.
+TEST(ReplanningClosedLoop, PushesOffThePlanReplanWarmFromItsRemainder) {
   const ReplanningCase& c = replanningCase();
   const kfb::SurrogateFeedbackLaw law(c.surrogate, c.ocp);
   const kfb::PowerFunction power(c.surrogate.stages().back());
@@ -201,7 +205,7 @@ TEST(ReplanningClosedLoop, ASecondPushReplansWarmFromThePlansRemainder) {
   const auto pushed =
       replanning.simulate(law, power, c.gain, x0, {}, kfb::forcePulses(c.ocp.D(), pulses));
   EXPECT_GT(pushed.replanned_at, 0.5);
-  ASSERT_GE(pushed.replans, 2) << "the second push must move the plant off its plan";
+  ASSERT_GE(pushed.replans, 2) << "the pushes must move the plant off its plan";
   EXPECT_TRUE(pushed.plan_converged) << pushed.plan_status;
   EXPECT_GE(pushed.warm_replans, 1);
   EXPECT_EQ(pushed.warm_replans, pushed.replans - 1);
