@@ -136,6 +136,7 @@ add_library(kfb
   src/data/open-loop-batch.cpp
   src/data/lqr-superposition.cpp
   src/training/closed-loop-aggregation.cpp
+  src/training/full-order-plant.cpp
   src/training/relative-power-along-loop.cpp
   src/training/replanning-closed-loop.cpp
   src/io/atomic-file.cpp

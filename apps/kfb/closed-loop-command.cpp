@@ -83,7 +83,7 @@ nlohmann::json runClosedLoop(const ClosedLoopCommandOptions& options) {
   if (options.replan) {
     const ReplannedLoop loop =
         PlantReplanning(config, plant, static_cast<const SurrogateFeedbackLaw&>(*law), settings)
-            .simulate(x0);
+            .simulate(plant.lift(x0));
     replanning = PlantReplanning::report(loop);
     result = loop.loop;
   } else {

@@ -94,7 +94,8 @@ std::vector<json> judgeReplanning(const Config& config,
                 {"open_loop_converged", ol.converged},
                 {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
                 {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
-    const Eigen::VectorXd x0 = plant.shorthand->apply(start, plant.ocp.stateDim());
+    const Eigen::VectorXd x0 =
+        plant.lift(plant.shorthand->apply(start, plant.ocp.stateDim()));  // full-order if reduced
     try {
       const ReplannedLoop loop = replanning.simulate(x0);
       row.update(judgedLoop(x0, ol, loop.loop, rule));
@@ -303,7 +304,7 @@ json coverageStudy(const Config& config,
     throw InvalidArgument("coverage: the surrogate has no stages (nothing was fitted)");
   const PowerFunctionTpl<double> power(surrogate.stages().back());
   auto rows = judgeLaws(config, plant, starts, optimum, {&surrogate_law, &lqr_law}, power);
-  const bool replan = config.coverage.replan && !plant.reduction;
+  const bool replan = config.coverage.replan;
   if (replan) rows.push_back(judgeReplanning(config, plant, starts, optimum, surrogate_law));
 
   json result = {{"model", plant.source},
@@ -317,8 +318,7 @@ json coverageStudy(const Config& config,
   if (replan)
     result["replanning"].update(summarizeReplans(rows[2]));
   else
-    result["replanning"] =
-        plant.reduction ? "not run: a reduced plant" : "off (coverage.replanning.enabled)";
+    result["replanning"] = "off (coverage.replanning.enabled)";
   writeCoveragePlot(out, config, plant, rows, result);
   result["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   json everything = result;

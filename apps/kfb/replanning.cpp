@@ -2,6 +2,8 @@
 #include "replanning.hpp"
 
 #include <cmath>
+#include <optional>
+#include <utility>
 
 #include "commands.hpp"
 #include "judged-closed-loop.hpp"
@@ -13,9 +15,6 @@ namespace kfb::cli {
 namespace {
 
 const StartShorthand& shorthandOf(const Plant& plant) {
-  if (plant.reduction)
-    throw InvalidArgument(
-        "replanning is not available with a reduction (the plan would be the reduced model's)");
   return plant.requireShorthand("replanning (the start homotopy from rest)");
 }
 
@@ -33,6 +32,22 @@ const KernelExpansionTpl<double>& lastStage(const SurrogateFeedbackLaw& law) {
   return stages.back();  // the folded stage has the surrogate's kernel and centres
 }
 
+// The controller knows `plant`; its loop runs on `loop_plant` if given (a mismatched plant), and
+// with a reduction on the full-order plant, seen through the reduction's projection.
+ReplanningClosedLoop replanningOn(const Config& config,
+                                  const Plant& plant,
+                                  const ClosedLoopOptions& settings,
+                                  const DescriptorOcpTpl<double>* loop_plant) {
+  if (!plant.reduction)
+    return ReplanningClosedLoop(plant.ocp, settings, planOptions(config),
+                                config.coverage.replanning,
+                                loop_plant ? std::optional(*loop_plant) : std::nullopt);
+  FullOrderPlant full = *plant.reduction->full_plant;
+  if (loop_plant) full.ocp = *loop_plant;
+  return ReplanningClosedLoop(plant.ocp, settings, planOptions(config), config.coverage.replanning,
+                              std::move(full));
+}
+
 }  // namespace
 
 PlantReplanning::PlantReplanning(const Config& config,
@@ -42,11 +57,7 @@ PlantReplanning::PlantReplanning(const Config& config,
                                  const DescriptorOcpTpl<double>* loop_plant)
     : law_(law),
       shorthand_(shorthandOf(plant)),
-      replanning_(plant.ocp,
-                  settings,
-                  planOptions(config),
-                  config.coverage.replanning,
-                  loop_plant ? std::optional(*loop_plant) : std::nullopt),
+      replanning_(replanningOn(config, plant, settings, loop_plant)),
       power_(lastStage(law)),
       gain_(solveLqr(plant.ocp).gain()) {}
 

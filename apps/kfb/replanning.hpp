@@ -21,16 +21,17 @@ class PlantReplanning {
   /// \param[in] law the surrogate's law (referenced: it must outlive this)
   /// \param[in] settings the loop's simulation options
   /// \param[in] loop_plant the plant the loop runs on if not `plant`, the model the controller
-  ///   knows (a mismatched one: kfb robustness)
-  /// \throws InvalidArgument for a reduced plant (the plan would be the reduced model's), a
-  /// plant without start shorthand or a surrogate without stages
+  ///   knows (a mismatched one: kfb robustness); with a reduction a full-order one (default:
+  ///   the reduction's full-order plant), seen through the reduction's projection
+  /// \throws InvalidArgument for a plant without start shorthand or a surrogate without stages
   PlantReplanning(const Config& config,
                   const Plant& plant,
                   const SurrogateFeedbackLaw& law,
                   const ClosedLoopOptions& settings = ClosedLoopOptions(),
                   const DescriptorOcpTpl<double>* loop_plant = nullptr);
 
-  /// \brief The loop from x0 (thread-safe), perturbed by `disturbance` and `measurement` if
+  /// \brief The loop from x0, a state of the plant the loop runs on (full-order with a
+  /// reduction: Plant::lift), thread-safe, perturbed by `disturbance` and `measurement` if
   /// given. \throws NumericalError when CVODE fails
   ReplannedLoop simulate(const Eigen::VectorXd& x0,
                          const Disturbance& disturbance = {},

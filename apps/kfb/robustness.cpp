@@ -182,7 +182,7 @@ json replannedRow(const Config& config,
                   const ClosedLoopVerdictRuleTpl<double>& rule) {
   try {
     const PlantReplanning replanning(config, nominal, law, settings,
-                                     &plant == &nominal ? nullptr : &plant.ocp);
+                                     &plant == &nominal ? nullptr : &plant.closedLoopOcp());
     const ReplannedLoop loop = replanning.simulate(x0, push, noise);
     json row = judgedLoop(x0, ol, loop.loop, rule);
     row.update(PlantReplanning::report(loop));
@@ -283,7 +283,7 @@ json summarize(const std::vector<Scenario>& scenarios, const std::vector<Run>& r
           worst_ratio = std::max(worst_ratio, ratios.back());
         }
       }
-      if (runs_here == 0) continue;  // not run (replanning on a reduced plant)
+      if (runs_here == 0) continue;
       entry[kLaws[law]] = {{"runs", runs_here},
                            {"successes", successes},
                            {"failed_integrations", failed_integrations},
@@ -381,10 +381,9 @@ json runRobustness(const RobustnessOptions& options) {
   const std::vector<OpenLoopBatchResult> optimum =
       openLoopOptima(config, plants, starts, out / "reference-parts");
   std::vector<Run> runs;
-  const std::size_t laws_run = nominal.reduction ? 2 : 3;  // replanning: not on a reduced plant
   for (std::size_t i = 0; i < starts.size(); ++i)
     for (std::size_t s = 0; s < scenarios.size(); ++s)
-      for (std::size_t law = 0; law < laws_run; ++law) runs.push_back({i, s, law, json()});
+      for (std::size_t law = 0; law < std::size(kLaws); ++law) runs.push_back({i, s, law, json()});
   const Laws laws{*surrogate_on_plant, *lqr_on_plant, surrogate_law};
   runClosedLoops(config, plants, scenarios, starts, optimum, perturbations, laws, runs);
 

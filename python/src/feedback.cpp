@@ -142,9 +142,11 @@ ReplannedLoop replanningClosedLoop(const SharedModel& model,
   o.warm_start = settings.warm_start.value_or(o.warm_start);
   const SurrogateFeedbackLawTpl<double> law(surrogate.surrogate, model->plant.ocp);
   const cli::PlantReplanning replanning(config, model->plant, law);
-  const Disturbance d = disturbanceOf(disturbance, x0.size());
+  // With a reduction the loop runs on the full-order plant: its start and its disturbance.
+  const Eigen::VectorXd start = model->plant.lift(x0);
+  const Disturbance d = disturbanceOf(disturbance, start.size());
   py::gil_scoped_release release;
-  return replanning.simulate(x0, d);
+  return replanning.simulate(start, d);
 }
 
 void bindLaws(py::module_& m) {

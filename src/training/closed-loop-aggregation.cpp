@@ -82,29 +82,6 @@ void AggregationOptions::validate() const {
   workerThreads(threads, 1);  // validates the count
 }
 
-namespace {
-
-// diag(m, …, m) · states, with `blocks` copies of m.
-Eigen::MatrixXd blockDiagonalTimes(const Eigen::MatrixXd& m,
-                                   int blocks,
-                                   const Eigen::MatrixXd& states) {
-  Eigen::MatrixXd out(blocks * m.rows(), states.cols());
-  for (int b = 0; b < blocks; ++b)
-    out.middleRows(b * m.rows(), m.rows()).noalias() =
-        m * states.middleRows(b * m.cols(), m.cols());
-  return out;
-}
-
-}  // namespace
-
-Eigen::MatrixXd FullOrderPlant::project(const Eigen::MatrixXd& states) const {
-  return blockDiagonalTimes(projector, blocks, states);
-}
-
-Eigen::MatrixXd FullOrderPlant::lift(const Eigen::MatrixXd& states) const {
-  return blockDiagonalTimes(basis, blocks, states);
-}
-
 ClosedLoopAggregation::ClosedLoopAggregation(OpenLoopBatch batch,
                                              ClosedLoopOptions simulation,
                                              AggregationOptions options,
@@ -115,20 +92,7 @@ ClosedLoopAggregation::ClosedLoopAggregation(OpenLoopBatch batch,
       plant_(std::move(plant)) {
   options_.validate();
   simulation_.validate();
-  if (plant_) {
-    const Eigen::Index n = plant_->ocp.stateDim(), k = batch_.ocp().stateDim();
-    const Eigen::Index b = plant_->blocks;
-    if (b < 1 || plant_->basis.rows() * b != n || plant_->basis.cols() * b != k ||
-        plant_->projector.rows() != plant_->basis.cols() ||
-        plant_->projector.cols() != plant_->basis.rows())
-      throw InvalidArgument("aggregation: the full-order plant's basis (" +
-                            std::to_string(plant_->basis.rows()) + "x" +
-                            std::to_string(plant_->basis.cols()) + ") and projector (" +
-                            std::to_string(plant_->projector.rows()) + "x" +
-                            std::to_string(plant_->projector.cols()) + ") in " + std::to_string(b) +
-                            " blocks do not map its N = " + std::to_string(n) +
-                            " to the problem's " + std::to_string(k));
-  }
+  if (plant_) plant_->requireMapsOnto(batch_.ocp().stateDim(), "aggregation");
   candidate_stride_ = requireMultipleOf("aggregation candidate_step", options_.candidate_step,
                                         "the closed loop's output step", simulation_.output_step);
 }

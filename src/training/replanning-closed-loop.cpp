@@ -11,6 +11,7 @@
 
 #include "kfb/errors.hpp"
 #include "kfb/feedback/plan-tracking-law.hpp"
+#include "kfb/feedback/projected-feedback-law.hpp"
 #include "kfb/training/relative-power-along-loop.hpp"
 #include "kfb/validation.hpp"
 
@@ -127,6 +128,20 @@ ReplanningClosedLoop::ReplanningClosedLoop(DescriptorOcpTpl<double> ocp,
   open_loop_.output_step = loop_.output_step / 10;
 }
 
+ReplanningClosedLoop::ReplanningClosedLoop(DescriptorOcpTpl<double> ocp,
+                                           ClosedLoopOptions loop,
+                                           OpenLoopOptionsTpl<double> open_loop,
+                                           ReplanningOptions options,
+                                           FullOrderPlant full_plant)
+    : ReplanningClosedLoop(std::move(ocp), std::move(loop), std::move(open_loop), options) {
+  full_plant.requireMapsOnto(ocp_.stateDim(), "replanning");
+  if (full_plant.ocp.controlDim() != ocp_.controlDim())
+    throw InvalidArgument("replanning: the full-order plant has " +
+                          std::to_string(full_plant.ocp.controlDim()) + " inputs, the model " +
+                          std::to_string(ocp_.controlDim()));
+  full_plant_ = std::move(full_plant);
+}
+
 Eigen::Index ReplanningClosedLoop::firstTrigger(const PowerFunctionTpl<double>& power,
                                                 const Eigen::MatrixXd& states,
                                                 double& worst) const {
@@ -183,6 +198,17 @@ ClosedLoopResult ReplanningClosedLoop::run(const FeedbackLawTpl<double>& law,
   return ClosedLoopSimulator(ocp, options).simulate(law, x, d, m);
 }
 
+ClosedLoopResult ReplanningClosedLoop::runOnPlant(const FeedbackLawTpl<double>& law,
+                                                  const Eigen::VectorXd& x,
+                                                  double t0,
+                                                  const Disturbance& disturbance,
+                                                  const Measurement& measurement) const {
+  if (!full_plant_)
+    return run(law, plant(), x, t0, options_.check_step, disturbance, measurement, t0 > 0);
+  const ProjectedFeedbackLawTpl<double> projected(law, full_plant_->projector, full_plant_->blocks);
+  return run(projected, plant(), x, t0, options_.check_step, disturbance, measurement, t0 > 0);
+}
+
 bool ReplanningClosedLoop::replan(const Eigen::VectorXd& x,
                                   double t,
                                   double horizon,
@@ -222,7 +248,7 @@ ReplannedLoop ReplanningClosedLoop::simulate(const FeedbackLawTpl<double>& law,
     throw InvalidArgument("replanning: the power function has input dimension " +
                           std::to_string(power.inputDim()) + ", expected the problem's " +
                           std::to_string(ocp_.stateDim()));
-  if (disturbance || measurement || plant_)
+  if (disturbance || measurement || plant_ || full_plant_)
     return simulatePerturbed(law, power, gain, x0, anchors, disturbance, measurement);
   // On the nominal plant the law's loop is its own prediction: simulated once, it tells every
   // check what that check would predict.
@@ -266,18 +292,18 @@ ReplannedLoop ReplanningClosedLoop::simulatePerturbed(const FeedbackLawTpl<doubl
   Eigen::VectorXd x = x0, seen(x0.size());
   for (Eigen::Index k = 0; k < checks; ++k) {
     const double t = double(k) * options_.check_step;
-    seen = x;  // the controller's view of the state
+    seen = x;
     if (measurement) measurement(t, x, seen);
+    const Eigen::VectorXd z = observed(seen);  // the controller's view of the state
     bool replan_now = false;
     if (tracking) {  // off the plan: a disturbance or the model's error pushed the plant away
-      replan_now =
-          result.replans < options_.max_replans &&
-          (seen - tracking->stateAt(t - plan_start)).norm() > options_.deviation * plan_scale;
+      replan_now = result.replans < options_.max_replans &&
+                   (z - tracking->stateAt(t - plan_start)).norm() > options_.deviation * plan_scale;
     } else if (result.replans == 0) {  // the law's nominal prediction from the measured state
-      double window = nearPower(power, seen);
+      double window = nearPower(power, z);
       const double ahead = std::min(options_.look_ahead, horizon - t);
       if (ahead >= loop_.output_step) {
-        const Eigen::MatrixXd predicted = run(law, ocp_, seen, t, ahead, {}, {}, true).x;
+        const Eigen::MatrixXd predicted = run(law, ocp_, z, t, ahead, {}, {}, true).x;
         for (Eigen::Index j = 0; j < predicted.cols(); ++j)
           window = std::fmax(window, nearPower(power, predicted.col(j)));
       }
@@ -290,21 +316,20 @@ ReplannedLoop ReplanningClosedLoop::simulatePerturbed(const FeedbackLawTpl<doubl
       std::optional<OpenLoopResultTpl<double>> remainder;
       if (last_plan && options_.warm_start) remainder = remainderOf(*last_plan, t - plan_start);
       const bool converged =
-          replan(seen, t, horizon, anchors, remainder ? &*remainder : nullptr, result, plan);
+          replan(z, t, horizon, anchors, remainder ? &*remainder : nullptr, result, plan);
       if (!std::isnan(first)) result.replanned_at = first;
       tracking.reset();
       last_plan.reset();
       if (converged) {
         tracking.emplace(plan.t, plan.x, plan.u, gain);
         plan_start = t;
-        plan_scale = seen.norm();
+        plan_scale = z.norm();
         last_plan = std::move(plan);
       }
     }
-    ClosedLoopResult part =
-        tracking ? run(TimeShiftedLaw(*tracking, t - plan_start), plant(), x, t,
-                       options_.check_step, disturbance, measurement, t > 0)
-                 : run(law, plant(), x, t, options_.check_step, disturbance, measurement, t > 0);
+    ClosedLoopResult part = tracking ? runOnPlant(TimeShiftedLaw(*tracking, t - plan_start), x, t,
+                                                  disturbance, measurement)
+                                     : runOnPlant(law, x, t, disturbance, measurement);
     x = part.x.rightCols(1);
     done.push_back(std::move(part));
   }

@@ -1109,6 +1109,7 @@ TEST_F(KfbCli, ReducedPipelineClosesTheLoopOnTheFullOrderPlant) {
   EXPECT_EQ(j["data"]["cache"], "reused");
   EXPECT_EQ(j["reduction"]["modes"], 4);
   EXPECT_EQ(j["coverage"]["reduction"]["modes"], 4);
+  EXPECT_TRUE(j["coverage"]["replanning"].contains("online_solves")) << j["coverage"];
   ASSERT_EQ(j["table1"].size(), 6u);
   for (const auto& row : j["table1"]) {
     EXPECT_EQ(row["success"].get<bool>(),
@@ -1134,14 +1135,15 @@ TEST_F(KfbCli, ReducedPipelineClosesTheLoopOnTheFullOrderPlant) {
   const auto rob_few = robustness(few, "rob-few", "--surrogate '" + surrogate.string() + "'");
   EXPECT_EQ(rob_all["reduction"]["modes"], 16);
   EXPECT_EQ(rob_few["reduction"]["modes"], 4);
-  // The full-order study also runs the replanning law (not on a reduced plant).
-  nlohmann::json full_runs = nlohmann::json::array();
-  for (const auto& row : rob_full["runs"])
-    if (row["law"] != "replanning") full_runs.push_back(row);
-  ASSERT_EQ(rob_full["runs"].size(), 2u * 7u * 3u);
-  ASSERT_EQ(full_runs.size(), 2u * 7u * 2u);
+  // Every study runs the three laws, the replanning one also on the reduced plants: it plans on
+  // the reduced model and its loop runs on the full-order plant.
+  const auto& full_runs = rob_full["runs"];
+  ASSERT_EQ(full_runs.size(), 2u * 7u * 3u);
   ASSERT_EQ(rob_all["runs"].size(), full_runs.size());
-  for (const auto& row : rob_all["runs"]) EXPECT_NE(row["law"], "replanning");
+  ASSERT_EQ(rob_few["runs"].size(), full_runs.size());
+  for (const auto* study : {&rob_all, &rob_few})
+    for (const auto& row : (*study)["runs"])
+      if (row["law"] == "replanning") EXPECT_TRUE(row.contains("replans")) << row;
   for (std::size_t k = 0; k < full_runs.size(); ++k) {
     const auto &f = full_runs[k], &a = rob_all["runs"][k];
     ASSERT_EQ(a["scenario"], f["scenario"]);

@@ -38,6 +38,11 @@ class ProjectedFeedbackLawTpl : public FeedbackLawTpl<Scalar_> {
   void evaluate(const Eigen::Ref<const VectorXs>& x,
                 Eigen::Ref<VectorXs> u,
                 Workspace& workspace) const override;
+  /// u = K_r(t, W x): a time-varying reduced law (a plan's tracking) keeps its time.
+  void evaluateAt(Scalar t,
+                  const Eigen::Ref<const VectorXs>& x,
+                  Eigen::Ref<VectorXs> u,
+                  Workspace& workspace) const override;
   bool hasJacobian() const override { return law_.hasJacobian(); }
   /// ∂u/∂x = ∂K_r/∂z(Wx) · W (allocates the m × r factor).
   bool jacobian(const Eigen::Ref<const VectorXs>& x,

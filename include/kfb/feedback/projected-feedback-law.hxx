@@ -74,6 +74,16 @@ void ProjectedFeedbackLawTpl<Scalar>::evaluate(const Eigen::Ref<const VectorXs>&
 }
 
 template <typename Scalar>
+void ProjectedFeedbackLawTpl<Scalar>::evaluateAt(Scalar t,
+                                                 const Eigen::Ref<const VectorXs>& x,
+                                                 Eigen::Ref<VectorXs> u,
+                                                 Workspace& workspace) const {
+  internal::BorrowedLastBuffer<Scalar> z(workspace);
+  project(x, z.get());
+  law_.evaluateAt(t, z.get(), u, workspace);
+}
+
+template <typename Scalar>
 bool ProjectedFeedbackLawTpl<Scalar>::jacobian(const Eigen::Ref<const VectorXs>& x,
                                                Eigen::Ref<MatrixXs> du_dx,
                                                Workspace& workspace) const {

@@ -14,6 +14,7 @@
 #include "kfb/feedback/closed-loop.hpp"
 #include "kfb/kernels/multi-stage-surrogate.hpp"
 #include "kfb/kernels/multi-stage-trainer.hpp"
+#include "kfb/training/full-order-plant.hpp"
 #include "kfb/training/fwd.hpp"
 
 namespace kfb {
@@ -59,21 +60,6 @@ struct AggregationOptions {
 
   /// \throws InvalidArgument naming the option out of range.
   void validate() const;
-};
-
-/// \brief The full-order plant that the loops of a reduced problem run on: its problem and the
-/// maps between the states, x = diag(T, …, T) z and z = diag(P, …, P) x with `blocks` copies of
-/// the n × k basis T and the k × n projector P (2 for x = [q; q̇]), as for
-/// ProjectedFeedbackLawTpl. The law acts on the projected state, so the loops meet what the law
-/// will meet online.
-struct FullOrderPlant {
-  DescriptorOcpTpl<double> ocp;
-  Eigen::MatrixXd basis, projector;
-  int blocks = 2;
-  /// \brief z = diag(P, …) x for the columns of `states`.
-  Eigen::MatrixXd project(const Eigen::MatrixXd& states) const;
-  /// \brief x = diag(T, …) z for the columns of `states`.
-  Eigen::MatrixXd lift(const Eigen::MatrixXd& states) const;
 };
 
 /// \brief A state chosen to be solved: the pool start whose loop visited it, the time, and why.

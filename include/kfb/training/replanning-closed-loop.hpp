@@ -13,6 +13,7 @@
 #include "kfb/kernels/power-function.hpp"
 #include "kfb/ocp/descriptor-ocp.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
+#include "kfb/training/closed-loop-aggregation.hpp"
 #include "kfb/training/fwd.hpp"
 
 namespace kfb {
@@ -95,10 +96,23 @@ class ReplanningClosedLoop {
                        OpenLoopOptionsTpl<double> open_loop,
                        ReplanningOptions options,
                        std::optional<DescriptorOcpTpl<double>> plant = std::nullopt);
+  /// \brief The loop of a reduced model's controller on the full-order plant it reduces: the
+  /// controller sees z = diag(P, …) x of the plant's state x, predicts, checks the power and the
+  /// plan's deviation, and plans on `ocp` (the reduced model) in z; its laws act on the plant
+  /// through the projection (ProjectedFeedbackLawTpl). simulate() takes the law, the power
+  /// function and the gain of `ocp`, and a start and hooks of the plant.
+  /// \throws InvalidArgument as above, or for a full plant whose projector does not map its
+  /// state onto `ocp`'s
+  ReplanningClosedLoop(DescriptorOcpTpl<double> ocp,
+                       ClosedLoopOptions loop,
+                       OpenLoopOptionsTpl<double> open_loop,
+                       ReplanningOptions options,
+                       FullOrderPlant full_plant);
 
   /// \param[in] law the surrogate's law  \param[in] power its last stage's power function
   /// \param[in] gain the tracking gain G (m × N; the LQR gain, say)
-  /// \param[in] x0 the start (may lie inside the obstacle only if the law's loop allows it)
+  /// \param[in] x0 the plant's start (full-order with a FullOrderPlant; may lie inside the
+  ///   obstacle only if the law's loop allows it)
   /// \param[in] anchors the start homotopy's anchors for the state where the plan starts
   /// \param[in] disturbance, measurement perturb the plant and what the controller sees, as
   ///   for ClosedLoopSimulator::simulate (empty: none). With either, the loop runs check by
@@ -154,10 +168,23 @@ class ReplanningClosedLoop {
                             double& worst) const;
 
   /// The plant the loop runs on.
-  const DescriptorOcpTpl<double>& plant() const { return plant_ ? *plant_ : ocp_; }
+  const DescriptorOcpTpl<double>& plant() const {
+    return full_plant_ ? full_plant_->ocp : plant_ ? *plant_ : ocp_;
+  }
+  /// A state of the plant as the controller sees it: z = diag(P, …) x on a full-order plant.
+  Eigen::VectorXd observed(const Eigen::VectorXd& x) const {
+    return full_plant_ ? Eigen::VectorXd(full_plant_->project(x)) : x;
+  }
+  /// The loop of the controller's `law` on the plant, from x at time t0 (see run()).
+  ClosedLoopResult runOnPlant(const FeedbackLawTpl<double>& law,
+                              const Eigen::VectorXd& x,
+                              double t0,
+                              const Disturbance& disturbance,
+                              const Measurement& measurement) const;
 
   DescriptorOcpTpl<double> ocp_;
   std::optional<DescriptorOcpTpl<double>> plant_;
+  std::optional<FullOrderPlant> full_plant_;
   ClosedLoopOptions loop_;
   OpenLoopOptionsTpl<double> open_loop_;
   ReplanningOptions options_;

@@ -8,6 +8,7 @@
 #include "kfb/errors.hpp"
 #include "kfb/feedback/closed-loop.hpp"
 #include "kfb/feedback/lqr-feedback-law.hpp"
+#include "kfb/feedback/plan-tracking-law.hpp"
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/ocp/gst-ocp.hpp"
@@ -79,6 +80,29 @@ TEST(ProjectedFeedbackLaw, ASurrogateLawOnTheReducedStateIsEvaluatedAsIs) {
     Eigen::VectorXd u(2);
     law.evaluate(x, u, workspace);
     EXPECT_EIGEN_NEAR(u, reduced.control(cb.projectState(x)), 1e-12 * u.norm());
+  }
+}
+
+// A time-varying reduced law keeps its time through the projection: a plan's tracking law
+// u = u*(t) − G (z − z*(t)) on z = W x, at two times where the plan differs.
+TEST(ProjectedFeedbackLaw, ATimeVaryingReducedLawIsEvaluatedAtTheLoopsTime) {
+  const kfb::GstModel model;
+  const auto cb = kfb::reduceGstModel(model, 4);
+  const Eigen::Index r = 2 * cb.reducedDim();
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(3, 0, 2);
+  const Eigen::MatrixXd plan_x = Eigen::MatrixXd::Random(r, 3),
+                        plan_u = Eigen::MatrixXd::Random(2, 3);
+  const Eigen::MatrixXd gain = Eigen::MatrixXd::Random(2, r);
+  const kfb::PlanTrackingLaw reduced(t, plan_x, plan_u, gain);
+  const kfb::ProjectedFeedbackLaw law(reduced, cb.projector(), 2);
+  auto workspace = law.makeWorkspace();
+  const Eigen::VectorXd x = model.startState(8, 4, 1, -2);
+  for (const double time : {0.0, 2.0}) {
+    const Eigen::Index k = time > 0 ? 2 : 0;  // the plan's node at `time`
+    const Eigen::VectorXd expected = plan_u.col(k) - gain * (cb.projectState(x) - plan_x.col(k));
+    Eigen::VectorXd u(2);
+    law.evaluateAt(time, x, u, workspace);
+    EXPECT_EIGEN_NEAR(u, expected, 1e-10 * expected.norm()) << "t = " << time;
   }
 }
 

@@ -10,12 +10,14 @@
 #include "kfb/data/open-loop-batch.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/feedback/force-pulses.hpp"
+#include "kfb/feedback/projected-feedback-law.hpp"
 #include "kfb/feedback/surrogate-feedback-law.hpp"
 #include "kfb/fem/gst-model.hpp"
 #include "kfb/kernels/multi-stage-trainer.hpp"
 #include "kfb/kernels/power-function.hpp"
 #include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
+#include "kfb/ocp/reduced-gst-ocp.hpp"
 #include "kfb/training/relative-power-along-loop.hpp"
 #include "kfb/training/replanning-closed-loop.hpp"
 #include "kfb_test/expect-error.hpp"
@@ -251,6 +253,52 @@ TEST(ReplanningClosedLoop, ARecedingPlanReplansAtEveryCheckFromItsRemainder) {
       shortReplanning(c, kfb::pulseEdges(pulses)).simulate(law, power, c.gain, x0, {}, push);
   EXPECT_LE(receding.loop.max_penetration, on_deviation.loop.max_penetration + 1e-6);
   EXPECT_LE(while_pushed.loop.max_penetration, on_deviation.loop.max_penetration + 1e-6);
+}
+
+// The full-order plant of a reduction that keeps every mode (the full problem in the
+// mass-orthonormal coordinates z = P x, x = T z): the controller that predicts, checks and plans
+// in z on the reduced problem runs the loop of the full-order controller — the same checks replan,
+// to the same plans. Its law is the full law through the lift, K(T z); the threshold is so low
+// that a check replans wherever the penalty is felt ahead, so both power functions agree on it.
+TEST(ReplanningClosedLoop, OnAnExactReductionsFullOrderPlantItRunsTheFullOrderLoop) {
+  const ReplanningCase& c = replanningCase();
+  const kfb::SurrogateFeedbackLaw law(c.surrogate, c.ocp);
+  const kfb::PowerFunction power(c.surrogate.stages().back());
+  const auto cb = kfb::reduceGstModel(c.model, c.model.numReducedDofs() - 2).orthonormalized();
+  const kfb::DescriptorOcp reduced = kfb::makeReducedGstOcp(c.model, cb);
+  const kfb::ProjectedFeedbackLaw reduced_law(law, cb.basis(), 2);
+  const Eigen::MatrixXd centers = kfb::FullOrderPlant{c.ocp, cb.basis(), cb.projector(), 2}.project(
+      c.surrogate.stages().back().centers().transpose());
+  const kfb::PowerFunction reduced_power(c.surrogate.stages().back().kernel(), centers.transpose());
+  kfb::ReplanningOptions options = onDeviation();
+  options.threshold = 1e-12;
+  options.max_replans = 2;
+  kfb::ClosedLoopOptions loop;
+  loop.horizon = 3;
+  const std::vector<kfb::ForcePulse> pulses = {{0.5, 0.3, Eigen::Vector2d(-20, -250)}};
+  loop.breakpoints = kfb::pulseEdges(pulses);
+  kfb::OpenLoopOptions online;
+  online.rel_tol = 1e-4;
+  const kfb::Disturbance push = kfb::forcePulses(c.ocp.D(), pulses);
+  const Eigen::VectorXd x0 = c.model.startState(8, 4, 0, 0);
+  const auto full = kfb::ReplanningClosedLoop(c.ocp, loop, online, options)
+                        .simulate(law, power, c.gain, x0, {}, push);
+  const auto seen_reduced =
+      kfb::ReplanningClosedLoop(reduced, loop, online, options,
+                                kfb::FullOrderPlant{c.ocp, cb.basis(), cb.projector(), 2})
+          .simulate(reduced_law, reduced_power, kfb::Lqr(reduced).gain(), x0, {}, push);
+  ASSERT_TRUE(full.plan_converged) << full.plan_status;
+  ASSERT_TRUE(seen_reduced.plan_converged) << seen_reduced.plan_status;
+  EXPECT_EQ(seen_reduced.replans, full.replans);
+  EXPECT_EQ(seen_reduced.warm_replans, full.warm_replans);
+  EXPECT_DOUBLE_EQ(seen_reduced.replanned_at, full.replanned_at);
+  ASSERT_EQ(seen_reduced.loop.x.rows(), c.ocp.stateDim()) << "the loop runs on the full plant";
+  ASSERT_EQ(seen_reduced.loop.x.cols(), full.loop.x.cols());
+  EXPECT_LE((seen_reduced.loop.x - full.loop.x).cwiseAbs().maxCoeff(), 1e-5 * x0.norm());
+  EXPECT_NEAR(seen_reduced.loop.cost, full.loop.cost, 1e-5 * full.loop.cost);
+  EXPECT_THROW(kfb::ReplanningClosedLoop(reduced, loop, online, options,
+                                         kfb::FullOrderPlant{c.ocp, cb.basis(), cb.projector(), 1}),
+               kfb::InvalidArgument);
 }
 
 TEST(ReplanningClosedLoop, RefusesOptionsOutOfRange) {
