@@ -33,6 +33,15 @@ namespace fs = std::filesystem;
 
 constexpr const char* kLaws[] = {"surrogate", "lqr", "replanning"};
 
+// A row of the study: the start, its speed and its open-loop optimum.
+json startRow(const StartSpec& start, const OpenLoopRecord& ol) {
+  return {{"start", start.array()},
+          {"speed", std::hypot(start.vx, start.vy)},
+          {"open_loop_converged", ol.converged},
+          {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
+          {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
+}
+
 // The closed loop of every law from every start, shared out to threads (each owns its
 // simulator: CVODE and KLU keep per-solve state). rows[law][start]; the first law's rows also
 // get the largest relative power of `power` along the loop.
@@ -54,11 +63,7 @@ std::vector<std::vector<json>> judgeLaws(const Config& config,
   parallelFor(total, config.pipeline.threads, [&](long k) {
     const std::size_t law = std::size_t(k) / starts.size(), i = std::size_t(k) % starts.size();
     const OpenLoopRecord& ol = optimum.records[i];
-    json row = {{"start", starts[i].array()},
-                {"speed", std::hypot(starts[i].vx, starts[i].vy)},
-                {"open_loop_converged", ol.converged},
-                {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
-                {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
+    json row = startRow(starts[i], ol);
     Eigen::MatrixXd states;
     const Eigen::VectorXd x0 = plant.shorthand->apply(starts[i], plant.ocp.stateDim());
     row.update(judgedClosedLoop(plant.closedLoopOcp(), plant.lift(x0), ol, **on_plant[law],
@@ -89,11 +94,7 @@ std::vector<json> judgeReplanning(const Config& config,
   parallelFor(static_cast<long>(starts.size()), config.pipeline.threads, [&](long i) {
     const OpenLoopRecord& ol = optimum.records[std::size_t(i)];
     const StartSpec& start = starts[std::size_t(i)];
-    json row = {{"start", start.array()},
-                {"speed", std::hypot(start.vx, start.vy)},
-                {"open_loop_converged", ol.converged},
-                {"open_loop_cost", nullIfNaN(ol.converged ? ol.cost : std::nan(""))},
-                {"open_loop_penetration", std::max(0.0, ol.max_penetration)}};
+    json row = startRow(start, ol);
     const Eigen::VectorXd x0 =
         plant.lift(plant.shorthand->apply(start, plant.ocp.stateDim()));  // full-order if reduced
     try {
