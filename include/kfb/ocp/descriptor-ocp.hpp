@@ -17,14 +17,15 @@ namespace kfb {
 
 /// \brief The optimal control problem of paper eqs. (1)–(4), (17)–(19) for a linear descriptor
 /// system, knowing nothing of meshes:
-/// \f[ \min_u \int_0^T x^\top Q x + u^\top R u + \Pi(x)\,dt \quad\text{s.t.}\quad
-///     E\dot x = A x + D u,\; x(0) = x_0, \f]
+/// \f[ \min_u \int_0^T x^\top Q x + u^\top R u + \Pi(x)\,dt \;[+\, x(T)^\top S x(T)]
+///     \quad\text{s.t.}\quad E\dot x = A x + D u,\; x(0) = x_0, \f]
 /// where Π is the exterior exponential penalty (eq. 4) of the state constraints C_i(x) ≤ 0
 /// (StateConstraintsTpl: a BallObstacleTpl, BoundConstraintsTpl or your own), if the problem
-/// has any. E must be invertible (an ODE in descriptor form), Q symmetric positive
-/// semidefinite, R symmetric positive definite. Its solvers: LqrTpl (the problem without
-/// constraints on [0, ∞)), OpenLoopSolverTpl (the penalised problem on [0, T] by the maximum
-/// principle), and the closed loop of ClosedLoopSimulator.
+/// has any, and the terminal cost only if one is given (withTerminalCost()). E must be invertible
+/// (an ODE in descriptor form), Q symmetric positive semidefinite, R symmetric positive definite.
+/// Its solvers: LqrTpl (the problem without constraints on [0, ∞)), OpenLoopSolverTpl (the
+/// penalised problem on [0, T] by the maximum principle), and the closed loop of
+/// ClosedLoopSimulator.
 ///
 /// The GST benchmark's problem is makeGstOcp() of its model (kfb/ocp/gst-ocp.hpp).
 template <typename Scalar_>
@@ -61,6 +62,16 @@ class DescriptorOcpTpl {
   /// \brief The same problem on [0, T'] (the time that remains of a plan, say); E's LU is shared.
   /// \throws InvalidArgument unless T' is finite and > 0
   DescriptorOcpTpl withHorizon(Scalar horizon) const;
+  /// \brief The same problem with a terminal cost: J = ∫₀ᵀ r dt + x(T)ᵀ S x(T). With S = P of
+  /// the LQR (LqrTpl::p()), the value of the problem without constraints beyond T, a plan over a
+  /// short horizon ends where the LQR law takes over (receding-horizon control); E's LU is
+  /// shared. withHorizon() keeps it.
+  /// \throws InvalidArgument unless S is N × N, finite, symmetric (to 1e-12 relative) and
+  /// positive semidefinite
+  DescriptorOcpTpl withTerminalCost(MatrixXs s) const;
+  /// S of the terminal cost x(T)ᵀ S x(T) (0 × 0: none).
+  const MatrixXs& terminalCost() const { return terminal_cost_; }
+  bool hasTerminalCost() const { return terminal_cost_.size() > 0; }
   /// \brief The sparse LU of E, factorised when the problem was built (shared by copies).
   const DescriptorLuTpl<Scalar>& eLu() const { return e_lu_; }
 
@@ -81,6 +92,7 @@ class DescriptorOcpTpl {
   SparseMatrixXs e_, a_, d_, q_;
   MatrixXs r_;
   Scalar horizon_;
+  MatrixXs terminal_cost_;  // S (0 × 0: none)
   std::optional<Penalty> penalty_;
   DescriptorLuTpl<Scalar> e_lu_;
 };

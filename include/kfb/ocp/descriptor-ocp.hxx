@@ -104,6 +104,25 @@ void DescriptorOcpTpl<Scalar>::requireFeasible(const std::string& name,
 }
 
 template <typename Scalar>
+DescriptorOcpTpl<Scalar> DescriptorOcpTpl<Scalar>::withTerminalCost(MatrixXs s) const {
+  const Eigen::Index n = stateDim();
+  if (s.rows() != n || s.cols() != n)
+    throw InvalidArgument("terminal cost S is " + std::to_string(s.rows()) + " x " +
+                          std::to_string(s.cols()) +
+                          ", expected N x N with N = " + std::to_string(n));
+  requireAllFinite("terminal cost S", s);
+  const Scalar scale = s.cwiseAbs().maxCoeff();
+  if ((s - s.transpose()).cwiseAbs().maxCoeff() > Scalar(1e-12) * scale)
+    throw InvalidArgument("terminal cost S must be symmetric");
+  const Eigen::LDLT<MatrixXs> ldlt(s);
+  if (ldlt.info() != Eigen::Success || !ldlt.isPositive())
+    throw InvalidArgument("terminal cost S must be positive semidefinite");
+  DescriptorOcpTpl out = *this;
+  out.terminal_cost_ = std::move(s);
+  return out;
+}
+
+template <typename Scalar>
 DescriptorOcpTpl<Scalar> DescriptorOcpTpl<Scalar>::withHorizon(Scalar horizon) const {
   requirePositive("horizon", horizon);
   DescriptorOcpTpl out = *this;

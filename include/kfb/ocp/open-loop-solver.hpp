@@ -94,7 +94,7 @@ struct OpenLoopResultTpl {
   BvpSolutionTpl<Scalar> bvp;  ///< w = [x; λ] on the adapted mesh, with its interpolant
   VectorXs t;                  ///< equidistant grid 0, step, …, T
   MatrixXs x, p, u;            ///< on the grid: N × K, N × K (p = ∇ₓv), 2 × K
-  Scalar cost = 0;             ///< ∫₀ᵀ r_pen dt (Simpson on the collocation mesh)
+  Scalar cost = 0;  ///< ∫₀ᵀ r_pen dt (Simpson on the collocation mesh) + the terminal cost, if any
   Scalar max_penetration = 0;  ///< max over grid, mesh and nodes of C_i (≤ 0: never inside)
   std::vector<Scalar> betas;   ///< continuation steps taken (accepted β values)
   int rejected_steps = 0;      ///< continuation steps that failed and were retried smaller

@@ -113,6 +113,10 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::finish(
   }
   for (Eigen::Index k = 0; k < result.x.cols(); ++k)
     penetration = std::max(penetration, ocp_.maxConstraint(result.x.col(k)));
+  if (ocp_.hasTerminalCost()) {
+    const VectorXs x_end = bvp.y.col(bvp.y.cols() - 1).head(n);
+    cost += x_end.dot(ocp_.terminalCost() * x_end);
+  }
   result.cost = cost;
   result.max_penetration = penetration;
   result.bvp = std::move(bvp);

@@ -24,7 +24,7 @@ namespace kfb {
 ///
 ///     E x' = A x + D u*,          u* = −½ R⁻¹ Dᵀ λ  (= −½ R⁻¹ Dᵀ E⁻ᵀ p)
 ///     Eᵀλ' = −Aᵀλ − 2Qx − ∇Π(x)   (= p' = −∇ₓH)
-///     x(0) = x0,  λ(T) = 0 (⇔ p(T) = 0)
+///     x(0) = x0,  λ(T) = 0 (⇔ p(T) = 0; with a terminal cost x(T)ᵀSx(T): Eᵀλ(T) = 2 S x(T))
 ///
 /// so w = [x; λ] solves 𝓜 w' = G(w) with 𝓜 = blkdiag(E, Eᵀ) and the sparse Jacobian
 /// ∂G/∂w = [[A, −½DR⁻¹Dᵀ], [−2Q − ∇²Π(x), −Aᵀ]]. The costate p = Eᵀλ is ∇ₓv along the optimal
@@ -76,7 +76,8 @@ class PenalizedPmpProblemTpl {
   /// blocks, block diagonal when no two constraints share an entry.
   void varyingJacobian(Scalar t, const Eigen::Ref<const VectorXs>& w, Eigen::Ref<MatrixXs> h) const;
 
-  /// \brief x(0) = x0 on the first N components, λ(T) = 0 on the last N.
+  /// \brief x(0) = x0 on the first N components, λ(T) = 0 on the last N — or, with the
+  /// problem's terminal cost, Eᵀλ(T) − 2 S x(T) = 0.
   Conditions boundaryConditions(const VectorXs& x0) const;
   /// \brief u* = −½ R⁻¹ Dᵀ λ (size 2) from w = [x; λ].
   VectorXs control(const Eigen::Ref<const VectorXs>& w) const;
@@ -92,6 +93,7 @@ class PenalizedPmpProblemTpl {
   SparseMatrixXs e_, a_, at_, q_, d_, mass_;
   MatrixXs r_inv_, half_gain_;  // R⁻¹, ½ R⁻¹ Dᵀ (2 × N, dense: two rows)
   MatrixXs r_;
+  MatrixXs terminal_cost_;          // S of x(T)ᵀ S x(T) (0 × 0: none)
   std::optional<Penalty> penalty_;  // the constraints' penalty, if the problem has constraints
   SparseMatrixXs jac_template_;     // constant part, explicit zeros at the penalty blocks
   std::vector<int> penalty_slots_;  // value index of each (i, a, b) entry of constraint i's block

@@ -30,7 +30,8 @@ PenalizedPmpProblemTpl<Scalar>::PenalizedPmpProblemTpl(const DescriptorOcpTpl<Sc
       at_(ocp.A().transpose()),
       q_(ocp.Q()),
       d_(ocp.D()),
-      r_(ocp.R()) {
+      r_(ocp.R()),
+      terminal_cost_(ocp.terminalCost()) {
   if (ocp.hasConstraints()) penalty_ = ocp.penalty();
   r_inv_ = r_.llt().solve(MatrixXs::Identity(r_.rows(), r_.cols()));
   half_gain_ = Scalar(0.5) * r_inv_ * MatrixXs(d_.transpose());
@@ -184,7 +185,20 @@ PenalizedPmpProblemTpl<Scalar>::boundaryConditions(const VectorXs& x0) const {
   std::vector<int> left(n_), right(n_);
   std::iota(left.begin(), left.end(), 0);
   std::iota(right.begin(), right.end(), n_);
-  return Conditions::fixComponents(2 * n_, left, x0, right, VectorXs::Zero(n_));
+  Conditions conditions = Conditions::fixComponents(2 * n_, left, x0, right, VectorXs::Zero(n_));
+  if (terminal_cost_.size() == 0) return conditions;
+  // p(T) = ∇ₓ x(T)ᵀ S x(T) = 2 S x(T), with p = Eᵀλ: −2 S x(T) + Eᵀ λ(T) = 0.
+  std::vector<Eigen::Triplet<Scalar, int>> t;
+  for (int c = 0; c < n_; ++c)
+    for (int r = 0; r < n_; ++r)
+      if (terminal_cost_(r, c) != Scalar(0))
+        t.emplace_back(r, c, Scalar(-2) * terminal_cost_(r, c));
+  for (int c = 0; c < n_; ++c)
+    for (typename SparseMatrixXs::InnerIterator it(e_, c); it; ++it)
+      t.emplace_back(c, n_ + static_cast<int>(it.row()), it.value());  // Eᵀ
+  conditions.right.resize(n_, 2 * n_);
+  conditions.right.setFromTriplets(t.begin(), t.end());
+  return conditions;
 }
 
 template <typename Scalar>

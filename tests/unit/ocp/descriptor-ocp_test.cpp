@@ -93,6 +93,33 @@ TEST(DescriptorOcp, ASystemThatIsNotTheGstSolvedThreeWaysAgrees) {
   EXPECT_NEAR(closed.t(closed.t.size() - 1), ocp.horizon(), 1e-12);
 }
 
+TEST(DescriptorOcp, ATerminalCostIsKeptAcrossHorizonsAndABadOneIsRefused) {
+  const kfb::DescriptorOcp ocp = kfb::makeGstOcp(kfb::GstModel());
+  const Eigen::Index n = ocp.stateDim();
+  EXPECT_FALSE(ocp.hasTerminalCost());
+  const Eigen::MatrixXd s = 2 * Eigen::MatrixXd::Identity(n, n);
+  const kfb::DescriptorOcp with = ocp.withTerminalCost(s).withHorizon(3);
+  ASSERT_TRUE(with.hasTerminalCost());
+  EXPECT_EQ(with.terminalCost(), s);
+  EXPECT_EQ(with.horizon(), 3);
+  auto refused = [&](const Eigen::MatrixXd& bad, const std::string& what) {
+    try {
+      (void)ocp.withTerminalCost(bad);
+      ADD_FAILURE() << "accepted: " << what;
+    } catch (const kfb::InvalidArgument& e) {
+      EXPECT_NE(std::string(e.what()).find("terminal cost S"), std::string::npos) << e.what();
+    }
+  };
+  refused(Eigen::MatrixXd::Identity(n - 1, n - 1), "wrong size");
+  Eigen::MatrixXd skew = s;
+  skew(0, 1) = 1;
+  refused(skew, "not symmetric");
+  refused(-s, "negative definite");
+  Eigen::MatrixXd nan = s;
+  nan(2, 2) = std::nan("");
+  refused(nan, "not finite");
+}
+
 TEST(DescriptorOcp, RejectsMatricesThatDoNotFit) {
   const kfb::DescriptorOcp good = Spring().ocp();
   auto message = [&](const std::function<void()>& make) {

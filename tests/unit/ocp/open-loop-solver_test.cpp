@@ -7,6 +7,7 @@
 
 #include "kfb/feedback/closed-loop.hpp"
 #include "kfb/feedback/lqr-feedback-law.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
 #include "kfb/ocp/lqr.hpp"
 #include "kfb/ocp/penalized-pmp.hpp"
 #include "kfb_test/eigen-matchers.hpp"
@@ -38,6 +39,40 @@ TEST(OpenLoop, ObstacleFreeProblemReproducesTheLqr) {
     EXPECT_LT((p0 - lqr.valueGradient(x0)).norm(), 1e-6 * p0.norm());
     EXPECT_EQ(r.t.size(), 2201);
     EXPECT_NEAR(r.t(2200), 22.0, 1e-12);
+  }
+}
+
+// The LQR value as terminal cost, x(T)ᵀPx(T), is the cost of the problem without constraints
+// beyond T (Bellman): over any horizon the optimum is then the infinite-horizon one — cost
+// x0ᵀPx0, p(0) = 2Px0, and x(T) where the LQR law's closed loop is at T. Without it the
+// short horizon's optimum is cheaper and ends elsewhere.
+TEST(OpenLoop, TheLqrValueAsTerminalCostGivesTheInfiniteHorizonOptimumOverAnyHorizon) {
+  const kfb::GstModel model;
+  const kfb::DescriptorOcp ocp = kfb::makeGstOcp(model);
+  const kfb::Lqr lqr(ocp);
+  OpenLoopOptions o;
+  o.with_obstacle = false;
+  o.rel_tol = 1e-8;
+  kfb::ClosedLoopOptions loop;
+  loop.with_obstacle = false;
+  loop.rel_tol = 1e-10;
+  loop.abs_tol = 1e-12;
+  const Eigen::VectorXd x0 = model.startState(8, 4, 0, -10);
+  const double v = lqr.value(x0);
+  for (const double horizon : {1.0, 3.0}) {
+    const kfb::DescriptorOcp short_ocp = ocp.withHorizon(horizon);
+    const auto r = OpenLoopSolver(short_ocp.withTerminalCost(lqr.p()), o).solve(x0);
+    ASSERT_TRUE(r.converged()) << r.message;
+    EXPECT_NEAR(r.cost, v, 1e-9 * v) << "T = " << horizon;
+    EXPECT_LT((r.p.col(0) - lqr.valueGradient(x0)).norm(), 1e-10 * r.p.col(0).norm());
+    loop.horizon = horizon;
+    const auto lqr_loop =
+        kfb::ClosedLoopSimulator(short_ocp, loop).simulate(kfb::LqrFeedbackLaw(lqr), x0);
+    const Eigen::VectorXd x_end = r.x.col(r.x.cols() - 1);
+    EXPECT_LT((x_end - lqr_loop.x.col(lqr_loop.x.cols() - 1)).norm(), 1e-8 * x0.norm());
+    const auto truncated = OpenLoopSolver(short_ocp, o).solve(x0);
+    ASSERT_TRUE(truncated.converged()) << truncated.message;
+    EXPECT_LT(truncated.cost, (1 - 1e-3) * v);
   }
 }
 
