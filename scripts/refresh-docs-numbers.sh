@@ -83,6 +83,8 @@ for b in bench["benchmarks"]:
     if b.get("aggregate_name") != "median":
         continue
     args = dict(re.findall(r"(\w+):(\d+)", b["run_name"]))
+    if not {"start", "obstacle", "elimination", "order"} <= args.keys():
+        continue  # another family (the replan benchmark)
     key = (int(args["start"]), int(args["obstacle"]), int(args["elimination"]), int(args["order"]))
     median[key] = (b["real_time"], int(b.get("nodes", 0)), int(b.get("factorizations", 0)))
 names = ["x0,1 = [8 4 0 0]", "x0,2 = [9 0 0 0]", "x0,3 = [8 4 0 −10]"]
