@@ -171,16 +171,17 @@ namespace {
 
 // r as the config gives it, or the fewest modes that leave at most reduction.tol of the
 // effective mass out.
-int reductionModes(const GstModelTpl<double>& model, const ReductionConfig& config) {
-  if (config.modes) return *config.modes;
-  const auto all = reduceGstModel(model, 0);
-  const int modes = all.modesForNeglectedEffectiveMass(config.tolerance());
-  if (modes > ReductionConfig::kMaxModesFromTol)
+CraigBamptonReductionTpl<double> gstReduction(const GstModelTpl<double>& model,
+                                              const ReductionConfig& config) {
+  if (config.modes) return reduceGstModel(model, *config.modes);
+  auto reduction = reduceGstModelToNeglectedEffectiveMass(model, config.tolerance());
+  if (reduction.numModes() > ReductionConfig::kMaxModesFromTol)
     throw InvalidArgument("config key 'reduction.tol' = " + json(config.tolerance()).dump() +
-                          " needs " + std::to_string(modes) + " modes, more than the " +
+                          " needs " + std::to_string(reduction.numModes()) +
+                          " modes, more than the " +
                           std::to_string(ReductionConfig::kMaxModesFromTol) +
                           " a tolerance may pick: give a larger tol, or reduction.modes");
-  return modes;
+  return reduction;
 }
 
 }  // namespace
@@ -188,8 +189,8 @@ int reductionModes(const GstModelTpl<double>& model, const ReductionConfig& conf
 Plant reducedGstPlant(const GstModelTpl<double>& model,
                       const ReductionConfig& config,
                       const std::string& key) {
-  const int modes = reductionModes(model, config);
-  CraigBamptonReductionTpl<double> basis_of_modes = reduceGstModel(model, modes).orthonormalized();
+  CraigBamptonReductionTpl<double> basis_of_modes = gstReduction(model, config).orthonormalized();
+  const int modes = basis_of_modes.numModes();
   auto full_plant = std::make_shared<const FullOrderPlant>(
       FullOrderPlant{makeGstOcp(model), basis_of_modes.basis(), basis_of_modes.projector(), 2});
   auto reduction = std::make_shared<PlantReduction>(PlantReduction{

@@ -4,6 +4,8 @@
 
 namespace kfb {
 template CraigBamptonReductionTpl<double> reduceGstModel(const GstModelTpl<double>&, int);
+template CraigBamptonReductionTpl<double> reduceGstModelToNeglectedEffectiveMass(
+    const GstModelTpl<double>&, double);
 template DescriptorOcpTpl<double> makeReducedGstOcp(const GstModelTpl<double>&,
                                                     const CraigBamptonReductionTpl<double>&);
 }  // namespace kfb

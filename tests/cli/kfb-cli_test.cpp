@@ -1014,9 +1014,12 @@ TEST_F(KfbCli, PipelineOnAFewStarts) {
 // open loop has the full-order cost; with 4 modes both stay close. The surrogate file and the
 // data know their reduction: mixing them up with another plant is refused.
 TEST_F(KfbCli, ReducedPipelineClosesTheLoopOnTheFullOrderPlant) {
+  // max_replans caps the perturbed robustness loops' receding replanning (100 solves a loop by
+  // default), which dominates this test's time under the sanitizers.
   const std::string pipeline = R"("pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
       "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
-      "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40}}, "coverage": {"starts": 2},
+      "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40}},
+      "coverage": {"starts": 2, "replanning": {"max_replans": 3}},
       "robustness": {"starts": [[10, 4, 0, 0]], "noise": {"sigma": 0, "hold": 0.05},
                      "grid": {"dx": [6, 6, 1], "dy": [3, 3, 1], "vx": [-2, -2, 1], "vy": [1, 1, 1]}})";
   auto configWith = [&](const std::string& name, const std::string& reduction) {

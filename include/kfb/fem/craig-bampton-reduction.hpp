@@ -2,6 +2,7 @@
 #ifndef KFB_FEM_CRAIG_BAMPTON_REDUCTION_HPP_
 #define KFB_FEM_CRAIG_BAMPTON_REDUCTION_HPP_
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -50,6 +51,16 @@ class CraigBamptonReductionTpl {
                            const SparseMatrixXs& stiffness,
                            const std::vector<int>& interface_dofs,
                            int modes);
+
+  /// \brief The same with r chosen from the spectrum: the fewest modes that leave at most
+  /// `tolerance` of the effective mass out (modesForNeglectedEffectiveMass(), the config's
+  /// `reduction.tol`) — one eigenproblem, where a reduction with no modes to read r off and a
+  /// second one with r modes would solve two.
+  /// \throws as the constructor; InvalidArgument unless 0 < tolerance < 1
+  static CraigBamptonReductionTpl withNeglectedEffectiveMass(const SparseMatrixXs& mass,
+                                                             const SparseMatrixXs& stiffness,
+                                                             const std::vector<int>& interface_dofs,
+                                                             Scalar tolerance);
 
   /// Peak memory of the constructor for n_b internal dofs, in bytes (dense K_bb, M_bb, the
   /// eigenvectors and the solver's work space: about 5 n_b²).
@@ -116,6 +127,13 @@ class CraigBamptonReductionTpl {
   int modesForNeglectedEffectiveMass(Scalar tolerance) const;
 
  private:
+  // modes fixed, or (with a tolerance) chosen once the spectrum is known.
+  CraigBamptonReductionTpl(const SparseMatrixXs& mass,
+                           const SparseMatrixXs& stiffness,
+                           const std::vector<int>& interface_dofs,
+                           int modes,
+                           std::optional<Scalar> tolerance);
+
   MatrixXs basis_, projector_, reduced_mass_;  // T, (TᵀMT)⁻¹TᵀM and TᵀMT
   VectorXs omega_, effective_mass_;            // of every fixed-interface mode
   std::vector<int> interface_;

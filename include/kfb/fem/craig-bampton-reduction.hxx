@@ -20,6 +20,23 @@ CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs&
                                                            const SparseMatrixXs& stiffness,
                                                            const std::vector<int>& interface_dofs,
                                                            int modes)
+    : CraigBamptonReductionTpl(mass, stiffness, interface_dofs, modes, std::nullopt) {}
+
+template <typename Scalar>
+CraigBamptonReductionTpl<Scalar> CraigBamptonReductionTpl<Scalar>::withNeglectedEffectiveMass(
+    const SparseMatrixXs& mass,
+    const SparseMatrixXs& stiffness,
+    const std::vector<int>& interface_dofs,
+    Scalar tolerance) {
+  return CraigBamptonReductionTpl(mass, stiffness, interface_dofs, 0, tolerance);
+}
+
+template <typename Scalar>
+CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs& mass,
+                                                           const SparseMatrixXs& stiffness,
+                                                           const std::vector<int>& interface_dofs,
+                                                           int modes,
+                                                           std::optional<Scalar> tolerance)
     : interface_(interface_dofs), modes_(modes) {
   const Eigen::Index n = mass.rows();
   if (n < 1 || mass.cols() != n || stiffness.rows() != n || stiffness.cols() != n)
@@ -47,6 +64,8 @@ CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs&
   if (modes < 0 || modes > nb)
     internal::throwOutOfRange("reduction modes", modes,
                               "an integer in [0, " + std::to_string(nb) + "] (the internal dofs)");
+  if (tolerance && !(*tolerance > Scalar(0) && *tolerance < Scalar(1)))
+    internal::throwOutOfRange("reduction.tol", double(*tolerance), "a number in (0, 1)");
   if (nb > kMaxInternalDofs)
     internal::throwOutOfRange(
         "Craig-Bampton reduction: internal dofs", nb,
@@ -78,6 +97,7 @@ CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs&
   omega_ = eigen.eigenvalues().cwiseMax(Scalar(0)).cwiseSqrt();
   // Mode j's participation in the interface's inertial load F = M_bb Ψ + M_bi: L_j = φ_jᵀF.
   effective_mass_ = (eigen.eigenvectors().transpose() * (mbb * psi + mbi)).rowwise().squaredNorm();
+  if (tolerance) modes = modes_ = modesForNeglectedEffectiveMass(*tolerance);
 
   // Each mode's sign fixed (its largest entry positive), so that the reduced coordinates — and a
   // surrogate trained in them — do not depend on the eigensolver's arbitrary choice.

@@ -15,6 +15,12 @@ namespace kfb {
 /// \throws as CraigBamptonReductionTpl (r out of [0, 2·free nodes])
 template <typename Scalar>
 CraigBamptonReductionTpl<Scalar> reduceGstModel(const GstModelTpl<Scalar>& model, int modes);
+/// \brief The same with r the fewest modes that leave at most `tolerance` of the effective mass
+/// out (CraigBamptonReductionTpl::withNeglectedEffectiveMass).
+/// \throws as CraigBamptonReductionTpl; InvalidArgument unless 0 < tolerance < 1
+template <typename Scalar>
+CraigBamptonReductionTpl<Scalar> reduceGstModelToNeglectedEffectiveMass(
+    const GstModelTpl<Scalar>& model, Scalar tolerance);
 
 /// \brief The GST problem on a reduced model, in the same descriptor form: with T̃ = diag(T, T)
 /// on x = [q; q̇],
@@ -40,6 +46,8 @@ DescriptorOcpTpl<Scalar> makeReducedGstOcp(const GstModelTpl<Scalar>& model,
 #ifdef KFB_EXPLICIT_INSTANTIATION
 namespace kfb {
 extern template CraigBamptonReductionTpl<double> reduceGstModel(const GstModelTpl<double>&, int);
+extern template CraigBamptonReductionTpl<double> reduceGstModelToNeglectedEffectiveMass(
+    const GstModelTpl<double>&, double);
 extern template DescriptorOcpTpl<double> makeReducedGstOcp(const GstModelTpl<double>&,
                                                            const CraigBamptonReductionTpl<double>&);
 }  // namespace kfb

@@ -19,6 +19,14 @@ CraigBamptonReductionTpl<Scalar> reduceGstModel(const GstModelTpl<Scalar>& model
 }
 
 template <typename Scalar>
+CraigBamptonReductionTpl<Scalar> reduceGstModelToNeglectedEffectiveMass(
+    const GstModelTpl<Scalar>& model, Scalar tolerance) {
+  const int gripper = model.coupling().gripperDof();
+  return CraigBamptonReductionTpl<Scalar>::withNeglectedEffectiveMass(
+      model.massGS(), model.stiffnessGS(), {gripper, gripper + 1}, tolerance);
+}
+
+template <typename Scalar>
 DescriptorOcpTpl<Scalar> makeReducedGstOcp(const GstModelTpl<Scalar>& model,
                                            const CraigBamptonReductionTpl<Scalar>& reduction) {
   using MatrixXs = typename DescriptorOcpTpl<Scalar>::MatrixXs;

@@ -13,7 +13,7 @@
 #include "kfb/kernels/power-function.hpp"
 #include "kfb/ocp/descriptor-ocp.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
-#include "kfb/training/closed-loop-aggregation.hpp"
+#include "kfb/training/full-order-plant.hpp"
 #include "kfb/training/fwd.hpp"
 
 namespace kfb {

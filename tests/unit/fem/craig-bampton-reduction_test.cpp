@@ -182,6 +182,22 @@ TEST(CraigBamptonReduction, NeglectedEffectiveMassBoundsTheHarmonicResponseError
   EXPECT_GT(all.neglectedEffectiveMass(r - 1), 1e-3);
   EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
       [&] { all.modesForNeglectedEffectiveMass(0); }, {"reduction.tol", "(0, 1)"}));
+  // The same r picked in one construction: the reduction with r modes, its basis included.
+  const auto picked = CraigBamptonReduction::withNeglectedEffectiveMass(
+      model.massGS(), model.stiffnessGS(), interface, 1e-3);
+  EXPECT_EQ(picked.numModes(), r);
+  const CraigBamptonReduction with_r = gstReduction(model, r);
+  ASSERT_EQ(picked.basis().cols(), with_r.basis().cols());
+  EXPECT_LE((picked.basis() - with_r.basis()).norm(), 1e-12 * with_r.basis().norm());
+  EXPECT_LE((picked.projector() - with_r.projector()).norm(), 1e-12 * with_r.projector().norm());
+  EXPECT_EQ(picked.firstNeglectedOmega(), with_r.firstNeglectedOmega());
+  for (const double bad : {0.0, 1.0, std::nan("")})
+    EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+        [&] {
+          CraigBamptonReduction::withNeglectedEffectiveMass(model.massGS(), model.stiffnessGS(),
+                                                            interface, bad);
+        },
+        {"reduction.tol", "(0, 1)"}));
 }
 
 TEST(CraigBamptonReduction, BadInputIsRefusedWithItsName) {
