@@ -10,6 +10,14 @@
 // its norm (a fixed direction), and the problem over the time that remains is solved from there
 // warm-started by the plan's remainder (warm 1) or by the cold strategies (warm 0: β continuation,
 // then the start homotopy from rest), to tol 1e-6, 1e-4 or 1e-3 (tol_exp 6, 4, 3).
+//
+// planHorizon: whether a plan over a shorter horizon H (horizon_tenths / 10) solves faster than
+// one over the OCP's whole horizon T = 22, with the LQR value x(H)ᵀPx(H) as its terminal cost
+// (terminal 1) or without (0), from the test starts and a start moving down onto the ball
+// (start 3: [6 3 −5 −8]), at the online plans' tolerance 1e-4 (coverage.replanning.plan_tol).
+// Counters beside the time: the plan's penetration and du0, how far its first control lies from
+// the whole-horizon plan's, relative — what a receding-horizon controller applies
+// (docs/coverage.md, "Shorter plans").
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -17,6 +25,8 @@
 #include <vector>
 
 #include "kfb/fem/gst-model.hpp"
+#include "kfb/ocp/gst-ocp.hpp"
+#include "kfb/ocp/lqr.hpp"
 #include "kfb/ocp/open-loop-solver.hpp"
 
 namespace {
@@ -84,6 +94,39 @@ void replan(benchmark::State& state) {
 BENCHMARK(replan)
     ->ArgNames({"t1", "deviation", "warm", "tol_exp"})
     ->ArgsProduct({{0, 1, 2}, {0, 20, 50, 100}, {0, 1}, {6, 4}})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3);
+
+void planHorizon(benchmark::State& state) {
+  constexpr std::array<std::array<double, 4>, 4> kPlanStarts = {
+      {{8, 4, 0, 0}, {9, 0, 0, 0}, {8, 4, 0, -10}, {6, 3, -5, -8}}};
+  const kfb::GstModel model;
+  const kfb::DescriptorOcp ocp = kfb::makeGstOcp(model);
+  kfb::OpenLoopOptions options;
+  options.rel_tol = 1e-4;
+  const auto& s = kPlanStarts[static_cast<std::size_t>(state.range(0))];
+  const Eigen::VectorXd x0 = model.startState(s[0], s[1], s[2], s[3]);
+  const std::vector<Eigen::VectorXd> anchors = {model.startState(s[0], s[1], 0, 0)};
+  const kfb::OpenLoopResult whole = kfb::OpenLoopSolver(ocp, options).solve(x0, anchors);
+  kfb::DescriptorOcp shorter = ocp.withHorizon(0.1 * double(state.range(1)));
+  if (state.range(2)) shorter = shorter.withTerminalCost(kfb::Lqr(ocp).p());
+  const kfb::OpenLoopSolver solver(shorter, options);
+  kfb::OpenLoopResult result;
+  for (auto _ : state) {
+    result = solver.solve(x0, anchors);
+    benchmark::DoNotOptimize(result.cost);
+  }
+  if (!whole.converged() || !result.converged())
+    state.SkipWithError((whole.message + result.message).c_str());
+  state.counters["nodes"] = result.bvp.numNodes();
+  state.counters["factorizations"] = result.factorizations;
+  state.counters["penetration"] = result.max_penetration;
+  state.counters["du0"] = (result.u.col(0) - whole.u.col(0)).norm() / whole.u.col(0).norm();
+}
+
+BENCHMARK(planHorizon)
+    ->ArgNames({"start", "horizon_tenths", "terminal"})
+    ->ArgsProduct({{0, 1, 2, 3}, {5, 10, 15, 20, 30, 220}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 

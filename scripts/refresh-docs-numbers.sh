@@ -27,8 +27,8 @@ trap 'rm -rf "$work"' EXIT
 echo "refresh: kfb reproduce --force (default config)" >&2
 build-docs/bin/kfb reproduce --force --out "$work/results" >"$work/reproduce.json"
 echo "refresh: open-loop benchmark" >&2
-build-docs/bin/kfb-bench-open-loop --benchmark_repetitions=3 --benchmark_format=json \
-  --benchmark_report_aggregates_only=true >"$work/bench.json"
+build-docs/bin/kfb-bench-open-loop --benchmark_filter='^openLoop/' --benchmark_repetitions=3 \
+  --benchmark_format=json --benchmark_report_aggregates_only=true >"$work/bench.json"
 
 if ((fresh_clone)); then
   # The README's two commands exactly as a newcomer runs them, each in a clone of its own.
