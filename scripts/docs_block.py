@@ -1,7 +1,9 @@
 # SPDX-License-Identifier: BSD-3-Clause
-"""Helpers of the scripts that regenerate docs/: the stamp of a measurement and the rewrite of a
-generated block ("<!-- generated: NAME -->" … "<!-- end generated: NAME -->") in place."""
+"""Helpers of the scripts that regenerate docs/: the stamp of a measurement, the rewrite of a
+generated block ("<!-- generated: NAME -->" … "<!-- end generated: NAME -->") in place, and the
+medians of a Google Benchmark run."""
 import datetime
+import json
 import os
 import pathlib
 import re
@@ -39,3 +41,13 @@ def replace_block(path, name, body):
     if not pattern.search(text):
         sys.exit(f"{doc}: no generated block '{name}'")
     doc.write_text(pattern.sub(lambda m: m.group(1) + body + m.group(2), text))
+
+
+def benchmark_medians(path):
+    """(arguments, run) per median of a --benchmark_format=json file: arguments maps each
+    name of the run's ArgNames to its integer value."""
+    for run in json.load(open(path))["benchmarks"]:
+        if run.get("aggregate_name") != "median":
+            continue
+        parts = run["run_name"].split("/")[1:]
+        yield {k: int(v) for k, v in (p.split(":") for p in parts if ":" in p)}, run

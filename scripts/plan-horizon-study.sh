@@ -1,30 +1,24 @@
 #!/usr/bin/env bash
 # Shorter online plans (docs/coverage.md, "Shorter plans"): kfb-bench-open-loop's `planHorizon`
-# benchmark — one plan over H = 0.5 … 3 and the whole T = 22 from four starts, with the LQR value as terminal cost or
-# without, at the online plans' tolerance 1e-4 — median of 3 repetitions. Rewrites the
-# "plan-horizon" block of that page (dated, with the machine and the commit). About 4 minutes.
+# benchmark — one plan over H = 0.5 … 3 and over the whole T = 22 from four starts, with the LQR
+# value as terminal cost or without, at the online plans' tolerance 1e-4 — median of 3
+# repetitions. Rewrites the "plan-horizon" block of that page (dated, with the machine and the
+# commit). About 4 minutes.
 #   bash scripts/plan-horizon-study.sh     (BUILD=dir: a build with -DKFB_BUILD_BENCHMARKS=ON)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=${BUILD:-build}
-[[ -x $build/bin/kfb-bench-open-loop ]] ||
-  bash scripts/build.sh -DKFB_BUILD_BENCHMARKS=ON --target kfb-bench-open-loop >&2
+source scripts/open_loop_benchmark.sh
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 echo "plan-horizon: kfb-bench-open-loop --benchmark_filter=planHorizon (about 4 minutes)" >&2
-"$build/bin/kfb-bench-open-loop" --benchmark_filter='^planHorizon/' --benchmark_repetitions=3 \
-  --benchmark_report_aggregates_only=true --benchmark_format=json >"$out"
+open_loop_benchmark planHorizon "$out"
 
 PYTHONPATH=scripts python3 - "$out" <<'PY'
-import json, sys
-from docs_block import replace_block, stamp
+import sys
+from docs_block import benchmark_medians, replace_block, stamp
 
-runs = {}
-for b in json.load(open(sys.argv[1]))["benchmarks"]:
-    if b.get("aggregate_name") != "median":
-        continue
-    args = dict(part.split(":") for part in b["run_name"].split("/")[1:] if ":" in part)
-    runs[(int(args["start"]), int(args["horizon_tenths"]), int(args["terminal"]))] = b
+runs = {(a["start"], a["horizon_tenths"], a["terminal"]): b
+        for a, b in benchmark_medians(sys.argv[1])}
 starts = ["x0,1 = [8 4 0 0]", "x0,2 = [9 0 0 0]", "x0,3 = [8 4 0 −10]", "[6 3 −5 −8]"]
 horizons = sorted({h for (_, h, _) in runs})
 def cell(b):

@@ -6,26 +6,19 @@
 #   bash scripts/replan-warm-start.sh     (BUILD=dir: a build with -DKFB_BUILD_BENCHMARKS=ON)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-build=${BUILD:-build}
-[[ -x $build/bin/kfb-bench-open-loop ]] ||
-  bash scripts/build.sh -DKFB_BUILD_BENCHMARKS=ON --target kfb-bench-open-loop >&2
+source scripts/open_loop_benchmark.sh
 out=$(mktemp)
 trap 'rm -f "$out"' EXIT
 echo "replan-warm-start: kfb-bench-open-loop --benchmark_filter=replan (about 3 minutes)" >&2
-"$build/bin/kfb-bench-open-loop" --benchmark_filter='^replan/' --benchmark_repetitions=3 \
-  --benchmark_report_aggregates_only=true --benchmark_format=json >"$out"
+open_loop_benchmark replan "$out"
 
 PYTHONPATH=scripts python3 - "$out" <<'PY'
-import json, sys
-from docs_block import replace_block, stamp
+import sys
+from docs_block import benchmark_medians, replace_block, stamp
 
 runs = {}
-for b in json.load(open(sys.argv[1]))["benchmarks"]:
-    if b.get("aggregate_name") != "median":
-        continue
-    args = dict(part.split(":") for part in b["run_name"].split("/")[1:] if ":" in part)
-    key = (int(args["t1"]), int(args["deviation"]))
-    runs.setdefault(key, {})[(int(args["warm"]), int(args["tol_exp"]))] = b
+for args, b in benchmark_medians(sys.argv[1]):
+    runs.setdefault((args["t1"], args["deviation"]), {})[(args["warm"], args["tol_exp"])] = b
 t1s = [0.2, 0.6, 1.5]
 def cell(b, warm):
     if b.get("error_occurred"):
