@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Reading sample sets (issue 20): 20 000 samples R³⁶ → R³⁶ (the size `kfb fit` was measured on),
-// as CSV (17 significant digits, as kfb writes it) and as the binary .kfbd, parsed from memory
-// (no disk: the parser's own cost). Counters: numbers per second, MB per second of file.
+// as CSV (as kfb writes it) and as the binary .kfbd, parsed from memory (no disk: the parser's
+// own cost); and writing the CSV. Counters: numbers per second, MB per second of file.
 #include <benchmark/benchmark.h>
 
 #include <sstream>
@@ -50,6 +50,22 @@ void BM_ReadCsv(benchmark::State& state) {
   readBack(state, bytes, kfb::readSampleSetCsv);
 }
 BENCHMARK(BM_ReadCsv)->Unit(benchmark::kMillisecond);
+
+// Writing the same set as CSV (what `kfb data --csv` and the CSV exports pay), into memory.
+void BM_WriteCsv(benchmark::State& state) {
+  std::size_t bytes = 0;
+  for (auto _ : state) {
+    std::ostringstream out;
+    kfb::writeSampleSetCsv(samples(), out);
+    bytes = out.str().size();
+    benchmark::DoNotOptimize(bytes);
+  }
+  const double numbers = double(samples().size()) * (2 + 36 + 36);
+  state.counters["numbers_per_s"] =
+      benchmark::Counter(numbers, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["MB"] = double(bytes) / 1e6;
+}
+BENCHMARK(BM_WriteCsv)->Unit(benchmark::kMillisecond);
 
 // Format version 2 (the checksum over words) and 1 (over bytes), as the argument.
 void BM_ReadBinary(benchmark::State& state) {

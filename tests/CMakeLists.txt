@@ -20,7 +20,8 @@ function(kfb_add_unit_tests module)
 endfunction()
 
 kfb_add_unit_tests(support unit/support/eigen-matchers_test.cpp)
-kfb_add_unit_tests(core unit/parallel-for_test.cpp unit/io/read-file_test.cpp)
+kfb_add_unit_tests(core unit/parallel-for_test.cpp unit/io/read-file_test.cpp
+                    unit/io/csv-writer_test.cpp)
 kfb_add_unit_tests(fem
   unit/fem/structured-mesh_test.cpp
   unit/fem/q1-element_test.cpp

@@ -6,6 +6,7 @@
 #include "kfb/data/sample-set-file.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
+#include "kfb/io/csv-writer.hpp"
 #include "kfb/kernels/multi-stage-trainer.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
 #include "progress-line.hpp"
@@ -20,13 +21,15 @@ void writeHistoryCsv(const std::string& path, const VkogaResult& fit) {
   writeFileAtomically(
       path,
       [&](std::ostream& out) {
-        out.precision(17);
-        out << "step,index,max_residual,max_power,selected_power\n";
+        CsvWriter csv(out);
+        csv.field("step").field("index").field("max_residual").field("max_power");
+        csv.field("selected_power").endRow();
         for (std::size_t k = 0; k < fit.history.size(); ++k) {
           const auto& h = fit.history[k];
-          out << k + 1 << "," << h.index << "," << h.max_residual << "," << h.max_power << ","
-              << h.selected_power << "\n";
+          csv.field(k + 1).field(h.index).field(h.max_residual).field(h.max_power);
+          csv.field(h.selected_power).endRow();
         }
+        csv.flush();
       },
       false);
 }

@@ -9,6 +9,7 @@
 
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
+#include "kfb/io/csv-writer.hpp"
 #include "kfb/kernels/surrogate-file.hpp"
 #include "kfb/ocp/bound-constraints.hpp"
 #include "kfb/ocp/gst-ocp.hpp"
@@ -321,13 +322,17 @@ void exportGstPlant(const GstModelTpl<double>& model, const std::string& dir) {
   // The obstacle constraints, so that kfb (config model.matrix_market) and other solvers
   // (benchmarks/scipy/solve-bvp-compare.py) set up the same penalised problem.
   const BallObstacleTpl<double> obstacle = makeGstObstacle(model);
-  std::ostringstream csv;
-  csv.precision(17);
-  csv << "dof,x,y\n";
-  for (int i = 0; i < obstacle.numConstraints(); ++i)
-    csv << obstacle.positionDof(i) << "," << obstacle.referencePositions()(0, i) << ","
-        << obstacle.referencePositions()(1, i) << "\n";
-  writeFileAtomically((root / "obstacle.csv").string(), [&](std::ostream& o) { o << csv.str(); },
+  writeFileAtomically((root / "obstacle.csv").string(),
+                      [&](std::ostream& out) {
+                        CsvWriter csv(out);
+                        csv.field("dof").field("x").field("y").endRow();
+                        for (int i = 0; i < obstacle.numConstraints(); ++i)
+                          csv.field(obstacle.positionDof(i))
+                              .field(obstacle.referencePositions()(0, i))
+                              .field(obstacle.referencePositions()(1, i))
+                              .endRow();
+                        csv.flush();
+                      },
                       false);
   const StartShorthand shorthand = gstStartShorthand(model);
   json problem = {{"N", ocp.stateDim()},

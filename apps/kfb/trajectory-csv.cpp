@@ -9,6 +9,7 @@
 
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
+#include "kfb/io/csv-writer.hpp"
 
 namespace kfb::cli {
 
@@ -20,19 +21,16 @@ void writeTrajectoryCsv(const std::string& path,
   writeFileAtomically(
       path,
       [&](std::ostream& out) {
-        out.precision(17);
-        out << "t";
-        for (Eigen::Index i = 0; i < x.rows(); ++i) out << ",x" << i;
-        for (Eigen::Index i = 0; i < p.rows(); ++i) out << ",p" << i;
-        for (Eigen::Index i = 0; i < u.rows(); ++i) out << ",u" << i;
-        out << "\n";
+        CsvWriter csv(out);
+        csv.field("t").names("x", x.rows()).names("p", p.rows()).names("u", u.rows()).endRow();
         for (Eigen::Index k = 0; k < t.size(); ++k) {
-          out << t(k);
-          for (Eigen::Index i = 0; i < x.rows(); ++i) out << "," << x(i, k);
-          for (Eigen::Index i = 0; i < p.rows(); ++i) out << "," << p(i, k);
-          for (Eigen::Index i = 0; i < u.rows(); ++i) out << "," << u(i, k);
-          out << "\n";
+          csv.field(t(k));
+          for (Eigen::Index i = 0; i < x.rows(); ++i) csv.field(x(i, k));
+          for (Eigen::Index i = 0; i < p.rows(); ++i) csv.field(p(i, k));
+          for (Eigen::Index i = 0; i < u.rows(); ++i) csv.field(u(i, k));
+          csv.endRow();
         }
+        csv.flush();
       },
       false);
 }

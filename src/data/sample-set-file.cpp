@@ -15,6 +15,7 @@
 #include "../io/binary-format.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
+#include "kfb/io/csv-writer.hpp"
 
 namespace kfb {
 namespace {
@@ -186,17 +187,16 @@ SampleSetTpl<double> loadSampleSet(const std::string& path) {
 
 void writeSampleSetCsv(const SampleSetTpl<double>& samples, std::ostream& out) {
   samples.validate();
-  out.precision(17);
-  out << "trajectory,t";
-  for (Eigen::Index j = 0; j < samples.inputDim(); ++j) out << ",x" << j;
-  for (Eigen::Index j = 0; j < samples.outputDim(); ++j) out << ",y" << j;
-  out << "\n";
+  CsvWriter csv(out);
+  csv.field("trajectory").field("t").names("x", samples.inputDim());
+  csv.names("y", samples.outputDim()).endRow();
   for (Eigen::Index i = 0; i < samples.size(); ++i) {
-    out << samples.trajectory[static_cast<std::size_t>(i)] << "," << samples.time(i);
-    for (Eigen::Index j = 0; j < samples.inputDim(); ++j) out << "," << samples.x(i, j);
-    for (Eigen::Index j = 0; j < samples.outputDim(); ++j) out << "," << samples.y(i, j);
-    out << "\n";
+    csv.field(samples.trajectory[static_cast<std::size_t>(i)]).field(samples.time(i));
+    for (Eigen::Index j = 0; j < samples.inputDim(); ++j) csv.field(samples.x(i, j));
+    for (Eigen::Index j = 0; j < samples.outputDim(); ++j) csv.field(samples.y(i, j));
+    csv.endRow();
   }
+  csv.flush();
 }
 
 SampleSetTpl<double> readSampleSetCsv(std::istream& in, const std::string& source) {

@@ -32,7 +32,8 @@ namespace kfb {
 ///   the byte count (version 2); over its bytes (version 1) |
 ///
 /// **CSV**: a header `trajectory,t,x0,…,x{d−1},y0,…,y{q−1}` (d and q are read from it), then
-/// one sample per line; numbers as C's strtod/strtoll read them, and finite.
+/// one sample per line; numbers as C's strtod/strtoll read them, and finite. The writer gives
+/// each double in the shortest form that reads back to it bit for bit (kfb/io/csv-writer.hpp).
 ///
 /// Loaders reject truncated, corrupt or inconsistent files with a FileError that names the file
 /// and the field (or the line and column); savers write through a temporary file.

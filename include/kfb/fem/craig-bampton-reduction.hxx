@@ -14,6 +14,16 @@
 
 /// \cond INTERNAL
 namespace kfb {
+namespace internal {
+
+// The neglected-effective-mass fraction ε(r) a reduction is asked to stay below.
+template <typename Scalar>
+void requireEffectiveMassTolerance(Scalar tolerance) {
+  if (!(tolerance > Scalar(0) && tolerance < Scalar(1)))
+    throwOutOfRange("reduction.tol", double(tolerance), "a number in (0, 1)");
+}
+
+}  // namespace internal
 
 template <typename Scalar>
 CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs& mass,
@@ -64,8 +74,7 @@ CraigBamptonReductionTpl<Scalar>::CraigBamptonReductionTpl(const SparseMatrixXs&
   if (modes < 0 || modes > nb)
     internal::throwOutOfRange("reduction modes", modes,
                               "an integer in [0, " + std::to_string(nb) + "] (the internal dofs)");
-  if (tolerance && !(*tolerance > Scalar(0) && *tolerance < Scalar(1)))
-    internal::throwOutOfRange("reduction.tol", double(*tolerance), "a number in (0, 1)");
+  if (tolerance) internal::requireEffectiveMassTolerance(*tolerance);
   if (nb > kMaxInternalDofs)
     internal::throwOutOfRange(
         "Craig-Bampton reduction: internal dofs", nb,
@@ -213,8 +222,7 @@ Scalar CraigBamptonReductionTpl<Scalar>::neglectedEffectiveMass(int modes) const
 
 template <typename Scalar>
 int CraigBamptonReductionTpl<Scalar>::modesForNeglectedEffectiveMass(Scalar tolerance) const {
-  if (!(tolerance > Scalar(0) && tolerance < Scalar(1)))
-    internal::throwOutOfRange("reduction.tol", double(tolerance), "a number in (0, 1)");
+  internal::requireEffectiveMassTolerance(tolerance);
   int modes = 0;
   while (neglectedEffectiveMass(modes) > tolerance) ++modes;
   return modes;

@@ -3,6 +3,7 @@
 #define KFB_OCP_REDUCED_GST_OCP_HXX_
 
 #include <string>
+#include <vector>
 
 #include "kfb/errors.hpp"
 #include "kfb/ocp/gst-ocp.hpp"
@@ -11,19 +12,28 @@
 /// \cond INTERNAL
 namespace kfb {
 
+namespace internal {
+
+// The reductions' interface: the gripper's two dofs, kept exactly.
+template <typename Scalar>
+std::vector<int> gstInterfaceDofs(const GstModelTpl<Scalar>& model) {
+  const int gripper = model.coupling().gripperDof();
+  return {gripper, gripper + 1};
+}
+
+}  // namespace internal
+
 template <typename Scalar>
 CraigBamptonReductionTpl<Scalar> reduceGstModel(const GstModelTpl<Scalar>& model, int modes) {
-  const int gripper = model.coupling().gripperDof();
   return CraigBamptonReductionTpl<Scalar>(model.massGS(), model.stiffnessGS(),
-                                          {gripper, gripper + 1}, modes);
+                                          internal::gstInterfaceDofs(model), modes);
 }
 
 template <typename Scalar>
 CraigBamptonReductionTpl<Scalar> reduceGstModelToNeglectedEffectiveMass(
     const GstModelTpl<Scalar>& model, Scalar tolerance) {
-  const int gripper = model.coupling().gripperDof();
   return CraigBamptonReductionTpl<Scalar>::withNeglectedEffectiveMass(
-      model.massGS(), model.stiffnessGS(), {gripper, gripper + 1}, tolerance);
+      model.massGS(), model.stiffnessGS(), internal::gstInterfaceDofs(model), tolerance);
 }
 
 template <typename Scalar>
