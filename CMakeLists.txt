@@ -142,6 +142,7 @@ add_library(kfb
   src/io/atomic-file.cpp
   src/io/read-file.cpp
   src/io/binary-format.cpp
+  src/io/csv-fields.cpp
   src/io/csv-writer.cpp
   src/memory-advice.cpp
   src/parallel-for.cpp
@@ -193,7 +194,7 @@ kfb_unity_group(kfb feedback src/feedback/feedback-law.cpp src/feedback/lqr-feed
                 src/data/sample-set.cpp src/data/sample-set-file.cpp
                 src/data/start-design.cpp src/data/start-grid.cpp src/data/start-shorthand.cpp
                 src/io/atomic-file.cpp src/io/read-file.cpp
-                src/io/binary-format.cpp src/io/csv-writer.cpp
+                src/io/binary-format.cpp src/io/csv-fields.cpp src/io/csv-writer.cpp
                 src/linalg/klu-solver.cpp src/memory-advice.cpp src/parallel-for.cpp
                 src/version.cpp)
 kfb_precompile_headers(kfb <Eigen/Dense> <Eigen/Sparse> <string> <vector>)

@@ -21,7 +21,7 @@ endfunction()
 
 kfb_add_unit_tests(support unit/support/eigen-matchers_test.cpp)
 kfb_add_unit_tests(core unit/parallel-for_test.cpp unit/io/read-file_test.cpp
-                    unit/io/csv-writer_test.cpp)
+                    unit/io/csv-writer_test.cpp unit/io/csv-fields_test.cpp)
 kfb_add_unit_tests(fem
   unit/fem/structured-mesh_test.cpp
   unit/fem/q1-element_test.cpp

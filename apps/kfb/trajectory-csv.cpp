@@ -1,14 +1,12 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "trajectory-csv.hpp"
 
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 #include <fstream>
-#include <sstream>
+#include <string_view>
 
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
+#include "kfb/io/csv-fields.hpp"
 #include "kfb/io/csv-writer.hpp"
 
 namespace kfb::cli {
@@ -36,40 +34,39 @@ void writeTrajectoryCsv(const std::string& path,
 }
 
 TrajectoryCsv readTrajectoryCsv(const std::string& path) {
-  std::ifstream in(path);
+  std::ifstream in(path, std::ios::binary);
   if (!in) throw FileError("cannot open trajectory file '" + path + "'");
   auto fail = [&](std::size_t line, const std::string& what) {
     throw FileError("'" + path + "' line " + std::to_string(line) + ": " + what);
   };
-  std::string line;
-  if (!std::getline(in, line)) throw FileError("'" + path + "' is empty (no CSV header)");
   std::vector<std::string> header;
-  {
-    std::istringstream fields(line);
-    for (std::string f; std::getline(fields, f, ',');) header.push_back(f);
-  }
-  if (header.empty() || header[0] != "t") fail(1, "the header must start with t");
-  std::size_t n = 0;
-  while (n + 1 < header.size() && header[n + 1] == "x" + std::to_string(n)) ++n;
-  if (n == 0) fail(1, "the header names no x columns (x0, x1, …)");
+  std::vector<std::string_view> fields;
+  std::size_t n = 0, number = 0;
   std::vector<double> t, x;
-  std::size_t number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (line.empty()) continue;
-    std::istringstream fields(line);
-    std::string f;
+  const bool read = forEachLine(in, [&](std::string_view line) {
+    splitCsvLine(line, fields);
+    if (++number == 1) {
+      header.assign(fields.begin(), fields.end());
+      if (header[0] != "t") fail(1, "the header must start with t");
+      while (n + 1 < header.size() && header[n + 1] == "x" + std::to_string(n)) ++n;
+      if (n == 0) fail(1, "the header names no x columns (x0, x1, …)");
+      return;
+    }
+    if (line.empty() || line == "\r") return;
+    if (fields.size() < n + 1) fail(number, "fewer fields than the header");
     for (std::size_t c = 0; c <= n; ++c) {
-      if (!std::getline(fields, f, ',')) fail(number, "fewer fields than the header");
-      char* end = nullptr;
-      errno = 0;
-      const double v = std::strtod(f.c_str(), &end);
-      if (f.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(v))
-        fail(number, "column " + header[c] + " = '" + f + "' is not a finite number");
+      double v = 0;
+      if (!parseCsvNumber(fields[c], v))
+        fail(number,
+             "column " + header[c] + " = '" + std::string(fields[c]) + "' is not a finite number");
       (c == 0 ? t : x).push_back(v);
     }
-  }
+  });
+  if (!read) throw FileError("'" + path + "' could not be read");
+  if (number == 0) throw FileError("'" + path + "' is empty (no CSV header)");
   TrajectoryCsv out;
+  if (t.empty())
+    return {Eigen::VectorXd(0), Eigen::MatrixXd(Eigen::Index(n), 0)};  // no Map of null
   out.t = Eigen::Map<const Eigen::VectorXd>(t.data(), Eigen::Index(t.size()));
   out.x = Eigen::Map<const Eigen::MatrixXd>(x.data(), Eigen::Index(n), Eigen::Index(t.size()));
   return out;

@@ -1,20 +1,17 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "kfb/data/sample-set-file.hpp"
 
-#include <cerrno>
-#include <charconv>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string_view>
-#include <system_error>
 #include <vector>
 
 #include "../io/binary-format.hpp"
 #include "kfb/errors.hpp"
 #include "kfb/io/atomic-file.hpp"
+#include "kfb/io/csv-fields.hpp"
 #include "kfb/io/csv-writer.hpp"
 
 namespace kfb {
@@ -29,45 +26,6 @@ bool endsWith(const std::string& s, const std::string& suffix) {
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-// The fields of one CSV line (views into it), a trailing '\r' dropped; `fields` is reused.
-void splitCsvLine(std::string_view line, std::vector<std::string_view>& fields) {
-  if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-  fields.clear();
-  for (;;) {
-    const auto comma = line.find(',');
-    fields.push_back(line.substr(0, comma));
-    if (comma == std::string_view::npos) break;
-    line.remove_prefix(comma + 1);
-  }
-}
-
-// A field as a number: std::from_chars where it takes the field whole (no locale, no copy);
-// anything else (a leading '+' or blank, hex) goes to C's strtod/strtoll on a copy, so what
-// was accepted before still is. Out of range or not finite is false.
-bool parseNumber(std::string_view field, double& value) {
-  const char* end = field.data() + field.size();
-  const auto [stop, error] = std::from_chars(field.data(), end, value);
-  if (error == std::errc() && stop == end) return std::isfinite(value);
-  if (error == std::errc::result_out_of_range || field.empty()) return false;
-  const std::string copy(field);
-  char* rest = nullptr;
-  errno = 0;
-  value = std::strtod(copy.c_str(), &rest);
-  return *rest == '\0' && errno != ERANGE && std::isfinite(value);
-}
-
-bool parseNumber(std::string_view field, long long& value) {
-  const char* end = field.data() + field.size();
-  const auto [stop, error] = std::from_chars(field.data(), end, value);
-  if (error == std::errc() && stop == end) return true;
-  if (error == std::errc::result_out_of_range || field.empty()) return false;
-  const std::string copy(field);
-  char* rest = nullptr;
-  errno = 0;
-  value = std::strtoll(copy.c_str(), &rest, 10);
-  return *rest == '\0' && errno == 0;
-}
-
 // The bytes left in a seekable stream (0 if it is not: then nothing is reserved ahead).
 std::size_t bytesLeft(std::istream& in) {
   const auto here = in.tellg();
@@ -77,35 +35,6 @@ std::size_t bytesLeft(std::istream& in) {
   in.seekg(here);
   if (end < 0 || !in) return in.clear(), 0;
   return static_cast<std::size_t>(end - here);
-}
-
-// Calls line(text) for every line of `in` (without its '\n'), reading blocks of 1 MiB: the file
-// is parsed as it streams in, never held whole. False if the stream failed.
-template <typename LineFunction>
-bool forEachLine(std::istream& in, LineFunction&& line) {
-  constexpr std::size_t kBlock = std::size_t(1) << 20;
-  std::string buffer;
-  std::size_t begin = 0;  // start of the first unprocessed line in buffer
-  for (;;) {
-    buffer.erase(0, begin);
-    begin = 0;
-    const std::size_t kept = buffer.size();
-    buffer.resize(kept + kBlock);
-    in.read(buffer.data() + kept, static_cast<std::streamsize>(kBlock));
-    buffer.resize(kept + static_cast<std::size_t>(in.gcount()));
-    const bool last = in.gcount() == 0 || in.eof();
-    for (;;) {
-      const std::size_t newline = buffer.find('\n', begin);
-      if (newline == std::string::npos) break;
-      line(std::string_view(buffer).substr(begin, newline - begin));
-      begin = newline + 1;
-    }
-    if (in.bad()) return false;
-    if (last) {
-      if (begin < buffer.size()) line(std::string_view(buffer).substr(begin));
-      return true;
-    }
-  }
 }
 
 // Version 1 checksums bytes, version 2 64-bit words (the same FNV-1a, 8× fewer multiplies).
@@ -241,12 +170,12 @@ SampleSetTpl<double> readSampleSetCsv(std::istream& in, const std::string& sourc
       fail(number, std::to_string(fields.size()) + " fields, the header has " +
                        std::to_string(header.size()));
     long long id = 0;
-    if (!parseNumber(fields[0], id))
+    if (!parseCsvNumber(fields[0], id))
       fail(number, "trajectory id '" + std::string(fields[0]) + "' is not an integer");
     ids.push_back(id);
     for (std::size_t c = 1; c < fields.size(); ++c) {
       double v = 0;
-      if (!parseNumber(fields[c], v))
+      if (!parseCsvNumber(fields[c], v))
         fail(number,
              "column " + header[c] + " = '" + std::string(fields[c]) + "' is not a finite number");
       values.push_back(v);
