@@ -9,14 +9,14 @@
 
 namespace kfb {
 
-/// \brief Calls `line` for every line of `in` (without its '\n'; the last line also without
+/// \brief Calls `line` for every line of `in` (without its line feed; the last line also without
 /// one), reading blocks of 1 MiB: a file is parsed as it streams in, never held whole.
 /// \return false if the stream failed (a read error, not the end of the file).
 bool forEachLine(std::istream& in, const std::function<void(std::string_view)>& line);
 
 /// \brief The comma-separated fields of one CSV line, as views into it (no quoting; a trailing
-/// '\r' of a Windows line end is dropped). `fields` is cleared and refilled, so one vector can
-/// serve a whole file without allocating per line.
+/// carriage return of a Windows line end is dropped). `fields` is cleared and refilled, so one
+/// vector can serve a whole file without allocating per line.
 void splitCsvLine(std::string_view line, std::vector<std::string_view>& fields);
 
 /// \brief A CSV field as a finite double: std::from_chars where it takes the field whole (no

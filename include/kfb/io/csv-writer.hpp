@@ -49,7 +49,7 @@ class CsvWriter {
   CsvWriter& field(const std::string& text) { return field(std::string_view(text)); }
   /// \brief The header fields prefix0, prefix1, …, prefix{count − 1}.
   CsvWriter& names(std::string_view prefix, std::ptrdiff_t count);
-  /// \brief Ends the row ('\n'); the next field starts a new one.
+  /// \brief Ends the row (a line feed); the next field starts a new one.
   CsvWriter& endRow();
   /// \brief Hands what is buffered to the stream.
   void flush();
