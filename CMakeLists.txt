@@ -112,6 +112,7 @@ add_library(kfb
   src/ocp/exponential-penalty.cpp
   src/linalg/klu-solver.cpp
   src/kernels/kernel.cpp
+  src/kernels/simd-kernel-column.cpp
   src/kernels/kernel-expansion.cpp
   src/kernels/power-function.cpp
   src/kernels/vkoga.cpp

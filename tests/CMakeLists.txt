@@ -44,6 +44,7 @@ kfb_add_unit_tests(ocp
 kfb_add_unit_tests(linalg unit/linalg/klu-solver_test.cpp)
 kfb_add_unit_tests(kernels
   unit/kernels/kernel_test.cpp
+  unit/kernels/simd-kernel-column_test.cpp
   unit/kernels/vkoga_test.cpp
   unit/kernels/power-function_test.cpp
   unit/kernels/surrogate_test.cpp

@@ -67,6 +67,12 @@ class KernelTpl {
               const Eigen::Ref<const VectorXs>& y_squared_norms,
               Eigen::Ref<MatrixXs> out) const;
   /// \brief The column k(X_i, y) (N) for one point y; `out` preallocated, allocation-free.
+  ///
+  /// The feedback law's hot loop. In the compiled library, for double on an x86-64 CPU with
+  /// AVX2 and FMA, it runs code compiled for those, chosen at run time whatever the build's
+  /// -march: the same values, and the same speed, in a portable and a native build
+  /// (kfb/kernels/simd-kernel-column.hpp; exp within 2 ulp). Header-only use (the
+  /// KernelFeedback::headers target) evaluates it with Eigen at the includer's -march.
   void column(const Eigen::Ref<const MatrixXs>& x,
               const Eigen::Ref<const VectorXs>& x_squared_norms,
               const Eigen::Ref<const VectorXs>& y,

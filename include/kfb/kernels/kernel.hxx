@@ -5,8 +5,10 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include <type_traits>
 
 #include "kfb/errors.hpp"
+#include "kfb/kernels/simd-kernel-column.hpp"
 #include "kfb/validation.hpp"
 
 /// \cond INTERNAL
@@ -120,6 +122,13 @@ void KernelTpl<Scalar>::column(const Eigen::Ref<const MatrixXs>& x,
                                Eigen::Ref<VectorXs> out) const {
   if (x.cols() != y.size() || x_squared_norms.size() != x.rows() || out.size() != x.rows())
     throw InvalidArgument("kernel column: inconsistent sizes");
+#ifdef KFB_EXPLICIT_INSTANTIATION  // the compiled library has the AVX2 code; header-only use not
+  if constexpr (std::is_same<Scalar, double>::value) {
+    if (internal::simdKernelColumn(type_, gamma_, x.data(), x.rows(), x.outerStride(), x.cols(),
+                                   x_squared_norms.data(), y.data(), out.data()))
+      return;
+  }
+#endif
   out.noalias() = x * y;
   if (type_ == KernelType::kLinear) return;
   auto g = out.array();
