@@ -58,6 +58,15 @@ kfb_add_unit_tests(feedback unit/feedback/feedback-law_test.cpp unit/feedback/cl
                    unit/feedback/perturbations_test.cpp unit/feedback/closed-loop-verdict_test.cpp
                    unit/feedback/projected-feedback-law_test.cpp unit/feedback/plan-tracking-law_test.cpp)
 
+# The compiled library's portable path of the kernel column, which the AVX2 code replaces at run
+# time on CPUs that have it (kfb/kernels/simd-kernel-column.hpp): the kernel and feedback suites
+# again, with that code switched off.
+foreach(module kernels feedback)
+  add_test(NAME unit.${module}-without-avx2 COMMAND kfb-unit-${module})
+  set_tests_properties(unit.${module}-without-avx2 PROPERTIES ENVIRONMENT KFB_DISABLE_AVX2=1
+                       LABELS unit)
+endforeach()
+
 # Allocation-free feedback evaluation: header-only build with Eigen's runtime malloc check.
 add_executable(kfb-unit-feedback-malloc unit/feedback/allocation-free_test.cpp)
 target_link_libraries(kfb-unit-feedback-malloc PRIVATE KernelFeedback::headers kfb_test_support)

@@ -52,7 +52,7 @@ TrajectoryCsv readTrajectoryCsv(const std::string& path) {
       if (n == 0) fail(1, "the header names no x columns (x0, x1, …)");
       return;
     }
-    if (line.empty() || line == "\r") return;
+    if (isBlankCsvLine(line)) return;
     if (fields.size() < n + 1) fail(number, "fewer fields than the header");
     for (std::size_t c = 0; c <= n; ++c) {
       double v = 0;
@@ -64,9 +64,9 @@ TrajectoryCsv readTrajectoryCsv(const std::string& path) {
   });
   if (!read) throw FileError("'" + path + "' could not be read");
   if (number == 0) throw FileError("'" + path + "' is empty (no CSV header)");
-  TrajectoryCsv out;
   if (t.empty())
     return {Eigen::VectorXd(0), Eigen::MatrixXd(Eigen::Index(n), 0)};  // no Map of null
+  TrajectoryCsv out;
   out.t = Eigen::Map<const Eigen::VectorXd>(t.data(), Eigen::Index(t.size()));
   out.x = Eigen::Map<const Eigen::MatrixXd>(x.data(), Eigen::Index(n), Eigen::Index(t.size()));
   return out;

@@ -159,7 +159,7 @@ SampleSetTpl<double> readSampleSetCsv(std::istream& in, const std::string& sourc
   const std::size_t size = bytesLeft(in);
   const bool read = forEachLine(in, [&](std::string_view line) {
     if (++number == 1) return readHeader(line);
-    if (line.empty() || line == "\r") return;
+    if (isBlankCsvLine(line)) return;
     splitCsvLine(line, fields);
     if (ids.empty() && size > 0) {  // as many lines as the first one's length suggests, +10 %
       const std::size_t lines = size / (line.size() + 1) * 11 / 10 + 16;

@@ -14,6 +14,10 @@ namespace kfb {
 /// \return false if the stream failed (a read error, not the end of the file).
 bool forEachLine(std::istream& in, const std::function<void(std::string_view)>& line);
 
+/// \brief True for a line with nothing on it: empty, or only the carriage return of a Windows
+/// line end. Readers skip such lines (a trailing blank line is common in hand-edited files).
+inline bool isBlankCsvLine(std::string_view line) { return line.empty() || line == "\r"; }
+
 /// \brief The comma-separated fields of one CSV line, as views into it (no quoting; a trailing
 /// carriage return of a Windows line end is dropped). `fields` is cleared and refilled, so one
 /// vector can serve a whole file without allocating per line.

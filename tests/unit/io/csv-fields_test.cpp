@@ -30,6 +30,11 @@ TEST(CsvFields, SplitsLinesAcrossBlocksAndFieldsWithinThem) {
   EXPECT_EQ(fields, (std::vector<std::string_view>{"t", "", "x0", ""}));
   kfb::splitCsvLine("", fields);
   EXPECT_EQ(fields, (std::vector<std::string_view>{""}));
+  EXPECT_TRUE(kfb::isBlankCsvLine(""));
+  EXPECT_TRUE(kfb::isBlankCsvLine("\r"));
+  EXPECT_FALSE(kfb::isBlankCsvLine(" "));
+  EXPECT_FALSE(kfb::isBlankCsvLine(","));
+  EXPECT_FALSE(kfb::isBlankCsvLine("\r\r"));
 }
 
 // What strtod reads is accepted (the fast path and the fallback agree with it); empty fields,

@@ -2,6 +2,7 @@
 #include "kfb/kernels/vkoga.hpp"
 
 #include <cmath>
+#include <limits>
 #include <set>
 #include <vector>
 
@@ -263,9 +264,18 @@ TEST(Vkoga, LinearKernelStopsAtTheRankWithoutNaN) {
   EXPECT_EQ(fit.expansion.numCenters(), 6);
   EXPECT_EQ(fit.stop, VkogaStop::kNoCandidates) << fit.message;
   EXPECT_TRUE(fit.expansion.coefficients().allFinite());
-  // Six independent centres in R⁶: the interpolant is exact at them.
+  // Six independent centres in R⁶: the interpolant is exact at them, up to the rounding of
+  // Σⱼ αⱼ⟨xᵢ, cⱼ⟩. Near the rank the coefficients grow (10⁶ for some draws of the data, whose
+  // Gram matrices have condition numbers up to 10⁷), so the bound is relative to Σⱼ |αⱼ⟨xᵢ, cⱼ⟩|.
   const Eigen::MatrixXd xc = rows(x, fit.centers);
-  EXPECT_EIGEN_NEAR(fit.expansion.evaluateRows(xc), rows(y, fit.centers), 1e-9);
+  const Eigen::MatrixXd error = fit.expansion.evaluateRows(xc) - rows(y, fit.centers);
+  const Eigen::MatrixXd magnitude =
+      Kernel::linear().matrix(xc, xc).cwiseAbs() * fit.expansion.coefficients().cwiseAbs();
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (Eigen::Index i = 0; i < error.rows(); ++i)
+    for (Eigen::Index o = 0; o < error.cols(); ++o)
+      EXPECT_LE(std::abs(error(i, o)), 1e-12 + 100 * eps * magnitude(i, o))
+          << "centre " << i << " output " << o << ", sum of |terms| " << magnitude(i, o);
 }
 
 TEST(Vkoga, DuplicatePointsWithConflictingValuesNeverBlowUp) {
