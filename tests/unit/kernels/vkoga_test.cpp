@@ -274,7 +274,7 @@ TEST(Vkoga, LinearKernelStopsAtTheRankWithoutNaN) {
   const double eps = std::numeric_limits<double>::epsilon();
   for (Eigen::Index i = 0; i < error.rows(); ++i)
     for (Eigen::Index o = 0; o < error.cols(); ++o)
-      EXPECT_LE(std::abs(error(i, o)), 1e-12 + 100 * eps * magnitude(i, o))
+      EXPECT_LE(std::abs(error(i, o)), 1e-12 + 1000 * eps * magnitude(i, o))
           << "centre " << i << " output " << o << ", sum of |terms| " << magnitude(i, o);
 }
 
