@@ -60,11 +60,11 @@ kfb_add_unit_tests(feedback unit/feedback/feedback-law_test.cpp unit/feedback/cl
 
 # The compiled library's portable path of the kernel column, which the AVX2 code replaces at run
 # time on CPUs that have it (kfb/kernels/simd-kernel-column.hpp): the kernel and feedback suites
-# again, with that code switched off.
+# again, with that code switched off — one process per test, as above (some tests draw their data
+# from std::rand, whose state would otherwise depend on the tests before them).
 foreach(module kernels feedback)
-  add_test(NAME unit.${module}-without-avx2 COMMAND kfb-unit-${module})
-  set_tests_properties(unit.${module}-without-avx2 PROPERTIES ENVIRONMENT KFB_DISABLE_AVX2=1
-                       LABELS unit)
+  gtest_discover_tests(kfb-unit-${module} TEST_PREFIX "unit.without-avx2." DISCOVERY_MODE PRE_TEST
+                       PROPERTIES LABELS unit ENVIRONMENT KFB_DISABLE_AVX2=1)
 endforeach()
 
 # Allocation-free feedback evaluation: header-only build with Eigen's runtime malloc check.
