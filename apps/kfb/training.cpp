@@ -42,6 +42,7 @@ json stageJson(const StageReportTpl<double>& report, const SampleSetTpl<double>&
           {"max_residual_before", report.max_residual_before},
           {"max_residual", fit.max_residual},
           {"max_power", fit.max_power},
+          {"center_error", fit.center_error},
           {"stop", toString(fit.stop)},
           {"stop_message", fit.message},
           {"rejected_points", fit.rejected_points},

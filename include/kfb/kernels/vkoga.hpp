@@ -51,6 +51,9 @@ struct VkogaOptionsTpl {
   /// Pivot guard: a selected point whose freshly computed P(x*)² ≤ pivot_tol · k(x*, x*) is
   /// numerically in the span of the centres (a duplicate, or the linear kernel past its rank);
   /// it is excluded and the next best point is taken, so no coefficient blows up (in [0, 1)).
+  /// The guard also rejects P(x*)² below 1000 times its rounding level,
+  /// eps (√k(x*, x*) + Σⱼ |wⱼ| √k(cⱼ, cⱼ))² with w = K(X_n, X_n)⁻¹ k(X_n, x*): with nearly
+  /// dependent centres a relative tolerance alone passes pivots that are rounding noise.
   Scalar pivot_tol = Scalar(1e-10);
   /// A step whose new direction is small, P(x*)² < reorthogonalization_tol · k(x*, x*), gets a
   /// second Gram–Schmidt pass (one more GEMV) so that round-off cannot accumulate in the basis
@@ -95,7 +98,12 @@ struct VkogaResultTpl {
   std::string message;              ///< the stop reason in words, with the numbers
   Scalar max_residual = Scalar(0);  ///< final max ‖r(x)‖₂ over all points
   Scalar max_power = Scalar(0);     ///< final max P(x) over the non-centres
-  MatrixXs newton_coefficients;     ///< c (n × q): s = Σ cⱼ vⱼ in the Newton basis
+  /// max over the centres of ‖((K + λI)α − Y)ⱼ‖₂, with s = Kα evaluated from the coefficients
+  /// as its users evaluate it: rounding near 0 for a well-conditioned fit, large where nearly
+  /// dependent centres make α huge and the sum Σ αⱼ k(x, cⱼ) cancel (max_residual, from the
+  /// Newton basis, does not see that).
+  Scalar center_error = Scalar(0);
+  MatrixXs newton_coefficients;  ///< c (n × q): s = Σ cⱼ vⱼ in the Newton basis
   /// V(X_n) (n × n): the Newton basis at the centres, row j at centre j. Lower triangular up to
   /// rounding (vⱼ vanishes at the earlier centres) with K(X_n, X_n) + λI = V(X_n) V(X_n)ᵀ.
   MatrixXs basis_at_centers;
@@ -133,13 +141,14 @@ class VkogaTpl {
   const Options& options() const { return options_; }
 
   /// \brief Working memory of fit() in bytes for N points, q outputs and a budget of
-  /// `max_centers` (at most N are used): the Newton basis N × min(N, max_centers), the residual
-  /// N × q and five vectors over the points.
+  /// `max_centers` (at most N are used): the Newton basis N × n (n = min(N, max_centers)), its
+  /// rows at the centres n × n, the residual N × q and five vectors over the points.
   static double memoryEstimate(Eigen::Index points,
                                Eigen::Index max_centers,
                                Eigen::Index outputs) {
     const double centers = double(std::min(points, max_centers));
-    return double(sizeof(Scalar)) * double(points) * (centers + double(outputs) + 5.0) +
+    return double(sizeof(Scalar)) *
+               (double(points) * (centers + double(outputs) + 5.0) + centers * centers) +
            double(points);
   }
 

@@ -88,6 +88,7 @@ struct VkogaWorkspace {
   enum State : unsigned char { kCandidate = 0, kCenter = 1, kRejected = 2 };
 
   MatrixXs basis;          // V, N × n_max: Newton basis on all points
+  MatrixXs lower;          // L = V(X_n), n_max × n_max: row j stored when centre j is accepted
   MatrixXs residual;       // R, q × N
   VectorXs residual2;      // ‖R(:, i)‖² (‖W R(:, i)‖² with output weights)
   VectorXs power2;         // P_n(x_i)² by the cumulative update
@@ -96,8 +97,8 @@ struct VkogaWorkspace {
   std::vector<unsigned char> state;
 
   std::size_t bytes() const {
-    const auto scalars = basis.size() + residual.size() + residual2.size() + power2.size() +
-                         diagonal.size() + squared_norms.size();
+    const auto scalars = basis.size() + lower.size() + residual.size() + residual2.size() +
+                         power2.size() + diagonal.size() + squared_norms.size();
     return sizeof(Scalar) * static_cast<std::size_t>(scalars) + state.size();
   }
 };
@@ -119,6 +120,13 @@ struct VkogaScan {
 /// do not depend on the thread count. 2048 rows keep a block's residual (q × 2048) in L2.
 inline constexpr Eigen::Index kVkogaBlockRows = 2048;
 
+/// A fresh P(x*)² within this factor of its rounding level (VkogaRun::roundingLevel) is too
+/// inaccurate to divide by: a pivot known to a relative δ spoils the later basis by about δ
+/// k(x, x), so that later steps see P² of that size where the true one is zero. Measured, the
+/// pivots of the pipeline's fits lie 3·10⁴ times above their level or more, the spurious ones
+/// past the linear kernel's rank below 1/5 of it.
+inline constexpr double kRoundingMargin = 1000;
+
 /// One VkogaTpl::fit(): the workspace and the greedy loop's state, and the steps of a greedy
 /// iteration — select (the merged block scans, or a stop), form the new direction, reject it by
 /// the pivot guard or accept it (update the residual and the power function) — and finish (the
@@ -137,7 +145,7 @@ class VkogaRun {
            const KernelTpl<Scalar>& kernel,
            const Eigen::Ref<const MatrixXs>& x,
            const Eigen::Ref<const MatrixXs>& y)
-      : options_(options), kernel_(kernel), x_(x), n_points_(x.rows()) {
+      : options_(options), kernel_(kernel), x_(x), y_(y), n_points_(x.rows()) {
     requireData(y);
     n_max_ = std::min(options_.max_centers, n_points_);
     requireMemory("VKOGA: the Newton basis for " + std::to_string(n_points_) +
@@ -186,6 +194,7 @@ class VkogaRun {
 
   void allocate(const Eigen::Ref<const MatrixXs>& y) {
     ws_.basis.resize(n_points_, n_max_);
+    ws_.lower.resize(n_max_, n_max_);
     ws_.residual = y.transpose();
     ws_.state.assign(static_cast<std::size_t>(n_points_), Workspace::kCandidate);
 #ifdef KFB_EXPLICIT_INSTANTIATION
@@ -256,7 +265,8 @@ class VkogaRun {
     } else if (all.best < 0) {
       stop_ = VkogaStop::kNoCandidates;
       message_ << "no point left whose power function passes the pivot guard (pivot_tol = "
-               << options_.pivot_tol << "); " << rejected_ << " rejected";
+               << options_.pivot_tol << ", and " << kRoundingMargin
+               << " times its rounding level); " << rejected_ << " rejected";
     } else {
       return false;
     }
@@ -280,6 +290,11 @@ class VkogaRun {
     }
     if (n_ > 0 && u(best) < options_.reorthogonalization_tol * ws_.diagonal(best))
       reorthogonalize();
+    rounding_level_ = n_ > 0 ? roundingLevel(best) : Scalar(0);
+  }
+
+  auto lowerAtCenters() const {
+    return ws_.lower.topLeftCorner(n_, n_).template triangularView<Eigen::Lower>();
   }
 
   // A small new direction (P(x*)² ≪ k(x*, x*)) is the difference of nearly equal numbers and
@@ -290,7 +305,7 @@ class VkogaRun {
     auto u = ws_.basis.col(n_);
     VectorXs at_centers(n_);
     for (Index j = 0; j < n_; ++j) at_centers(j) = u(centers_[static_cast<std::size_t>(j)]);
-    basisAtCenters().template triangularView<Eigen::Lower>().solveInPlace(at_centers);
+    lowerAtCenters().solveInPlace(at_centers);
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(threads_)
 #endif
@@ -301,11 +316,33 @@ class VkogaRun {
     ++reorthogonalized_;
   }
 
+  // How accurately any factorisation can know a small P(x*)²: it is the Schur complement
+  // k(x*, x*) − k_n(x*)ᵀ K_n⁻¹ k_n(x*), and kernel values perturbed by eps relative (|δk(x, y)| ≤
+  // eps √(k(x, x) k(y, y))) move it by up to eps (√k(x*, x*) + Σⱼ |wⱼ| √k(cⱼ, cⱼ))², where
+  // w = K_n⁻¹ k_n(x*) = L⁻ᵀ v(x*) are x*'s weights on the centres. Nearly dependent centres make
+  // w large: the linear kernel one past its rank then computes its zero P² as 10⁻¹⁰ k(x*, x*) or
+  // more, which a relative pivot_tol passes, and the interpolation matrix is singular.
+  Scalar roundingLevel(Index best) const {
+    using std::sqrt;
+    VectorXs weights = ws_.basis.row(best).head(n_).transpose();
+    ws_.lower.topLeftCorner(n_, n_)
+        .transpose()
+        .template triangularView<Eigen::Upper>()
+        .solveInPlace(weights);
+    Scalar sum = sqrt(ws_.diagonal(best));
+    for (Index j = 0; j < n_; ++j)
+      sum += std::abs(weights(j)) * sqrt(ws_.diagonal(centers_[static_cast<std::size_t>(j)]));
+    return std::numeric_limits<Scalar>::epsilon() * sum * sum;
+  }
+
   // Pivot guard on the freshly computed P(x*)² = u(x*), not the cumulative update (which loses
-  // accuracy by cancellation once P² is small): a point that fails is excluded for good.
+  // accuracy by cancellation once P² is small): a point that fails is excluded for good. It
+  // fails below pivot_tol · k(x*, x*), and below kRoundingMargin times the rounding level.
   bool passesPivotGuard(Index best) {
     const Scalar fresh_p2 = ws_.basis(best, n_);
-    if (fresh_p2 > options_.pivot_tol * ws_.diagonal(best) && fresh_p2 > Scalar(0)) return true;
+    if (fresh_p2 > options_.pivot_tol * ws_.diagonal(best) &&
+        fresh_p2 > Scalar(kRoundingMargin) * rounding_level_ && fresh_p2 > Scalar(0))
+      return true;
     ws_.state[static_cast<std::size_t>(best)] = Workspace::kRejected;
     ws_.power2(best) = std::max(Scalar(0), fresh_p2);
     ++rejected_;
@@ -339,6 +376,7 @@ class VkogaRun {
       scanBlock(block);
     }
     ws_.power2(best) = 0;
+    ws_.lower.row(n_).head(n_ + 1) = ws_.basis.row(best).head(n_ + 1);
     centers_.push_back(best);
     ++n_;
     if (!c.allFinite() || !ws_.basis.col(n_ - 1).allFinite())
@@ -352,6 +390,14 @@ class VkogaRun {
     for (Index j = 0; j < n_; ++j)
       lower.row(j) = ws_.basis.row(centers_[static_cast<std::size_t>(j)]).head(n_);
     return lower;
+  }
+
+  // max over the centres of ‖((K + λI)α − Y)ⱼ‖₂, with Kα evaluated by the expansion.
+  Scalar centerError(const KernelExpansionTpl<Scalar>& s, const std::vector<Index>& rows) const {
+    if (rows.empty()) return Scalar(0);
+    const MatrixXs error = s.evaluateRows(s.centers()) +
+                           options_.regularization * s.coefficients() - y_(rows, Eigen::all);
+    return error.rowwise().norm().maxCoeff();
   }
 
   // α = L⁻ᵀ c, and the result with its diagnostics.
@@ -381,6 +427,7 @@ class VkogaRun {
                               ? sqrt(ws_.residual2.maxCoeff())
                               : sqrt(ws_.residual.colwise().squaredNorm().maxCoeff());
     result.max_power = sqrt(std::max(Scalar(0), merged().p_max));
+    result.center_error = centerError(result.expansion, result.centers);
     result.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     return result;
@@ -390,6 +437,7 @@ class VkogaRun {
   const VkogaOptionsTpl<Scalar>& options_;
   const KernelTpl<Scalar>& kernel_;
   const Eigen::Ref<const MatrixXs>& x_;
+  const Eigen::Ref<const MatrixXs>& y_;
   const Index n_points_;
   Index n_max_ = 0, n_blocks_ = 0;
   Scalar max_diagonal_ = 0;
@@ -399,6 +447,7 @@ class VkogaRun {
   std::vector<Index> centers_;
   std::vector<VkogaStepTpl<Scalar>> history_;
   Index n_ = 0, rejected_ = 0, reorthogonalized_ = 0;
+  Scalar rounding_level_ = 0;  // of this step's fresh P(x*)² (0 in the first step)
   VkogaStop stop_ = VkogaStop::kMaxCenters;
   std::ostringstream message_;
   int threads_ = 1;

@@ -3,11 +3,15 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <set>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
+#include <Eigen/SVD>
 
 #include "kfb/config.hpp"
 #include "kfb/errors.hpp"
@@ -111,6 +115,11 @@ TEST(Vkoga, RegularisedFitSolvesTheShiftedSystem) {
   const Eigen::MatrixXd xc = rows(x, fit.centers), yc = rows(y, fit.centers);
   const Eigen::MatrixXd k = kernel.matrix(xc, xc) + 1e-2 * Eigen::MatrixXd::Identity(25, 25);
   EXPECT_EIGEN_NEAR(fit.expansion.coefficients(), Eigen::MatrixXd(k.llt().solve(yc)), 1e-9);
+  // center_error is the residual of that system at the centres, not s(cⱼ) − yⱼ (which is −λαⱼ).
+  const Eigen::MatrixXd system_residual = k * fit.expansion.coefficients() - yc;
+  EXPECT_NEAR(fit.center_error, system_residual.rowwise().norm().maxCoeff(), 1e-12);
+  EXPECT_LT(fit.center_error, 1e-10);
+  EXPECT_GT((fit.expansion.evaluateRows(xc) - yc).rowwise().norm().maxCoeff(), 1e-4);
 }
 
 // f-greedy, step by step, against brute force: at each step the interpolant on the chosen
@@ -276,6 +285,47 @@ TEST(Vkoga, LinearKernelStopsAtTheRankWithoutNaN) {
     for (Eigen::Index o = 0; o < error.cols(); ++o)
       EXPECT_LE(std::abs(error(i, o)), 1e-12 + 1000 * eps * magnitude(i, o))
           << "centre " << i << " output " << o << ", sum of |terms| " << magnitude(i, o);
+}
+
+// Past the rank of the linear kernel every P² is zero, but with nearly dependent centres (the
+// f and f/P rules pick such) the computed one can be 10⁻¹⁰ k(x, x) and more, which a relative
+// pivot_tol passes: a (d+1)-th centre in R^d made the interpolation matrix singular (coefficients
+// of 10¹⁶ and more) in 119 of the 240 f and f/P draws below before the guard knew the rounding
+// level (P-greedy never did). The coefficients are checked against a second method, the
+// full-pivoting LU of the centres' Gram matrix, to its accuracy eps · cond.
+TEST(Vkoga, LinearKernelNeverSelectsPastItsRank) {
+  const double eps = std::numeric_limits<double>::epsilon();
+  for (const Eigen::Index dim : {6, 36})
+    for (const auto rule :
+         {kfb::SelectionRule::kF, kfb::SelectionRule::kP, kfb::SelectionRule::kFP})
+      for (unsigned seed = 0; seed < 60; ++seed) {
+        SCOPED_TRACE("dimension " + std::to_string(dim) + ", rule " + kfb::toString(rule) +
+                     ", seed " + std::to_string(seed));
+        std::mt19937 generator(seed);
+        std::uniform_real_distribution<double> uniform(-1, 1);
+        Eigen::MatrixXd x(400, dim);
+        for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = uniform(generator);
+        const Eigen::MatrixXd y = smoothValues(x.leftCols(3));
+        VkogaOptions options;
+        options.max_centers = 3 * dim;
+        options.power_tol = 0;  // only the pivot guard (or P² ≤ 0 everywhere) stops it
+        options.rule = rule;
+        const auto fit = Vkoga(options).fit(Kernel::linear(), x, y);
+        EXPECT_EQ(fit.expansion.numCenters(), dim) << fit.message;
+        if (fit.expansion.numCenters() != dim) continue;
+        EXPECT_TRUE(fit.stop == VkogaStop::kNoCandidates || fit.stop == VkogaStop::kPowerTol)
+            << fit.message;
+        const Eigen::MatrixXd xc = rows(x, fit.centers);
+        const Eigen::MatrixXd gram = Kernel::linear().matrix(xc, xc);
+        const Eigen::VectorXd sigma = gram.jacobiSvd().singularValues();
+        const Eigen::MatrixXd alpha = gram.fullPivLu().solve(rows(y, fit.centers));
+        const double condition = sigma(0) / sigma(sigma.size() - 1);
+        EXPECT_LE((fit.expansion.coefficients() - alpha).norm(),
+                  100 * dim * eps * condition * alpha.norm())
+            << "condition " << condition;
+        // P-greedy picks well-separated centres: the fit interpolates them to rounding.
+        if (rule == kfb::SelectionRule::kP) EXPECT_LT(fit.center_error, 1e-12);
+      }
 }
 
 TEST(Vkoga, DuplicatePointsWithConflictingValuesNeverBlowUp) {
