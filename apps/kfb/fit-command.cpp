@@ -76,6 +76,7 @@ json runFit(const FitOptions& options) {
   if (!options.history_csv.empty()) writeHistoryCsv(options.history_csv, fit);
 
   json out = stageJson(stage, samples);
+  warnAboutStage(out);
   if (stage.cross_validation) out["cross_validation"] = crossValidationJson(stage);
   out["kernel"] = toString(spec.kernel);
   out["gamma"] = fit.expansion.kernel().gamma();

@@ -205,6 +205,8 @@ Trained train(const Config& config, const Plant& plant, const DataSets& data) {
     out.summary["aggregation"].erase("cache_key");
   }
   out.summary["stage1"] = stage1;
+  warnAboutStage(stage1);
+  warnAboutStage(out.summary["stage2"]);
   out.summary["seconds"] = since(t0);
   // For Figure 2: the centres' lower-left corners and speeds (of the full-order state).
   json centers = json::array();

@@ -1,6 +1,9 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "training.hpp"
 
+#include <iostream>
+#include <sstream>
+
 #include "kfb/errors.hpp"
 
 namespace kfb::cli {
@@ -34,20 +37,40 @@ MultiStageTrainerTpl<double>::Progress progressOn(ProgressLine& line) {
   };
 }
 
+std::string stageWarning(const StageReportTpl<double>& report) {
+  const VkogaResultTpl<double>& fit = report.fit;
+  if (!(fit.center_error > 1e-6 * report.max_residual_before)) return {};
+  std::ostringstream out;
+  out.precision(3);
+  out << report.spec.name << ": the fitted expansion misses its own centres by up to "
+      << fit.center_error << " (the residual it fits was up to " << report.max_residual_before
+      << "): nearly dependent centres made its coefficients huge (max |alpha| "
+      << fit.expansion.coefficients().cwiseAbs().maxCoeff()
+      << ") and their sum cancel; fewer centres, or the p rule (kfb fit --rule p), avoid that";
+  return out.str();
+}
+
+void warnAboutStage(const json& stage) {
+  if (stage.contains("warning"))
+    std::cerr << "kfb: warning: " << stage["warning"].get<std::string>() << "\n";
+}
+
 json stageJson(const StageReportTpl<double>& report, const SampleSetTpl<double>& samples) {
   const VkogaResultTpl<double>& fit = report.fit;
-  return {{"kernel", fit.expansion.kernel().describe()},
-          {"centers", fit.expansion.numCenters()},
-          {"trajectories", samples.numTrajectoriesAmong(fit.centers)},
-          {"max_residual_before", report.max_residual_before},
-          {"max_residual", fit.max_residual},
-          {"max_power", fit.max_power},
-          {"center_error", fit.center_error},
-          {"stop", toString(fit.stop)},
-          {"stop_message", fit.message},
-          {"rejected_points", fit.rejected_points},
-          {"memory_bytes", fit.memory_bytes},
-          {"seconds", fit.seconds}};
+  json out = {{"kernel", fit.expansion.kernel().describe()},
+              {"centers", fit.expansion.numCenters()},
+              {"trajectories", samples.numTrajectoriesAmong(fit.centers)},
+              {"max_residual_before", report.max_residual_before},
+              {"max_residual", fit.max_residual},
+              {"max_power", fit.max_power},
+              {"center_error", fit.center_error},
+              {"stop", toString(fit.stop)},
+              {"stop_message", fit.message},
+              {"rejected_points", fit.rejected_points},
+              {"memory_bytes", fit.memory_bytes},
+              {"seconds", fit.seconds}};
+  if (const std::string warning = stageWarning(report); !warning.empty()) out["warning"] = warning;
+  return out;
 }
 
 json crossValidationJson(const StageReportTpl<double>& report) {

@@ -4,6 +4,8 @@
 #ifndef KFB_CLI_TRAINING_HPP_
 #define KFB_CLI_TRAINING_HPP_
 
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "config.hpp"
@@ -21,8 +23,15 @@ StageSpecTpl<double> linearStage(const PipelineConfig& p);
 StageSpecTpl<double> residualStage(const PipelineConfig& p, const Eigen::MatrixXd& control_map);
 /// The trainer's progress on a progress line: one label per activity.
 MultiStageTrainerTpl<double>::Progress progressOn(ProgressLine& line);
-/// A trained stage: kernel, centres, the trajectories they come from, residuals, stop reason.
+/// A trained stage: kernel, centres, the trajectories they come from, residuals, stop reason,
+/// and `warning` where stageWarning has one.
 nlohmann::json stageJson(const StageReportTpl<double>& report, const SampleSetTpl<double>& samples);
+/// Empty, or why the stage's result is not to be trusted: its expansion misses its own centres
+/// (VkogaResult::center_error) by more than 1e-6 of the scale of its target (the max residual
+/// before the stage) — nearly dependent centres made the coefficients huge and their sum cancel.
+std::string stageWarning(const StageReportTpl<double>& report);
+/// Writes "kfb: warning: …" on stderr for a stage JSON that carries a warning.
+void warnAboutStage(const nlohmann::json& stage);
 /// The cross-validation curve of a stage whose γ was chosen on a grid.
 nlohmann::json crossValidationJson(const StageReportTpl<double>& report);
 

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -448,6 +449,58 @@ TEST_F(KfbCli, ExportedModelImportedThroughTheConfigIsTheSameProblem) {
   expectBadInput("lqr " + imported + "--x0 8,4,0,0", "problem.json says N = 35");
   std::ofstream(dir / "problem.json") << R"({"N": 36, "horizon": 22})";
   expectBadInput("lqr " + imported + "--x0 8,4,0,0", "expected N = 36");  // no shorthand now
+}
+
+// The linear kernel on full-rank data in R³⁶: f/P-greedy picks nearly dependent centres whose
+// coefficients cancel, and the expansion misses its own centres (docs/math/vkoga.md); kfb fit
+// says so, P-greedy's fit does not need to. The miss is measured here on the saved surrogate.
+TEST_F(KfbCli, FitWarnsWhenTheExpansionMissesItsOwnCentres) {
+  std::mt19937 generator(0);
+  std::uniform_real_distribution<double> uniform(-1, 1);
+  Eigen::MatrixXd x(400, 36), y(400, 2);
+  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] = uniform(generator);
+  y.col(0) = (x.col(0).array() * 2).sin() * x.col(1).array().cos();
+  y.col(1) = (x.col(2).array().square() + x.col(0).array()).exp();
+  auto samples = kfb::SampleSet::empty(36, 2);
+  const Eigen::VectorXd t = Eigen::VectorXd::LinSpaced(20, 0.0, 1.9);
+  for (int id = 0; id < 20; ++id)
+    samples.appendTrajectory(id, t, x.middleRows(20 * id, 20), y.middleRows(20 * id, 20));
+  const fs::path data = dir_ / "rank.kfbd", out = dir_ / "rank.kfbs";
+  kfb::saveSampleSet(samples, data.string());
+  // The largest ‖s(c) − y‖ over the saved surrogate's centres, each found among the samples.
+  const auto missAtCentres = [&] {
+    const kfb::MultiStageSurrogate s = kfb::loadSurrogate(out.string());
+    const Eigen::MatrixXd& c = s.stages()[0].centers();
+    double miss = 0;
+    for (Eigen::Index j = 0; j < c.rows(); ++j) {
+      Eigen::Index row = 0;
+      (x.rowwise() - c.row(j)).rowwise().squaredNorm().minCoeff(&row);
+      miss = std::max(miss, (s.evaluateRows(c.row(j)) - y.row(row)).norm());
+    }
+    return miss;
+  };
+  const double scale = y.rowwise().norm().maxCoeff();
+  for (const std::string rule : {"fp", "p"}) {
+    SCOPED_TRACE("rule " + rule);
+    const CliResult r = run("fit --data '" + data.string() + "' --kernel linear --rule " + rule +
+                            " --max-centers 100 --out '" + out.string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto j = r.json();
+    const double miss = missAtCentres();
+    // Both are rounding noise where the sum cancels: equal to its first digits, not bit for bit.
+    EXPECT_NEAR(j["center_error"].get<double>(), miss, 1e-9 * scale + 1e-3 * miss);
+    if (rule == "fp") {
+      EXPECT_GT(miss, 1e-3 * scale);
+      ASSERT_TRUE(j.contains("warning")) << j.dump(1);
+      EXPECT_NE(r.err.find("kfb: warning: kfb fit: the fitted expansion misses its own centres"),
+                std::string::npos)
+          << r.err;
+    } else {
+      EXPECT_LT(miss, 1e-10 * scale);
+      EXPECT_FALSE(j.contains("warning")) << j.dump(1);
+      EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+    }
+  }
 }
 
 TEST_F(KfbCli, FitTwoStagesFromCsvWithCrossValidatedGamma) {
