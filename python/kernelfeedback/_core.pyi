@@ -141,6 +141,7 @@ class StageReport:
     max_power_history: list[float]
     max_residual: float
     max_residual_before: float
+    center_error: float
     stop: str
     message: str
     cross_validation: Optional[CrossValidation]

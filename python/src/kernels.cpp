@@ -152,6 +152,10 @@ void bindReports(py::module_& m) {
       .def_property_readonly("max_residual",
                              [](const StageReport& r) { return r.fit.max_residual; })
       .def_readonly("max_residual_before", &StageReport::max_residual_before)
+      .def_property_readonly(
+          "center_error", [](const StageReport& r) { return r.fit.center_error; },
+          "max over the centres of |((K + lambda I) alpha - Y)_j|_2, K alpha evaluated from the "
+          "coefficients: rounding-small unless huge coefficients cancel.")
       .def_property_readonly("stop", [](const StageReport& r) { return toString(r.fit.stop); })
       .def_property_readonly("message", [](const StageReport& r) { return r.fit.message; })
       .def_readonly("cross_validation", &StageReport::cross_validation)

@@ -43,6 +43,9 @@ def test_fit_equals_greedy_interpolation_by_definition(data):
     np.testing.assert_allclose(report.max_residual_history, history, rtol=1e-9)
     np.testing.assert_allclose(s(x), y - residual, rtol=1e-8, atol=1e-10)
     assert report.stop == "max_centers"
+    miss = np.linalg.norm(s(x[chosen]) - y[chosen], axis=1).max()
+    assert report.center_error == pytest.approx(miss, abs=1e-12)
+    assert report.center_error < 1e-9
 
 
 def test_surrogate_is_the_kernel_expansion_of_its_stages(data):
