@@ -2,6 +2,7 @@
 #include "kfb/kernels/vkoga.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <random>
 #include <set>
@@ -32,11 +33,17 @@ Eigen::MatrixXd smoothValues(const Eigen::MatrixXd& x) {
   return y;
 }
 
+// Eigen's Random() draws from std::rand. Each test that uses it starts from the state a fresh
+// process has (srand(1)), as under ctest, so that its data do not depend on the tests run before
+// it when the whole binary runs in one process.
+void reseedEigenRandom() { std::srand(1); }
+
 Eigen::MatrixXd rows(const Eigen::MatrixXd& m, const std::vector<Eigen::Index>& index) {
   return m(index, Eigen::all);
 }
 
 TEST(Vkoga, InterpolatesAtTheCentresAndMatchesADirectSolve) {
+  reseedEigenRandom();
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(300, 3), y = smoothValues(x);
   VkogaOptions options;
   options.max_centers = 40;
@@ -60,6 +67,7 @@ TEST(Vkoga, InterpolatesAtTheCentresAndMatchesADirectSolve) {
 // depend on the values), the fit still interpolates both outputs on them, and max_residual is
 // the unweighted one. W = I gives the unweighted fit exactly.
 TEST(Vkoga, OutputWeightsSelectByTheWeightedResidual) {
+  reseedEigenRandom();
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(300, 3), y = smoothValues(x);
   const Kernel kernel = Kernel::gaussian(1.5);
   VkogaOptions plain;
@@ -85,6 +93,7 @@ TEST(Vkoga, OutputWeightsSelectByTheWeightedResidual) {
 }
 
 TEST(Vkoga, NewtonBasisIsOrthonormalInTheNativeSpace) {
+  reseedEigenRandom();
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(200, 3), y = smoothValues(x);
   VkogaOptions options;
   options.max_centers = 30;
@@ -104,6 +113,7 @@ TEST(Vkoga, NewtonBasisIsOrthonormalInTheNativeSpace) {
 }
 
 TEST(Vkoga, RegularisedFitSolvesTheShiftedSystem) {
+  reseedEigenRandom();
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(150, 2),
                         y = smoothValues(
                             (Eigen::MatrixXd(150, 3) << x, Eigen::VectorXd::Zero(150)).finished());
@@ -125,6 +135,7 @@ TEST(Vkoga, RegularisedFitSolvesTheShiftedSystem) {
 // f-greedy, step by step, against brute force: at each step the interpolant on the chosen
 // centres is solved directly and the next centre is the point of largest residual.
 TEST(Vkoga, FGreedySequenceMatchesBruteForceInterpolation) {
+  reseedEigenRandom();
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(80, 2);
   const Eigen::MatrixXd y = (3 * x.col(0).array()).sin().matrix();
   VkogaOptions options;
@@ -247,6 +258,7 @@ TEST(Vkoga, ReproducesTheReferenceImplementationOnKermorsDemo) {
 // Data on a 3-dimensional subspace of R⁸: the linear kernel's power function vanishes once
 // three centres span it, so VKOGA stops there and the linear map is recovered exactly.
 TEST(Vkoga, LinearKernelRecoversALinearMapWithRankManyCentresAndStops) {
+  reseedEigenRandom();
   const Eigen::MatrixXd basis = Eigen::MatrixXd::Random(8, 3), w = Eigen::MatrixXd::Random(5, 8);
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(400, 3) * basis.transpose();
   const Eigen::MatrixXd y = x * w.transpose();
@@ -264,6 +276,7 @@ TEST(Vkoga, LinearKernelRecoversALinearMapWithRankManyCentresAndStops) {
 // Full-rank data in R⁶ and the linear kernel: at most 6 centres exist; asking for more stops
 // at the rank without NaN (the unguarded reference implementation returns NaN here).
 TEST(Vkoga, LinearKernelStopsAtTheRankWithoutNaN) {
+  reseedEigenRandom();
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(500, 6);
   const Eigen::MatrixXd y = smoothValues(x.leftCols(3));
   VkogaOptions options;
@@ -329,6 +342,7 @@ TEST(Vkoga, LinearKernelNeverSelectsPastItsRank) {
 }
 
 TEST(Vkoga, DuplicatePointsWithConflictingValuesNeverBlowUp) {
+  reseedEigenRandom();
   Eigen::MatrixXd x = Eigen::MatrixXd::Random(60, 3);
   Eigen::MatrixXd y = smoothValues(x);
   for (double offset : {0.0, 1e-7}) {
@@ -349,6 +363,7 @@ TEST(Vkoga, DuplicatePointsWithConflictingValuesNeverBlowUp) {
 }
 
 TEST(Vkoga, ResultIsBitIdenticalForAnyThreadCount) {
+  reseedEigenRandom();
 #if !KFB_WITH_OPENMP
   GTEST_SKIP() << "libkfb is built without OpenMP (KFB_WITH_OPENMP=OFF): both runs would use one "
                   "thread and the comparison would compare a run with itself";
@@ -366,6 +381,7 @@ TEST(Vkoga, ResultIsBitIdenticalForAnyThreadCount) {
 }
 
 TEST(Vkoga, HistoryReportsResidualAndPowerPerStep) {
+  reseedEigenRandom();
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(400, 2),
                         y = smoothValues((Eigen::MatrixXd(400, 3) << x, x.col(0)).finished());
   VkogaOptions options;
@@ -381,6 +397,7 @@ TEST(Vkoga, HistoryReportsResidualAndPowerPerStep) {
 }
 
 TEST(Vkoga, BadInputIsRejectedWithTheParameterNamed) {
+  reseedEigenRandom();
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(10, 2), y = Eigen::MatrixXd::Random(10, 1);
   auto message = [](auto&& call) {
     try {
