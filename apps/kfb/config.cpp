@@ -299,7 +299,8 @@ Config parseConfig(const std::string& text, const std::string& source) {
                       {"centers", count(config.pipeline.centers, 1, 100000000)},
                       {"gamma_grid", numbers(config.pipeline.gamma_grid)},
                       {"folds", count(config.pipeline.folds, 2, 1000)},
-                      {"select_on", stringValue(config.pipeline.select_on)}})},
+                      {"select_on", stringValue(config.pipeline.select_on)},
+                      {"velocity_scale", positive(config.pipeline.velocity_scale)}})},
              {"threads", count(config.pipeline.threads, 0, 1024)}})},
        {"robustness", object({{"starts", startList(r.starts)},
                               {"grid", object({{"dx", range(r.dx)},
@@ -461,7 +462,8 @@ json pipelineJson(const PipelineConfig& p) {
             {"centers", p.centers},
             {"gamma_grid", p.gamma_grid},
             {"folds", p.folds},
-            {"select_on", p.select_on}}},
+            {"select_on", p.select_on},
+            {"velocity_scale", p.velocity_scale}}},
           {"threads", p.threads}};
 }
 

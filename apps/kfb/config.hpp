@@ -59,6 +59,9 @@ struct PipelineConfig {
   /// Stage 2's greedy step on the control error ‖M r‖ ("control") or the costate error ‖r‖
   /// ("costate", the paper's); docs/coverage.md.
   std::string select_on = "costate";
+  /// Stage 2 compares states in z = (q, velocity_scale·q̇), x = [q; q̇]: its input map
+  /// (KernelExpansionTpl), 1 for none (the paper's isotropic kernel); docs/coverage.md.
+  double velocity_scale = 1;
   int threads = 0;  ///< 0: all cores
 };
 

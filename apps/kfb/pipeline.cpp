@@ -9,6 +9,8 @@
 #include <mutex>
 #include <sstream>
 
+#include <Eigen/LU>
+
 #include "aggregation.hpp"
 #include "commands.hpp"
 #include "config.hpp"
@@ -170,6 +172,13 @@ struct Trained {
   json summary;
 };
 
+// A stage's centres as states (columns): through the inverse of its input map, which the
+// pipeline's (diag(I, velocity_scale·I)) has.
+Eigen::MatrixXd centersInState(const KernelExpansionTpl<double>& stage) {
+  if (!stage.hasInputMap()) return stage.centers().transpose();
+  return stage.inputMap().partialPivLu().solve(stage.centers().transpose());
+}
+
 Trained train(const Config& config, const Plant& plant, const DataSets& data) {
   const PipelineConfig& p = config.pipeline;
   const auto t0 = Clock::now();
@@ -181,10 +190,10 @@ Trained train(const Config& config, const Plant& plant, const DataSets& data) {
   ProgressLine progress("training");
   trainer.addStage(linearStage(p), data.lqr.x, data.lqr.y, {}, progressOn(progress));
   const json stage1 = stageJson(trainer.reports()[0], data.lqr);
-  const StageSpecTpl<double> stage2_spec =
-      residualStage(p, p.select_on == "control"
-                           ? SurrogateFeedbackLaw(trainer.surrogate(), plant.ocp).controlMap()
-                           : Eigen::MatrixXd());
+  const StageSpecTpl<double> stage2_spec = residualStage(
+      p, n,
+      p.select_on == "control" ? SurrogateFeedbackLaw(trainer.surrogate(), plant.ocp).controlMap()
+                               : Eigen::MatrixXd());
   Trained out;
   if (p.aggregation.rounds == 0) {
     trainer.addStage(stage2_spec, data.obstacle.x, data.obstacle.y, data.obstacle.trajectory,
@@ -212,7 +221,7 @@ Trained train(const Config& config, const Plant& plant, const DataSets& data) {
   json centers = json::array();
   for (int stage : {1, 2}) {
     const Eigen::MatrixXd c =
-        plant.lift(out.surrogate.stages()[std::size_t(stage - 1)].centers().transpose());
+        plant.lift(centersInState(out.surrogate.stages()[std::size_t(stage - 1)]));
     const Eigen::Index half = c.rows() / 2;
     for (Eigen::Index j = 0; j < c.cols(); ++j)
       centers.push_back({stage, c(0, j), c(1, j), std::hypot(c(half, j), c(half + 1, j))});

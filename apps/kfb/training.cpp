@@ -19,7 +19,9 @@ StageSpecTpl<double> linearStage(const PipelineConfig& p) {
   return spec;
 }
 
-StageSpecTpl<double> residualStage(const PipelineConfig& p, const Eigen::MatrixXd& control_map) {
+StageSpecTpl<double> residualStage(const PipelineConfig& p,
+                                   Eigen::Index state_dim,
+                                   const Eigen::MatrixXd& control_map) {
   StageSpecTpl<double> spec;
   spec.name = "stage 2";
   spec.kernel = KernelType::kLinearGaussian;
@@ -28,6 +30,11 @@ StageSpecTpl<double> residualStage(const PipelineConfig& p, const Eigen::MatrixX
   spec.vkoga.max_centers = p.centers;
   spec.vkoga.threads = p.threads;
   if (p.select_on == "control") spec.vkoga.output_weights = control_map;
+  if (p.velocity_scale != 1) {
+    Eigen::VectorXd diagonal = Eigen::VectorXd::Ones(state_dim);  // on x = [q; q̇]
+    diagonal.tail(state_dim - state_dim / 2).setConstant(p.velocity_scale);
+    spec.input_map = diagonal.asDiagonal();
+  }
   return spec;
 }
 
@@ -69,6 +76,13 @@ json stageJson(const StageReportTpl<double>& report, const SampleSetTpl<double>&
               {"rejected_points", fit.rejected_points},
               {"memory_bytes", fit.memory_bytes},
               {"seconds", fit.seconds}};
+  if (const auto& map = fit.expansion.inputMap(); map.size()) {
+    const bool diagonal = map.rows() == map.cols() && map.isDiagonal(0.0);
+    out["input_map"] =
+        diagonal
+            ? json{{"diagonal", std::vector<double>(map.diagonal().begin(), map.diagonal().end())}}
+            : json{{"rows", map.rows()}, {"cols", map.cols()}};
+  }
   if (const std::string warning = stageWarning(report); !warning.empty()) out["warning"] = warning;
   return out;
 }

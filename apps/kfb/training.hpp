@@ -19,8 +19,12 @@ namespace kfb::cli {
 StageSpecTpl<double> linearStage(const PipelineConfig& p);
 /// Stage 2: the linear×Gaussian kernel on the residual of the obstacle samples, γ by
 /// cross-validation over pipeline.vkoga.gamma_grid (centers, folds); with select_on = control
-/// the greedy step weighs the residual by `control_map` (M = −½R⁻¹DᵀE⁻ᵀ, m × N).
-StageSpecTpl<double> residualStage(const PipelineConfig& p, const Eigen::MatrixXd& control_map);
+/// the greedy step weighs the residual by `control_map` (M = −½R⁻¹DᵀE⁻ᵀ, m × N; empty
+/// otherwise); with
+/// velocity_scale ≠ 1 the stage has the input map diag(I, velocity_scale·I) on x = [q; q̇].
+StageSpecTpl<double> residualStage(const PipelineConfig& p,
+                                   Eigen::Index state_dim,
+                                   const Eigen::MatrixXd& control_map);
 /// The trainer's progress on a progress line: one label per activity.
 MultiStageTrainerTpl<double>::Progress progressOn(ProgressLine& line);
 /// A trained stage: kernel, centres, the trajectories they come from, residuals, stop reason,

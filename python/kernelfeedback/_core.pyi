@@ -124,6 +124,8 @@ class KernelExpansion:
     @property
     def coefficients(self) -> Array: ...
     @property
+    def input_map(self) -> Optional[Array]: ...
+    @property
     def num_centers(self) -> int: ...
 
 class CrossValidation:
@@ -184,7 +186,8 @@ class Trainer:
                   max_centers: int = 100, rule: str = "f", residual_tol: float = 1e-10,
                   power_tol: float = 1e-12, regularization: float = 0.0, threads: int = 0,
                   groups: Optional[Sequence[int]] = None,
-                  progress: Optional[Progress] = None) -> StageReport: ...
+                  progress: Optional[Progress] = None,
+                  input_map: Optional[ArrayLike] = None) -> StageReport: ...
     @property
     def surrogate(self) -> Surrogate: ...
     @property
@@ -195,7 +198,8 @@ def fit(X: ArrayLike, Y: ArrayLike, *, kernel: str = "lingauss", gamma: Optional
         rule: str = "f", residual_tol: float = 1e-10, power_tol: float = 1e-12,
         regularization: float = 0.0, threads: int = 0, base: Optional[Surrogate] = None,
         groups: Optional[Sequence[int]] = None,
-        progress: Optional[Progress] = None) -> Surrogate: ...
+        progress: Optional[Progress] = None,
+        input_map: Optional[ArrayLike] = None) -> Surrogate: ...
 def cross_validate_gamma(X: ArrayLike, Y: ArrayLike, *, kernel: str = "lingauss",
                          gammas: Sequence[float], folds: int = 5, max_centers: int = 100,
                          rule: str = "f",

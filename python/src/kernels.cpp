@@ -45,8 +45,10 @@ StageSpec stageSpec(const std::string& kernel,
                     const std::optional<double>& gamma,
                     const std::vector<double>& gamma_grid,
                     Eigen::Index folds,
-                    const GreedySettings& greedy) {
+                    const GreedySettings& greedy,
+                    const std::optional<Points>& input_map) {
   StageSpec spec;
+  if (input_map) spec.input_map = pointRows(*input_map, "input_map");
   spec.kernel = kernelTypeFromString(kernel);
   if (gamma && !gamma_grid.empty())
     throw InvalidArgument("gamma and gamma_grid: give one of them, not both");
@@ -119,9 +121,18 @@ A scalar kernel, shared by all outputs: 'linear' <x, y>, 'gauss' exp(-gamma |x -
       .def("__repr__",
            [](const Kernel& k) { return "<kernelfeedback.Kernel " + k.describe() + ">"; });
 
-  py::class_<Expansion>(m, "KernelExpansion", "One stage: s(x) = sum_j alpha_j k(x, c_j).")
+  py::class_<Expansion>(m, "KernelExpansion",
+                        "One stage: s(x) = sum_j alpha_j k(L x, c_j), L its input map (or I).")
       .def_property_readonly("kernel", &Expansion::kernel)
-      .def_property_readonly("centers", &Expansion::centers, "The centres, one per row.")
+      .def_property_readonly("centers", &Expansion::centers,
+                             "The centres, one per row (in z = L x with an input map).")
+      .def_property_readonly(
+          "input_map",
+          [](const Expansion& e) -> std::optional<Eigen::MatrixXd> {
+            if (!e.hasInputMap()) return std::nullopt;
+            return e.inputMap();
+          },
+          "L (r x d), or None for none.")
       .def_property_readonly("coefficients", &Expansion::coefficients, "alpha, one row per centre.")
       .def_property_readonly("num_centers", &Expansion::numCenters);
 }
@@ -232,10 +243,11 @@ the residual Y - s(X) of the stages before it, on its own data.)doc")
              std::optional<double> gamma, const std::vector<double>& gamma_grid, Eigen::Index folds,
              Eigen::Index max_centers, const std::string& rule, double residual_tol,
              double power_tol, double regularization, int threads,
-             const std::optional<std::vector<long long>>& groups, const py::object& progress) {
-            const StageSpec spec =
-                stageSpec(kernel, gamma, gamma_grid, folds,
-                          {max_centers, rule, residual_tol, power_tol, regularization, threads});
+             const std::optional<std::vector<long long>>& groups, const py::object& progress,
+             const std::optional<Points>& input_map) {
+            const StageSpec spec = stageSpec(
+                kernel, gamma, gamma_grid, folds,
+                {max_centers, rule, residual_tol, power_tol, regularization, threads}, input_map);
             return addStage(t, pointRows(x, "X"), pointRows(y, "Y"), spec, groups, progress);
           },
           py::arg("X"), py::arg("Y"), py::kw_only(), py::arg("kernel") = "lingauss",
@@ -243,7 +255,8 @@ the residual Y - s(X) of the stages before it, on its own data.)doc")
           py::arg("folds") = 5, py::arg("max_centers") = 100, py::arg("rule") = "f",
           py::arg("residual_tol") = 1e-10, py::arg("power_tol") = 1e-12,
           py::arg("regularization") = 0.0, py::arg("threads") = 0, py::arg("groups") = py::none(),
-          py::arg("progress") = py::none(), py::return_value_policy::copy,
+          py::arg("progress") = py::none(), py::arg("input_map") = py::none(),
+          py::return_value_policy::copy,
           "Fits one more stage (the arguments of fit()) and returns its StageReport.")
       .def_property_readonly(
           "surrogate",
@@ -258,10 +271,11 @@ the residual Y - s(X) of the stages before it, on its own data.)doc")
          const std::vector<double>& gamma_grid, Eigen::Index folds, Eigen::Index max_centers,
          const std::string& rule, double residual_tol, double power_tol, double regularization,
          int threads, const std::shared_ptr<Surrogate>& base,
-         const std::optional<std::vector<long long>>& groups, const py::object& progress) {
-        const StageSpec spec =
-            stageSpec(kernel, gamma, gamma_grid, folds,
-                      {max_centers, rule, residual_tol, power_tol, regularization, threads});
+         const std::optional<std::vector<long long>>& groups, const py::object& progress,
+         const std::optional<Points>& input_map) {
+        const StageSpec spec = stageSpec(
+            kernel, gamma, gamma_grid, folds,
+            {max_centers, rule, residual_tol, power_tol, regularization, threads}, input_map);
         const Eigen::MatrixXd xs = pointRows(x, "X"), ys = pointRows(y, "Y");
         Trainer trainer = base ? Trainer(base->surrogate) : Trainer(xs.cols(), ys.cols());
         addStage(trainer, xs, ys, spec, groups, progress);
@@ -275,7 +289,8 @@ the residual Y - s(X) of the stages before it, on its own data.)doc")
       py::arg("folds") = 5, py::arg("max_centers") = 100, py::arg("rule") = "f",
       py::arg("residual_tol") = 1e-10, py::arg("power_tol") = 1e-12,
       py::arg("regularization") = 0.0, py::arg("threads") = 0, py::arg("base") = nullptr,
-      py::arg("groups") = py::none(), py::arg("progress") = py::none(), R"doc(
+      py::arg("groups") = py::none(), py::arg("progress") = py::none(),
+      py::arg("input_map") = py::none(), R"doc(
 A kernel surrogate of the data Y ~ s(X) by VKOGA (what `kfb fit` computes; docs/math/vkoga.md).
 
   X, Y           points and values, one per row (N x d, N x q)
@@ -290,6 +305,8 @@ A kernel surrogate of the data Y ~ s(X) by VKOGA (what `kfb fit` computes; docs/
                  base plus the new stage (multi-stage surrogates, paper section 4)
   groups         one id per point (trajectory ids): the folds never split a group
   progress       callable(activity: str, done: int, total: int)
+  input_map      L (r x d): the stage compares z = L x, not x (its metric; e.g. a diagonal that
+                 shrinks velocities); None: L = I
 
 Returns the Surrogate; its `reports[-1]` is the fit's StageReport (centres in greedy order,
 residual history, stop reason). Releases the GIL.)doc");

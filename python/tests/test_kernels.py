@@ -48,6 +48,23 @@ def test_fit_equals_greedy_interpolation_by_definition(data):
     assert report.center_error < 1e-9
 
 
+def test_an_input_map_is_greedy_interpolation_of_the_mapped_points(data, tmp_path):
+    x, y = data
+    l = np.array([[1.0, 0.0], [0.0, 0.3]])  # the second coordinate counts 0.3
+    s = kfb.fit(x, y, kernel="gauss", gamma=2.0, max_centers=15, input_map=l)
+    chosen, history, residual = greedy_interpolation(x @ l.T, y, 2.0, 15)
+    assert s.reports[-1].centers == chosen
+    np.testing.assert_allclose(s(x), y - residual, rtol=1e-8, atol=1e-10)
+    np.testing.assert_array_equal(s.stages[0].input_map, l)
+    np.testing.assert_allclose(s.stages[0].centers, x[chosen] @ l.T, rtol=0, atol=0)
+    path = tmp_path / "mapped.kfbs"
+    s.save(str(path))
+    np.testing.assert_array_equal(kfb.Surrogate.load(str(path))(x), s(x))
+    assert kfb.fit(x, y, kernel="gauss", gamma=2.0, max_centers=3).stages[0].input_map is None
+    with pytest.raises(ValueError, match="input_map"):
+        kfb.fit(x, y, kernel="gauss", gamma=2.0, input_map=np.eye(3))
+
+
 def test_surrogate_is_the_kernel_expansion_of_its_stages(data):
     x, y = data
     base = kfb.fit(x, y, kernel="linear", max_centers=2)

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: BSD-3-Clause
 #include "kfb/kernels/surrogate-file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <fstream>
@@ -43,13 +44,17 @@ void writeSurrogate(const MultiStageSurrogateTpl<double>& surrogate,
                           " bytes, expected at most " + std::to_string(kMaxCoordinatesTag));
   io::BinaryWriter w(out);
   w.bytes(kMagic, sizeof kMagic);
-  // Version 1 without a tag: files of the model's own coordinates stay readable by older builds.
-  w.u32(coordinates.empty() ? 1 : 2);
+  // The oldest version that holds the surrogate, so that files stay readable by older builds:
+  // 1 without a tag or input maps, 2 with a tag, 3 with an input map.
+  const bool maps = std::any_of(surrogate.stages().begin(), surrogate.stages().end(),
+                                [](const auto& stage) { return stage.hasInputMap(); });
+  const std::uint32_t version = maps ? 3 : coordinates.empty() ? 1 : 2;
+  w.u32(version);
   w.u32(0);
   w.u64(static_cast<std::uint64_t>(surrogate.inputDim()));
   w.u64(static_cast<std::uint64_t>(surrogate.outputDim()));
   w.u64(static_cast<std::uint64_t>(surrogate.numStages()));
-  if (!coordinates.empty()) {
+  if (version >= 2) {
     w.u64(coordinates.size());
     w.bytes(coordinates.data(), coordinates.size());
   }
@@ -58,6 +63,10 @@ void writeSurrogate(const MultiStageSurrogateTpl<double>& surrogate,
     w.u32(0);
     w.f64(stage.kernel().gamma());
     w.u64(static_cast<std::uint64_t>(stage.numCenters()));
+    if (version >= 3) {
+      w.u64(static_cast<std::uint64_t>(stage.hasInputMap() ? stage.centerDim() : 0));
+      if (stage.hasInputMap()) writeMatrix(w, stage.inputMap());
+    }
     writeMatrix(w, stage.centers());
     writeMatrix(w, stage.coefficients());
   }
@@ -87,10 +96,12 @@ MultiStageSurrogateTpl<double> readSurrogate(std::istream& in,
            std::to_string(kMaxStages) + ")");
   std::string tag;
   if (version >= 2) {
-    const std::uint64_t length = r.u64("coordinates tag length");
-    if (length < 1 || length > kMaxCoordinatesTag || length > r.payloadLeft())
-      r.fail("is invalid: coordinates tag of " + std::to_string(length) + " bytes (expected 1 to " +
-             std::to_string(kMaxCoordinatesTag) + ", within the file)");
+    // Version 2 has a tag only when it is not empty; version 3 always has the field.
+    const std::uint64_t length = r.u64("coordinates tag length"), least = version == 2 ? 1 : 0;
+    if (length < least || length > kMaxCoordinatesTag || length > r.payloadLeft())
+      r.fail("is invalid: coordinates tag of " + std::to_string(length) + " bytes (expected " +
+             std::to_string(least) + " to " + std::to_string(kMaxCoordinatesTag) +
+             ", within the file)");
     tag.resize(static_cast<std::size_t>(length));
     r.bytes(tag.data(), tag.size(), "coordinates tag");
   }
@@ -110,19 +121,26 @@ MultiStageSurrogateTpl<double> readSurrogate(std::istream& in,
              (kernel_type == KernelType::kLinear ? " (expected 0 for linear)"
                                                  : " (expected finite > 0)"));
     const std::uint64_t n = r.u64("centre count");
-    // n·(d + q)·8 bytes must be in the file: checked before allocating, without overflow.
-    if (n > r.payloadLeft() / (8 * (d + q)))
+    // With an input map (r × d) the centres have dimension r.
+    const std::uint64_t map_rows = version >= 3 ? r.u64("input map rows") : 0;
+    if (map_rows > kMaxDim || map_rows > r.payloadLeft() / (8 * d))
+      r.fail("is invalid: " + stage + " has an input map of " + std::to_string(map_rows) +
+             " rows (expected 0 to " + std::to_string(kMaxDim) + ", within the file)");
+    Eigen::MatrixXd input_map = readMatrix(r, map_rows, d, stage + " input map");
+    const std::uint64_t center_dim = map_rows ? map_rows : d;
+    // n·(r + q)·8 bytes must be in the file: checked before allocating, without overflow.
+    if (n > r.payloadLeft() / (8 * (center_dim + q)))
       r.fail("is truncated or corrupt: " + stage + " claims " + std::to_string(n) +
              " centres, more than the " + std::to_string(r.payloadLeft()) + " bytes left hold");
-    Eigen::MatrixXd centers = readMatrix(r, n, d, stage + " centres");
+    Eigen::MatrixXd centers = readMatrix(r, n, center_dim, stage + " centres");
     Eigen::MatrixXd coefficients = readMatrix(r, n, q, stage + " coefficients");
     const auto kernel = KernelTpl<double>::make(kernel_type, gamma);
-    if (n == 0)
+    if (n == 0 && map_rows == 0)
       surrogate.addStage(KernelExpansionTpl<double>(kernel, static_cast<Eigen::Index>(d),
                                                     static_cast<Eigen::Index>(q)));
     else
-      surrogate.addStage(
-          KernelExpansionTpl<double>(kernel, std::move(centers), std::move(coefficients)));
+      surrogate.addStage(KernelExpansionTpl<double>(kernel, std::move(centers),
+                                                    std::move(coefficients), std::move(input_map)));
   }
   r.finish();
   if (coordinates) *coordinates = std::move(tag);

@@ -1059,6 +1059,41 @@ TEST_F(KfbCli, PipelineOnAFewStarts) {
     EXPECT_TRUE(fs::exists(results / file)) << file;
   // The same surrogate as kfb train's, bit for bit: the steps are one recipe.
   EXPECT_TRUE(slurp(results / "surrogate.kfbs") == slurp(dir_ / "s.kfbs"));
+
+  // pipeline.vkoga.velocity_scale: stage 2 in z = (q, 0.5·q̇). Its centres are the obstacle
+  // samples seen through that map, the linear stage is untouched, and the file says version 3.
+  const std::string scaled =
+      "--config '" +
+      writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
+                                   "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
+                                   "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40,
+                                             "velocity_scale": 0.5}}})")
+          .string() +
+      "' ";
+  r = run("train " + scaled + "--data '" + data.string() + "' --out '" +
+          (dir_ / "scaled.kfbs").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(slurp(dir_ / "scaled.kfbs")[8], 3);
+  const kfb::MultiStageSurrogate s = kfb::loadSurrogate((dir_ / "scaled.kfbs").string());
+  ASSERT_EQ(s.numStages(), 2);
+  EXPECT_TRUE(s.stages()[0].centers() == trained.stages()[0].centers());
+  const auto& stage2 = s.stages()[1];
+  ASSERT_TRUE(stage2.hasInputMap());
+  const Eigen::Index n = s.inputDim();
+  const auto diagonal = r.json()["stage2"]["input_map"]["diagonal"].get<std::vector<double>>();
+  ASSERT_EQ(diagonal.size(), std::size_t(n));
+  const kfb::SampleSet samples = kfb::loadSampleSet((data / "obstacle-samples.kfbd").string());
+  for (Eigen::Index j = 0; j < stage2.numCenters(); ++j) {
+    Eigen::VectorXd x = stage2.centers().row(j).transpose();
+    x.tail(n / 2) /= 0.5;
+    EXPECT_LT((samples.x.rowwise() - x.transpose()).rowwise().norm().minCoeff(),
+              1e-12 * (1 + x.norm()))
+        << "centre " << j << " is not an obstacle sample under z = (q, 0.5 q')";
+  }
+  for (Eigen::Index i = 0; i < n; ++i) {
+    EXPECT_EQ(diagonal[std::size_t(i)], i < n / 2 ? 1.0 : 0.5);
+    EXPECT_EQ(stage2.inputMap()(i, i), diagonal[std::size_t(i)]);
+  }
 }
 
 // config `reduction`: the offline steps run on the reduced model, every closed loop on the

@@ -17,8 +17,8 @@ namespace kfb {
 ///
 /// The constant map M = −½ R⁻¹ Dᵀ E⁻ᵀ = −½ R⁻¹ B̃ᵀ (m × N, B̃ = E⁻¹D by a sparse LU of E) is
 /// folded into the surrogate's coefficients once (α ← α Mᵀ), so one evaluation is, per stage, one
-/// kernel column k(C, x) (a GEMV with the centres and n exponentials) and one n × m GEMV —
-/// allocation-free with a workspace from makeWorkspace().
+/// kernel column k(C, x) (a GEMV with the centres and n exponentials; z = Lx first for a stage
+/// with an input map) and one n × m GEMV — allocation-free with a workspace from makeWorkspace().
 template <typename Scalar_>
 class SurrogateFeedbackLawTpl : public FeedbackLawTpl<Scalar_> {
  public:
@@ -48,7 +48,8 @@ class SurrogateFeedbackLawTpl : public FeedbackLawTpl<Scalar_> {
                 Eigen::Ref<VectorXs> u,
                 Workspace& workspace) const override;
   bool hasJacobian() const override { return true; }
-  /// ∂u/∂x = Σ_stages Σⱼ aⱼ ∇ₓk(x, cⱼ)ᵀ (aⱼ the folded coefficients), by matrix products.
+  /// ∂u/∂x = Σ_stages Σⱼ aⱼ ∇ₓk(Lx, cⱼ)ᵀ (aⱼ the folded coefficients, L a stage's input map),
+  /// by matrix products.
   bool jacobian(const Eigen::Ref<const VectorXs>& x,
                 Eigen::Ref<MatrixXs> du_dx,
                 Workspace& workspace) const override;
@@ -59,6 +60,14 @@ class SurrogateFeedbackLawTpl : public FeedbackLawTpl<Scalar_> {
   const Surrogate& foldedSurrogate() const { return folded_; }
 
  private:
+  /// Adds one stage's Σⱼ aⱼ ∇k(x, cⱼ)ᵀ at its kernel input x to du_dx (m × r).
+  static void addStageJacobian(const KernelExpansionTpl<Scalar>& stage,
+                               const Eigen::Ref<const VectorXs>& x,
+                               Eigen::Ref<MatrixXs> du_dx,
+                               VectorXs& k,
+                               VectorXs& weight,
+                               VectorXs& column_sum);
+
   MatrixXs control_map_;
   Surrogate folded_;
 };

@@ -77,10 +77,13 @@ template <typename Scalar>
 typename SurrogateFeedbackLawTpl<Scalar>::Workspace SurrogateFeedbackLawTpl<Scalar>::makeWorkspace()
     const {
   Workspace workspace;
-  // Per stage: the kernel column, and for jacobian() the inner products and weighted values.
+  // Per stage: the kernel column, for jacobian() the inner products and weighted values, and for
+  // a stage with an input map z = Lx and ∂u/∂z (m × r, column-major).
   for (const auto& stage : folded_.stages()) {
     workspace.buffers.emplace_back(stage.numCenters());
     workspace.buffers.emplace_back(stage.numCenters());
+    workspace.buffers.emplace_back(stage.hasInputMap() ? stage.centerDim() : 0);
+    workspace.buffers.emplace_back(stage.hasInputMap() ? stage.outputDim() * stage.centerDim() : 0);
   }
   workspace.buffers.emplace_back(folded_.outputDim());
   return workspace;
@@ -94,8 +97,14 @@ void SurrogateFeedbackLawTpl<Scalar>::evaluate(const Eigen::Ref<const VectorXs>&
   for (std::size_t i = 0; i < folded_.stages().size(); ++i) {
     const auto& stage = folded_.stages()[i];
     if (stage.numCenters() == 0) continue;
-    VectorXs& k = workspace.buffers[2 * i];
-    stage.kernel().column(stage.centers(), stage.centerSquaredNorms(), x, k);
+    VectorXs& k = workspace.buffers[4 * i];
+    if (stage.hasInputMap()) {
+      VectorXs& z = workspace.buffers[4 * i + 2];
+      z.noalias() = stage.inputMap() * x;
+      stage.kernel().column(stage.centers(), stage.centerSquaredNorms(), z, k);
+    } else {
+      stage.kernel().column(stage.centers(), stage.centerSquaredNorms(), x, k);
+    }
     u.noalias() += stage.coefficients().transpose() * k;
   }
 }
@@ -104,42 +113,59 @@ template <typename Scalar>
 bool SurrogateFeedbackLawTpl<Scalar>::jacobian(const Eigen::Ref<const VectorXs>& x,
                                                Eigen::Ref<MatrixXs> du_dx,
                                                Workspace& workspace) const {
-  // With kⱼ = ⟨x, cⱼ⟩^a·gⱼ, gⱼ = exp(−γ‖x − cⱼ‖²) (a = 1 for lingauss, 0 for gauss) and
-  // ∇kⱼ = a·gⱼ cⱼ − 2γ kⱼ (x − cⱼ):
-  //   Σⱼ aⱼ∇kⱼᵀ = A_gᵀ C − 2γ (A_kᵀ 1) xᵀ + 2γ A_kᵀ C,  A_g = diag(a·g) A, A_k = diag(k) A.
   du_dx.setZero();
-  VectorXs& column_sum = workspace.buffers.back();
   for (std::size_t i = 0; i < folded_.stages().size(); ++i) {
     const auto& stage = folded_.stages()[i];
     if (stage.numCenters() == 0) continue;
-    const auto& c = stage.centers();
-    const auto& alpha = stage.coefficients();
-    const KernelType type = stage.kernel().type();
-    if (type == KernelType::kLinear) {  // ∇kⱼ = cⱼ
-      du_dx.noalias() += alpha.transpose() * c;
+    VectorXs* buffers = &workspace.buffers[4 * i];
+    if (!stage.hasInputMap()) {
+      addStageJacobian(stage, x, du_dx, buffers[0], buffers[1], workspace.buffers.back());
       continue;
     }
-    const Scalar gamma = stage.kernel().gamma();
-    VectorXs& k = workspace.buffers[2 * i];
-    VectorXs& weight = workspace.buffers[2 * i + 1];
-    stage.kernel().column(c, stage.centerSquaredNorms(), x, k);  // kⱼ
-    if (type == KernelType::kLinearGaussian) {
-      weight.noalias() = c * x;  // ⟨x, cⱼ⟩
-      // gⱼ = kⱼ/⟨x, cⱼ⟩, computed directly where the inner product vanishes.
-      for (Eigen::Index j = 0; j < k.size(); ++j) {
-        using std::exp;
-        weight(j) = weight(j) != Scalar(0) ? k(j) / weight(j)
-                                           : exp(-gamma * (x - c.row(j).transpose()).squaredNorm());
-      }
-      du_dx.noalias() += (alpha.array().colwise() * weight.array()).matrix().transpose() * c;
-    }
-    // The Gaussian factor's part, for both types: −2γ Σⱼ aⱼ kⱼ (x − cⱼ)ᵀ.
-    const auto weighted = (alpha.array().colwise() * k.array()).matrix();
-    column_sum.noalias() = weighted.transpose() * VectorXs::Ones(k.size());
-    du_dx.noalias() -= Scalar(2) * gamma * column_sum * x.transpose();
-    du_dx.noalias() += Scalar(2) * gamma * weighted.transpose() * c;
+    // Chain rule: ∂u/∂x = ∂u/∂z · L.
+    buffers[2].noalias() = stage.inputMap() * x;
+    Eigen::Map<MatrixXs> du_dz(buffers[3].data(), stage.outputDim(), stage.centerDim());
+    du_dz.setZero();
+    addStageJacobian(stage, buffers[2], du_dz, buffers[0], buffers[1], workspace.buffers.back());
+    du_dx.noalias() += du_dz * stage.inputMap();
   }
   return true;
+}
+
+template <typename Scalar>
+void SurrogateFeedbackLawTpl<Scalar>::addStageJacobian(const KernelExpansionTpl<Scalar>& stage,
+                                                       const Eigen::Ref<const VectorXs>& x,
+                                                       Eigen::Ref<MatrixXs> du_dx,
+                                                       VectorXs& k,
+                                                       VectorXs& weight,
+                                                       VectorXs& column_sum) {
+  // With kⱼ = ⟨x, cⱼ⟩^a·gⱼ, gⱼ = exp(−γ‖x − cⱼ‖²) (a = 1 for lingauss, 0 for gauss) and
+  // ∇kⱼ = a·gⱼ cⱼ − 2γ kⱼ (x − cⱼ):
+  //   Σⱼ aⱼ∇kⱼᵀ = A_gᵀ C − 2γ (A_kᵀ 1) xᵀ + 2γ A_kᵀ C,  A_g = diag(a·g) A, A_k = diag(k) A.
+  const auto& c = stage.centers();
+  const auto& alpha = stage.coefficients();
+  const KernelType type = stage.kernel().type();
+  if (type == KernelType::kLinear) {  // ∇kⱼ = cⱼ
+    du_dx.noalias() += alpha.transpose() * c;
+    return;
+  }
+  const Scalar gamma = stage.kernel().gamma();
+  stage.kernel().column(c, stage.centerSquaredNorms(), x, k);  // kⱼ
+  if (type == KernelType::kLinearGaussian) {
+    weight.noalias() = c * x;  // ⟨x, cⱼ⟩
+    // gⱼ = kⱼ/⟨x, cⱼ⟩, computed directly where the inner product vanishes.
+    for (Eigen::Index j = 0; j < k.size(); ++j) {
+      using std::exp;
+      weight(j) = weight(j) != Scalar(0) ? k(j) / weight(j)
+                                         : exp(-gamma * (x - c.row(j).transpose()).squaredNorm());
+    }
+    du_dx.noalias() += (alpha.array().colwise() * weight.array()).matrix().transpose() * c;
+  }
+  // The Gaussian factor's part, for both types: −2γ Σⱼ aⱼ kⱼ (x − cⱼ)ᵀ.
+  const auto weighted = (alpha.array().colwise() * k.array()).matrix();
+  column_sum.noalias() = weighted.transpose() * VectorXs::Ones(k.size());
+  du_dx.noalias() -= Scalar(2) * gamma * column_sum * x.transpose();
+  du_dx.noalias() += Scalar(2) * gamma * weighted.transpose() * c;
 }
 
 }  // namespace kfb

@@ -40,11 +40,38 @@ KernelExpansionTpl<Scalar>::KernelExpansionTpl(const Kernel& kernel,
 }
 
 template <typename Scalar>
+KernelExpansionTpl<Scalar>::KernelExpansionTpl(const Kernel& kernel,
+                                               MatrixXs centers,
+                                               MatrixXs coefficients,
+                                               MatrixXs input_map)
+    : KernelExpansionTpl(kernel, std::move(centers), std::move(coefficients)) {
+  if (input_map.size() == 0) return;
+  if (input_map.rows() != centers_.cols())
+    throw InvalidArgument("kernel expansion: input map of " + std::to_string(input_map.rows()) +
+                          " rows for centres of dimension " + std::to_string(centers_.cols()) +
+                          " (expected L: r x d with r the centres' dimension)");
+  requireAllFinite("kernel expansion: input map", input_map);
+  input_map_ = std::move(input_map);
+}
+
+template <typename Scalar>
+void KernelExpansionTpl<Scalar>::mapInput(const Eigen::Ref<const VectorXs>& x,
+                                          Eigen::Ref<VectorXs> z) const {
+  if (hasInputMap())
+    z.noalias() = input_map_ * x;
+  else
+    z = x;
+}
+
+template <typename Scalar>
 typename KernelExpansionTpl<Scalar>::VectorXs KernelExpansionTpl<Scalar>::evaluate(
     const Eigen::Ref<const VectorXs>& x) const {
   requireSize("kernel expansion: x", x, inputDim());
   VectorXs k(numCenters());
-  kernel_.column(centers_, center_squared_norms_, x, k);
+  if (hasInputMap())
+    kernel_.column(centers_, center_squared_norms_, input_map_ * x, k);
+  else
+    kernel_.column(centers_, center_squared_norms_, x, k);
   return coefficients_.transpose() * k;
 }
 
@@ -68,12 +95,17 @@ void KernelExpansionTpl<Scalar>::addTo(const Eigen::Ref<const MatrixXs>& x,
   // Blocks of rows bound the kernel matrix to about 32 MB whatever the number of points.
   const Eigen::Index block = std::max<Eigen::Index>(
       1, std::min<Eigen::Index>(x.rows(), (Eigen::Index(1) << 22) / numCenters()));
-  MatrixXs k(block, numCenters());
+  MatrixXs k(block, numCenters()), mapped;
   for (Eigen::Index begin = 0; begin < x.rows(); begin += block) {
     const Eigen::Index rows = std::min(block, x.rows() - begin);
-    auto xb = x.middleRows(begin, rows);
     auto kb = k.topRows(rows);
-    kernel_.matrix(xb, xb.rowwise().squaredNorm(), centers_, center_squared_norms_, kb);
+    if (hasInputMap()) {
+      mapped.noalias() = x.middleRows(begin, rows) * input_map_.transpose();
+      kernel_.matrix(mapped, mapped.rowwise().squaredNorm(), centers_, center_squared_norms_, kb);
+    } else {
+      auto xb = x.middleRows(begin, rows);
+      kernel_.matrix(xb, xb.rowwise().squaredNorm(), centers_, center_squared_norms_, kb);
+    }
     out.middleRows(begin, rows).noalias() += kb * coefficients_;
   }
 }
@@ -84,8 +116,8 @@ KernelExpansionTpl<Scalar> KernelExpansionTpl<Scalar>::transformed(
   if (m.cols() != outputDim())
     throw InvalidArgument("kernel expansion: transform has " + std::to_string(m.cols()) +
                           " columns, expected the output dimension " + std::to_string(outputDim()));
-  if (numCenters() == 0) return KernelExpansionTpl(kernel_, inputDim(), m.rows());
-  return KernelExpansionTpl(kernel_, centers_, coefficients_ * m.transpose());
+  if (numCenters() == 0 && !hasInputMap()) return KernelExpansionTpl(kernel_, inputDim(), m.rows());
+  return KernelExpansionTpl(kernel_, centers_, coefficients_ * m.transpose(), input_map_);
 }
 
 }  // namespace kfb

@@ -30,12 +30,15 @@ struct StageSpecTpl {
   /// Non-empty: γ is the grid's value of least cross-validated RMS error (GammaCrossValidationTpl).
   std::vector<Scalar> gamma_grid;
   Eigen::Index folds = 5;  ///< folds of the cross-validation (≥ 2; only with a gamma_grid)
+  /// The stage's input map L (r × d, finite): the stage is fitted, cross-validated and evaluated
+  /// in z = Lx (KernelExpansionTpl). Empty: none.
+  Eigen::Matrix<Scalar, Eigen::Dynamic, Eigen::Dynamic> input_map;
   /// VKOGA's settings for the stage's fit and the cross-validation's fold fits; its progress
   /// callback is not used (the trainer reports progress).
   VkogaOptionsTpl<Scalar> vkoga;
 
   /// \throws InvalidArgument naming the field out of range (a γ for the linear kernel, none for
-  /// the others, fewer than two folds for a grid, a bad VKOGA option).
+  /// the others, fewer than two folds for a grid, a bad VKOGA option, a non-finite input map).
   void validate() const;
 };
 
@@ -49,8 +52,10 @@ struct StageReportTpl {
   std::optional<GammaCrossValidationResultTpl<Scalar>> cross_validation;
   /// max ‖y − s(x)‖₂ over the stage's data with the stages before it: what this stage fitted.
   Scalar max_residual_before = Scalar(0);
-  VkogaResultTpl<Scalar> fit;  ///< the kernel (with the γ used) is fit.expansion.kernel()
-  double seconds = 0;          ///< cross-validation and fit
+  /// The kernel (with the γ used) is fit.expansion.kernel(); fit.expansion carries the spec's
+  /// input map.
+  VkogaResultTpl<Scalar> fit;
+  double seconds = 0;  ///< cross-validation and fit
 };
 
 /// \brief Builds a multi-stage surrogate stage by stage (paper section 4): each stage is fitted

@@ -15,6 +15,7 @@ namespace kfb {
 template <typename Scalar>
 void StageSpecTpl<Scalar>::validate() const {
   vkoga.validate();
+  requireAllFinite(name + ": input_map", input_map);
   if (kernel == KernelType::kLinear) {
     if (gamma != Scalar(0) || !gamma_grid.empty())
       throw InvalidArgument(name + ": the linear kernel has no gamma (gamma and gamma_grid unset)");
@@ -49,12 +50,19 @@ const typename MultiStageTrainerTpl<Scalar>::StageReport& MultiStageTrainerTpl<S
                           std::to_string(surrogate_.inputDim()) + " -> R^" +
                           std::to_string(surrogate_.outputDim()));
   if (x.rows() == 0) throw InvalidArgument(spec.name + ": no data");
+  if (spec.input_map.size() && spec.input_map.cols() != x.cols())
+    throw InvalidArgument(spec.name + ": input_map has " + std::to_string(spec.input_map.cols()) +
+                          " columns, expected the state dimension " + std::to_string(x.cols()));
   auto report = [&](const std::string& activity) {
     return [&progress, activity](Eigen::Index done, Eigen::Index total) {
       if (progress) progress(activity, done, total);
     };
   };
   const MatrixXs target = surrogate_.residual(x, y);
+  MatrixXs mapped;
+  if (spec.input_map.size()) mapped.noalias() = x * spec.input_map.transpose();
+  const Eigen::Ref<const MatrixXs> z =
+      spec.input_map.size() ? Eigen::Ref<const MatrixXs>(mapped) : x;
 
   VkogaOptionsTpl<Scalar> options = spec.vkoga;
   options.progress = nullptr;
@@ -62,13 +70,18 @@ const typename MultiStageTrainerTpl<Scalar>::StageReport& MultiStageTrainerTpl<S
   Scalar gamma = spec.gamma;
   if (!spec.gamma_grid.empty()) {
     curve = GammaCrossValidationTpl<Scalar>(options, spec.folds)
-                .run(spec.kernel, spec.gamma_grid, x, target, groups,
+                .run(spec.kernel, spec.gamma_grid, z, target, groups,
                      report(spec.name + ": cross-validating gamma"));
     gamma = curve->bestGamma();
   }
   const KernelTpl<Scalar> kernel = KernelTpl<Scalar>::make(spec.kernel, gamma);
   options.progress = report(spec.name + ": " + kernel.describe());
-  StageReport out(spec, VkogaTpl<Scalar>(options).fit(kernel, x, target));
+  StageReport out(spec, VkogaTpl<Scalar>(options).fit(kernel, z, target));
+  if (spec.input_map.size()) {
+    const auto& fitted = out.fit.expansion;
+    out.fit.expansion =
+        KernelExpansionTpl<Scalar>(kernel, fitted.centers(), fitted.coefficients(), spec.input_map);
+  }
   out.cross_validation = std::move(curve);
   out.max_residual_before = target.rows() ? target.rowwise().norm().maxCoeff() : Scalar(0);
   surrogate_.addStage(out.fit.expansion);

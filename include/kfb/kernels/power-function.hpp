@@ -30,7 +30,8 @@ class PowerFunctionTpl {
   /// \param[in] kernel k \param[in] centers n × d, one centre per row, n ≥ 1, finite
   /// \throws InvalidArgument for no centres or non-finite ones
   PowerFunctionTpl(const KernelTpl<Scalar>& kernel, MatrixXs centers);
-  /// \brief The power function of an expansion's kernel on its centres.
+  /// \brief The power function of an expansion's kernel on its centres, through its input map
+  /// (P(x) is then the power at z = Lx).
   explicit PowerFunctionTpl(const KernelExpansionTpl<Scalar>& expansion);
 
   /// \brief P(x)² (clipped at 0 against rounding). \throws InvalidArgument for a wrong size
@@ -40,14 +41,15 @@ class PowerFunctionTpl {
   Scalar relative(const Eigen::Ref<const VectorXs>& x) const;
 
   Eigen::Index numCenters() const { return centers_.rows(); }
-  Eigen::Index inputDim() const { return centers_.cols(); }
+  Eigen::Index inputDim() const { return input_map_.size() ? input_map_.cols() : centers_.cols(); }
   /// The diagonal shift added to K before the factorisation (0 unless K was singular).
   Scalar shift() const { return shift_; }
 
  private:
   KernelTpl<Scalar> kernel_;
-  MatrixXs centers_;
+  MatrixXs centers_, input_map_;  // input_map_ empty: none
   VectorXs center_squared_norms_;
+  VectorXs mapped(const Eigen::Ref<const VectorXs>& x) const;
   Eigen::LLT<MatrixXs> cholesky_;
   Scalar shift_ = 0;
 };

@@ -38,20 +38,31 @@ PowerFunctionTpl<Scalar>::PowerFunctionTpl(const KernelTpl<Scalar>& kernel, Matr
 
 template <typename Scalar>
 PowerFunctionTpl<Scalar>::PowerFunctionTpl(const KernelExpansionTpl<Scalar>& expansion)
-    : PowerFunctionTpl(expansion.kernel(), expansion.centers()) {}
+    : PowerFunctionTpl(expansion.kernel(), expansion.centers()) {
+  input_map_ = expansion.inputMap();
+}
+
+template <typename Scalar>
+typename PowerFunctionTpl<Scalar>::VectorXs PowerFunctionTpl<Scalar>::mapped(
+    const Eigen::Ref<const VectorXs>& x) const {
+  requireSize("x", x, inputDim());
+  if (input_map_.size()) return input_map_ * x;
+  return x;
+}
 
 template <typename Scalar>
 Scalar PowerFunctionTpl<Scalar>::squared(const Eigen::Ref<const VectorXs>& x) const {
-  requireSize("x", x, centers_.cols());
+  const VectorXs z = mapped(x);
   VectorXs k(centers_.rows());
-  kernel_.column(centers_, center_squared_norms_, x, k);
-  cholesky_.matrixL().solveInPlace(k);  // v = L⁻¹ k_X(x): P² = k(x, x) − ‖v‖²
-  return std::max(Scalar(0), kernel_(x, x) - k.squaredNorm());
+  kernel_.column(centers_, center_squared_norms_, z, k);
+  cholesky_.matrixL().solveInPlace(k);  // v = L⁻¹ k_X(z): P² = k(z, z) − ‖v‖²
+  return std::max(Scalar(0), kernel_(z, z) - k.squaredNorm());
 }
 
 template <typename Scalar>
 Scalar PowerFunctionTpl<Scalar>::relative(const Eigen::Ref<const VectorXs>& x) const {
-  const Scalar diagonal = kernel_(x, x);
+  const VectorXs z = mapped(x);
+  const Scalar diagonal = kernel_(z, z);
   if (!(diagonal > 0)) return 0;
   return std::min(Scalar(1), std::sqrt(squared(x) / diagonal));
 }

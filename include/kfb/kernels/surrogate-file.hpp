@@ -12,26 +12,24 @@
 namespace kfb {
 
 /// \file
-/// \brief The surrogate file format (`.kfbs`), versions 1 and 2. All integers little-endian,
+/// \brief The surrogate file format (`.kfbs`), versions 1 to 3. All integers little-endian,
 /// floats IEEE-754 binary64 little-endian, matrices row-major:
 ///
 /// | bytes | field |
 /// |---|---|
 /// | 8 | magic `89 4B 46 42 53 0D 0A 1A` ("\x89KFBS\r\n\x1a": catches text-mode mangling) |
-/// | 4 | format version (uint32, 1 or 2) |
+/// | 4 | format version (uint32, 1 to 3) |
 /// | 4 | reserved (uint32, = 0) |
 /// | 8 | input dimension d (uint64, 1 … 2²⁰) |
 /// | 8 | output dimension q (uint64, 1 … 2²⁰) |
 /// | 8 | number of stages S (uint64, 0 … 1024) |
-/// | version 2 only: 8 | length L of the coordinates tag (uint64, 1 … 4096) |
-/// | version 2 only: L | the coordinates tag (bytes, UTF-8) |
-/// | per stage: 4 | kernel type (uint32: 0 linear, 1 gauss, 2 lingauss) |
-/// | 4 | reserved (uint32, = 0) |
-/// | 8 | γ (float64; 0 for linear, finite > 0 otherwise) |
-/// | 8 | number of centres n (uint64) |
-/// | 8·n·d | centres |
-/// | 8·n·q | coefficients α |
-/// | 8 | FNV-1a-64 checksum of every preceding byte (uint64) |
+/// | version ≥ 2: 8 | length L of the coordinates tag (uint64; 1 … 4096 in version 2, 0 … 4096 in
+/// 3) | | version ≥ 2: L | the coordinates tag (bytes, UTF-8) | | per stage: 4 | kernel type
+/// (uint32: 0 linear, 1 gauss, 2 lingauss) | | 4 | reserved (uint32, = 0) | | 8 | γ (float64; 0 for
+/// linear, finite > 0 otherwise) | | 8 | number of centres n (uint64) | | version 3: 8 | rows r of
+/// the stage's input map L (uint64; 0: none, r = d) | | version 3: 8·r·d | the input map L (the
+/// kernel compares z = Lx) | | 8·n·r | centres | | 8·n·q | coefficients α | | 8 | FNV-1a-64
+/// checksum of every preceding byte (uint64) |
 ///
 /// The loader checks every field (and every size against the bytes left before allocating) and
 /// every value for finiteness; any violation is a FileError naming the file and the field.
@@ -41,10 +39,12 @@ namespace kfb {
 /// surrogate of a reduced model is never applied to the full-order state or to another
 /// reduction: empty for the model's own state (written as version 1, as before the tag
 /// existed), otherwise a description the writer chooses (the kfb CLI writes the reduction's
-/// method, size and key as JSON) and written as version 2.
+/// method, size and key as JSON) and written as version 2. A surrogate with a stage that has an
+/// input map (KernelExpansionTpl) is written as version 3; the others keep the older versions, so
+/// that older builds still read them.
 
-/// The newest version this library writes; it reads 1 and 2.
-inline constexpr std::uint32_t kSurrogateFormatVersion = 2;
+/// The newest version this library writes; it reads 1 to 3.
+inline constexpr std::uint32_t kSurrogateFormatVersion = 3;
 /// Longest coordinates tag a file may carry.
 inline constexpr std::size_t kMaxCoordinatesTag = 4096;
 

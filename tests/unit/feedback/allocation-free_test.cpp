@@ -61,6 +61,12 @@ TEST(FeedbackEvaluation, IsAllocationFree) {
   expectAllocationFree(kfb::BoxLimitedFeedbackLawTpl<double>(law, Eigen::Vector2d(-50, -50),
                                                              Eigen::Vector2d(50, 50)),
                        x);
+  // A stage with an input map (the pipeline's velocity_scale): z = Lx goes to the workspace.
+  kfb::MultiStageSurrogateTpl<double> mapped(n, n);
+  mapped.addStage(kfb::KernelExpansionTpl<double>(
+      kfb::KernelTpl<double>::linearGaussian(0.03), Eigen::MatrixXd::Random(100, n),
+      Eigen::MatrixXd::Random(100, n), Eigen::MatrixXd::Random(n, n)));
+  expectAllocationFree(kfb::SurrogateFeedbackLawTpl<double>(mapped, model), x);
   // A reduced law on the full plant: a law of a 24-dimensional reduced state, projected.
   const int r = 24;
   const kfb::LqrFeedbackLawTpl<double> reduced_lqr(Eigen::MatrixXd::Random(2, r));

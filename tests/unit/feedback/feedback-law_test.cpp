@@ -69,8 +69,13 @@ TEST(SurrogateFeedbackLaw, JacobianMatchesFiniteDifferences) {
                                   Eigen::MatrixXd::Random(30, n)));
   s.addStage(kfb::KernelExpansion(kfb::Kernel::gaussian(0.02), 3 * Eigen::MatrixXd::Random(10, n),
                                   Eigen::MatrixXd::Random(10, n)));
+  // A stage with an input map onto R^8: the chain rule through z = Lx.
+  s.addStage(kfb::KernelExpansion(kfb::Kernel::linearGaussian(0.1), Eigen::MatrixXd::Random(12, 8),
+                                  Eigen::MatrixXd::Random(12, n), Eigen::MatrixXd::Random(8, n)));
   const kfb::SurrogateFeedbackLaw law(s, model);
   const Eigen::VectorXd x = model.startState(2, 1, 0.5, -0.5) + 0.3 * Eigen::VectorXd::Random(n);
+  // The allocation-free evaluation is the surrogate's own, folded by the control map.
+  EXPECT_EIGEN_NEAR(law.control(x), law.controlMap() * s.evaluate(x), 1e-12);
   auto workspace = law.makeWorkspace();
   Eigen::MatrixXd j(2, n);
   ASSERT_TRUE(law.jacobian(x, j, workspace));

@@ -107,6 +107,42 @@ TEST(MultiStageTrainer, GivesTheSurrogateOfVkogaAndCrossValidationByHand) {
   EXPECT_EQ(trainer.surrogate().evaluateRows(probe), manual.evaluateRows(probe));
 }
 
+TEST(MultiStageTrainer, AnInputMapIsTheKernelOfTheMappedPoints) {
+  // With L = √a·I, k_γ(Lx, Ly) = a·⟨x, y⟩·exp(−γa‖x − y‖²) = a·k_{γa}(x, y): a kernel scaled by
+  // a constant has the same greedy choices and interpolant, so the mapped stage with γ must be
+  // the unmapped one with γ·a — evaluated on x, not on Lx.
+  const Data d = syntheticData(240);
+  const double a = 0.25, gamma = 2;
+  StageSpec mapped = residualSpec();
+  mapped.gamma_grid.clear();
+  mapped.gamma = gamma;
+  mapped.input_map = std::sqrt(a) * Eigen::MatrixXd::Identity(4, 4);
+  StageSpec plain = mapped;
+  plain.input_map.resize(0, 0);
+  plain.gamma = gamma * a;
+  MultiStageTrainer with_map(4, 3), without(4, 3);
+  const auto& report = with_map.addStage(mapped, d.x, d.y);
+  without.addStage(plain, d.x, d.y);
+  EXPECT_TRUE(report.fit.expansion.hasInputMap());
+  EXPECT_EQ(report.fit.centers, without.reports().back().fit.centers);
+  const Eigen::MatrixXd probe = Eigen::MatrixXd::Random(50, 4);
+  const Eigen::MatrixXd expected = without.surrogate().evaluateRows(probe);
+  EXPECT_EIGEN_NEAR(with_map.surrogate().evaluateRows(probe), expected,
+                    1e-9 * expected.cwiseAbs().maxCoeff());
+  // A general map: the stage interpolates its target at its centres, taken in x.
+  StageSpec general = mapped;
+  general.vkoga.max_centers = 30;
+  general.input_map = Eigen::MatrixXd::Random(3, 4);
+  MultiStageTrainer trainer(4, 3);
+  const auto& fit = trainer.addStage(general, d.x, d.y).fit;
+  for (const Eigen::Index c : fit.centers)
+    EXPECT_EIGEN_NEAR(trainer.surrogate().evaluate(d.x.row(c).transpose()), d.y.row(c).transpose(),
+                      1e-8 * (1 + d.y.cwiseAbs().maxCoeff()));
+  StageSpec wrong = mapped;
+  wrong.input_map = Eigen::MatrixXd::Identity(3, 3);
+  EXPECT_THROW(trainer.addStage(wrong, d.x, d.y), kfb::InvalidArgument);
+}
+
 TEST(MultiStageTrainer, StartsFromABaseSurrogateAndKeepsItsStages) {
   const Data d = syntheticData(200);
   MultiStageTrainer first(4, 3);

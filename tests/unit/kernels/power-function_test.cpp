@@ -8,6 +8,7 @@
 #include <Eigen/LU>
 
 #include "kfb/errors.hpp"
+#include "kfb/kernels/kernel-expansion.hpp"
 #include "kfb/kernels/vkoga.hpp"
 
 namespace {
@@ -47,6 +48,19 @@ TEST(PowerFunction, MatchesADenseSolveAndTendsToOneFarFromTheData) {
   EXPECT_NEAR(power.relative(Eigen::Vector3d(30, 0, 0)), 1.0, 1e-12);
   EXPECT_EQ(PowerFunction(Kernel::linearGaussian(1.0), centers).relative(Eigen::Vector3d::Zero()),
             0.0);  // k(0, 0) = 0: nothing unknown there
+}
+
+TEST(PowerFunction, OfAnExpansionWithAnInputMapIsThePowerAtLx) {
+  const Eigen::MatrixXd centers = Eigen::MatrixXd::Random(10, 2), l = Eigen::MatrixXd::Random(2, 5);
+  const Kernel kernel = Kernel::linearGaussian(1.5);
+  const PowerFunction mapped(
+      kfb::KernelExpansion(kernel, centers, Eigen::MatrixXd::Ones(10, 1), l));
+  const PowerFunction plain(kernel, centers);
+  EXPECT_EQ(mapped.inputDim(), 5);
+  const Eigen::VectorXd x = Eigen::VectorXd::Random(5);
+  EXPECT_EQ(mapped.squared(x), plain.squared(l * x));
+  EXPECT_EQ(mapped.relative(x), plain.relative(l * x));
+  EXPECT_THROW(mapped.squared(Eigen::Vector2d(0, 0)), kfb::InvalidArgument);
 }
 
 TEST(PowerFunction, RejectsNoCentresAndWrongSizes) {

@@ -95,8 +95,8 @@ TEST(SurrogateFile, CorruptFilesAreRejectedWithTheReason) {
   magic[1] = 'X';
   EXPECT_NE(errorOf(magic).find("magic"), std::string::npos);
   std::string version = good;
-  version[8] = 3;
-  EXPECT_NE(errorOf(withChecksum(version)).find("version 3"), std::string::npos);
+  version[8] = 4;
+  EXPECT_NE(errorOf(withChecksum(version)).find("version 4"), std::string::npos);
   std::string kernel = good;
   kernel[40] = 7;  // the first stage's kernel type
   EXPECT_NE(errorOf(withChecksum(kernel)).find("kernel type 7"), std::string::npos);
@@ -148,6 +148,37 @@ TEST(SurrogateFile, TheCoordinatesTagRoundTripsAndAnUntaggedFileStaysVersionOne)
   std::ostringstream sink(std::ios::binary);
   EXPECT_THROW(kfb::writeSurrogate(s, sink, std::string(kfb::kMaxCoordinatesTag + 1, 'x')),
                kfb::InvalidArgument);
+}
+
+TEST(SurrogateFile, AStageWithAnInputMapRoundTripsAsVersionThree) {
+  MultiStageSurrogate s = twoStages();
+  const Eigen::MatrixXd l = Eigen::MatrixXd::Random(2, 5);  // z ∈ R^2
+  s.addStage(KernelExpansion(Kernel::linearGaussian(0.2), Eigen::MatrixXd::Random(6, 2),
+                             Eigen::MatrixXd::Random(6, 3), l));
+  const std::string bytes = bytesOf(s);
+  EXPECT_EQ(bytes[8], 3);
+  // Version 3: the (empty) tag's length, and per stage the map's row count and the map.
+  EXPECT_EQ(bytes.size(),
+            bytesOf(twoStages()).size() + 8 + 3 * 8 + (24 + 8 + 8 * (2 * 5 + 6 * 2 + 6 * 3)));
+  const MultiStageSurrogate back = parse(bytes);
+  ASSERT_EQ(back.numStages(), 4);
+  EXPECT_FALSE(back.stages()[1].hasInputMap());
+  EXPECT_TRUE(back.stages()[3].inputMap() == l);
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(20, 5);
+  EXPECT_TRUE(back.evaluateRows(x) == s.evaluateRows(x));
+  for (std::size_t size = 0; size < bytes.size(); size += 5)
+    EXPECT_NE(errorOf(bytes.substr(0, size)), "accepted") << "truncated to " << size;
+  // The last stage's map row count (after three stages and its own 24 header bytes).
+  const std::size_t rows_at = bytesOf(twoStages()).size() - 8 + 8 + 3 * 8 + 24;
+  std::string rows = bytes;
+  rows[rows_at] = 9;  // a map of 9 rows: the centres' dimension no longer matches the bytes
+  EXPECT_NE(errorOf(withChecksum(rows)), "accepted");
+  for (int i = 0; i < 8; ++i) rows[rows_at + i] = static_cast<char>(0x7f);
+  EXPECT_NE(errorOf(withChecksum(rows)).find("input map"), std::string::npos);
+  std::string nan = bytes;
+  const double not_a_number = std::nan("");
+  std::memcpy(&nan[rows_at + 8], &not_a_number, 8);
+  EXPECT_NE(errorOf(withChecksum(nan)).find("input map contain NaN"), std::string::npos);
 }
 
 TEST(SurrogateFile, AFailedSaveLeavesTheOldFileIntact) {

@@ -38,6 +38,39 @@ TEST(KernelExpansion, PointAndBatchEvaluationAgreeWithTheDefiningSum) {
   EXPECT_THROW(KernelExpansion(kernel, centers, alpha.topRows(8)), kfb::InvalidArgument);
 }
 
+TEST(KernelExpansion, AnInputMapComparesZEqualsLxWithTheCentres) {
+  // A non-square map R^4 -> R^3: the kernel sees only z = Lx.
+  const Eigen::MatrixXd centers = Eigen::MatrixXd::Random(7, 3),
+                        alpha = Eigen::MatrixXd::Random(7, 2), l = Eigen::MatrixXd::Random(3, 4);
+  const Kernel kernel = Kernel::linearGaussian(0.4);
+  const KernelExpansion s(kernel, centers, alpha, l);
+  EXPECT_EQ(s.inputDim(), 4);
+  EXPECT_EQ(s.centerDim(), 3);
+  EXPECT_TRUE(s.hasInputMap());
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(6, 4);
+  const Eigen::MatrixXd batch = s.evaluateRows(x);
+  for (int i = 0; i < 6; ++i) {
+    const Eigen::VectorXd z = l * x.row(i).transpose();
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(2);
+    for (int j = 0; j < 7; ++j)
+      sum += alpha.row(j).transpose() * kernel(z, centers.row(j).transpose());
+    EXPECT_EIGEN_NEAR(s.evaluate(x.row(i).transpose()), sum, 1e-14);
+    EXPECT_EIGEN_NEAR(batch.row(i).transpose(), sum, 1e-14);
+  }
+  const Eigen::MatrixXd m = Eigen::MatrixXd::Random(5, 2);
+  const KernelExpansion folded = s.transformed(m);
+  EXPECT_TRUE(folded.inputMap() == l);
+  EXPECT_EIGEN_NEAR(folded.evaluateRows(x), batch * m.transpose(), 1e-14);
+  EXPECT_THROW(s.evaluate(Eigen::VectorXd::Ones(3)), kfb::InvalidArgument);
+  EXPECT_THROW(KernelExpansion(kernel, centers, alpha, Eigen::MatrixXd::Ones(4, 4)),
+               kfb::InvalidArgument);
+  Eigen::MatrixXd bad = l;
+  bad(1, 2) = std::nan("");
+  EXPECT_THROW(KernelExpansion(kernel, centers, alpha, bad), kfb::InvalidArgument);
+  // An empty map is none: the expansion of x itself.
+  EXPECT_FALSE(KernelExpansion(kernel, centers, alpha, Eigen::MatrixXd()).hasInputMap());
+}
+
 TEST(MultiStageSurrogate, EachStageFitsTheResidualOfThePreviousOnes) {
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(600, 4);
   const Eigen::MatrixXd w = Eigen::MatrixXd::Random(3, 4);
