@@ -35,6 +35,8 @@ class KernelExpansionTpl {
   /// \throws InvalidArgument for mismatched sizes or non-finite entries.
   KernelExpansionTpl(const Kernel& kernel, MatrixXs centers, MatrixXs coefficients);
   /// \brief The expansion x ↦ Σⱼ αⱼ k(Lx, cⱼ).
+  /// \param[in] kernel the kernel k
+  /// \param[in] centers n × r, finite  \param[in] coefficients n × q, finite
   /// \param[in] input_map L, r × d with r = centers.cols(), finite; empty for none (L = I)
   /// \throws InvalidArgument as above, or for a map whose rows differ from the centres' dimension.
   KernelExpansionTpl(const Kernel& kernel,
