@@ -7,6 +7,8 @@
 #                                                  (about 10 minutes on two cores)
 #   bash scripts/coverage-variants.sh aggregation  aggregation rounds: block "coverage-aggregation",
 #                                                  coverage-aggregation-2.png (about 11 minutes)
+#   bash scripts/coverage-variants.sh metric       stage 2's input map (velocity_scale): block
+#                                                  "coverage-velocity-scale" (about 10 minutes)
 # KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,6 +27,10 @@ declare -A configs=(
   [aggregation-4]='{"pipeline": {"aggregation": {"rounds": 4}}}'
   [control]='{"pipeline": {"vkoga": {"select_on": "control"}}}'
   [aggregation-2-control]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"select_on": "control"}}}'
+  [velocity-0.3]='{"pipeline": {"vkoga": {"velocity_scale": 0.3}}}'
+  [aggregation-2-velocity-0.3]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.3, "gamma_grid": [0.03, 0.1, 0.3]}}}'
+  [aggregation-2-velocity-0.3-gamma-0.3]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.3, "gamma_grid": [0.3]}}}'
+  [aggregation-2-velocity-0.3-gamma-0.3-1100-centres]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.3, "gamma_grid": [0.3], "centers": 1100}}}'
 )
 case ${1:-moving} in
   moving) block=coverage-variants order=(default moving-100 moving-300 moving-300-1200-centres)
@@ -32,7 +38,11 @@ case ${1:-moving} in
   aggregation) block=coverage-aggregation
     order=(default aggregation-2 aggregation-4 control aggregation-2-control)
     images=(aggregation-2) ;;
-  *) echo "coverage-variants: unknown set '$1' (moving or aggregation)" >&2; exit 2 ;;
+  metric) block=coverage-velocity-scale
+    order=(default velocity-0.3 aggregation-2 aggregation-2-velocity-0.3
+      aggregation-2-velocity-0.3-gamma-0.3 aggregation-2-velocity-0.3-gamma-0.3-1100-centres)
+    images=() ;;
+  *) echo "coverage-variants: unknown set '$1' (moving, aggregation or metric)" >&2; exit 2 ;;
 esac
 for name in "${order[@]}"; do
   echo "coverage-variants: $name" >&2
@@ -46,6 +56,8 @@ import json, pathlib, re, subprocess, sys
 from docs_block import replace_block, stamp
 
 work, block, images, order = pathlib.Path(sys.argv[1]), sys.argv[2], sys.argv[3].split(), sys.argv[4:]
+SET_ARGUMENT = {"coverage-variants": "", "coverage-aggregation": " aggregation",
+                "coverage-velocity-scale": " metric"}
 stamp = stamp()
 
 rows = []
@@ -70,7 +82,7 @@ body = ("| variant | open loops offline | stage-2 centres | surrogate success | 
         "| x0,1 L2 | x0,2 L2 | x0,3 L2, max C (open loop 0.34) | `kfb reproduce` |\n"
         "|---|---|---|---|---|---|---|---|---|\n" + "\n".join(rows) +
         f"\n\nLQR law on the same starts: {json.load(open(work / 'default' / 'coverage' / 'coverage.json'))['lqr']['successes']}/200. "
-        f"Measured {stamp}, by `bash scripts/coverage-variants.sh{'' if block == 'coverage-variants' else ' aggregation'}`.\n")
+        f"Measured {stamp}, by `bash scripts/coverage-variants.sh{SET_ARGUMENT[block]}`.\n")
 replace_block("docs/coverage.md", block, body)
 
 for name in images:
