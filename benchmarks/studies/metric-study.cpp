@@ -3,7 +3,8 @@
 // linear×Gaussian stage fitted in transformed inputs z = L·x, on the pipeline's data (and
 // optionally an aggregation's samples), judged in closed loop on the coverage study's starts
 // against their optima (read from its coverage.json) and on Table 1's rows with the obstacle.
-// Not a test and not part of the library (which has no input map yet): a measurement program.
+// Not a test and not part of the library (the stage has the input map L, StageSpec::input_map):
+// a measurement program.
 //
 //   kfb-study-metric data=DIR coverage=FILE [extra=FILE] [input=identity|velocity:A|lqr]
 //                    [gamma=G | gammas=G1,G2,...] [centers=N] [stage=refit|new]
@@ -145,13 +146,14 @@ int main(int argc, char** argv) try {
     spec.vkoga.output_weights = m;
   else if (args.at("select") != "costate")
     throw std::invalid_argument("select=" + args.at("select") + ": expected costate or control");
-  kfb::MultiStageTrainer stage_trainer(l.rows(), n);
-  const auto& report = stage_trainer.addStage(spec, data.x * l.transpose(),
-                                              base.residual(data.x, data.y), data.trajectory);
+  spec.input_map = l;
+  kfb::MultiStageTrainer stage_trainer(n, n);
+  const auto& report =
+      stage_trainer.addStage(spec, data.x, base.residual(data.x, data.y), data.trajectory);
   const double gamma = report.fit.expansion.kernel().gamma();
   const auto centers = report.fit.expansion.numCenters();
 
-  // u = M (s_base(x) + s_stage(L x)), M folded into the coefficients.
+  // u = M (s_base(x) + s_stage(x)), s_stage comparing L x; M folded into the coefficients.
   const kfb::MultiStageSurrogate folded_base = base.transformed(m);
   const kfb::MultiStageSurrogate folded_stage = stage_trainer.surrogate().transformed(m);
   // u = M (s_base(x) + g(ρ(x)) s_stage(L x)) with gate=A,B, g = 1 without.
@@ -170,7 +172,7 @@ int main(int argc, char** argv) try {
       n, m.rows(), [&](const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> u) {
         const double g = grid_power ? gateOf(grid_power->relative(x), gate_a, gate_b) : 1.0;
         u = folded_base.evaluate(x);
-        if (g > 0) u += g * folded_stage.evaluate(l * x);
+        if (g > 0) u += g * folded_stage.evaluate(x);
       });
 
   json table1 = json::array();
