@@ -100,7 +100,7 @@ void SurrogateFeedbackLawTpl<Scalar>::evaluate(const Eigen::Ref<const VectorXs>&
     VectorXs& k = workspace.buffers[4 * i];
     if (stage.hasInputMap()) {
       VectorXs& z = workspace.buffers[4 * i + 2];
-      z.noalias() = stage.inputMap() * x;
+      stage.mapInput(x, z);
       stage.kernel().column(stage.centers(), stage.centerSquaredNorms(), z, k);
     } else {
       stage.kernel().column(stage.centers(), stage.centerSquaredNorms(), x, k);
@@ -123,7 +123,7 @@ bool SurrogateFeedbackLawTpl<Scalar>::jacobian(const Eigen::Ref<const VectorXs>&
       continue;
     }
     // Chain rule: ∂u/∂x = ∂u/∂z · L.
-    buffers[2].noalias() = stage.inputMap() * x;
+    stage.mapInput(x, buffers[2]);
     Eigen::Map<MatrixXs> du_dz(buffers[3].data(), stage.outputDim(), stage.centerDim());
     du_dz.setZero();
     addStageJacobian(stage, buffers[2], du_dz, buffers[0], buffers[1], workspace.buffers.back());

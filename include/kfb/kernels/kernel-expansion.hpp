@@ -76,6 +76,7 @@ class KernelExpansionTpl {
  private:
   Kernel kernel_;
   MatrixXs centers_, coefficients_, input_map_;
+  bool diagonal_map_ = false;
   VectorXs center_squared_norms_;
 };
 

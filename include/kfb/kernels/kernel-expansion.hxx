@@ -52,12 +52,15 @@ KernelExpansionTpl<Scalar>::KernelExpansionTpl(const Kernel& kernel,
                           " (expected L: r x d with r the centres' dimension)");
   requireAllFinite("kernel expansion: input map", input_map);
   input_map_ = std::move(input_map);
+  diagonal_map_ = input_map_.rows() == input_map_.cols() && input_map_.isDiagonal(Scalar(0));
 }
 
 template <typename Scalar>
 void KernelExpansionTpl<Scalar>::mapInput(const Eigen::Ref<const VectorXs>& x,
                                           Eigen::Ref<VectorXs> z) const {
-  if (hasInputMap())
+  if (diagonal_map_)  // per-coordinate scales (kfb's velocity_scale): d products, not d²
+    z = input_map_.diagonal().cwiseProduct(x);
+  else if (hasInputMap())
     z.noalias() = input_map_ * x;
   else
     z = x;
@@ -68,10 +71,13 @@ typename KernelExpansionTpl<Scalar>::VectorXs KernelExpansionTpl<Scalar>::evalua
     const Eigen::Ref<const VectorXs>& x) const {
   requireSize("kernel expansion: x", x, inputDim());
   VectorXs k(numCenters());
-  if (hasInputMap())
-    kernel_.column(centers_, center_squared_norms_, input_map_ * x, k);
-  else
+  if (hasInputMap()) {
+    VectorXs z(centerDim());
+    mapInput(x, z);
+    kernel_.column(centers_, center_squared_norms_, z, k);
+  } else {
     kernel_.column(centers_, center_squared_norms_, x, k);
+  }
   return coefficients_.transpose() * k;
 }
 

@@ -72,6 +72,11 @@ TEST(SurrogateFeedbackLaw, JacobianMatchesFiniteDifferences) {
   // A stage with an input map onto R^8: the chain rule through z = Lx.
   s.addStage(kfb::KernelExpansion(kfb::Kernel::linearGaussian(0.1), Eigen::MatrixXd::Random(12, 8),
                                   Eigen::MatrixXd::Random(12, n), Eigen::MatrixXd::Random(8, n)));
+  // And a diagonal one (per-coordinate scales, applied by products).
+  const Eigen::VectorXd scales = Eigen::VectorXd::Random(n).cwiseAbs();
+  s.addStage(kfb::KernelExpansion(kfb::Kernel::linearGaussian(0.05),
+                                  3 * Eigen::MatrixXd::Random(9, n), Eigen::MatrixXd::Random(9, n),
+                                  Eigen::MatrixXd(scales.asDiagonal())));
   const kfb::SurrogateFeedbackLaw law(s, model);
   const Eigen::VectorXd x = model.startState(2, 1, 0.5, -0.5) + 0.3 * Eigen::VectorXd::Random(n);
   // The allocation-free evaluation is the surrogate's own, folded by the control map.

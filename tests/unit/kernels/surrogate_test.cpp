@@ -67,6 +67,18 @@ TEST(KernelExpansion, AnInputMapComparesZEqualsLxWithTheCentres) {
   Eigen::MatrixXd bad = l;
   bad(1, 2) = std::nan("");
   EXPECT_THROW(KernelExpansion(kernel, centers, alpha, bad), kfb::InvalidArgument);
+  // A diagonal map (per-coordinate scales, evaluated by products in evaluate()).
+  const Eigen::Vector3d scales(1.0, 0.3, 2.0);
+  const KernelExpansion scaled(kernel, centers, alpha, Eigen::MatrixXd(scales.asDiagonal()));
+  const Eigen::MatrixXd x3 = Eigen::MatrixXd::Random(6, 3);
+  for (int i = 0; i < 6; ++i) {
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(2);
+    for (int j = 0; j < 7; ++j)
+      sum += alpha.row(j).transpose() *
+             kernel(scales.cwiseProduct(x3.row(i).transpose()), centers.row(j).transpose());
+    EXPECT_EIGEN_NEAR(scaled.evaluate(x3.row(i).transpose()), sum, 1e-14);
+    EXPECT_EIGEN_NEAR(scaled.evaluateRows(x3).row(i).transpose(), sum, 1e-14);
+  }
   // An empty map is none: the expansion of x itself.
   EXPECT_FALSE(KernelExpansion(kernel, centers, alpha, Eigen::MatrixXd()).hasInputMap());
 }
