@@ -8,7 +8,7 @@
 #   bash scripts/coverage-variants.sh aggregation  aggregation rounds: block "coverage-aggregation",
 #                                                  coverage-aggregation-2.png (about 11 minutes)
 #   bash scripts/coverage-variants.sh metric       stage 2's input map (velocity_scale): block
-#                                                  "coverage-velocity-scale" (about 10 minutes)
+#                                                  "coverage-velocity-scale" (about 13 minutes)
 # KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -31,6 +31,10 @@ declare -A configs=(
   [aggregation-2-velocity-0.3]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.3, "gamma_grid": [0.03, 0.1, 0.3]}}}'
   [aggregation-2-velocity-0.3-gamma-0.3]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.3, "gamma_grid": [0.3]}}}'
   [aggregation-2-velocity-0.3-gamma-0.3-1100-centres]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.3, "gamma_grid": [0.3], "centers": 1100}}}'
+  [velocity-0.5-control]='{"pipeline": {"vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.1], "select_on": "control"}}}'
+  [aggregation-2-velocity-0.5-gamma-0.1]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.1]}}}'
+  [aggregation-2-velocity-0.5-gamma-0.1-control]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.1], "select_on": "control"}}}'
+  [aggregation-2-velocity-0.5-gamma-0.1-1100-centres]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.1], "centers": 1100}}}'
 )
 case ${1:-moving} in
   moving) block=coverage-variants order=(default moving-100 moving-300 moving-300-1200-centres)
@@ -39,8 +43,10 @@ case ${1:-moving} in
     order=(default aggregation-2 aggregation-4 control aggregation-2-control)
     images=(aggregation-2) ;;
   metric) block=coverage-velocity-scale
-    order=(default velocity-0.3 aggregation-2 aggregation-2-velocity-0.3
-      aggregation-2-velocity-0.3-gamma-0.3 aggregation-2-velocity-0.3-gamma-0.3-1100-centres)
+    order=(default velocity-0.3 velocity-0.5-control aggregation-2 aggregation-2-velocity-0.3
+      aggregation-2-velocity-0.3-gamma-0.3 aggregation-2-velocity-0.3-gamma-0.3-1100-centres
+      aggregation-2-velocity-0.5-gamma-0.1 aggregation-2-velocity-0.5-gamma-0.1-control
+      aggregation-2-velocity-0.5-gamma-0.1-1100-centres)
     images=() ;;
   *) echo "coverage-variants: unknown set '$1' (moving, aggregation or metric)" >&2; exit 2 ;;
 esac
