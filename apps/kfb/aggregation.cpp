@@ -60,6 +60,21 @@ json roundJson(const AggregationRound& r) {
 
 }  // namespace
 
+std::string aggregationWarning(const std::vector<AggregationRound>& rounds) {
+  for (std::size_t k = 0; k < rounds.size(); ++k) {
+    const AggregationRound& r = rounds[k];
+    if (2 * r.missed_target <= r.loops) continue;
+    return "aggregation round " + std::to_string(k + 1) + ": the law fitted " +
+           (k == 0 ? std::string("first") : "after round " + std::to_string(k)) +
+           " missed the target from " + std::to_string(r.missed_target) + " of its " +
+           std::to_string(r.loops) +
+           " pool loops, so the states picked on them teach the next fit from inside a failing "
+           "law; check the stage's gamma (pipeline.vkoga.gamma_grid: a fixed value) and metric "
+           "(pipeline.vkoga.velocity_scale)";
+  }
+  return {};
+}
+
 std::vector<Eigen::VectorXd> aggregationPool(const Config& config, const Plant& plant) {
   const PipelineConfig& p = config.pipeline;
   const StartShorthand& shorthand = plant.requireShorthand("the aggregation pool");
@@ -141,6 +156,8 @@ AggregatedStage aggregatedResidualStage(const Config& config,
                   {"gamma", result.last_fit.fit.expansion.kernel().gamma()}};
   if (result.first_fit.cross_validation)
     summary["cross_validation"] = crossValidationJson(result.first_fit);
+  if (const std::string warning = aggregationWarning(result.rounds); !warning.empty())
+    summary["warning"] = warning;
   makeDirectory(dir);
   saveSampleSet(result.data.rowsFrom(obstacle.size()), samples_file.string());
   writeFileAtomically(

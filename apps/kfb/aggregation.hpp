@@ -5,6 +5,7 @@
 #define KFB_CLI_AGGREGATION_HPP_
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -13,6 +14,7 @@
 #include "config.hpp"
 #include "kfb/data/sample-set.hpp"
 #include "kfb/kernels/multi-stage-trainer.hpp"
+#include "kfb/training/closed-loop-aggregation.hpp"
 #include "plant.hpp"
 #include "progress-line.hpp"
 
@@ -29,6 +31,12 @@ struct AggregatedStage {
   nlohmann::json summary;     ///< cache state, rounds, solves, γ, the first fit's cross-validation
   SampleSetTpl<double> data;  ///< the obstacle samples and every round's
 };
+
+/// Empty, or why the aggregation's result is not to be trusted: a round's pool loops — those of
+/// the law fitted before it — missed the target from more than half the pool. That round's
+/// picks lie on failing loops and its data teach the next fit costates from inside the failure
+/// (docs/coverage.md: γ chosen by cross-validation with a velocity metric collapsed this way).
+std::string aggregationWarning(const std::vector<AggregationRound>& rounds);
 
 /// Runs pipeline.aggregation.rounds rounds of fitting `stage` from the obstacle samples (the
 /// config must ask for at least one), or — if `dir` holds the added samples of the same config —

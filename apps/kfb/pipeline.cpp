@@ -216,6 +216,7 @@ Trained train(const Config& config, const Plant& plant, const DataSets& data) {
   out.summary["stage1"] = stage1;
   warnAboutStage(stage1);
   warnAboutStage(out.summary["stage2"]);
+  if (out.summary.contains("aggregation")) warnAboutStage(out.summary["aggregation"]);
   out.summary["seconds"] = since(t0);
   // For Figure 2: the centres' lower-left corners and speeds (of the full-order state).
   json centers = json::array();

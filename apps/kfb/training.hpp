@@ -34,7 +34,7 @@ nlohmann::json stageJson(const StageReportTpl<double>& report, const SampleSetTp
 /// (VkogaResult::center_error) by more than 1e-6 of the scale of its target (the max residual
 /// before the stage) — nearly dependent centres made the coefficients huge and their sum cancel.
 std::string stageWarning(const StageReportTpl<double>& report);
-/// Writes "kfb: warning: …" on stderr for a stage JSON that carries a warning.
+/// Writes "kfb: warning: …" on stderr for a stage (or aggregation) JSON that carries a warning.
 void warnAboutStage(const nlohmann::json& stage);
 /// The cross-validation curve of a stage whose γ was chosen on a grid.
 nlohmann::json crossValidationJson(const StageReportTpl<double>& report);
