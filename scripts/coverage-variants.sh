@@ -9,6 +9,8 @@
 #                                                  coverage-aggregation-2.png (about 11 minutes)
 #   bash scripts/coverage-variants.sh metric       stage 2's input map (velocity_scale): block
 #                                                  "coverage-velocity-scale" (about 13 minutes)
+#   bash scripts/coverage-variants.sh gamma        how the aggregation chooses γ: block
+#                                                  "coverage-gamma-selection" (about 13 minutes)
 # KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,6 +36,10 @@ declare -A configs=(
   [velocity-0.5-control]='{"pipeline": {"vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.1], "select_on": "control"}}}'
   [aggregation-2-velocity-0.5-gamma-0.1]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.1]}}}'
   [aggregation-2-velocity-0.5-gamma-0.1-control]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.1], "select_on": "control"}}}'
+  [aggregation-2-pool-cost]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "pool_cost"}}}'
+  [aggregation-2-velocity-0.3-pool-cost]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "pool_cost"}, "vkoga": {"velocity_scale": 0.3, "gamma_grid": [0.03, 0.1, 0.3]}}}'
+  [aggregation-2-velocity-0.5-control-pool-cost]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "pool_cost"}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
+  [aggregation-3-velocity-0.5-control-pool-cost]='{"pipeline": {"aggregation": {"rounds": 3, "gamma_selection": "pool_cost"}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
   [aggregation-2-velocity-0.5-gamma-0.1-1100-centres]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.1], "centers": 1100}}}'
 )
 case ${1:-moving} in
@@ -48,7 +54,12 @@ case ${1:-moving} in
       aggregation-2-velocity-0.5-gamma-0.1 aggregation-2-velocity-0.5-gamma-0.1-control
       aggregation-2-velocity-0.5-gamma-0.1-1100-centres)
     images=() ;;
-  *) echo "coverage-variants: unknown set '$1' (moving, aggregation or metric)" >&2; exit 2 ;;
+  gamma) block=coverage-gamma-selection
+    order=(aggregation-2 aggregation-2-pool-cost aggregation-2-velocity-0.3
+      aggregation-2-velocity-0.3-pool-cost aggregation-2-velocity-0.5-gamma-0.1-control
+      aggregation-2-velocity-0.5-control-pool-cost aggregation-3-velocity-0.5-control-pool-cost)
+    images=() ;;
+  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric or gamma)" >&2; exit 2 ;;
 esac
 for name in "${order[@]}"; do
   echo "coverage-variants: $name" >&2
@@ -63,7 +74,19 @@ from docs_block import replace_block, stamp
 
 work, block, images, order = pathlib.Path(sys.argv[1]), sys.argv[2], sys.argv[3].split(), sys.argv[4:]
 SET_ARGUMENT = {"coverage-variants": "", "coverage-aggregation": " aggregation",
-                "coverage-velocity-scale": " metric"}
+                "coverage-velocity-scale": " metric", "coverage-gamma-selection": " gamma"}
+GAMMAS = block == "coverage-gamma-selection"  # this block says which γ each fit kept
+
+
+def kept_gammas(train):
+    fits = train.get("aggregation", {}).get("gamma_selection")
+    if fits:
+        return " → ".join(f"{f['gamma']:g}" for f in fits) + " (pool cost)"
+    cv = train["aggregation"].get("cross_validation", {})
+    how = "cross-validation" if len(cv.get("gammas", [])) > 1 else "fixed"
+    return f"{train['aggregation']['gamma']:g} ({how})"
+
+
 stamp = stamp()
 
 rows = []
@@ -82,12 +105,14 @@ for name in order:
         f"{sr['successes']}/{sr['judged']} | {near_ok}/{near_judged} | "
         f"{table[('x0,1', True)]['l2_error']:.2e} | {table[('x0,2', True)]['l2_error']:.2e} | "
         f"{x03['l2_error']:.3f}, max C {x03['max_penetration_sr']:.2f} | "
+        + (f"{kept_gammas(rep['train'])} | " if GAMMAS else "") +
         f"{rep['seconds']['total']:.0f} s |")
 
 body = ("| variant | open loops offline | stage-2 centres | surrogate success | near the ball: successes/loops "
-        "| x0,1 L2 | x0,2 L2 | x0,3 L2, max C (open loop 0.34) | `kfb reproduce` |\n"
-        "|---|---|---|---|---|---|---|---|---|\n" + "\n".join(rows) +
-        f"\n\nLQR law on the same starts: {json.load(open(work / 'default' / 'coverage' / 'coverage.json'))['lqr']['successes']}/200. "
+        "| x0,1 L2 | x0,2 L2 | x0,3 L2, max C (open loop 0.34) | "
+        + ("γ kept (each fit) | " if GAMMAS else "") + "`kfb reproduce` |\n"
+        "|---|---|---|---|---|---|---|---|" + ("---|" if GAMMAS else "") + "---|\n" + "\n".join(rows) +
+        f"\n\nLQR law on the same starts: {json.load(open(work / order[0] / 'coverage' / 'coverage.json'))['lqr']['successes']}/200. "
         f"Measured {stamp}, by `bash scripts/coverage-variants.sh{SET_ARGUMENT[block]}`.\n")
 replace_block("docs/coverage.md", block, body)
 

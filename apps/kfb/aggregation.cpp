@@ -58,6 +58,25 @@ json roundJson(const AggregationRound& r) {
             {"fit", r.fit_seconds}}}};
 }
 
+// Each fit's γ candidates of a pool-cost selection: what each γ's law did from the pool.
+json gammaSelectionJson(const AggregationResult& result) {
+  json fits = json::array();
+  for (std::size_t k = 0; k < result.gamma_candidates.size(); ++k) {
+    json candidates = json::array();
+    for (const GammaCandidate& c : result.gamma_candidates[k])
+      candidates.push_back(
+          {{"gamma", c.gamma},
+           {"failed_loops", c.failed_loops},
+           {"missed_target", c.missed_target},
+           {"mean_log_cost", c.mean_log_cost},
+           {"seconds", {{"fit", c.fit_seconds}, {"closed_loops", c.simulate_seconds}}}});
+    fits.push_back({{"fit", k == 0 ? std::string("first") : "after round " + std::to_string(k)},
+                    {"gamma", result.selected_gammas[k]},
+                    {"candidates", candidates}});
+  }
+  return fits;
+}
+
 }  // namespace
 
 std::string aggregationWarning(const std::vector<AggregationRound>& rounds) {
@@ -69,7 +88,8 @@ std::string aggregationWarning(const std::vector<AggregationRound>& rounds) {
            " missed the target from " + std::to_string(r.missed_target) + " of its " +
            std::to_string(r.loops) +
            " pool loops, so the states picked on them teach the next fit from inside a failing "
-           "law; check the stage's gamma (pipeline.vkoga.gamma_grid: a fixed value) and metric "
+           "law; check the stage's gamma (pipeline.vkoga.gamma_grid: a fixed value, or "
+           "pipeline.aggregation.gamma_selection: pool_cost) and metric "
            "(pipeline.vkoga.velocity_scale)";
   }
   return {};
@@ -156,6 +176,7 @@ AggregatedStage aggregatedResidualStage(const Config& config,
                   {"gamma", result.last_fit.fit.expansion.kernel().gamma()}};
   if (result.first_fit.cross_validation)
     summary["cross_validation"] = crossValidationJson(result.first_fit);
+  if (!result.gamma_candidates.empty()) summary["gamma_selection"] = gammaSelectionJson(result);
   if (const std::string warning = aggregationWarning(result.rounds); !warning.empty())
     summary["warning"] = warning;
   makeDirectory(dir);

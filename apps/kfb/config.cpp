@@ -75,6 +75,17 @@ Setter stringValue(std::string& target) {
     target = v.get<std::string>();
   };
 }
+Setter gammaSelection(GammaSelection& target) {
+  return [&target](const json& v, const std::string& key) {
+    if (!v.is_string()) wrongType(key, v, "a string");
+    try {
+      target = gammaSelectionFromString(v.get<std::string>());
+    } catch (const InvalidArgument&) {
+      throw InvalidArgument("config key '" + key + "' = " + v.dump() +
+                            " is unknown: expected cross_validation or pool_cost");
+    }
+  };
+}
 Setter integer(int& target) {
   return [&target](const json& v, const std::string& key) { target = readInteger(v, key); };
 }
@@ -283,7 +294,8 @@ Config parseConfig(const std::string& text, const std::string& source) {
                    {"states_per_loop", count(a.states_per_loop, 1L, 1000000L)},
                    {"pick_spacing", nonNegative(a.pick_spacing)},
                    {"max_solves_per_round", count(a.max_solves_per_round, 1L, 1000000L)},
-                   {"reselect_gamma", boolean(a.reselect_gamma)}})},
+                   {"reselect_gamma", boolean(a.reselect_gamma)},
+                   {"gamma_selection", gammaSelection(a.gamma_selection)}})},
              {"sample_step", positive(config.pipeline.sample_step)},
              {"sample_until", positive(config.pipeline.sample_until)},
              {"open_loop_tol", positive(config.pipeline.open_loop_tol)},
@@ -418,7 +430,8 @@ json aggregationJson(const PipelineConfig& p) {
           {"states_per_loop", a.states_per_loop},
           {"pick_spacing", a.pick_spacing},
           {"max_solves_per_round", a.max_solves_per_round},
-          {"reselect_gamma", a.reselect_gamma}};
+          {"reselect_gamma", a.reselect_gamma},
+          {"gamma_selection", toString(a.gamma_selection)}};
 }
 
 json coverageJson(const CoverageConfig& c) {

@@ -175,6 +175,32 @@ std::string reductionNote(const json& reduction) {
          "then `kfb closed-loop --reference` (docs/math/model-reduction.md).\n\n";
 }
 
+// How stage 2's γ was chosen: the cross-validation's curve, or each fit's pool-cost candidates.
+std::string gammaSection(const json& train) {
+  std::ostringstream md;
+  const json& cv = train["cross_validation"];
+  if (!cv.is_null()) {
+    md << "\nγ by " << cv["folds"]
+       << "-fold cross-validation (folds by trajectory): chosen γ = " << cv["best_gamma"]
+       << "\n\n| γ | RMS error | max error |\n|---|---|---|\n";
+    for (std::size_t k = 0; k < cv["gammas"].size(); ++k)
+      md << "| " << cv["gammas"][k] << " | " << format(cv["rms_error"][k].get<double>(), "%.4e")
+         << " | " << format(cv["max_error"][k].get<double>(), "%.4e") << " |\n";
+  }
+  if (train.contains("aggregation") && train["aggregation"].contains("gamma_selection")) {
+    md << "\nγ by the aggregation pool's closed loops at every fit (fewest failed loops, then the "
+          "smallest mean log J):\n\n| fit | γ | failed loops | missed target | mean log J | "
+          "kept |\n|---|---|---|---|---|---|\n";
+    for (const json& fit : train["aggregation"]["gamma_selection"])
+      for (const json& c : fit["candidates"])
+        md << "| " << fit["fit"].get<std::string>() << " | " << c["gamma"] << " | "
+           << c["failed_loops"] << " | " << c["missed_target"] << " | "
+           << format(c["mean_log_cost"].get<double>(), "%.4f") << " | "
+           << (c["gamma"] == fit["gamma"] ? "yes" : "") << " |\n";
+  }
+  return md.str();
+}
+
 }  // namespace
 
 void writeReport(const fs::path& dir, const json& summary) {
@@ -199,13 +225,7 @@ void writeReport(const fs::path& dir, const json& summary) {
     md << "| " << stage << " | " << train[stage]["kernel"].get<std::string>() << " | "
        << train[stage]["centers"] << " | " << train[stage]["trajectories"] << " | "
        << format(train[stage]["max_residual"].get<double>(), "%.3e") << " |\n";
-  md << "\nγ by " << train["cross_validation"]["folds"] << "-fold cross-validation (folds by "
-     << "trajectory): chosen γ = " << train["cross_validation"]["best_gamma"]
-     << "\n\n| γ | RMS error | max error |\n|---|---|---|\n";
-  for (std::size_t k = 0; k < train["cross_validation"]["gammas"].size(); ++k)
-    md << "| " << train["cross_validation"]["gammas"][k] << " | "
-       << format(train["cross_validation"]["rms_error"][k].get<double>(), "%.4e") << " | "
-       << format(train["cross_validation"]["max_error"][k].get<double>(), "%.4e") << " |\n";
+  md << gammaSection(train);
   md << "\n## Data\n\n"
      << "- LQR stage: " << data["lqr"]["trajectories"] << " superposed trajectories, "
      << data["lqr"]["samples"] << " samples\n"

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <sstream>
 
 #include "kfb/errors.hpp"
 #include "kfb/feedback/projected-feedback-law.hpp"
@@ -64,6 +66,17 @@ void capPicks(std::vector<AggregationPick>& picks, long limit) {
 
 }  // namespace
 
+std::string toString(GammaSelection selection) {
+  return selection == GammaSelection::kPoolCost ? "pool_cost" : "cross_validation";
+}
+
+GammaSelection gammaSelectionFromString(const std::string& name) {
+  if (name == "cross_validation") return GammaSelection::kCrossValidation;
+  if (name == "pool_cost") return GammaSelection::kPoolCost;
+  throw InvalidArgument("gamma_selection = \"" + name +
+                        "\" is unknown: expected cross_validation or pool_cost");
+}
+
 void AggregationOptions::validate() const {
   if (rounds < 0) internal::throwOutOfRange("aggregation rounds", rounds, "an integer >= 0");
   requireNonNegative("aggregation candidate_until", candidate_until);
@@ -97,10 +110,26 @@ ClosedLoopAggregation::ClosedLoopAggregation(OpenLoopBatch batch,
                                         "the closed loop's output step", simulation_.output_step);
 }
 
-std::vector<AggregationPick> ClosedLoopAggregation::select(
+// Every pool loop of one law: its qualifying states, whether it failed or missed the target,
+// and its cost.
+struct ClosedLoopAggregation::PoolLoops {
+  std::vector<std::vector<AggregationPick>> picks;
+  std::vector<char> failed, missed;
+  std::vector<double> cost;
+};
+
+// A fit and, if its γ was chosen by the pool cost, the winner's loops (the next round's
+// candidates) and every candidate's score.
+struct ClosedLoopAggregation::SelectedFit {
+  MultiStageSurrogateTpl<double> surrogate;
+  StageReportTpl<double> report;
+  std::optional<PoolLoops> loops;
+  std::vector<GammaCandidate> candidates;
+};
+
+ClosedLoopAggregation::PoolLoops ClosedLoopAggregation::simulate(
     const MultiStageSurrogateTpl<double>& surrogate,
     const std::vector<Eigen::VectorXd>& pool,
-    AggregationRound& round,
     const Progress& progress) const {
   const DescriptorOcpTpl<double>& ocp = batch_.ocp();
   if (surrogate.numStages() == 0)
@@ -117,22 +146,24 @@ std::vector<AggregationPick> ClosedLoopAggregation::select(
   const DescriptorOcpTpl<double>& loop_ocp = plant_ ? plant_->ocp : ocp;
   const PowerFunctionTpl<double> power(surrogate.stages().back());
   const long count = static_cast<long>(pool.size());
-  std::vector<std::vector<AggregationPick>> per_loop(pool.size());
-  std::vector<char> failed(pool.size(), 0), missed(pool.size(), 0);
+  PoolLoops loops{std::vector<std::vector<AggregationPick>>(pool.size()),
+                  std::vector<char>(pool.size(), 0), std::vector<char>(pool.size(), 0),
+                  std::vector<double>(pool.size(), HUGE_VAL)};
   std::mutex progress_mutex;
   long done = 0;
   parallelFor(count, options_.threads, [&](long i) {
     const Eigen::VectorXd& x0 = pool[std::size_t(i)];
-    std::vector<AggregationPick>& picks = per_loop[std::size_t(i)];
+    std::vector<AggregationPick>& picks = loops.picks[std::size_t(i)];
     try {
       // One simulator per loop: CVODE and KLU keep per-solve state.
       ClosedLoopResult loop =
           ClosedLoopSimulator(loop_ocp, simulation_)
               .simulate(loop_law, plant_ ? plant_->lift(x0) : Eigen::MatrixXd(x0));
       if (plant_) loop.x = plant_->project(loop.x);  // picks are states of the problem
+      loops.cost[std::size_t(i)] = loop.cost;
       const bool reached =
           loop.x.col(loop.x.cols() - 1).norm() <= options_.target_ratio * x0.norm();
-      missed[std::size_t(i)] = reached ? 0 : 1;
+      loops.missed[std::size_t(i)] = reached ? 0 : 1;
       // The time of the next state at or after each grid point where the penalty is felt.
       const Eigen::Index points = loop.t.size();
       Eigen::VectorXd next_near = Eigen::VectorXd::Constant(points, HUGE_VAL);
@@ -155,23 +186,85 @@ std::vector<AggregationPick> ClosedLoopAggregation::select(
       }
     } catch (const NumericalError&) {
       // The law drove the plant where CVODE gives up: its start is where data are missing.
-      failed[std::size_t(i)] = 1;
+      loops.failed[std::size_t(i)] = 1;
       picks = {{i, 0.0, power.relative(x0), false, x0}};
     }
     std::lock_guard<std::mutex> lock(progress_mutex);
     if (progress) progress("closed loops", ++done, count);
   });
+  return loops;
+}
+
+std::vector<AggregationPick> ClosedLoopAggregation::picksOf(PoolLoops loops,
+                                                            AggregationRound& round) const {
   std::vector<AggregationPick> picks;
-  round.loops = count;
-  for (std::size_t i = 0; i < pool.size(); ++i) {
-    round.failed_loops += failed[i];
-    round.missed_target += missed[i];
-    round.uncovered_loops += per_loop[i].empty() ? 0 : 1;
-    picks.insert(picks.end(), per_loop[i].begin(), per_loop[i].end());
+  round.loops = static_cast<long>(loops.picks.size());
+  for (std::size_t i = 0; i < loops.picks.size(); ++i) {
+    round.failed_loops += loops.failed[i];
+    round.missed_target += loops.missed[i];
+    round.uncovered_loops += loops.picks[i].empty() ? 0 : 1;
+    picks.insert(picks.end(), loops.picks[i].begin(), loops.picks[i].end());
   }
   round.qualifying_states = static_cast<long>(picks.size());
   capPicks(picks, options_.max_solves_per_round);
   return picks;
+}
+
+std::vector<AggregationPick> ClosedLoopAggregation::select(
+    const MultiStageSurrogateTpl<double>& surrogate,
+    const std::vector<Eigen::VectorXd>& pool,
+    AggregationRound& round,
+    const Progress& progress) const {
+  return picksOf(simulate(surrogate, pool, progress), round);
+}
+
+ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByPoolCost(
+    const MultiStageSurrogateTpl<double>& base,
+    const StageSpecTpl<double>& stage,
+    const SampleSetTpl<double>& data,
+    const std::vector<Eigen::VectorXd>& pool,
+    const Progress& progress) const {
+  const std::vector<double> gammas =
+      stage.gamma_grid.empty() ? std::vector<double>{stage.gamma} : stage.gamma_grid;
+  std::optional<SelectedFit> best;
+  std::vector<GammaCandidate> candidates;
+  std::size_t best_index = 0;
+  for (double gamma : gammas) {
+    StageSpecTpl<double> spec = stage;
+    spec.gamma = gamma;
+    spec.gamma_grid.clear();
+    std::ostringstream label;
+    label << "gamma " << gamma << ": ";
+    GammaCandidate candidate{gamma};
+    auto t0 = Clock::now();
+    Fitted fitted = fitStage(base, spec, data, labelled(progress, label.str()));
+    candidate.fit_seconds = since(t0);
+    t0 = Clock::now();
+    PoolLoops loops = simulate(fitted.surrogate, pool, labelled(progress, label.str()));
+    candidate.simulate_seconds = since(t0);
+    long finished = 0;
+    for (std::size_t i = 0; i < pool.size(); ++i) {
+      candidate.failed_loops += loops.failed[i];
+      candidate.missed_target += loops.missed[i];
+      if (loops.failed[i]) continue;
+      // A loop's cost is positive unless it starts at the origin; the floor keeps log finite.
+      candidate.mean_log_cost += std::log(std::max(loops.cost[i], 1e-300));
+      ++finished;
+    }
+    candidate.mean_log_cost = finished ? candidate.mean_log_cost / double(finished) : HUGE_VAL;
+    const GammaCandidate* leader = best ? &candidates[best_index] : nullptr;
+    const bool better = !leader || candidate.failed_loops < leader->failed_loops ||
+                        (candidate.failed_loops == leader->failed_loops &&
+                         candidate.mean_log_cost < leader->mean_log_cost);
+    candidates.push_back(candidate);
+    if (better) {
+      best =
+          SelectedFit{std::move(fitted.surrogate), std::move(fitted.report), std::move(loops), {}};
+      best_index = candidates.size() - 1;
+    }
+  }
+  best->candidates = std::move(candidates);
+  return std::move(*best);
 }
 
 AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double>& base,
@@ -189,15 +282,27 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
   if (data.size() == 0) throw InvalidArgument("aggregation: the stage's initial data are empty");
   data.validate();
 
-  Fitted fitted = fitStage(base, stage, data, labelled(progress, "round 0: "));
+  const bool by_pool_cost = options_.gamma_selection == GammaSelection::kPoolCost;
+  const auto fit = [&](const StageSpecTpl<double>& spec, const std::string& label) {
+    if (by_pool_cost) return fitByPoolCost(base, spec, data, pool, labelled(progress, label));
+    Fitted fitted = fitStage(base, spec, data, labelled(progress, label));
+    return SelectedFit{std::move(fitted.surrogate), std::move(fitted.report), std::nullopt, {}};
+  };
+  SelectedFit selected = fit(stage, "round 0: ");
   // Later rounds keep the first fit's γ: a new cross-validation per round costs more than the
   // fit and, on data that grow by a few percent, rarely moves.
   StageSpecTpl<double> refit = stage;
-  if (!options_.reselect_gamma && !stage.gamma_grid.empty()) {
-    refit.gamma = fitted.report.fit.expansion.kernel().gamma();
+  if (!by_pool_cost && !options_.reselect_gamma && !stage.gamma_grid.empty()) {
+    refit.gamma = selected.report.fit.expansion.kernel().gamma();
     refit.gamma_grid.clear();
   }
-  AggregationResult result(std::move(fitted.surrogate), std::move(fitted.report));
+  AggregationResult result(std::move(selected.surrogate), std::move(selected.report));
+  const auto recordSelection = [&](SelectedFit& s) {
+    if (!by_pool_cost) return;
+    result.gamma_candidates.push_back(std::move(s.candidates));
+    result.selected_gammas.push_back(result.surrogate.stages().back().kernel().gamma());
+  };
+  recordSelection(selected);
   result.first_new_id = data.trajectory.empty()
                             ? 0
                             : *std::max_element(data.trajectory.begin(), data.trajectory.end()) + 1;
@@ -207,7 +312,9 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
     const std::string label = "round " + std::to_string(r) + ": ";
     AggregationRound round;
     auto t0 = Clock::now();
-    round.picks = select(result.surrogate, pool, round, labelled(progress, label));
+    // A pool-cost selection has simulated the law's loops already.
+    round.picks = selected.loops ? picksOf(std::move(*selected.loops), round)
+                                 : select(result.surrogate, pool, round, labelled(progress, label));
     round.simulate_seconds = since(t0);
     if (round.picks.empty()) {  // the pool is covered
       round.centers = result.surrogate.stages().back().numCenters();
@@ -234,10 +341,11 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
     data.append(solved.samples);
 
     t0 = Clock::now();
-    fitted = fitStage(base, refit, data, labelled(progress, label));
+    selected = fit(refit, label);
     round.fit_seconds = since(t0);
-    result.surrogate = std::move(fitted.surrogate);
-    result.last_fit = std::move(fitted.report);
+    result.surrogate = std::move(selected.surrogate);
+    result.last_fit = std::move(selected.report);
+    recordSelection(selected);
     round.centers = result.surrogate.stages().back().numCenters();
     result.rounds.push_back(std::move(round));
   }

@@ -1311,6 +1311,41 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
   EXPECT_TRUE(slurp(dir_ / "a.kfbs") == slurp(dir_ / "c.kfbs"));
   EXPECT_FALSE(fs::exists(data / "aggregation-parts"));
 
+  // γ by the pool's loops: every fit tried both γ, kept the one of fewest failures, then least
+  // mean log J, and the surrogate's stage 2 has the last fit's.
+  const std::string pool_cost =
+      "--config '" +
+      writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
+                                   "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
+                                   "vkoga": {"gamma_grid": [0.03, 0.3], "folds": 3, "centers": 40},
+                                   "aggregation": {"rounds": 1, "pool": {"starts": 3},
+                                                   "max_solves_per_round": 2,
+                                                   "gamma_selection": "pool_cost"}}})")
+          .string() +
+      "' ";
+  r = run("train " + pool_cost + "--data '" + data.string() + "' --out '" +
+          (dir_ / "d.kfbs").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto selection = r.json()["aggregation"]["gamma_selection"];
+  ASSERT_EQ(selection.size(), 2u) << selection;  // the first fit and the refit
+  for (const auto& fit : selection) {
+    ASSERT_EQ(fit["candidates"].size(), 2u);
+    const auto& a = fit["candidates"][0];
+    const auto& b = fit["candidates"][1];
+    const bool b_better = b["failed_loops"] < a["failed_loops"] ||
+                          (b["failed_loops"] == a["failed_loops"] &&
+                           b["mean_log_cost"].get<double>() < a["mean_log_cost"].get<double>());
+    EXPECT_EQ(fit["gamma"], (b_better ? b : a)["gamma"]) << fit;
+  }
+  EXPECT_FALSE(r.json().contains("cross_validation") && !r.json()["cross_validation"].is_null());
+  EXPECT_EQ(kfb::loadSurrogate((dir_ / "d.kfbs").string()).stages()[1].kernel().gamma(),
+            selection[1]["gamma"].get<double>());
+  expectBadInput(
+      "train --config '" +
+          writeConfig(R"({"pipeline": {"aggregation": {"gamma_selection": "cv"}}})").string() +
+          "' --data '" + data.string() + "' --out y",
+      "pipeline.aggregation.gamma_selection");
+
   expectBadInput(
       "train --config '" +
           writeConfig(R"({"pipeline": {"aggregation": {"relative_power": 1.5}}})").string() +

@@ -19,6 +19,23 @@
 
 namespace kfb {
 
+/// \brief How an aggregation's fits choose the stage's γ among the stage's `gamma_grid`.
+enum class GammaSelection {
+  /// The trainer's trajectory-fold cross-validation, at the first fit (and at every refit with
+  /// AggregationOptions::reselect_gamma).
+  kCrossValidation,
+  /// At every fit: the stage is fitted on all the data with each γ, each law is simulated from
+  /// the pool, and the γ whose loops had the fewest integration failures, then the smallest
+  /// mean of log J over the pool, is kept. J ≥ v(x0) along any loop, with equality for the
+  /// optimal law, so the criterion ranks laws by what they do in closed loop — which the
+  /// cross-validated costate error does not see (docs/coverage.md). The winner's loops are the
+  /// next round's candidates, so no loop is simulated twice.
+  kPoolCost,
+};
+std::string toString(GammaSelection selection);
+/// \throws InvalidArgument for a name other than "cross_validation" or "pool_cost".
+GammaSelection gammaSelectionFromString(const std::string& name);
+
 /// \brief Settings of closed-loop-driven aggregation (docs/coverage.md, "Aggregation").
 struct AggregationOptions {
   /// Rounds of simulate → select → solve → refit (≥ 0; 0: the stage is fitted once).
@@ -54,6 +71,8 @@ struct AggregationOptions {
   /// Rounds after the first keep the γ the first fit chose (false) or cross-validate it again
   /// over the stage's grid (true; slower).
   bool reselect_gamma = false;
+  /// How γ is chosen (kPoolCost: at every fit, whatever reselect_gamma says).
+  GammaSelection gamma_selection = GammaSelection::kCrossValidation;
   /// Threads of the closed-loop simulations (0: all hardware threads); the solves use the
   /// batch's threads.
   int threads = 0;
@@ -71,6 +90,16 @@ struct AggregationPick {
   Eigen::VectorXd state;
 };
 
+/// \brief One γ a pool-cost selection tried: its fit's closed loops from the pool.
+struct GammaCandidate {
+  double gamma = 0;
+  long failed_loops = 0;   ///< loops CVODE gave up on
+  long missed_target = 0;  ///< loops with ‖x(T)‖ > target_ratio·‖x0‖
+  /// Mean of log J over the loops that finished (J: the loop's cost with the penalty).
+  double mean_log_cost = 0;
+  double fit_seconds = 0, simulate_seconds = 0;
+};
+
 /// \brief What one round did.
 struct AggregationRound {
   long loops = 0;                      ///< pool loops simulated
@@ -83,6 +112,8 @@ struct AggregationRound {
   long resumed_solves = 0;             ///< of them, loaded from the round's checkpoint
   long samples_added = 0;
   Eigen::Index centers = 0;  ///< of the stage refitted after this round
+  /// With GammaSelection::kPoolCost, fit_seconds holds every candidate's fit and pool loops
+  /// (the winner's loops are the next round's, whose simulate_seconds is then about 0).
   double simulate_seconds = 0, solve_seconds = 0, fit_seconds = 0;
 };
 
@@ -96,6 +127,10 @@ struct AggregationResult {
   SampleSetTpl<double> data;
   std::vector<AggregationRound> rounds;  ///< rounds that ran (fewer if the pool was covered)
   StageReportTpl<double> first_fit, last_fit;
+  /// With GammaSelection::kPoolCost: the candidates of every fit (the first, then the refit after
+  /// each round) in grid order, and the γ kept of each; empty otherwise.
+  std::vector<std::vector<GammaCandidate>> gamma_candidates;
+  std::vector<double> selected_gammas;
   /// The trajectory ids of the solves start at the largest input id + 1, in round order.
   long long first_new_id = 0;
 };
@@ -139,7 +174,8 @@ class ClosedLoopAggregation {
 
   /// \param[in] base the stages kept as they are (e.g. the linear stage)
   /// \param[in] stage how the last stage is fitted on top of `base` (its γ grid is used by the
-  /// first fit only, unless options.reselect_gamma)
+  /// first fit only, unless options.reselect_gamma or options.gamma_selection is kPoolCost;
+  /// kPoolCost with an empty grid uses `stage.gamma`)
   /// \param[in] data the last stage's initial samples (non-empty)
   /// \param[in] pool the starts the loops run from (full states)
   /// \param[in] progress optional
@@ -163,6 +199,18 @@ class ClosedLoopAggregation {
   const AggregationOptions& options() const { return options_; }
 
  private:
+  struct PoolLoops;
+  struct SelectedFit;
+  PoolLoops simulate(const MultiStageSurrogateTpl<double>& surrogate,
+                     const std::vector<Eigen::VectorXd>& pool,
+                     const Progress& progress) const;
+  std::vector<AggregationPick> picksOf(PoolLoops loops, AggregationRound& round) const;
+  SelectedFit fitByPoolCost(const MultiStageSurrogateTpl<double>& base,
+                            const StageSpecTpl<double>& stage,
+                            const SampleSetTpl<double>& data,
+                            const std::vector<Eigen::VectorXd>& pool,
+                            const Progress& progress) const;
+
   OpenLoopBatch batch_;
   ClosedLoopOptions simulation_;
   AggregationOptions options_;
