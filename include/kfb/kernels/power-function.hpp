@@ -50,6 +50,8 @@ class PowerFunctionTpl {
   MatrixXs centers_, input_map_;  // input_map_ empty: none
   VectorXs center_squared_norms_;
   VectorXs mapped(const Eigen::Ref<const VectorXs>& x) const;
+  /// P² at the mapped point z, whose k(z, z) is `diagonal`.
+  Scalar squaredAt(const VectorXs& z, Scalar diagonal) const;
   Eigen::LLT<MatrixXs> cholesky_;
   Scalar shift_ = 0;
 };

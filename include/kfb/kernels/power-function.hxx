@@ -51,12 +51,17 @@ typename PowerFunctionTpl<Scalar>::VectorXs PowerFunctionTpl<Scalar>::mapped(
 }
 
 template <typename Scalar>
-Scalar PowerFunctionTpl<Scalar>::squared(const Eigen::Ref<const VectorXs>& x) const {
-  const VectorXs z = mapped(x);
+Scalar PowerFunctionTpl<Scalar>::squaredAt(const VectorXs& z, Scalar diagonal) const {
   VectorXs k(centers_.rows());
   kernel_.column(centers_, center_squared_norms_, z, k);
   cholesky_.matrixL().solveInPlace(k);  // v = L⁻¹ k_X(z): P² = k(z, z) − ‖v‖²
-  return std::max(Scalar(0), kernel_(z, z) - k.squaredNorm());
+  return std::max(Scalar(0), diagonal - k.squaredNorm());
+}
+
+template <typename Scalar>
+Scalar PowerFunctionTpl<Scalar>::squared(const Eigen::Ref<const VectorXs>& x) const {
+  const VectorXs z = mapped(x);
+  return squaredAt(z, kernel_(z, z));
 }
 
 template <typename Scalar>
@@ -64,7 +69,7 @@ Scalar PowerFunctionTpl<Scalar>::relative(const Eigen::Ref<const VectorXs>& x) c
   const VectorXs z = mapped(x);
   const Scalar diagonal = kernel_(z, z);
   if (!(diagonal > 0)) return 0;
-  return std::min(Scalar(1), std::sqrt(squared(x) / diagonal));
+  return std::min(Scalar(1), std::sqrt(squaredAt(z, diagonal) / diagonal));
 }
 
 }  // namespace kfb
