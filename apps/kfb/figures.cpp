@@ -188,8 +188,9 @@ std::string gammaSection(const json& train) {
          << " | " << format(cv["max_error"][k].get<double>(), "%.4e") << " |\n";
   }
   if (train.contains("aggregation") && train["aggregation"].contains("gamma_selection")) {
-    md << "\nγ by the aggregation pool's closed loops at every fit (fewest failed loops, then the "
-          "smallest mean log J):\n\n| fit | γ | failed loops | missed target | mean log J | "
+    md << "\nγ by the aggregation pool's closed loops at every fit (fewest failed or missing "
+          "loops, then the smallest mean log J):\n\n| fit | γ | failed loops | missed target | "
+          "mean log J | "
           "kept |\n|---|---|---|---|---|---|\n";
     for (const json& fit : train["aggregation"]["gamma_selection"])
       for (const json& c : fit["candidates"])

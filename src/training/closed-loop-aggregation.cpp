@@ -253,9 +253,10 @@ ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByPoolCost(
     }
     candidate.mean_log_cost = finished ? candidate.mean_log_cost / double(finished) : HUGE_VAL;
     const GammaCandidate* leader = best ? &candidates[best_index] : nullptr;
-    const bool better = !leader || candidate.failed_loops < leader->failed_loops ||
-                        (candidate.failed_loops == leader->failed_loops &&
-                         candidate.mean_log_cost < leader->mean_log_cost);
+    const auto misses = [](const GammaCandidate& c) { return c.failed_loops + c.missed_target; };
+    const bool better =
+        !leader || misses(candidate) < misses(*leader) ||
+        (misses(candidate) == misses(*leader) && candidate.mean_log_cost < leader->mean_log_cost);
     candidates.push_back(candidate);
     if (better) {
       best =

@@ -1311,8 +1311,8 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
   EXPECT_TRUE(slurp(dir_ / "a.kfbs") == slurp(dir_ / "c.kfbs"));
   EXPECT_FALSE(fs::exists(data / "aggregation-parts"));
 
-  // γ by the pool's loops: every fit tried both γ, kept the one of fewest failures, then least
-  // mean log J, and the surrogate's stage 2 has the last fit's.
+  // γ by the pool's loops: every fit tried both γ, kept the one of fewest failed or missing
+  // loops, then least mean log J, and the surrogate's stage 2 has the last fit's.
   const std::string pool_cost =
       "--config '" +
       writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
@@ -1332,8 +1332,11 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
     ASSERT_EQ(fit["candidates"].size(), 2u);
     const auto& a = fit["candidates"][0];
     const auto& b = fit["candidates"][1];
-    const bool b_better = b["failed_loops"] < a["failed_loops"] ||
-                          (b["failed_loops"] == a["failed_loops"] &&
+    const auto misses = [](const auto& c) {
+      return c["failed_loops"].template get<long>() + c["missed_target"].template get<long>();
+    };
+    const bool b_better = misses(b) < misses(a) ||
+                          (misses(b) == misses(a) &&
                            b["mean_log_cost"].get<double>() < a["mean_log_cost"].get<double>());
     EXPECT_EQ(fit["gamma"], (b_better ? b : a)["gamma"]) << fit;
   }

@@ -25,11 +25,13 @@ enum class GammaSelection {
   /// AggregationOptions::reselect_gamma).
   kCrossValidation,
   /// At every fit: the stage is fitted on all the data with each γ, each law is simulated from
-  /// the pool, and the γ whose loops had the fewest integration failures, then the smallest
-  /// mean of log J over the pool, is kept. J ≥ v(x0) along any loop, with equality for the
-  /// optimal law, so the criterion ranks laws by what they do in closed loop — which the
-  /// cross-validated costate error does not see (docs/coverage.md). The winner's loops are the
-  /// next round's candidates, so no loop is simulated twice.
+  /// the pool, and the γ whose law had the fewest loops that failed (CVODE gave up) or missed
+  /// the target, then the smallest mean of log J over the pool, is kept. J ≥ v(x0) along any
+  /// loop, with equality for the optimal law, so the criterion ranks laws by what they do in
+  /// closed loop — which the cross-validated costate error does not see (docs/coverage.md). The
+  /// count comes first because a law that stalls short of the target can cost less over the
+  /// horizon than one that regulates. The winner's loops are the next round's candidates, so no
+  /// loop is simulated twice.
   kPoolCost,
 };
 std::string toString(GammaSelection selection);

@@ -220,7 +220,8 @@ TEST(ClosedLoopAggregation, OneRoundAddsTheOpenLoopsFromThePickedStates) {
 }
 
 // Pool-cost selection against its definition, recomputed here: every γ of the grid fitted on
-// all the data, its law simulated from each pool start, the γ of the smallest mean log J kept;
+// all the data, its law simulated from each pool start, the γ of the fewest loops that miss the
+// target, then of the smallest mean log J, kept;
 // the round's picks are those of the kept law's loops, and the refit chooses again on the union.
 TEST(ClosedLoopAggregation, PoolCostKeepsTheGammaWhoseLoopsCostLeast) {
   const SmallCase& c = smallCase();
@@ -236,45 +237,57 @@ TEST(ClosedLoopAggregation, PoolCostKeepsTheGammaWhoseLoopsCostLeast) {
   EXPECT_EQ(result.surrogate.stages().back().kernel().gamma(), result.selected_gammas[1]);
 
   // Fit and simulate by hand: the trainer at a fixed γ and one simulator per loop.
+  struct ByHand {
+    kfb::MultiStageSurrogate surrogate;
+    long missed = 0;
+    double mean_log_cost = 0;
+  };
   const auto byHand = [&](const kfb::SampleSet& data, double gamma) {
     kfb::StageSpecTpl<double> spec = c.stage;
     spec.gamma = gamma;
     kfb::MultiStageTrainer trainer(c.linear);
     trainer.addStage(spec, data.x, data.y, data.trajectory);
-    const kfb::SurrogateFeedbackLaw law(trainer.surrogate(), c.ocp);
-    double sum = 0;
-    for (const auto& x0 : c.pool)
-      sum += std::log(kfb::ClosedLoopSimulator(c.ocp, kfb::ClosedLoopOptions())
-                          .simulate(law, Eigen::MatrixXd(x0))
-                          .cost);
-    return std::make_pair(trainer.surrogate(), sum / double(c.pool.size()));
+    ByHand out{trainer.surrogate()};
+    const kfb::SurrogateFeedbackLaw law(out.surrogate, c.ocp);
+    for (const auto& x0 : c.pool) {
+      const auto loop = kfb::ClosedLoopSimulator(c.ocp, kfb::ClosedLoopOptions())
+                            .simulate(law, Eigen::MatrixXd(x0));
+      out.missed += loop.x.col(loop.x.cols() - 1).norm() > options.target_ratio * x0.norm();
+      out.mean_log_cost += std::log(loop.cost) / double(c.pool.size());
+    }
+    return out;
   };
   const std::vector<const kfb::SampleSet*> fit_data = {&c.rest_data, &result.data};
   for (std::size_t fit = 0; fit < 2; ++fit) {
     const auto& candidates = result.gamma_candidates[fit];
     ASSERT_EQ(candidates.size(), 2u);
-    double best_gamma = 0, best_cost = HUGE_VAL;
+    std::vector<ByHand> by_hand;
     for (std::size_t k = 0; k < 2; ++k) {
+      by_hand.push_back(byHand(*fit_data[fit], stage.gamma_grid[k]));
       EXPECT_EQ(candidates[k].gamma, stage.gamma_grid[k]);
       EXPECT_EQ(candidates[k].failed_loops, 0);
-      const double cost = byHand(*fit_data[fit], stage.gamma_grid[k]).second;
-      EXPECT_NEAR(candidates[k].mean_log_cost, cost, 1e-9 * std::abs(cost)) << "fit " << fit;
-      if (cost < best_cost) best_cost = cost, best_gamma = stage.gamma_grid[k];
+      EXPECT_EQ(candidates[k].missed_target, by_hand[k].missed);
+      EXPECT_NEAR(candidates[k].mean_log_cost, by_hand[k].mean_log_cost,
+                  1e-9 * std::abs(by_hand[k].mean_log_cost))
+          << "fit " << fit;
     }
-    EXPECT_NE(candidates[0].mean_log_cost, candidates[1].mean_log_cost);  // a real choice
-    EXPECT_EQ(result.selected_gammas[fit], best_gamma) << "fit " << fit;
+    EXPECT_NE(by_hand[0].mean_log_cost, by_hand[1].mean_log_cost);  // a real choice
+    const bool second = by_hand[1].missed < by_hand[0].missed ||
+                        (by_hand[1].missed == by_hand[0].missed &&
+                         by_hand[1].mean_log_cost < by_hand[0].mean_log_cost);
+    EXPECT_EQ(result.selected_gammas[fit], stage.gamma_grid[second ? 1 : 0]) << "fit " << fit;
   }
   // The round picked from the first kept law's loops, exactly what select() picks from it.
   kfb::AggregationRound round;
   const auto picks =
-      aggregation.select(byHand(c.rest_data, result.selected_gammas[0]).first, c.pool, round);
+      aggregation.select(byHand(c.rest_data, result.selected_gammas[0]).surrogate, c.pool, round);
   ASSERT_EQ(picks.size(), result.rounds[0].picks.size());
   for (std::size_t j = 0; j < picks.size(); ++j) {
     EXPECT_EQ(picks[j].loop, result.rounds[0].picks[j].loop);
     EXPECT_EQ(picks[j].time, result.rounds[0].picks[j].time);
   }
   // And the final surrogate is the fit at the kept γ on the union of the data.
-  const auto last = byHand(result.data, result.selected_gammas[1]).first;
+  const auto last = byHand(result.data, result.selected_gammas[1]).surrogate;
   for (const auto& x0 : c.pool)
     EXPECT_LE((result.surrogate.evaluate(x0) - last.evaluate(x0)).norm(),
               1e-12 * last.evaluate(x0).norm());
