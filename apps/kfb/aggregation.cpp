@@ -95,20 +95,34 @@ std::string aggregationWarning(const std::vector<AggregationRound>& rounds) {
   return {};
 }
 
-std::vector<Eigen::VectorXd> aggregationPool(const Config& config, const Plant& plant) {
-  const PipelineConfig& p = config.pipeline;
-  const StartShorthand& shorthand = plant.requireShorthand("the aggregation pool");
+namespace {
+
+// `count` Halton points of the aggregation's box after `skip`, outside the obstacle; `key` names
+// the config object in errors.
+std::vector<Eigen::VectorXd> aggregationStarts(const Config& config,
+                                               const Plant& plant,
+                                               int count,
+                                               std::uint64_t skip,
+                                               const std::string& key) {
+  const StartShorthand& shorthand = plant.requireShorthand("the pipeline." + key);
   std::vector<StartSpec> starts;
   try {
-    starts = feasibleStarts(StartSequence::kHalton, static_cast<std::size_t>(p.aggregation_pool),
-                            p.aggregation_skip, p.aggregation_box, shorthand, plant.ocp.stateDim(),
+    starts = feasibleStarts(StartSequence::kHalton, static_cast<std::size_t>(count), skip,
+                            config.pipeline.aggregation_box, shorthand, plant.ocp.stateDim(),
                             plant.start_constraints.get());
   } catch (const InvalidArgument& e) {
-    throw InvalidArgument(std::string("pipeline.aggregation.pool.") + e.what());
+    throw InvalidArgument("pipeline." + key + "." + e.what());
   }
-  std::vector<Eigen::VectorXd> pool;
-  for (const auto& s : starts) pool.push_back(shorthand.apply(s, plant.ocp.stateDim()));
-  return pool;
+  std::vector<Eigen::VectorXd> states;
+  for (const auto& s : starts) states.push_back(shorthand.apply(s, plant.ocp.stateDim()));
+  return states;
+}
+
+}  // namespace
+
+std::vector<Eigen::VectorXd> aggregationPool(const Config& config, const Plant& plant) {
+  return aggregationStarts(config, plant, config.pipeline.aggregation_pool,
+                           config.pipeline.aggregation_skip, "aggregation.pool");
 }
 
 AggregatedStage aggregatedResidualStage(const Config& config,
@@ -158,8 +172,13 @@ AggregatedStage aggregatedResidualStage(const Config& config,
                                                roundKey(key, round, states),
                                                static_cast<long>(states.size()));
       };
+  const std::vector<Eigen::VectorXd> validation =
+      p.aggregation_validation == 0
+          ? std::vector<Eigen::VectorXd>()
+          : aggregationStarts(config, plant, p.aggregation_validation,
+                              p.aggregation_validation_skip, "aggregation.validation");
   AggregationResult result = aggregation.run(base, stage, obstacle, aggregationPool(config, plant),
-                                             progressOn(progress), checkpoint);
+                                             progressOn(progress), checkpoint, validation);
 
   json rounds = json::array();
   long solves = 0;
@@ -170,6 +189,7 @@ AggregatedStage aggregatedResidualStage(const Config& config,
   json summary = {{"cache_key", key},
                   {"cache", "computed"},
                   {"pool", p.aggregation_pool},
+                  {"validation_starts", validation.size()},
                   {"rounds", rounds},
                   {"open_loop_solves", solves},
                   {"samples_added", result.data.size() - obstacle.size()},

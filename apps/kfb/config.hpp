@@ -41,6 +41,10 @@ struct PipelineConfig {
   }();
   int aggregation_pool = 200;
   std::uint64_t aggregation_skip = 100000;
+  /// The starts a pool-cost γ selection scores on: the first `aggregation_validation` Halton
+  /// points of `aggregation_box` after skipping `aggregation_validation_skip` (0: the pool).
+  int aggregation_validation = 0;
+  std::uint64_t aggregation_validation_skip = 200000;
   StartBox aggregation_box{{2, 11}, {-1.5, 6}, {-10, 10}, {-10, 10}};
   double sample_step = 0.1;  ///< time between (x, p) samples along a trajectory
   /// Last sample time. Near T the costate feels the terminal condition p(T) = 0 and is not the

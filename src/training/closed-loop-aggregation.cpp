@@ -223,7 +223,9 @@ ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByPoolCost(
     const StageSpecTpl<double>& stage,
     const SampleSetTpl<double>& data,
     const std::vector<Eigen::VectorXd>& pool,
+    const std::vector<Eigen::VectorXd>& validation,
     const Progress& progress) const {
+  const std::vector<Eigen::VectorXd>& scored = validation.empty() ? pool : validation;
   const std::vector<double> gammas =
       stage.gamma_grid.empty() ? std::vector<double>{stage.gamma} : stage.gamma_grid;
   std::optional<SelectedFit> best;
@@ -240,10 +242,10 @@ ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByPoolCost(
     Fitted fitted = fitStage(base, spec, data, labelled(progress, label.str()));
     candidate.fit_seconds = since(t0);
     t0 = Clock::now();
-    PoolLoops loops = simulate(fitted.surrogate, pool, labelled(progress, label.str()));
+    PoolLoops loops = simulate(fitted.surrogate, scored, labelled(progress, label.str()));
     candidate.simulate_seconds = since(t0);
     long finished = 0;
-    for (std::size_t i = 0; i < pool.size(); ++i) {
+    for (std::size_t i = 0; i < scored.size(); ++i) {
       candidate.failed_loops += loops.failed[i];
       candidate.missed_target += loops.missed[i];
       if (loops.failed[i]) continue;
@@ -259,8 +261,12 @@ ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByPoolCost(
         (misses(candidate) == misses(*leader) && candidate.mean_log_cost < leader->mean_log_cost);
     candidates.push_back(candidate);
     if (better) {
-      best =
-          SelectedFit{std::move(fitted.surrogate), std::move(fitted.report), std::move(loops), {}};
+      // Validation loops are no pool loops: the round simulates the pool itself.
+      best = SelectedFit{
+          std::move(fitted.surrogate),
+          std::move(fitted.report),
+          validation.empty() ? std::optional<PoolLoops>(std::move(loops)) : std::nullopt,
+          {}};
       best_index = candidates.size() - 1;
     }
   }
@@ -273,7 +279,8 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
                                              SampleSetTpl<double> data,
                                              const std::vector<Eigen::VectorXd>& pool,
                                              const Progress& progress,
-                                             const RoundCheckpoint& checkpoint) const {
+                                             const RoundCheckpoint& checkpoint,
+                                             const std::vector<Eigen::VectorXd>& validation) const {
   const Eigen::Index n = batch_.ocp().stateDim();
   if (base.inputDim() != n || base.outputDim() != n)
     throw InvalidArgument("aggregation: the base surrogate maps R^" +
@@ -285,7 +292,8 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
 
   const bool by_pool_cost = options_.gamma_selection == GammaSelection::kPoolCost;
   const auto fit = [&](const StageSpecTpl<double>& spec, const std::string& label) {
-    if (by_pool_cost) return fitByPoolCost(base, spec, data, pool, labelled(progress, label));
+    if (by_pool_cost)
+      return fitByPoolCost(base, spec, data, pool, validation, labelled(progress, label));
     Fitted fitted = fitStage(base, spec, data, labelled(progress, label));
     return SelectedFit{std::move(fitted.surrogate), std::move(fitted.report), std::nullopt, {}};
   };

@@ -30,8 +30,10 @@ enum class GammaSelection {
   /// loop, with equality for the optimal law, so the criterion ranks laws by what they do in
   /// closed loop — which the cross-validated costate error does not see (docs/coverage.md). The
   /// count comes first because a law that stalls short of the target can cost less over the
-  /// horizon than one that regulates. The winner's loops are the next round's candidates, so no
-  /// loop is simulated twice.
+  /// horizon than one that regulates. The laws are scored on run()'s validation starts, or on
+  /// the pool if there are none — then the winner's loops are the next round's candidates (no
+  /// loop is simulated twice), but after a round the pool is no longer held out: its loops'
+  /// states are in the data, which favours narrow kernels (docs/coverage.md).
   kPoolCost,
 };
 std::string toString(GammaSelection selection);
@@ -182,13 +184,16 @@ class ClosedLoopAggregation {
   /// \param[in] pool the starts the loops run from (full states)
   /// \param[in] progress optional
   /// \param[in] checkpoint optional, the checkpoint of each round's solves
+  /// \param[in] validation the starts a GammaSelection::kPoolCost selection scores the laws on
+  /// (full states; empty: the pool's)
   /// \throws Interrupted if a round's checkpoint asked to stop
   AggregationResult run(const MultiStageSurrogateTpl<double>& base,
                         const StageSpecTpl<double>& stage,
                         SampleSetTpl<double> data,
                         const std::vector<Eigen::VectorXd>& pool,
                         const Progress& progress = {},
-                        const RoundCheckpoint& checkpoint = {}) const;
+                        const RoundCheckpoint& checkpoint = {},
+                        const std::vector<Eigen::VectorXd>& validation = {}) const;
 
   /// \brief One round's selection (no solve): simulates the law of `surrogate` from every pool
   /// start and returns the qualifying states, capped and in trajectory-id order; `round` gets the
@@ -211,6 +216,7 @@ class ClosedLoopAggregation {
                             const StageSpecTpl<double>& stage,
                             const SampleSetTpl<double>& data,
                             const std::vector<Eigen::VectorXd>& pool,
+                            const std::vector<Eigen::VectorXd>& validation,
                             const Progress& progress) const;
 
   OpenLoopBatch batch_;

@@ -220,17 +220,19 @@ TEST(ClosedLoopAggregation, OneRoundAddsTheOpenLoopsFromThePickedStates) {
 }
 
 // Pool-cost selection against its definition, recomputed here: every γ of the grid fitted on
-// all the data, its law simulated from each pool start, the γ of the fewest loops that miss the
-// target, then of the smallest mean log J, kept;
-// the round's picks are those of the kept law's loops, and the refit chooses again on the union.
-TEST(ClosedLoopAggregation, PoolCostKeepsTheGammaWhoseLoopsCostLeast) {
+// all the data, its law simulated from each scored start (the validation starts, or else the
+// pool's), the γ of the fewest loops that miss the target, then of the smallest mean log J,
+// kept; the round's picks are those of the kept law's pool loops, and the refit chooses again on
+// the union.
+void expectPoolCostSelection(const std::vector<Eigen::VectorXd>& validation) {
   const SmallCase& c = smallCase();
   kfb::AggregationOptions options = oneRound();
   options.gamma_selection = kfb::GammaSelection::kPoolCost;
   kfb::StageSpecTpl<double> stage = c.stage;
   stage.gamma_grid = {0.03, 0.3};
   const kfb::ClosedLoopAggregation aggregation(c.batch, kfb::ClosedLoopOptions(), options);
-  const auto result = aggregation.run(c.linear, stage, c.rest_data, c.pool);
+  const auto result = aggregation.run(c.linear, stage, c.rest_data, c.pool, {}, {}, validation);
+  const std::vector<Eigen::VectorXd>& scored = validation.empty() ? c.pool : validation;
   ASSERT_EQ(result.rounds.size(), 1u);
   ASSERT_EQ(result.gamma_candidates.size(), 2u);  // the first fit and the refit
   ASSERT_EQ(result.selected_gammas.size(), 2u);
@@ -249,11 +251,11 @@ TEST(ClosedLoopAggregation, PoolCostKeepsTheGammaWhoseLoopsCostLeast) {
     trainer.addStage(spec, data.x, data.y, data.trajectory);
     ByHand out{trainer.surrogate()};
     const kfb::SurrogateFeedbackLaw law(out.surrogate, c.ocp);
-    for (const auto& x0 : c.pool) {
+    for (const auto& x0 : scored) {
       const auto loop = kfb::ClosedLoopSimulator(c.ocp, kfb::ClosedLoopOptions())
                             .simulate(law, Eigen::MatrixXd(x0));
       out.missed += loop.x.col(loop.x.cols() - 1).norm() > options.target_ratio * x0.norm();
-      out.mean_log_cost += std::log(loop.cost) / double(c.pool.size());
+      out.mean_log_cost += std::log(loop.cost) / double(scored.size());
     }
     return out;
   };
@@ -291,6 +293,16 @@ TEST(ClosedLoopAggregation, PoolCostKeepsTheGammaWhoseLoopsCostLeast) {
   for (const auto& x0 : c.pool)
     EXPECT_LE((result.surrogate.evaluate(x0) - last.evaluate(x0)).norm(),
               1e-12 * last.evaluate(x0).norm());
+}
+
+TEST(ClosedLoopAggregation, PoolCostKeepsTheGammaWhosePoolLoopsCostLeast) {
+  expectPoolCostSelection({});
+}
+
+TEST(ClosedLoopAggregation, PoolCostWithValidationStartsScoresTheLawsOnThem) {
+  const SmallCase& c = smallCase();
+  // Two held-out starts: moving down onto the ball from the other side, and at rest.
+  expectPoolCostSelection({c.model.startState(6.5, 4.5, 1, -8), c.model.startState(10, 2, 0, 0)});
 }
 
 TEST(GammaSelection, NamesRoundTripAndUnknownOnesAreRefused) {
