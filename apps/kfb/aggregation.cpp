@@ -23,6 +23,11 @@ std::string aggregationKey(const Config& config) {
   j["pipeline"].erase("threads");
   j.erase("robustness");
   j.erase("coverage");
+  // ... except the verdict a validation selection judges by, which is coverage's.
+  if (config.pipeline.aggregation.gamma_selection == GammaSelection::kValidationSuccess) {
+    const ClosedLoopVerdictRuleTpl<double> rule = coverageRule(config);
+    j["validation_verdict"] = {rule.success_factor, rule.penetration_allowance, rule.cost_factor};
+  }
   return hashedKey(std::move(j));
 }
 
@@ -63,13 +68,20 @@ json gammaSelectionJson(const AggregationResult& result) {
   json fits = json::array();
   for (std::size_t k = 0; k < result.gamma_candidates.size(); ++k) {
     json candidates = json::array();
-    for (const GammaCandidate& c : result.gamma_candidates[k])
-      candidates.push_back(
-          {{"gamma", c.gamma},
-           {"failed_loops", c.failed_loops},
-           {"missed_target", c.missed_target},
-           {"mean_log_cost", c.mean_log_cost},
-           {"seconds", {{"fit", c.fit_seconds}, {"closed_loops", c.simulate_seconds}}}});
+    for (const GammaCandidate& c : result.gamma_candidates[k]) {
+      json candidate = {
+          {"gamma", c.gamma},
+          {"failed_loops", c.failed_loops},
+          {"missed_target", c.missed_target},
+          {"mean_log_cost", c.mean_log_cost},
+          {"seconds", {{"fit", c.fit_seconds}, {"closed_loops", c.simulate_seconds}}}};
+      if (!result.validation_optima.empty()) {
+        candidate["judged"] = c.judged;
+        candidate["successes"] = c.successes;
+        candidate["mean_log_cost_ratio"] = c.mean_log_cost_ratio;
+      }
+      candidates.push_back(std::move(candidate));
+    }
     fits.push_back({{"fit", k == 0 ? std::string("first") : "after round " + std::to_string(k)},
                     {"gamma", result.selected_gammas[k]},
                     {"candidates", candidates}});
@@ -160,6 +172,7 @@ AggregatedStage aggregatedResidualStage(const Config& config,
                       p.sample_until, p.threads);
   AggregationOptions options = p.aggregation;
   options.threads = p.threads;
+  options.verdict = coverageRule(config);  // a validation selection judges as kfb coverage does
   // Under a reduction the pool's loops run on the full-order plant, as every closed loop does.
   const ClosedLoopAggregation aggregation(std::move(batch), ClosedLoopOptions(), options,
                                           plant.reduction ? plant.reduction->full_plant : nullptr);
@@ -197,6 +210,12 @@ AggregatedStage aggregatedResidualStage(const Config& config,
   if (result.first_fit.cross_validation)
     summary["cross_validation"] = crossValidationJson(result.first_fit);
   if (!result.gamma_candidates.empty()) summary["gamma_selection"] = gammaSelectionJson(result);
+  if (!result.validation_optima.empty()) {
+    long converged = 0;
+    for (const auto& r : result.validation_optima) converged += r.converged ? 1 : 0;
+    summary["validation_optima"] = {{"starts", result.validation_optima.size()},
+                                    {"converged", converged}};
+  }
   if (const std::string warning = aggregationWarning(result.rounds); !warning.empty())
     summary["warning"] = warning;
   makeDirectory(dir);

@@ -81,8 +81,9 @@ Setter gammaSelection(GammaSelection& target) {
     try {
       target = gammaSelectionFromString(v.get<std::string>());
     } catch (const InvalidArgument&) {
-      throw InvalidArgument("config key '" + key + "' = " + v.dump() +
-                            " is unknown: expected cross_validation or pool_cost");
+      throw InvalidArgument(
+          "config key '" + key + "' = " + v.dump() +
+          " is unknown: expected cross_validation, pool_cost or validation_success");
     }
   };
 }
@@ -364,6 +365,11 @@ Config parseConfig(const std::string& text, const std::string& source) {
   if (config.pipeline.select_on != "costate" && config.pipeline.select_on != "control")
     throw InvalidArgument("config key 'pipeline.vkoga.select_on' = \"" + config.pipeline.select_on +
                           "\" is unknown: expected costate or control");
+  if (config.pipeline.aggregation.gamma_selection == GammaSelection::kValidationSuccess &&
+      config.pipeline.aggregation_validation == 0)
+    throw InvalidArgument(
+        "config key 'pipeline.aggregation.gamma_selection' = \"validation_success\" needs "
+        "validation starts: set 'pipeline.aggregation.validation.starts' > 0");
   if (config.reduction.method != "craig-bampton")
     throw InvalidArgument("config key 'reduction.method' = \"" + config.reduction.method +
                           "\" is unknown: expected craig-bampton");

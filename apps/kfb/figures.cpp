@@ -187,18 +187,28 @@ std::string gammaSection(const json& train) {
       md << "| " << cv["gammas"][k] << " | " << format(cv["rms_error"][k].get<double>(), "%.4e")
          << " | " << format(cv["max_error"][k].get<double>(), "%.4e") << " |\n";
   }
-  if (train.contains("aggregation") && train["aggregation"].contains("gamma_selection")) {
-    md << "\nγ by the aggregation pool's closed loops at every fit (fewest failed or missing "
-          "loops, then the smallest mean log J):\n\n| fit | γ | failed loops | missed target | "
-          "mean log J | "
-          "kept |\n|---|---|---|---|---|---|\n";
-    for (const json& fit : train["aggregation"]["gamma_selection"])
-      for (const json& c : fit["candidates"])
-        md << "| " << fit["fit"].get<std::string>() << " | " << c["gamma"] << " | "
-           << c["failed_loops"] << " | " << c["missed_target"] << " | "
-           << format(c["mean_log_cost"].get<double>(), "%.4f") << " | "
-           << (c["gamma"] == fit["gamma"] ? "yes" : "") << " |\n";
-  }
+  if (!train.contains("aggregation") || !train["aggregation"].contains("gamma_selection"))
+    return md.str();
+  const json& fits = train["aggregation"]["gamma_selection"];
+  // A validation selection's candidates carry their successes against the optima.
+  const bool judged = fits[0]["candidates"][0].contains("successes");
+  md << (judged ? "\nγ by the validation starts' closed loops, judged against their optima at "
+                  "every fit (most successes, then the smallest mean log J/J*):\n\n"
+                : "\nγ by the aggregation's closed loops at every fit (fewest failed or missing "
+                  "loops, then the smallest mean log J):\n\n")
+     << "| fit | γ | failed loops | missed target | mean log J | "
+     << (judged ? "successes | mean log J/J* | " : "") << "kept |\n|---|---|---|---|---|"
+     << (judged ? "---|---|" : "") << "---|\n";
+  for (const json& fit : fits)
+    for (const json& c : fit["candidates"]) {
+      md << "| " << fit["fit"].get<std::string>() << " | " << c["gamma"] << " | "
+         << c["failed_loops"] << " | " << c["missed_target"] << " | "
+         << format(c["mean_log_cost"].get<double>(), "%.4f") << " | ";
+      if (judged)
+        md << c["successes"] << "/" << c["judged"] << " | "
+           << format(c["mean_log_cost_ratio"].get<double>(), "%.4f") << " | ";
+      md << (c["gamma"] == fit["gamma"] ? "yes" : "") << " |\n";
+    }
   return md.str();
 }
 

@@ -67,14 +67,24 @@ void capPicks(std::vector<AggregationPick>& picks, long limit) {
 }  // namespace
 
 std::string toString(GammaSelection selection) {
-  return selection == GammaSelection::kPoolCost ? "pool_cost" : "cross_validation";
+  switch (selection) {
+    case GammaSelection::kCrossValidation:
+      return "cross_validation";
+    case GammaSelection::kPoolCost:
+      return "pool_cost";
+    case GammaSelection::kValidationSuccess:
+      return "validation_success";
+  }
+  return "unknown";
 }
 
 GammaSelection gammaSelectionFromString(const std::string& name) {
-  if (name == "cross_validation") return GammaSelection::kCrossValidation;
-  if (name == "pool_cost") return GammaSelection::kPoolCost;
-  throw InvalidArgument("gamma_selection = \"" + name +
-                        "\" is unknown: expected cross_validation or pool_cost");
+  for (auto s : {GammaSelection::kCrossValidation, GammaSelection::kPoolCost,
+                 GammaSelection::kValidationSuccess})
+    if (name == toString(s)) return s;
+  throw InvalidArgument(
+      "gamma_selection = \"" + name +
+      "\" is unknown: expected cross_validation, pool_cost or validation_success");
 }
 
 void AggregationOptions::validate() const {
@@ -93,6 +103,13 @@ void AggregationOptions::validate() const {
     internal::throwOutOfRange("aggregation max_solves_per_round", max_solves_per_round,
                               "an integer >= 1");
   workerThreads(threads, 1);  // validates the count
+  if (gamma_selection == GammaSelection::kValidationSuccess) {
+    requirePositive("aggregation verdict success_factor", verdict.success_factor);
+    requireNonNegative("aggregation verdict penetration_allowance", verdict.penetration_allowance);
+    if (!(verdict.cost_factor >= 1))
+      internal::throwOutOfRange("aggregation verdict cost_factor", verdict.cost_factor,
+                                "a number >= 1 (or infinity)");
+  }
 }
 
 ClosedLoopAggregation::ClosedLoopAggregation(OpenLoopBatch batch,
@@ -115,7 +132,8 @@ ClosedLoopAggregation::ClosedLoopAggregation(OpenLoopBatch batch,
 struct ClosedLoopAggregation::PoolLoops {
   std::vector<std::vector<AggregationPick>> picks;
   std::vector<char> failed, missed;
-  std::vector<double> cost;
+  std::vector<double> cost, penetration;
+  std::vector<Eigen::VectorXd> final_state;
 };
 
 // A fit and, if its γ was chosen by the pool cost, the winner's loops (the next round's
@@ -147,8 +165,11 @@ ClosedLoopAggregation::PoolLoops ClosedLoopAggregation::simulate(
   const PowerFunctionTpl<double> power(surrogate.stages().back());
   const long count = static_cast<long>(pool.size());
   PoolLoops loops{std::vector<std::vector<AggregationPick>>(pool.size()),
-                  std::vector<char>(pool.size(), 0), std::vector<char>(pool.size(), 0),
-                  std::vector<double>(pool.size(), HUGE_VAL)};
+                  std::vector<char>(pool.size(), 0),
+                  std::vector<char>(pool.size(), 0),
+                  std::vector<double>(pool.size(), HUGE_VAL),
+                  std::vector<double>(pool.size(), HUGE_VAL),
+                  std::vector<Eigen::VectorXd>(pool.size())};
   std::mutex progress_mutex;
   long done = 0;
   parallelFor(count, options_.threads, [&](long i) {
@@ -161,6 +182,8 @@ ClosedLoopAggregation::PoolLoops ClosedLoopAggregation::simulate(
               .simulate(loop_law, plant_ ? plant_->lift(x0) : Eigen::MatrixXd(x0));
       if (plant_) loop.x = plant_->project(loop.x);  // picks are states of the problem
       loops.cost[std::size_t(i)] = loop.cost;
+      loops.penetration[std::size_t(i)] = loop.max_penetration;
+      loops.final_state[std::size_t(i)] = loop.x.col(loop.x.cols() - 1);
       const bool reached =
           loop.x.col(loop.x.cols() - 1).norm() <= options_.target_ratio * x0.norm();
       loops.missed[std::size_t(i)] = reached ? 0 : 1;
@@ -218,12 +241,76 @@ std::vector<AggregationPick> ClosedLoopAggregation::select(
   return picksOf(simulate(surrogate, pool, progress), round);
 }
 
+std::vector<OpenLoopRecord> ClosedLoopAggregation::solveValidation(
+    const std::vector<Eigen::VectorXd>& validation,
+    const Progress& progress,
+    const RoundCheckpoint& checkpoint) const {
+  if (validation.empty())
+    throw InvalidArgument(
+        "aggregation: gamma_selection = validation_success needs validation starts, got none");
+  for (const auto& x0 : validation)
+    requireSize("aggregation validation start", x0, batch_.ocp().stateDim());
+  const auto saved = checkpoint ? checkpoint(0, validation) : nullptr;
+  OpenLoopBatchResult solved = batch_.runStates(
+      validation,
+      [&](long done, long total) {
+        if (progress) progress("validation: open-loop solves", done, total);
+      },
+      saved.get());
+  return std::move(solved.records);
+}
+
+GammaCandidate ClosedLoopAggregation::score(double gamma,
+                                            const PoolLoops& loops,
+                                            const std::vector<Eigen::VectorXd>& starts,
+                                            const std::vector<OpenLoopRecord>& optima) const {
+  GammaCandidate candidate{gamma};
+  long finished = 0, judged_finished = 0;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    candidate.failed_loops += loops.failed[i];
+    candidate.missed_target += loops.missed[i];
+    const bool judged = !optima.empty() && optima[i].converged;
+    candidate.judged += judged ? 1 : 0;
+    if (loops.failed[i]) continue;  // no cost, and no success
+    // A loop's cost is positive unless it starts at the origin; the floor keeps log finite.
+    candidate.mean_log_cost += std::log(std::max(loops.cost[i], 1e-300));
+    ++finished;
+    if (!judged) continue;
+    const auto verdict =
+        judgeClosedLoop(starts[i], loops.final_state[i], loops.penetration[i],
+                        optima[i].max_penetration, loops.cost[i], optima[i].cost, options_.verdict);
+    candidate.successes += verdict.success() ? 1 : 0;
+    candidate.mean_log_cost_ratio += std::log(std::max(verdict.cost_ratio, 1e-300));
+    ++judged_finished;
+  }
+  candidate.mean_log_cost = finished ? candidate.mean_log_cost / double(finished) : HUGE_VAL;
+  candidate.mean_log_cost_ratio =
+      judged_finished ? candidate.mean_log_cost_ratio / double(judged_finished) : HUGE_VAL;
+  return candidate;
+}
+
+namespace {
+
+// Whether `a` ranks before `b`: with optima, more successes, then a smaller mean log(J/J*);
+// without, fewer loops that failed or missed the target, then a smaller mean log J.
+bool ranksBefore(const GammaCandidate& a, const GammaCandidate& b, bool by_verdict) {
+  if (by_verdict)
+    return a.successes != b.successes ? a.successes > b.successes
+                                      : a.mean_log_cost_ratio < b.mean_log_cost_ratio;
+  const long misses_a = a.failed_loops + a.missed_target,
+             misses_b = b.failed_loops + b.missed_target;
+  return misses_a != misses_b ? misses_a < misses_b : a.mean_log_cost < b.mean_log_cost;
+}
+
+}  // namespace
+
 ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByPoolCost(
     const MultiStageSurrogateTpl<double>& base,
     const StageSpecTpl<double>& stage,
     const SampleSetTpl<double>& data,
     const std::vector<Eigen::VectorXd>& pool,
     const std::vector<Eigen::VectorXd>& validation,
+    const std::vector<OpenLoopRecord>& optima,
     const Progress& progress) const {
   const std::vector<Eigen::VectorXd>& scored = validation.empty() ? pool : validation;
   const std::vector<double> gammas =
@@ -237,28 +324,15 @@ ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByPoolCost(
     spec.gamma_grid.clear();
     std::ostringstream label;
     label << "gamma " << gamma << ": ";
-    GammaCandidate candidate{gamma};
     auto t0 = Clock::now();
     Fitted fitted = fitStage(base, spec, data, labelled(progress, label.str()));
-    candidate.fit_seconds = since(t0);
+    const double fit_seconds = since(t0);
     t0 = Clock::now();
     PoolLoops loops = simulate(fitted.surrogate, scored, labelled(progress, label.str()));
+    GammaCandidate candidate = score(gamma, loops, scored, optima);
+    candidate.fit_seconds = fit_seconds;
     candidate.simulate_seconds = since(t0);
-    long finished = 0;
-    for (std::size_t i = 0; i < scored.size(); ++i) {
-      candidate.failed_loops += loops.failed[i];
-      candidate.missed_target += loops.missed[i];
-      if (loops.failed[i]) continue;
-      // A loop's cost is positive unless it starts at the origin; the floor keeps log finite.
-      candidate.mean_log_cost += std::log(std::max(loops.cost[i], 1e-300));
-      ++finished;
-    }
-    candidate.mean_log_cost = finished ? candidate.mean_log_cost / double(finished) : HUGE_VAL;
-    const GammaCandidate* leader = best ? &candidates[best_index] : nullptr;
-    const auto misses = [](const GammaCandidate& c) { return c.failed_loops + c.missed_target; };
-    const bool better =
-        !leader || misses(candidate) < misses(*leader) ||
-        (misses(candidate) == misses(*leader) && candidate.mean_log_cost < leader->mean_log_cost);
+    const bool better = !best || ranksBefore(candidate, candidates[best_index], !optima.empty());
     candidates.push_back(candidate);
     if (better) {
       // Validation loops are no pool loops: the round simulates the pool itself.
@@ -290,10 +364,13 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
   if (data.size() == 0) throw InvalidArgument("aggregation: the stage's initial data are empty");
   data.validate();
 
-  const bool by_pool_cost = options_.gamma_selection == GammaSelection::kPoolCost;
+  const bool by_pool_cost = options_.gamma_selection != GammaSelection::kCrossValidation;
+  std::vector<OpenLoopRecord> optima;
+  if (options_.gamma_selection == GammaSelection::kValidationSuccess)
+    optima = solveValidation(validation, progress, checkpoint);
   const auto fit = [&](const StageSpecTpl<double>& spec, const std::string& label) {
     if (by_pool_cost)
-      return fitByPoolCost(base, spec, data, pool, validation, labelled(progress, label));
+      return fitByPoolCost(base, spec, data, pool, validation, optima, labelled(progress, label));
     Fitted fitted = fitStage(base, spec, data, labelled(progress, label));
     return SelectedFit{std::move(fitted.surrogate), std::move(fitted.report), std::nullopt, {}};
   };
@@ -306,6 +383,7 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
     refit.gamma_grid.clear();
   }
   AggregationResult result(std::move(selected.surrogate), std::move(selected.report));
+  result.validation_optima = optima;  // a copy: every later fit is judged against them
   const auto recordSelection = [&](SelectedFit& s) {
     if (!by_pool_cost) return;
     result.gamma_candidates.push_back(std::move(s.candidates));

@@ -1348,6 +1348,12 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
           writeConfig(R"({"pipeline": {"aggregation": {"gamma_selection": "cv"}}})").string() +
           "' --data '" + data.string() + "' --out y",
       "pipeline.aggregation.gamma_selection");
+  expectBadInput("train --config '" +
+                     writeConfig(R"({"pipeline": {"aggregation":
+                                       {"gamma_selection": "validation_success"}}})")
+                         .string() +
+                     "' --data '" + data.string() + "' --out y",
+                 "pipeline.aggregation.validation.starts");
 
   expectBadInput(
       "train --config '" +

@@ -11,6 +11,7 @@
 
 #include "kfb/data/open-loop-batch.hpp"
 #include "kfb/data/sample-set.hpp"
+#include "kfb/feedback/closed-loop-verdict.hpp"
 #include "kfb/feedback/closed-loop.hpp"
 #include "kfb/kernels/multi-stage-surrogate.hpp"
 #include "kfb/kernels/multi-stage-trainer.hpp"
@@ -35,6 +36,13 @@ enum class GammaSelection {
   /// loop is simulated twice), but after a round the pool is no longer held out: its loops'
   /// states are in the data, which favours narrow kernels (docs/coverage.md).
   kPoolCost,
+  /// At every fit, as kPoolCost, but each law is judged on run()'s validation starts (required)
+  /// against their optimal open loops — solved once, by the batch, and never added to the data:
+  /// the γ with the most successes by AggregationOptions::verdict (kfb coverage's rule: the
+  /// target reached, no deeper into the obstacle than the optimum, J ≤ cost_factor·J*) is kept,
+  /// then the one of the smallest mean log(J/J*). Starts whose optimum did not converge are not
+  /// judged.
+  kValidationSuccess,
 };
 std::string toString(GammaSelection selection);
 /// \throws InvalidArgument for a name other than "cross_validation" or "pool_cost".
@@ -75,8 +83,10 @@ struct AggregationOptions {
   /// Rounds after the first keep the γ the first fit chose (false) or cross-validate it again
   /// over the stage's grid (true; slower).
   bool reselect_gamma = false;
-  /// How γ is chosen (kPoolCost: at every fit, whatever reselect_gamma says).
+  /// How γ is chosen (kPoolCost, kValidationSuccess: at every fit, whatever reselect_gamma says).
   GammaSelection gamma_selection = GammaSelection::kCrossValidation;
+  /// kValidationSuccess's verdict on a validation loop (validated when that selection is used).
+  ClosedLoopVerdictRuleTpl<double> verdict{1e-2, 0, 1.05};
   /// Threads of the closed-loop simulations (0: all hardware threads); the solves use the
   /// batch's threads.
   int threads = 0;
@@ -94,13 +104,18 @@ struct AggregationPick {
   Eigen::VectorXd state;
 };
 
-/// \brief One γ a pool-cost selection tried: its fit's closed loops from the pool.
+/// \brief One γ a pool-cost or validation selection tried: its fit's closed loops from the
+/// scored starts (the validation starts, or else the pool).
 struct GammaCandidate {
   double gamma = 0;
   long failed_loops = 0;   ///< loops CVODE gave up on
   long missed_target = 0;  ///< loops with ‖x(T)‖ > target_ratio·‖x0‖
   /// Mean of log J over the loops that finished (J: the loop's cost with the penalty).
   double mean_log_cost = 0;
+  /// kValidationSuccess: the loops judged (their optimum converged), the successes among them,
+  /// and the mean of log(J/J*) over the judged loops that finished.
+  long judged = 0, successes = 0;
+  double mean_log_cost_ratio = 0;
   double fit_seconds = 0, simulate_seconds = 0;
 };
 
@@ -135,6 +150,8 @@ struct AggregationResult {
   /// each round) in grid order, and the γ kept of each; empty otherwise.
   std::vector<std::vector<GammaCandidate>> gamma_candidates;
   std::vector<double> selected_gammas;
+  /// With GammaSelection::kValidationSuccess: the validation starts' optimal open loops.
+  std::vector<OpenLoopRecord> validation_optima;
   /// The trajectory ids of the solves start at the largest input id + 1, in round order.
   long long first_new_id = 0;
 };
@@ -158,7 +175,8 @@ class ClosedLoopAggregation {
   /// Called with what is being done ("round 1: closed loops"), steps done and total.
   using Progress =
       std::function<void(const std::string& activity, Eigen::Index done, Eigen::Index total)>;
-  /// The checkpoint of round `round`'s solves from `states` (its picks), or null for none: how
+  /// The checkpoint of round `round`'s solves from `states` (its picks; round 0: the validation
+  /// starts' optima of GammaSelection::kValidationSuccess), or null for none: how
   /// an interrupted aggregation resumes — the rounds before are refitted from their saved solves
   /// (every step is deterministic, so the picks come out the same) and nothing is solved twice.
   using RoundCheckpoint = std::function<std::unique_ptr<OpenLoopCheckpoint>(
@@ -185,7 +203,8 @@ class ClosedLoopAggregation {
   /// \param[in] progress optional
   /// \param[in] checkpoint optional, the checkpoint of each round's solves
   /// \param[in] validation the starts a GammaSelection::kPoolCost selection scores the laws on
-  /// (full states; empty: the pool's)
+  /// (full states; empty: the pool's); kValidationSuccess needs them
+  /// \throws InvalidArgument for kValidationSuccess without validation starts
   /// \throws Interrupted if a round's checkpoint asked to stop
   AggregationResult run(const MultiStageSurrogateTpl<double>& base,
                         const StageSpecTpl<double>& stage,
@@ -217,7 +236,15 @@ class ClosedLoopAggregation {
                             const SampleSetTpl<double>& data,
                             const std::vector<Eigen::VectorXd>& pool,
                             const std::vector<Eigen::VectorXd>& validation,
+                            const std::vector<OpenLoopRecord>& optima,
                             const Progress& progress) const;
+  std::vector<OpenLoopRecord> solveValidation(const std::vector<Eigen::VectorXd>& validation,
+                                              const Progress& progress,
+                                              const RoundCheckpoint& checkpoint) const;
+  GammaCandidate score(double gamma,
+                       const PoolLoops& loops,
+                       const std::vector<Eigen::VectorXd>& starts,
+                       const std::vector<OpenLoopRecord>& optima) const;
 
   OpenLoopBatch batch_;
   ClosedLoopOptions simulation_;

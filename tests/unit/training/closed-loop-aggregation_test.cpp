@@ -305,8 +305,75 @@ TEST(ClosedLoopAggregation, PoolCostWithValidationStartsScoresTheLawsOnThem) {
   expectPoolCostSelection({c.model.startState(6.5, 4.5, 1, -8), c.model.startState(10, 2, 0, 0)});
 }
 
+// Validation success against its definition: the validation starts' optima are direct solves,
+// each γ's law is judged on them by kfb coverage's verdict, and the γ of the most successes
+// (ties: the smaller mean log J/J*) is kept at both fits.
+TEST(ClosedLoopAggregation, ValidationSuccessKeepsTheGammaOfTheMostSuccesses) {
+  const SmallCase& c = smallCase();
+  kfb::AggregationOptions options = oneRound();
+  options.gamma_selection = kfb::GammaSelection::kValidationSuccess;
+  options.verdict = {1e-2, 4e-3, 1.05};
+  kfb::StageSpecTpl<double> stage = c.stage;
+  stage.gamma_grid = {0.03, 0.3};
+  const std::vector<Eigen::VectorXd> validation = {c.model.startState(6.5, 4.5, 1, -8),
+                                                   c.model.startState(10, 2, 0, 0),
+                                                   c.model.startState(4, 5, 3, -3)};
+  const kfb::ClosedLoopAggregation aggregation(c.batch, kfb::ClosedLoopOptions(), options);
+  const auto result = aggregation.run(c.linear, stage, c.rest_data, c.pool, {}, {}, validation);
+  ASSERT_EQ(result.validation_optima.size(), validation.size());
+  const kfb::OpenLoopSolver solver(c.ocp, c.solver);
+  std::vector<kfb::OpenLoopResult> optima;
+  for (std::size_t i = 0; i < validation.size(); ++i) {
+    optima.push_back(
+        solver.solve(validation[i], {kfb::gstStartShorthand(c.model).atRest(validation[i])}));
+    ASSERT_TRUE(optima.back().converged()) << optima.back().message;
+    ASSERT_TRUE(result.validation_optima[i].converged);
+    EXPECT_NEAR(result.validation_optima[i].cost, optima[i].cost, 1e-9 * optima[i].cost);
+  }
+  // The validation solves are held out: the data are the rest data and the round's solves.
+  EXPECT_EQ(result.data.size(), c.rest_data.size() + result.rounds[0].samples_added);
+
+  const std::vector<const kfb::SampleSet*> fit_data = {&c.rest_data, &result.data};
+  ASSERT_EQ(result.gamma_candidates.size(), 2u);
+  for (std::size_t fit = 0; fit < 2; ++fit) {
+    std::vector<long> successes;
+    std::vector<double> log_ratio;
+    for (std::size_t k = 0; k < 2; ++k) {
+      kfb::StageSpecTpl<double> spec = c.stage;
+      spec.gamma = stage.gamma_grid[k];
+      kfb::MultiStageTrainer trainer(c.linear);
+      trainer.addStage(spec, fit_data[fit]->x, fit_data[fit]->y, fit_data[fit]->trajectory);
+      const kfb::SurrogateFeedbackLaw law(trainer.surrogate(), c.ocp);
+      successes.push_back(0);
+      log_ratio.push_back(0);
+      for (std::size_t i = 0; i < validation.size(); ++i) {
+        const auto loop = kfb::ClosedLoopSimulator(c.ocp, kfb::ClosedLoopOptions())
+                              .simulate(law, Eigen::MatrixXd(validation[i]));
+        const auto verdict = kfb::judgeClosedLoop(validation[i], loop.x.col(loop.x.cols() - 1),
+                                                  loop.max_penetration, optima[i].max_penetration,
+                                                  loop.cost, optima[i].cost, options.verdict);
+        successes.back() += verdict.success() ? 1 : 0;
+        log_ratio.back() += std::log(verdict.cost_ratio) / double(validation.size());
+      }
+      const kfb::GammaCandidate& candidate = result.gamma_candidates[fit][k];
+      EXPECT_EQ(candidate.judged, 3);
+      EXPECT_EQ(candidate.successes, successes[k]) << "fit " << fit << " gamma " << spec.gamma;
+      EXPECT_NEAR(candidate.mean_log_cost_ratio, log_ratio[k],
+                  1e-12 + 1e-9 * std::abs(log_ratio[k]));
+    }
+    const bool second =
+        successes[1] != successes[0] ? successes[1] > successes[0] : log_ratio[1] < log_ratio[0];
+    EXPECT_EQ(result.selected_gammas[fit], stage.gamma_grid[second ? 1 : 0]) << "fit " << fit;
+  }
+  // Without validation starts it refuses to run, naming what is missing.
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { aggregation.run(c.linear, stage, c.rest_data, c.pool); },
+      {"validation_success", "validation starts"}));
+}
+
 TEST(GammaSelection, NamesRoundTripAndUnknownOnesAreRefused) {
-  for (auto s : {kfb::GammaSelection::kCrossValidation, kfb::GammaSelection::kPoolCost})
+  for (auto s : {kfb::GammaSelection::kCrossValidation, kfb::GammaSelection::kPoolCost,
+                 kfb::GammaSelection::kValidationSuccess})
     EXPECT_EQ(kfb::gammaSelectionFromString(kfb::toString(s)), s);
   EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
       [] { kfb::gammaSelectionFromString("cv"); }, {"gamma_selection", "cv", "pool_cost"}));
