@@ -10,7 +10,7 @@
 #   bash scripts/coverage-variants.sh metric       stage 2's input map (velocity_scale): block
 #                                                  "coverage-velocity-scale" (about 13 minutes)
 #   bash scripts/coverage-variants.sh gamma        how the aggregation chooses γ: block
-#                                                  "coverage-gamma-selection" (about 13 minutes)
+#                                                  "coverage-gamma-selection" (about 30 minutes)
 # KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -39,6 +39,10 @@ declare -A configs=(
   [aggregation-2-pool-cost]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "pool_cost"}}}'
   [aggregation-2-velocity-0.3-pool-cost]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "pool_cost"}, "vkoga": {"velocity_scale": 0.3, "gamma_grid": [0.03, 0.1, 0.3]}}}'
   [aggregation-2-velocity-0.5-control-pool-cost]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "pool_cost"}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
+  [aggregation-2-pool-cost-validation]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "pool_cost", "validation": {"starts": 200}}}}'
+  [aggregation-2-validation-success]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}}}'
+  [aggregation-2-velocity-0.3-validation-success]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.3, "gamma_grid": [0.03, 0.1, 0.3]}}}'
+  [aggregation-2-velocity-0.5-control-validation-success]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
   [aggregation-3-velocity-0.5-control-pool-cost]='{"pipeline": {"aggregation": {"rounds": 3, "gamma_selection": "pool_cost"}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
   [aggregation-2-velocity-0.5-gamma-0.1-1100-centres]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.1], "centers": 1100}}}'
 )
@@ -55,9 +59,12 @@ case ${1:-moving} in
       aggregation-2-velocity-0.5-gamma-0.1-1100-centres)
     images=() ;;
   gamma) block=coverage-gamma-selection
-    order=(aggregation-2 aggregation-2-pool-cost aggregation-2-velocity-0.3
-      aggregation-2-velocity-0.3-pool-cost aggregation-2-velocity-0.5-gamma-0.1-control
-      aggregation-2-velocity-0.5-control-pool-cost aggregation-3-velocity-0.5-control-pool-cost)
+    order=(aggregation-2 aggregation-2-pool-cost aggregation-2-pool-cost-validation
+      aggregation-2-validation-success aggregation-2-velocity-0.3
+      aggregation-2-velocity-0.3-pool-cost aggregation-2-velocity-0.3-validation-success
+      aggregation-2-velocity-0.5-gamma-0.1-control aggregation-2-velocity-0.5-control-pool-cost
+      aggregation-3-velocity-0.5-control-pool-cost
+      aggregation-2-velocity-0.5-control-validation-success)
     images=() ;;
   *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric or gamma)" >&2; exit 2 ;;
 esac
@@ -81,7 +88,13 @@ GAMMAS = block == "coverage-gamma-selection"  # this block says which γ each fi
 def kept_gammas(train):
     fits = train.get("aggregation", {}).get("gamma_selection")
     if fits:
-        return " → ".join(f"{f['gamma']:g}" for f in fits) + " (pool cost)"
+        kept = [next(c for c in f["candidates"] if c["gamma"] == f["gamma"]) for f in fits]
+        if "successes" in kept[-1]:  # judged on the validation starts: the last fit's rate too
+            return (" → ".join(f"{f['gamma']:g}" for f in fits) +
+                    f" (validation success; {kept[-1]['successes']}/{kept[-1]['judged']} there)")
+        held_out = train["aggregation"].get("validation_starts", 0) > 0
+        return " → ".join(f"{f['gamma']:g}" for f in fits) + \
+            (" (cost on validation starts)" if held_out else " (pool cost)")
     cv = train["aggregation"].get("cross_validation", {})
     how = "cross-validation" if len(cv.get("gammas", [])) > 1 else "fixed"
     return f"{train['aggregation']['gamma']:g} ({how})"

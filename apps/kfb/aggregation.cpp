@@ -194,7 +194,8 @@ AggregatedStage aggregatedResidualStage(const Config& config,
                                              progressOn(progress), checkpoint, validation);
 
   json rounds = json::array();
-  long solves = 0;
+  // Every open loop solved offline: the validation's optima (held out) and the rounds' solves.
+  long solves = static_cast<long>(result.validation_optima.size());
   for (const auto& r : result.rounds) {
     rounds.push_back(roundJson(r));
     solves += static_cast<long>(r.solves.size());

@@ -77,9 +77,8 @@ json stageJson(const StageReportTpl<double>& report, const SampleSetTpl<double>&
               {"memory_bytes", fit.memory_bytes},
               {"seconds", fit.seconds}};
   if (const auto& map = fit.expansion.inputMap(); map.size()) {
-    const bool diagonal = map.rows() == map.cols() && map.isDiagonal(0.0);
     out["input_map"] =
-        diagonal
+        fit.expansion.hasDiagonalInputMap()
             ? json{{"diagonal", std::vector<double>(map.diagonal().begin(), map.diagonal().end())}}
             : json{{"rows", map.rows()}, {"cols", map.cols()}};
   }

@@ -56,6 +56,8 @@ class KernelExpansionTpl {
   bool hasInputMap() const { return input_map_.size() != 0; }
   /// L (r × d), or an empty matrix for none.
   const MatrixXs& inputMap() const { return input_map_; }
+  /// Whether L is square and diagonal (then it is applied by d products).
+  bool hasDiagonalInputMap() const { return diagonal_map_; }
   /// \brief z = Lx (x itself without an input map); `z` of size centerDim(), allocation-free.
   void mapInput(const Eigen::Ref<const VectorXs>& x, Eigen::Ref<VectorXs> z) const;
   /// Squared norms of the centres (precomputed for evaluation).

@@ -47,6 +47,7 @@ TEST(KernelExpansion, AnInputMapComparesZEqualsLxWithTheCentres) {
   EXPECT_EQ(s.inputDim(), 4);
   EXPECT_EQ(s.centerDim(), 3);
   EXPECT_TRUE(s.hasInputMap());
+  EXPECT_FALSE(s.hasDiagonalInputMap());
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(6, 4);
   const Eigen::MatrixXd batch = s.evaluateRows(x);
   for (int i = 0; i < 6; ++i) {
@@ -70,6 +71,7 @@ TEST(KernelExpansion, AnInputMapComparesZEqualsLxWithTheCentres) {
   // A diagonal map (per-coordinate scales, evaluated by products in evaluate()).
   const Eigen::Vector3d scales(1.0, 0.3, 2.0);
   const KernelExpansion scaled(kernel, centers, alpha, Eigen::MatrixXd(scales.asDiagonal()));
+  EXPECT_TRUE(scaled.hasDiagonalInputMap());
   const Eigen::MatrixXd x3 = Eigen::MatrixXd::Random(6, 3);
   for (int i = 0; i < 6; ++i) {
     Eigen::VectorXd sum = Eigen::VectorXd::Zero(2);
