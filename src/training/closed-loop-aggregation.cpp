@@ -136,8 +136,8 @@ struct ClosedLoopAggregation::PoolLoops {
   std::vector<Eigen::VectorXd> final_state;
 };
 
-// A fit and, if its γ was chosen by the pool cost, the winner's loops (the next round's
-// candidates) and every candidate's score.
+// A fit and, if its γ was chosen by closed loops, every candidate's score and — if they were the
+// pool's — the winner's loops (the next round's candidates).
 struct ClosedLoopAggregation::SelectedFit {
   MultiStageSurrogateTpl<double> surrogate;
   StageReportTpl<double> report;
@@ -304,7 +304,7 @@ bool ranksBefore(const GammaCandidate& a, const GammaCandidate& b, bool by_verdi
 
 }  // namespace
 
-ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByPoolCost(
+ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByClosedLoops(
     const MultiStageSurrogateTpl<double>& base,
     const StageSpecTpl<double>& stage,
     const SampleSetTpl<double>& data,
@@ -364,13 +364,14 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
   if (data.size() == 0) throw InvalidArgument("aggregation: the stage's initial data are empty");
   data.validate();
 
-  const bool by_pool_cost = options_.gamma_selection != GammaSelection::kCrossValidation;
+  const bool by_closed_loops = options_.gamma_selection != GammaSelection::kCrossValidation;
   std::vector<OpenLoopRecord> optima;
   if (options_.gamma_selection == GammaSelection::kValidationSuccess)
     optima = solveValidation(validation, progress, checkpoint);
   const auto fit = [&](const StageSpecTpl<double>& spec, const std::string& label) {
-    if (by_pool_cost)
-      return fitByPoolCost(base, spec, data, pool, validation, optima, labelled(progress, label));
+    if (by_closed_loops)
+      return fitByClosedLoops(base, spec, data, pool, validation, optima,
+                              labelled(progress, label));
     Fitted fitted = fitStage(base, spec, data, labelled(progress, label));
     return SelectedFit{std::move(fitted.surrogate), std::move(fitted.report), std::nullopt, {}};
   };
@@ -378,14 +379,14 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
   // Later rounds keep the first fit's γ: a new cross-validation per round costs more than the
   // fit and, on data that grow by a few percent, rarely moves.
   StageSpecTpl<double> refit = stage;
-  if (!by_pool_cost && !options_.reselect_gamma && !stage.gamma_grid.empty()) {
+  if (!by_closed_loops && !options_.reselect_gamma && !stage.gamma_grid.empty()) {
     refit.gamma = selected.report.fit.expansion.kernel().gamma();
     refit.gamma_grid.clear();
   }
   AggregationResult result(std::move(selected.surrogate), std::move(selected.report));
   result.validation_optima = optima;  // a copy: every later fit is judged against them
   const auto recordSelection = [&](SelectedFit& s) {
-    if (!by_pool_cost) return;
+    if (!by_closed_loops) return;
     result.gamma_candidates.push_back(std::move(s.candidates));
     result.selected_gammas.push_back(result.surrogate.stages().back().kernel().gamma());
   };

@@ -231,7 +231,7 @@ class ClosedLoopAggregation {
                      const std::vector<Eigen::VectorXd>& pool,
                      const Progress& progress) const;
   std::vector<AggregationPick> picksOf(PoolLoops loops, AggregationRound& round) const;
-  SelectedFit fitByPoolCost(const MultiStageSurrogateTpl<double>& base,
+  SelectedFit fitByClosedLoops(const MultiStageSurrogateTpl<double>& base,
                             const StageSpecTpl<double>& stage,
                             const SampleSetTpl<double>& data,
                             const std::vector<Eigen::VectorXd>& pool,
