@@ -11,6 +11,8 @@
 #                                                  "coverage-velocity-scale" (about 13 minutes)
 #   bash scripts/coverage-variants.sh gamma        how the aggregation chooses γ: block
 #                                                  "coverage-gamma-selection" (about 30 minutes)
+#   bash scripts/coverage-variants.sh keep-best    four rounds, the best-validated fit kept:
+#                                                  block "coverage-keep-best-fit" (about 15 minutes)
 # KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -43,6 +45,10 @@ declare -A configs=(
   [aggregation-2-validation-success]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}}}'
   [aggregation-2-velocity-0.3-validation-success]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.3, "gamma_grid": [0.03, 0.1, 0.3]}}}'
   [aggregation-2-velocity-0.5-control-validation-success]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
+  [aggregation-4-validation-success]='{"pipeline": {"aggregation": {"rounds": 4, "gamma_selection": "validation_success", "validation": {"starts": 200}}}}'
+  [aggregation-4-validation-success-keep-best]='{"pipeline": {"aggregation": {"rounds": 4, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}}}}'
+  [aggregation-4-velocity-0.5-control-validation-success]='{"pipeline": {"aggregation": {"rounds": 4, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
+  [aggregation-4-velocity-0.5-control-validation-success-keep-best]='{"pipeline": {"aggregation": {"rounds": 4, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
   [aggregation-3-velocity-0.5-control-pool-cost]='{"pipeline": {"aggregation": {"rounds": 3, "gamma_selection": "pool_cost"}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
   [aggregation-2-velocity-0.5-gamma-0.1-1100-centres]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.1], "centers": 1100}}}'
 )
@@ -66,7 +72,13 @@ case ${1:-moving} in
       aggregation-3-velocity-0.5-control-pool-cost
       aggregation-2-velocity-0.5-control-validation-success)
     images=() ;;
-  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric or gamma)" >&2; exit 2 ;;
+  keep-best) block=coverage-keep-best-fit
+    order=(aggregation-4-validation-success aggregation-4-validation-success-keep-best
+      aggregation-4-velocity-0.5-control-validation-success
+      aggregation-4-velocity-0.5-control-validation-success-keep-best)
+    images=() ;;
+  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma or keep-best)" >&2
+    exit 2 ;;
 esac
 for name in "${order[@]}"; do
   echo "coverage-variants: $name" >&2
@@ -81,17 +93,21 @@ from docs_block import replace_block, stamp
 
 work, block, images, order = pathlib.Path(sys.argv[1]), sys.argv[2], sys.argv[3].split(), sys.argv[4:]
 SET_ARGUMENT = {"coverage-variants": "", "coverage-aggregation": " aggregation",
-                "coverage-velocity-scale": " metric", "coverage-gamma-selection": " gamma"}
-GAMMAS = block == "coverage-gamma-selection"  # this block says which γ each fit kept
+                "coverage-velocity-scale": " metric", "coverage-gamma-selection": " gamma",
+                "coverage-keep-best-fit": " keep-best"}
+# These blocks say which γ each fit kept.
+GAMMAS = block in ("coverage-gamma-selection", "coverage-keep-best-fit")
 
 
 def kept_gammas(train):
     fits = train.get("aggregation", {}).get("gamma_selection")
     if fits:
         kept = [next(c for c in f["candidates"] if c["gamma"] == f["gamma"]) for f in fits]
-        if "successes" in kept[-1]:  # judged on the validation starts: the last fit's rate too
-            return (" → ".join(f"{f['gamma']:g}" for f in fits) +
-                    f" (validation success; {kept[-1]['successes']}/{kept[-1]['judged']} there)")
+        if "successes" in kept[-1]:  # judged on the validation starts: each fit's successes
+            kept_fit = train["aggregation"].get("kept_fit", "")
+            return (" → ".join(f"{f['gamma']:g}" for f in fits) + " (validation success: " +
+                    " → ".join(str(k["successes"]) for k in kept) +
+                    f" of {kept[-1]['judged']}; kept: {kept_fit})")
         held_out = train["aggregation"].get("validation_starts", 0) > 0
         return " → ".join(f"{f['gamma']:g}" for f in fits) + \
             (" (cost on validation starts)" if held_out else " (pool cost)")

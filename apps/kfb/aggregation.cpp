@@ -200,14 +200,17 @@ AggregatedStage aggregatedResidualStage(const Config& config,
     rounds.push_back(roundJson(r));
     solves += static_cast<long>(r.solves.size());
   }
-  json summary = {{"cache_key", key},
-                  {"cache", "computed"},
-                  {"pool", p.aggregation_pool},
-                  {"validation_starts", validation.size()},
-                  {"rounds", rounds},
-                  {"open_loop_solves", solves},
-                  {"samples_added", result.data.size() - obstacle.size()},
-                  {"gamma", result.last_fit.fit.expansion.kernel().gamma()}};
+  json summary = {
+      {"cache_key", key},
+      {"cache", "computed"},
+      {"pool", p.aggregation_pool},
+      {"validation_starts", validation.size()},
+      {"rounds", rounds},
+      {"open_loop_solves", solves},
+      {"samples_added", result.data.size() - obstacle.size()},
+      {"kept_fit", result.kept_fit == 0 ? std::string("first")
+                                        : "after round " + std::to_string(result.kept_fit)},
+      {"gamma", result.last_fit.fit.expansion.kernel().gamma()}};
   if (result.first_fit.cross_validation)
     summary["cross_validation"] = crossValidationJson(result.first_fit);
   if (!result.gamma_candidates.empty()) summary["gamma_selection"] = gammaSelectionJson(result);

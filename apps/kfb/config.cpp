@@ -299,7 +299,8 @@ Config parseConfig(const std::string& text, const std::string& source) {
                    {"pick_spacing", nonNegative(a.pick_spacing)},
                    {"max_solves_per_round", count(a.max_solves_per_round, 1L, 1000000L)},
                    {"reselect_gamma", boolean(a.reselect_gamma)},
-                   {"gamma_selection", gammaSelection(a.gamma_selection)}})},
+                   {"gamma_selection", gammaSelection(a.gamma_selection)},
+                   {"keep_best_fit", boolean(a.keep_best_fit)}})},
              {"sample_step", positive(config.pipeline.sample_step)},
              {"sample_until", positive(config.pipeline.sample_until)},
              {"open_loop_tol", positive(config.pipeline.open_loop_tol)},
@@ -370,6 +371,11 @@ Config parseConfig(const std::string& text, const std::string& source) {
     throw InvalidArgument(
         "config key 'pipeline.aggregation.gamma_selection' = \"validation_success\" needs "
         "validation starts: set 'pipeline.aggregation.validation.starts' > 0");
+  if (config.pipeline.aggregation.keep_best_fit &&
+      config.pipeline.aggregation.gamma_selection != GammaSelection::kValidationSuccess)
+    throw InvalidArgument(
+        "config key 'pipeline.aggregation.keep_best_fit' = true needs "
+        "'pipeline.aggregation.gamma_selection' = \"validation_success\"");
   if (config.reduction.method != "craig-bampton")
     throw InvalidArgument("config key 'reduction.method' = \"" + config.reduction.method +
                           "\" is unknown: expected craig-bampton");
@@ -442,7 +448,8 @@ json aggregationJson(const PipelineConfig& p) {
           {"pick_spacing", a.pick_spacing},
           {"max_solves_per_round", a.max_solves_per_round},
           {"reselect_gamma", a.reselect_gamma},
-          {"gamma_selection", toString(a.gamma_selection)}};
+          {"gamma_selection", toString(a.gamma_selection)},
+          {"keep_best_fit", a.keep_best_fit}};
 }
 
 json coverageJson(const CoverageConfig& c) {

@@ -103,6 +103,10 @@ void AggregationOptions::validate() const {
     internal::throwOutOfRange("aggregation max_solves_per_round", max_solves_per_round,
                               "an integer >= 1");
   workerThreads(threads, 1);  // validates the count
+  if (keep_best_fit && gamma_selection != GammaSelection::kValidationSuccess)
+    throw InvalidArgument(
+        "aggregation keep_best_fit needs gamma_selection = validation_success, got " +
+        toString(gamma_selection));
   if (gamma_selection == GammaSelection::kValidationSuccess) {
     requirePositive("aggregation verdict success_factor", verdict.success_factor);
     requireNonNegative("aggregation verdict penetration_allowance", verdict.penetration_allowance);
@@ -143,6 +147,7 @@ struct ClosedLoopAggregation::SelectedFit {
   StageReportTpl<double> report;
   std::optional<PoolLoops> loops;
   std::vector<GammaCandidate> candidates;
+  std::size_t winner = 0;  ///< of the candidates
 };
 
 ClosedLoopAggregation::PoolLoops ClosedLoopAggregation::simulate(
@@ -345,6 +350,7 @@ ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByClosedLoops(
     }
   }
   best->candidates = std::move(candidates);
+  best->winner = best_index;
   return std::move(*best);
 }
 
@@ -385,12 +391,24 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
   }
   AggregationResult result(std::move(selected.surrogate), std::move(selected.report));
   result.validation_optima = optima;  // a copy: every later fit is judged against them
-  const auto recordSelection = [&](SelectedFit& s) {
-    if (!by_closed_loops) return;
-    result.gamma_candidates.push_back(std::move(s.candidates));
-    result.selected_gammas.push_back(result.surrogate.stages().back().kernel().gamma());
+  // With keep_best_fit: the fit of the most validation successes so far, and its data's size.
+  struct Kept {
+    MultiStageSurrogateTpl<double> surrogate;
+    StageReportTpl<double> report;
+    Eigen::Index samples;
+    int fit;
+    GammaCandidate score;
   };
-  recordSelection(selected);
+  std::optional<Kept> kept;
+  const auto recordSelection = [&](SelectedFit& s, int fit_index) {
+    if (!by_closed_loops) return;
+    const GammaCandidate winner = s.candidates[s.winner];
+    result.gamma_candidates.push_back(std::move(s.candidates));
+    result.selected_gammas.push_back(winner.gamma);
+    if (options_.keep_best_fit && (!kept || ranksBefore(winner, kept->score, true)))
+      kept = Kept{result.surrogate, result.last_fit, data.size(), fit_index, winner};
+  };
+  recordSelection(selected, 0);
   result.first_new_id = data.trajectory.empty()
                             ? 0
                             : *std::max_element(data.trajectory.begin(), data.trajectory.end()) + 1;
@@ -433,9 +451,16 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
     round.fit_seconds = since(t0);
     result.surrogate = std::move(selected.surrogate);
     result.last_fit = std::move(selected.report);
-    recordSelection(selected);
+    recordSelection(selected, r);
+    result.kept_fit = r;
     round.centers = result.surrogate.stages().back().numCenters();
     result.rounds.push_back(std::move(round));
+  }
+  if (kept && kept->fit != result.kept_fit) {
+    result.surrogate = std::move(kept->surrogate);
+    result.last_fit = std::move(kept->report);
+    result.kept_fit = kept->fit;
+    data = data.rows(0, kept->samples);
   }
   result.data = std::move(data);
   return result;

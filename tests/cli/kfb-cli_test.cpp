@@ -1354,6 +1354,11 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
                          .string() +
                      "' --data '" + data.string() + "' --out y",
                  "pipeline.aggregation.validation.starts");
+  expectBadInput(
+      "train --config '" +
+          writeConfig(R"({"pipeline": {"aggregation": {"keep_best_fit": true}}})").string() +
+          "' --data '" + data.string() + "' --out y",
+      "pipeline.aggregation.keep_best_fit");
 
   expectBadInput(
       "train --config '" +

@@ -55,6 +55,9 @@ struct SampleSetTpl {
   /// \brief Samples `first`, …, size() − 1 (what was appended after the first `first`).
   /// \throws InvalidArgument unless 0 ≤ first ≤ size()
   SampleSetTpl rowsFrom(Eigen::Index first) const;
+  /// \brief Samples `first`, …, first + count − 1.
+  /// \throws InvalidArgument unless 0 ≤ first, 0 ≤ count and first + count ≤ size()
+  SampleSetTpl rows(Eigen::Index first, Eigen::Index count) const;
 
   /// \throws InvalidArgument for inconsistent sizes, d or q < 1, or non-finite entries.
   void validate() const;

@@ -116,12 +116,19 @@ SampleSetTpl<Scalar> SampleSetTpl<Scalar>::rowsFrom(Eigen::Index first) const {
   if (first < 0 || first > size())
     throw InvalidArgument("sample set: rowsFrom(" + std::to_string(first) + ") outside 0 .. " +
                           std::to_string(size()));
-  const Eigen::Index count = size() - first;
+  return rows(first, size() - first);
+}
+
+template <typename Scalar>
+SampleSetTpl<Scalar> SampleSetTpl<Scalar>::rows(Eigen::Index first, Eigen::Index count) const {
+  if (first < 0 || count < 0 || first + count > size())
+    throw InvalidArgument("sample set: rows(" + std::to_string(first) + ", " +
+                          std::to_string(count) + ") outside 0 .. " + std::to_string(size()));
   SampleSetTpl out;
-  out.x = x.bottomRows(count);
-  out.y = y.bottomRows(count);
-  out.time = time.tail(count);
-  out.trajectory.assign(trajectory.begin() + first, trajectory.end());
+  out.x = x.middleRows(first, count);
+  out.y = y.middleRows(first, count);
+  out.time = time.segment(first, count);
+  out.trajectory.assign(trajectory.begin() + first, trajectory.begin() + first + count);
   return out;
 }
 

@@ -85,6 +85,11 @@ struct AggregationOptions {
   bool reselect_gamma = false;
   /// How γ is chosen (kPoolCost, kValidationSuccess: at every fit, whatever reselect_gamma says).
   GammaSelection gamma_selection = GammaSelection::kCrossValidation;
+  /// With kValidationSuccess: return the fit (the first, or the refit after some round) whose
+  /// kept law succeeded from the most validation starts (ties: the smaller mean log J/J*, then
+  /// the earlier), with the data it was fitted on, rather
+  /// than the last — the rounds do not improve the law monotonically (docs/coverage.md).
+  bool keep_best_fit = false;
   /// kValidationSuccess's verdict on a validation loop (validated when that selection is used).
   ClosedLoopVerdictRuleTpl<double> verdict{1e-2, 0, 1.05};
   /// Threads of the closed-loop simulations (0: all hardware threads); the solves use the
@@ -150,6 +155,10 @@ struct AggregationResult {
   /// each round) in grid order, and the γ kept of each; empty otherwise.
   std::vector<std::vector<GammaCandidate>> gamma_candidates;
   std::vector<double> selected_gammas;
+  /// The fit the surrogate is (0: the first, r: the refit after round r): the last, unless
+  /// AggregationOptions::keep_best_fit kept an earlier one — then `data` and `last_fit` are
+  /// that fit's too, and the later rounds are still reported.
+  int kept_fit = 0;
   /// With GammaSelection::kValidationSuccess: the validation starts' optimal open loops.
   std::vector<OpenLoopRecord> validation_optima;
   /// The trajectory ids of the solves start at the largest input id + 1, in round order.
@@ -232,12 +241,12 @@ class ClosedLoopAggregation {
                      const Progress& progress) const;
   std::vector<AggregationPick> picksOf(PoolLoops loops, AggregationRound& round) const;
   SelectedFit fitByClosedLoops(const MultiStageSurrogateTpl<double>& base,
-                            const StageSpecTpl<double>& stage,
-                            const SampleSetTpl<double>& data,
-                            const std::vector<Eigen::VectorXd>& pool,
-                            const std::vector<Eigen::VectorXd>& validation,
-                            const std::vector<OpenLoopRecord>& optima,
-                            const Progress& progress) const;
+                               const StageSpecTpl<double>& stage,
+                               const SampleSetTpl<double>& data,
+                               const std::vector<Eigen::VectorXd>& pool,
+                               const std::vector<Eigen::VectorXd>& validation,
+                               const std::vector<OpenLoopRecord>& optima,
+                               const Progress& progress) const;
   std::vector<OpenLoopRecord> solveValidation(const std::vector<Eigen::VectorXd>& validation,
                                               const Progress& progress,
                                               const RoundCheckpoint& checkpoint) const;

@@ -67,6 +67,12 @@ TEST(SampleSet, RowsFromUndoesAnAppend) {
   EXPECT_EQ(s.rowsFrom(s.size()).size(), 0);
   EXPECT_THROW(s.rowsFrom(s.size() + 1), kfb::InvalidArgument);
   EXPECT_THROW(s.rowsFrom(-1), kfb::InvalidArgument);
+  // rows(0, n) undoes an append too (the prefix), and rows() refuses ranges outside the set.
+  expectIdentical(twice.rows(0, s.size()), s);
+  expectIdentical(twice.rows(s.size(), tail.size()), tail);
+  EXPECT_EQ(s.rows(1, 0).size(), 0);
+  EXPECT_THROW(s.rows(1, s.size()), kfb::InvalidArgument);
+  EXPECT_THROW(s.rows(0, -1), kfb::InvalidArgument);
 }
 
 TEST(SampleSetFile, BinaryAndCsvRoundTripsAreExact) {

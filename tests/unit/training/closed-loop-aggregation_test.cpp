@@ -371,6 +371,59 @@ TEST(ClosedLoopAggregation, ValidationSuccessKeepsTheGammaOfTheMostSuccesses) {
       {"validation_success", "validation starts"}));
 }
 
+// keep_best_fit returns the fit whose kept law succeeded from the most validation starts (ties:
+// the smaller mean log J/J*, then the earlier), fitted on the data it had: the same fit again
+// from that data prefix.
+TEST(ClosedLoopAggregation, KeepBestFitReturnsTheBestValidatedFitWithItsData) {
+  const SmallCase& c = smallCase();
+  kfb::AggregationOptions options = oneRound();
+  options.rounds = 2;
+  options.gamma_selection = kfb::GammaSelection::kValidationSuccess;
+  options.keep_best_fit = true;
+  options.verdict = {1e-2, 4e-3, 1.05};
+  kfb::StageSpecTpl<double> stage = c.stage;
+  stage.gamma_grid = {0.03, 0.3};
+  // The training starts themselves: a case where the refit after round 1 validates best (2 of 2
+  // against 1 of 2 for the others), so the data must be cut back to that fit's.
+  const std::vector<Eigen::VectorXd> validation = {c.model.startState(8, 4, 0, 0),
+                                                   c.model.startState(9, 0, 0, 0)};
+  const kfb::ClosedLoopAggregation aggregation(c.batch, kfb::ClosedLoopOptions(), options);
+  const auto result = aggregation.run(c.linear, stage, c.rest_data, c.pool, {}, {}, validation);
+  const std::size_t fits = result.gamma_candidates.size();
+  ASSERT_GE(fits, 2u);
+  int best = -1;
+  long best_successes = -1;
+  double best_log_ratio = HUGE_VAL;
+  for (std::size_t f = 0; f < fits; ++f)
+    for (const auto& candidate : result.gamma_candidates[f])
+      if (candidate.gamma == result.selected_gammas[f] &&
+          (candidate.successes > best_successes ||
+           (candidate.successes == best_successes &&
+            candidate.mean_log_cost_ratio < best_log_ratio))) {
+        best = static_cast<int>(f);
+        best_successes = candidate.successes;
+        best_log_ratio = candidate.mean_log_cost_ratio;
+      }
+  EXPECT_EQ(result.kept_fit, best);
+  EXPECT_LT(result.kept_fit, static_cast<int>(fits) - 1);  // an earlier fit, as the case is meant
+  Eigen::Index samples = c.rest_data.size();
+  for (int r = 0; r < best; ++r) samples += result.rounds[std::size_t(r)].samples_added;
+  ASSERT_EQ(result.data.size(), samples);
+  kfb::StageSpecTpl<double> spec = c.stage;
+  spec.gamma = result.selected_gammas[std::size_t(best)];
+  kfb::MultiStageTrainer trainer(c.linear);
+  trainer.addStage(spec, result.data.x, result.data.y, result.data.trajectory);
+  for (const auto& x0 : validation)
+    EXPECT_LE((result.surrogate.evaluate(x0) - trainer.surrogate().evaluate(x0)).norm(),
+              1e-12 * trainer.surrogate().evaluate(x0).norm());
+  // Only with a validation selection.
+  kfb::AggregationOptions bad = options;
+  bad.gamma_selection = kfb::GammaSelection::kPoolCost;
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), bad); },
+      {"keep_best_fit", "validation_success"}));
+}
+
 TEST(GammaSelection, NamesRoundTripAndUnknownOnesAreRefused) {
   for (auto s : {kfb::GammaSelection::kCrossValidation, kfb::GammaSelection::kPoolCost,
                  kfb::GammaSelection::kValidationSuccess})
