@@ -16,6 +16,11 @@ namespace {
 using json = nlohmann::json;
 namespace fs = std::filesystem;
 
+// How the summaries name fit k: 0 is the first, k the refit after round k.
+std::string fitName(std::size_t k) {
+  return k == 0 ? std::string("first") : "after round " + std::to_string(k);
+}
+
 // Everything the aggregation depends on: the data and the training settings (not the threads:
 // the result is the same for any count).
 std::string aggregationKey(const Config& config) {
@@ -63,7 +68,8 @@ json roundJson(const AggregationRound& r) {
             {"fit", r.fit_seconds}}}};
 }
 
-// Each fit's γ candidates of a pool-cost selection: what each γ's law did from the pool.
+// Each fit's γ candidates of a closed-loop selection: what each γ's law did from the starts it
+// was scored on (the pool's or the validation's).
 json gammaSelectionJson(const AggregationResult& result) {
   json fits = json::array();
   for (std::size_t k = 0; k < result.gamma_candidates.size(); ++k) {
@@ -82,32 +88,11 @@ json gammaSelectionJson(const AggregationResult& result) {
       }
       candidates.push_back(std::move(candidate));
     }
-    fits.push_back({{"fit", k == 0 ? std::string("first") : "after round " + std::to_string(k)},
-                    {"gamma", result.selected_gammas[k]},
-                    {"candidates", candidates}});
+    fits.push_back(
+        {{"fit", fitName(k)}, {"gamma", result.selected_gammas[k]}, {"candidates", candidates}});
   }
   return fits;
 }
-
-}  // namespace
-
-std::string aggregationWarning(const std::vector<AggregationRound>& rounds) {
-  for (std::size_t k = 0; k < rounds.size(); ++k) {
-    const AggregationRound& r = rounds[k];
-    if (2 * r.missed_target <= r.loops) continue;
-    return "aggregation round " + std::to_string(k + 1) + ": the law fitted " +
-           (k == 0 ? std::string("first") : "after round " + std::to_string(k)) +
-           " missed the target from " + std::to_string(r.missed_target) + " of its " +
-           std::to_string(r.loops) +
-           " pool loops, so the states picked on them teach the next fit from inside a failing "
-           "law; check the stage's gamma (pipeline.vkoga.gamma_grid: a fixed value, or "
-           "pipeline.aggregation.gamma_selection: pool_cost) and metric "
-           "(pipeline.vkoga.velocity_scale)";
-  }
-  return {};
-}
-
-namespace {
 
 // `count` Halton points of the aggregation's box after `skip`, outside the obstacle; `key` names
 // the config object in errors.
@@ -131,6 +116,21 @@ std::vector<Eigen::VectorXd> aggregationStarts(const Config& config,
 }
 
 }  // namespace
+
+std::string aggregationWarning(const std::vector<AggregationRound>& rounds) {
+  for (std::size_t k = 0; k < rounds.size(); ++k) {
+    const AggregationRound& r = rounds[k];
+    if (2 * r.missed_target <= r.loops) continue;
+    return "aggregation round " + std::to_string(k + 1) + ": the law fitted " + fitName(k) +
+           " missed the target from " + std::to_string(r.missed_target) + " of its " +
+           std::to_string(r.loops) +
+           " pool loops, so the states picked on them teach the next fit from inside a failing "
+           "law; check the stage's gamma (pipeline.vkoga.gamma_grid: a fixed value, or "
+           "pipeline.aggregation.gamma_selection: validation_success) and metric "
+           "(pipeline.vkoga.velocity_scale)";
+  }
+  return {};
+}
 
 std::vector<Eigen::VectorXd> aggregationPool(const Config& config, const Plant& plant) {
   return aggregationStarts(config, plant, config.pipeline.aggregation_pool,
@@ -200,17 +200,15 @@ AggregatedStage aggregatedResidualStage(const Config& config,
     rounds.push_back(roundJson(r));
     solves += static_cast<long>(r.solves.size());
   }
-  json summary = {
-      {"cache_key", key},
-      {"cache", "computed"},
-      {"pool", p.aggregation_pool},
-      {"validation_starts", validation.size()},
-      {"rounds", rounds},
-      {"open_loop_solves", solves},
-      {"samples_added", result.data.size() - obstacle.size()},
-      {"kept_fit", result.kept_fit == 0 ? std::string("first")
-                                        : "after round " + std::to_string(result.kept_fit)},
-      {"gamma", result.last_fit.fit.expansion.kernel().gamma()}};
+  json summary = {{"cache_key", key},
+                  {"cache", "computed"},
+                  {"pool", p.aggregation_pool},
+                  {"validation_starts", validation.size()},
+                  {"rounds", rounds},
+                  {"open_loop_solves", solves},
+                  {"samples_added", result.data.size() - obstacle.size()},
+                  {"kept_fit", fitName(static_cast<std::size_t>(result.kept_fit))},
+                  {"gamma", result.last_fit.fit.expansion.kernel().gamma()}};
   if (result.first_fit.cross_validation)
     summary["cross_validation"] = crossValidationJson(result.first_fit);
   if (!result.gamma_candidates.empty()) summary["gamma_selection"] = gammaSelectionJson(result);

@@ -80,10 +80,8 @@ Setter gammaSelection(GammaSelection& target) {
     if (!v.is_string()) wrongType(key, v, "a string");
     try {
       target = gammaSelectionFromString(v.get<std::string>());
-    } catch (const InvalidArgument&) {
-      throw InvalidArgument(
-          "config key '" + key + "' = " + v.dump() +
-          " is unknown: expected cross_validation, pool_cost or validation_success");
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument("config key '" + key + "': " + e.what());  // e lists the names
     }
   };
 }

@@ -45,7 +45,8 @@ enum class GammaSelection {
   kValidationSuccess,
 };
 std::string toString(GammaSelection selection);
-/// \throws InvalidArgument for a name other than "cross_validation" or "pool_cost".
+/// \throws InvalidArgument for a name other than "cross_validation", "pool_cost" or
+/// "validation_success" (the message lists them).
 GammaSelection gammaSelectionFromString(const std::string& name);
 
 /// \brief Settings of closed-loop-driven aggregation (docs/coverage.md, "Aggregation").
@@ -136,8 +137,9 @@ struct AggregationRound {
   long resumed_solves = 0;             ///< of them, loaded from the round's checkpoint
   long samples_added = 0;
   Eigen::Index centers = 0;  ///< of the stage refitted after this round
-  /// With GammaSelection::kPoolCost, fit_seconds holds every candidate's fit and pool loops
-  /// (the winner's loops are the next round's, whose simulate_seconds is then about 0).
+  /// With a closed-loop selection (kPoolCost, kValidationSuccess), fit_seconds holds every
+  /// candidate's fit and loops; where the candidates are scored on the pool, the winner's loops
+  /// are the next round's, whose simulate_seconds is then about 0.
   double simulate_seconds = 0, solve_seconds = 0, fit_seconds = 0;
 };
 
@@ -151,8 +153,9 @@ struct AggregationResult {
   SampleSetTpl<double> data;
   std::vector<AggregationRound> rounds;  ///< rounds that ran (fewer if the pool was covered)
   StageReportTpl<double> first_fit, last_fit;
-  /// With GammaSelection::kPoolCost: the candidates of every fit (the first, then the refit after
-  /// each round) in grid order, and the γ kept of each; empty otherwise.
+  /// With a closed-loop selection (kPoolCost, kValidationSuccess): the candidates of every fit
+  /// (the first, then the refit after each round) in grid order, and the γ kept of each; empty
+  /// with kCrossValidation.
   std::vector<std::vector<GammaCandidate>> gamma_candidates;
   std::vector<double> selected_gammas;
   /// The fit the surrogate is (0: the first, r: the refit after round r): the last, unless
@@ -205,14 +208,14 @@ class ClosedLoopAggregation {
 
   /// \param[in] base the stages kept as they are (e.g. the linear stage)
   /// \param[in] stage how the last stage is fitted on top of `base` (its γ grid is used by the
-  /// first fit only, unless options.reselect_gamma or options.gamma_selection is kPoolCost;
-  /// kPoolCost with an empty grid uses `stage.gamma`)
+  /// first fit only, unless options.reselect_gamma or a closed-loop selection (kPoolCost,
+  /// kValidationSuccess) is asked for; these with an empty grid use `stage.gamma`)
   /// \param[in] data the last stage's initial samples (non-empty)
   /// \param[in] pool the starts the loops run from (full states)
   /// \param[in] progress optional
   /// \param[in] checkpoint optional, the checkpoint of each round's solves
-  /// \param[in] validation the starts a GammaSelection::kPoolCost selection scores the laws on
-  /// (full states; empty: the pool's); kValidationSuccess needs them
+  /// \param[in] validation the held-out starts a closed-loop selection scores the laws on (full
+  /// states); kPoolCost without them scores on the pool, kValidationSuccess needs them
   /// \throws InvalidArgument for kValidationSuccess without validation starts
   /// \throws Interrupted if a round's checkpoint asked to stop
   AggregationResult run(const MultiStageSurrogateTpl<double>& base,

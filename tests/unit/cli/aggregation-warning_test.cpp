@@ -28,6 +28,8 @@ TEST(AggregationWarning, NamesTheFirstRoundWhoseLawMissedTheTargetFromMostOfTheP
             std::string::npos)
       << warning;
   EXPECT_NE(warning.find("pipeline.vkoga.gamma_grid"), std::string::npos);
+  // The selection measured to hold the coverage (docs/coverage.md, "Choosing γ by closed loops").
+  EXPECT_NE(warning.find("gamma_selection: validation_success"), std::string::npos) << warning;
   EXPECT_NE(kfb::cli::aggregationWarning({round(10, 6)}).find("the law fitted first"),
             std::string::npos);
 }
