@@ -315,7 +315,8 @@ Config parseConfig(const std::string& text, const std::string& source) {
                       {"gamma_grid", numbers(config.pipeline.gamma_grid)},
                       {"folds", count(config.pipeline.folds, 2, 1000)},
                       {"select_on", stringValue(config.pipeline.select_on)},
-                      {"velocity_scale", positive(config.pipeline.velocity_scale)}})},
+                      {"velocity_scale", positive(config.pipeline.velocity_scale)},
+                      {"regularization", nonNegative(config.pipeline.regularization)}})},
              {"threads", count(config.pipeline.threads, 0, 1024)}})},
        {"robustness", object({{"starts", startList(r.starts)},
                               {"grid", object({{"dx", range(r.dx)},
@@ -492,7 +493,8 @@ json pipelineJson(const PipelineConfig& p) {
             {"gamma_grid", p.gamma_grid},
             {"folds", p.folds},
             {"select_on", p.select_on},
-            {"velocity_scale", p.velocity_scale}}},
+            {"velocity_scale", p.velocity_scale},
+            {"regularization", p.regularization}}},
           {"threads", p.threads}};
 }
 

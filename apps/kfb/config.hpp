@@ -66,6 +66,9 @@ struct PipelineConfig {
   /// Stage 2 compares states in z = (q, velocity_scale·q̇), x = [q; q̇]: its input map
   /// (KernelExpansionTpl), 1 for none (the paper's isotropic kernel); docs/coverage.md.
   double velocity_scale = 1;
+  /// Stage 2's ridge λ ≥ 0: it solves (K + λI)α = Y on its centres (VkogaOptions), 0:
+  /// interpolation.
+  double regularization = 0;
   int threads = 0;  ///< 0: all cores
 };
 

@@ -1094,6 +1094,34 @@ TEST_F(KfbCli, PipelineOnAFewStarts) {
     EXPECT_EQ(diagonal[std::size_t(i)], i < n / 2 ? 1.0 : 0.5);
     EXPECT_EQ(stage2.inputMap()(i, i), diagonal[std::size_t(i)]);
   }
+
+  // pipeline.vkoga.regularization = λ: stage 2 solves (K + λI)α = Y on its centres, so at each
+  // centre c (an obstacle sample) s₂(c) + λα_c equals the sample's residual y − s₁(c) — the
+  // definition, checked on the file; the interpolating fit above leaves no such gap.
+  const double lambda = 0.5;
+  r = run("train --config '" +
+          writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
+                                       "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
+                                       "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40,
+                                                 "regularization": 0.5}}})")
+              .string() +
+          "' --data '" + data.string() + "' --out '" + (dir_ / "ridge.kfbs").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const kfb::MultiStageSurrogate ridge = kfb::loadSurrogate((dir_ / "ridge.kfbs").string());
+  ASSERT_EQ(ridge.numStages(), 2);
+  const auto& ridge2 = ridge.stages()[1];
+  double largest_gap = 0;
+  for (Eigen::Index j = 0; j < ridge2.numCenters(); ++j) {
+    const Eigen::VectorXd c = ridge2.centers().row(j).transpose();
+    Eigen::Index i = 0;
+    EXPECT_EQ((samples.x.rowwise() - c.transpose()).rowwise().norm().minCoeff(&i), 0.0);
+    const Eigen::VectorXd target = samples.y.row(i).transpose() - ridge.stages()[0].evaluate(c);
+    const Eigen::VectorXd gap = lambda * ridge2.coefficients().row(j).transpose();
+    EXPECT_LT((ridge2.evaluate(c) + gap - target).norm(), 1e-8 * (1 + target.norm()))
+        << "centre " << j;
+    largest_gap = std::max(largest_gap, gap.norm() / (1 + target.norm()));
+  }
+  EXPECT_GT(largest_gap, 1e-6) << "a ridge of 0.5 that does not smooth";
 }
 
 // config `reduction`: the offline steps run on the reduced model, every closed loop on the
