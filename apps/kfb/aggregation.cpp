@@ -77,6 +77,7 @@ json gammaSelectionJson(const AggregationResult& result) {
     for (const GammaCandidate& c : result.gamma_candidates[k]) {
       json candidate = {
           {"gamma", c.gamma},
+          {"regularization", c.regularization},
           {"failed_loops", c.failed_loops},
           {"missed_target", c.missed_target},
           {"mean_log_cost", c.mean_log_cost},
@@ -88,8 +89,10 @@ json gammaSelectionJson(const AggregationResult& result) {
       }
       candidates.push_back(std::move(candidate));
     }
-    fits.push_back(
-        {{"fit", fitName(k)}, {"gamma", result.selected_gammas[k]}, {"candidates", candidates}});
+    fits.push_back({{"fit", fitName(k)},
+                    {"gamma", result.selected_gammas[k]},
+                    {"regularization", result.selected_regularizations[k]},
+                    {"candidates", candidates}});
   }
   return fits;
 }
@@ -159,6 +162,7 @@ AggregatedStage aggregatedResidualStage(const Config& config,
                                             obstacle.inputDim(), obstacle.outputDim());
       stage.gamma = cached.at("gamma").get<double>();
       stage.gamma_grid.clear();
+      stage.vkoga.regularization = cached.at("regularization").get<double>();
       MultiStageTrainerTpl<double> trainer(base);
       trainer.addStage(stage, data.x, data.y, data.trajectory, progressOn(progress));
       cached["cache"] = "reused";
@@ -200,15 +204,20 @@ AggregatedStage aggregatedResidualStage(const Config& config,
     rounds.push_back(roundJson(r));
     solves += static_cast<long>(r.solves.size());
   }
-  json summary = {{"cache_key", key},
-                  {"cache", "computed"},
-                  {"pool", p.aggregation_pool},
-                  {"validation_starts", validation.size()},
-                  {"rounds", rounds},
-                  {"open_loop_solves", solves},
-                  {"samples_added", result.data.size() - obstacle.size()},
-                  {"kept_fit", fitName(static_cast<std::size_t>(result.kept_fit))},
-                  {"gamma", result.last_fit.fit.expansion.kernel().gamma()}};
+  json summary = {
+      {"cache_key", key},
+      {"cache", "computed"},
+      {"pool", p.aggregation_pool},
+      {"validation_starts", validation.size()},
+      {"rounds", rounds},
+      {"open_loop_solves", solves},
+      {"samples_added", result.data.size() - obstacle.size()},
+      {"kept_fit", fitName(static_cast<std::size_t>(result.kept_fit))},
+      {"gamma", result.last_fit.fit.expansion.kernel().gamma()},
+      // The kept fit's ridge: a closed-loop selection's pick, else the stage's own.
+      {"regularization", result.selected_regularizations.empty()
+                             ? stage.vkoga.regularization
+                             : result.selected_regularizations[std::size_t(result.kept_fit)]}};
   if (result.first_fit.cross_validation)
     summary["cross_validation"] = crossValidationJson(result.first_fit);
   if (!result.gamma_candidates.empty()) summary["gamma_selection"] = gammaSelectionJson(result);

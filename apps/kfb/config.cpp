@@ -298,6 +298,7 @@ Config parseConfig(const std::string& text, const std::string& source) {
                    {"max_solves_per_round", count(a.max_solves_per_round, 1L, 1000000L)},
                    {"reselect_gamma", boolean(a.reselect_gamma)},
                    {"gamma_selection", gammaSelection(a.gamma_selection)},
+                   {"regularization_grid", numbers(a.regularization_grid)},
                    {"keep_best_fit", boolean(a.keep_best_fit)}})},
              {"sample_step", positive(config.pipeline.sample_step)},
              {"sample_until", positive(config.pipeline.sample_until)},
@@ -370,6 +371,17 @@ Config parseConfig(const std::string& text, const std::string& source) {
     throw InvalidArgument(
         "config key 'pipeline.aggregation.gamma_selection' = \"validation_success\" needs "
         "validation starts: set 'pipeline.aggregation.validation.starts' > 0");
+  const std::vector<double>& ridges = config.pipeline.aggregation.regularization_grid;
+  for (std::size_t i = 0; i < ridges.size(); ++i)
+    if (!(ridges[i] >= 0))
+      throw InvalidArgument("config key 'pipeline.aggregation.regularization_grid[" +
+                            std::to_string(i) + "]' = " + json(ridges[i]).dump() +
+                            " is out of range: expected a number >= 0");
+  if (!ridges.empty() &&
+      config.pipeline.aggregation.gamma_selection == GammaSelection::kCrossValidation)
+    throw InvalidArgument(
+        "config key 'pipeline.aggregation.regularization_grid' needs a closed-loop selection: "
+        "set 'pipeline.aggregation.gamma_selection' to \"pool_cost\" or \"validation_success\"");
   if (config.pipeline.aggregation.keep_best_fit &&
       config.pipeline.aggregation.gamma_selection != GammaSelection::kValidationSuccess)
     throw InvalidArgument(
@@ -448,6 +460,7 @@ json aggregationJson(const PipelineConfig& p) {
           {"max_solves_per_round", a.max_solves_per_round},
           {"reselect_gamma", a.reselect_gamma},
           {"gamma_selection", toString(a.gamma_selection)},
+          {"regularization_grid", a.regularization_grid},
           {"keep_best_fit", a.keep_best_fit}};
 }
 

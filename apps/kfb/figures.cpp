@@ -196,18 +196,19 @@ std::string gammaSection(const json& train) {
                   "every fit (most successes, then the smallest mean log J/J*):\n\n"
                 : "\nγ by the aggregation's closed loops at every fit (fewest failed or missing "
                   "loops, then the smallest mean log J):\n\n")
-     << "| fit | γ | failed loops | missed target | mean log J | "
-     << (judged ? "successes | mean log J/J* | " : "") << "kept |\n|---|---|---|---|---|"
+     << "| fit | γ | λ | failed loops | missed target | mean log J | "
+     << (judged ? "successes | mean log J/J* | " : "") << "kept |\n|---|---|---|---|---|---|"
      << (judged ? "---|---|" : "") << "---|\n";
   for (const json& fit : fits)
     for (const json& c : fit["candidates"]) {
       md << "| " << fit["fit"].get<std::string>() << " | " << c["gamma"] << " | "
-         << c["failed_loops"] << " | " << c["missed_target"] << " | "
-         << format(c["mean_log_cost"].get<double>(), "%.4f") << " | ";
+         << c["regularization"] << " | " << c["failed_loops"] << " | " << c["missed_target"]
+         << " | " << format(c["mean_log_cost"].get<double>(), "%.4f") << " | ";
       if (judged)
         md << c["successes"] << "/" << c["judged"] << " | "
            << format(c["mean_log_cost_ratio"].get<double>(), "%.4f") << " | ";
-      md << (c["gamma"] == fit["gamma"] ? "yes" : "") << " |\n";
+      const bool kept = c["gamma"] == fit["gamma"] && c["regularization"] == fit["regularization"];
+      md << (kept ? "yes" : "") << " |\n";
     }
   return md.str();
 }

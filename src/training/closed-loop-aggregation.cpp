@@ -103,6 +103,12 @@ void AggregationOptions::validate() const {
     internal::throwOutOfRange("aggregation max_solves_per_round", max_solves_per_round,
                               "an integer >= 1");
   workerThreads(threads, 1);  // validates the count
+  for (double lambda : regularization_grid)
+    requireNonNegative("aggregation regularization_grid entry", lambda);
+  if (!regularization_grid.empty() && gamma_selection == GammaSelection::kCrossValidation)
+    throw InvalidArgument(
+        "aggregation regularization_grid needs gamma_selection = pool_cost or "
+        "validation_success, got cross_validation");
   if (keep_best_fit && gamma_selection != GammaSelection::kValidationSuccess)
     throw InvalidArgument(
         "aggregation keep_best_fit needs gamma_selection = validation_success, got " +
@@ -265,11 +271,11 @@ std::vector<OpenLoopRecord> ClosedLoopAggregation::solveValidation(
   return std::move(solved.records);
 }
 
-GammaCandidate ClosedLoopAggregation::score(double gamma,
+GammaCandidate ClosedLoopAggregation::score(const StageSpecTpl<double>& spec,
                                             const PoolLoops& loops,
                                             const std::vector<Eigen::VectorXd>& starts,
                                             const std::vector<OpenLoopRecord>& optima) const {
-  GammaCandidate candidate{gamma};
+  GammaCandidate candidate{spec.gamma, spec.vkoga.regularization};
   long finished = 0, judged_finished = 0;
   for (std::size_t i = 0; i < starts.size(); ++i) {
     candidate.failed_loops += loops.failed[i];
@@ -318,23 +324,32 @@ ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByClosedLoops(
     const std::vector<OpenLoopRecord>& optima,
     const Progress& progress) const {
   const std::vector<Eigen::VectorXd>& scored = validation.empty() ? pool : validation;
-  const std::vector<double> gammas =
-      stage.gamma_grid.empty() ? std::vector<double>{stage.gamma} : stage.gamma_grid;
+  std::vector<StageSpecTpl<double>> specs;  // the candidates, γ-major
+  for (double gamma :
+       stage.gamma_grid.empty() ? std::vector<double>{stage.gamma} : stage.gamma_grid)
+    for (double lambda : options_.regularization_grid.empty()
+                             ? std::vector<double>{stage.vkoga.regularization}
+                             : options_.regularization_grid) {
+      StageSpecTpl<double> spec = stage;
+      spec.gamma = gamma;
+      spec.gamma_grid.clear();
+      spec.vkoga.regularization = lambda;
+      specs.push_back(std::move(spec));
+    }
   std::optional<SelectedFit> best;
   std::vector<GammaCandidate> candidates;
   std::size_t best_index = 0;
-  for (double gamma : gammas) {
-    StageSpecTpl<double> spec = stage;
-    spec.gamma = gamma;
-    spec.gamma_grid.clear();
+  for (const StageSpecTpl<double>& spec : specs) {
     std::ostringstream label;
-    label << "gamma " << gamma << ": ";
+    label << "gamma " << spec.gamma;
+    if (!options_.regularization_grid.empty()) label << ", lambda " << spec.vkoga.regularization;
+    label << ": ";
     auto t0 = Clock::now();
     Fitted fitted = fitStage(base, spec, data, labelled(progress, label.str()));
     const double fit_seconds = since(t0);
     t0 = Clock::now();
     PoolLoops loops = simulate(fitted.surrogate, scored, labelled(progress, label.str()));
-    GammaCandidate candidate = score(gamma, loops, scored, optima);
+    GammaCandidate candidate = score(spec, loops, scored, optima);
     candidate.fit_seconds = fit_seconds;
     candidate.simulate_seconds = since(t0);
     const bool better = !best || ranksBefore(candidate, candidates[best_index], !optima.empty());
@@ -405,6 +420,7 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
     const GammaCandidate winner = s.candidates[s.winner];
     result.gamma_candidates.push_back(std::move(s.candidates));
     result.selected_gammas.push_back(winner.gamma);
+    result.selected_regularizations.push_back(winner.regularization);
     if (options_.keep_best_fit && (!kept || ranksBefore(winner, kept->score, true)))
       kept = Kept{result.surrogate, result.last_fit, data.size(), fit_index, winner};
   };

@@ -1339,8 +1339,9 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
   EXPECT_TRUE(slurp(dir_ / "a.kfbs") == slurp(dir_ / "c.kfbs"));
   EXPECT_FALSE(fs::exists(data / "aggregation-parts"));
 
-  // γ by the pool's loops: every fit tried both γ, kept the one of fewest failed or missing
-  // loops, then least mean log J, and the surrogate's stage 2 has the last fit's.
+  // (γ, λ) by the pool's loops: every fit tried both γ with both ridges, kept the pair of fewest
+  // failed or missing loops, then least mean log J, and the surrogate's stage 2 has the last
+  // fit's; a second run refits that pair from the cache, bit for bit.
   const std::string pool_cost =
       "--config '" +
       writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
@@ -1348,7 +1349,8 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
                                    "vkoga": {"gamma_grid": [0.03, 0.3], "folds": 3, "centers": 40},
                                    "aggregation": {"rounds": 1, "pool": {"starts": 3},
                                                    "max_solves_per_round": 2,
-                                                   "gamma_selection": "pool_cost"}}})")
+                                                   "gamma_selection": "pool_cost",
+                                                   "regularization_grid": [0, 1]}}})")
           .string() +
       "' ";
   r = run("train " + pool_cost + "--data '" + data.string() + "' --out '" +
@@ -1356,21 +1358,34 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto selection = r.json()["aggregation"]["gamma_selection"];
   ASSERT_EQ(selection.size(), 2u) << selection;  // the first fit and the refit
+  const auto misses = [](const auto& c) {
+    return c["failed_loops"].template get<long>() + c["missed_target"].template get<long>();
+  };
   for (const auto& fit : selection) {
-    ASSERT_EQ(fit["candidates"].size(), 2u);
-    const auto& a = fit["candidates"][0];
-    const auto& b = fit["candidates"][1];
-    const auto misses = [](const auto& c) {
-      return c["failed_loops"].template get<long>() + c["missed_target"].template get<long>();
-    };
-    const bool b_better = misses(b) < misses(a) ||
-                          (misses(b) == misses(a) &&
-                           b["mean_log_cost"].get<double>() < a["mean_log_cost"].get<double>());
-    EXPECT_EQ(fit["gamma"], (b_better ? b : a)["gamma"]) << fit;
+    const auto& candidates = fit["candidates"];
+    ASSERT_EQ(candidates.size(), 4u);
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < 4; ++k) {
+      EXPECT_EQ(candidates[k]["gamma"], k < 2 ? 0.03 : 0.3);
+      EXPECT_EQ(candidates[k]["regularization"], k % 2 == 0 ? 0.0 : 1.0);
+      const auto& c = candidates[k];
+      const auto& b = candidates[best];
+      if (misses(c) < misses(b) || (misses(c) == misses(b) && c["mean_log_cost"].get<double>() <
+                                                                  b["mean_log_cost"].get<double>()))
+        best = k;
+    }
+    EXPECT_EQ(fit["gamma"], candidates[best]["gamma"]) << fit;
+    EXPECT_EQ(fit["regularization"], candidates[best]["regularization"]) << fit;
   }
+  EXPECT_EQ(r.json()["aggregation"]["regularization"], selection[1]["regularization"]);
   EXPECT_FALSE(r.json().contains("cross_validation") && !r.json()["cross_validation"].is_null());
   EXPECT_EQ(kfb::loadSurrogate((dir_ / "d.kfbs").string()).stages()[1].kernel().gamma(),
             selection[1]["gamma"].get<double>());
+  r = run("train " + pool_cost + "--data '" + data.string() + "' --out '" +
+          (dir_ / "e.kfbs").string() + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.json()["aggregation"]["cache"], "reused");
+  EXPECT_TRUE(slurp(dir_ / "d.kfbs") == slurp(dir_ / "e.kfbs"));
   expectBadInput(
       "train --config '" +
           writeConfig(R"({"pipeline": {"aggregation": {"gamma_selection": "cv"}}})").string() +
@@ -1387,6 +1402,17 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
           writeConfig(R"({"pipeline": {"aggregation": {"keep_best_fit": true}}})").string() +
           "' --data '" + data.string() + "' --out y",
       "pipeline.aggregation.keep_best_fit");
+  expectBadInput(
+      "train --config '" +
+          writeConfig(R"({"pipeline": {"aggregation": {"regularization_grid": [1]}}})").string() +
+          "' --data '" + data.string() + "' --out y",
+      "pipeline.aggregation.regularization_grid");
+  expectBadInput("train --config '" +
+                     writeConfig(R"({"pipeline": {"aggregation": {"gamma_selection": "pool_cost",
+                                       "regularization_grid": [1, -2]}}})")
+                         .string() +
+                     "' --data '" + data.string() + "' --out y",
+                 "pipeline.aggregation.regularization_grid[1]");
 
   expectBadInput(
       "train --config '" +

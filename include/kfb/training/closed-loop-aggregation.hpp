@@ -86,6 +86,11 @@ struct AggregationOptions {
   bool reselect_gamma = false;
   /// How γ is chosen (kPoolCost, kValidationSuccess: at every fit, whatever reselect_gamma says).
   GammaSelection gamma_selection = GammaSelection::kCrossValidation;
+  /// The ridges λ (each ≥ 0, VkogaOptions::regularization) a closed-loop selection tries with
+  /// each γ: the candidates are the pairs (γ, λ), γ-major; empty: the stage's own λ alone. On
+  /// aggregated data a ridge smooths what neighbouring open loops disagree on (docs/coverage.md).
+  /// Needs kPoolCost or kValidationSuccess.
+  std::vector<double> regularization_grid;
   /// With kValidationSuccess: return the fit (the first, or the refit after some round) whose
   /// kept law succeeded from the most validation starts (ties: the smaller mean log J/J*, then
   /// the earlier), with the data it was fitted on, rather
@@ -114,8 +119,9 @@ struct AggregationPick {
 /// scored starts (the validation starts, or else the pool).
 struct GammaCandidate {
   double gamma = 0;
-  long failed_loops = 0;   ///< loops CVODE gave up on
-  long missed_target = 0;  ///< loops with ‖x(T)‖ > target_ratio·‖x0‖
+  double regularization = 0;  ///< the fit's ridge λ (AggregationOptions::regularization_grid)
+  long failed_loops = 0;      ///< loops CVODE gave up on
+  long missed_target = 0;     ///< loops with ‖x(T)‖ > target_ratio·‖x0‖
   /// Mean of log J over the loops that finished (J: the loop's cost with the penalty).
   double mean_log_cost = 0;
   /// kValidationSuccess: the loops judged (their optimum converged), the successes among them,
@@ -154,10 +160,10 @@ struct AggregationResult {
   std::vector<AggregationRound> rounds;  ///< rounds that ran (fewer if the pool was covered)
   StageReportTpl<double> first_fit, last_fit;
   /// With a closed-loop selection (kPoolCost, kValidationSuccess): the candidates of every fit
-  /// (the first, then the refit after each round) in grid order, and the γ kept of each; empty
-  /// with kCrossValidation.
+  /// (the first, then the refit after each round) in grid order, and the γ and λ kept of each;
+  /// empty with kCrossValidation.
   std::vector<std::vector<GammaCandidate>> gamma_candidates;
-  std::vector<double> selected_gammas;
+  std::vector<double> selected_gammas, selected_regularizations;
   /// The fit the surrogate is (0: the first, r: the refit after round r): the last, unless
   /// AggregationOptions::keep_best_fit kept an earlier one — then `data` and `last_fit` are
   /// that fit's too, and the later rounds are still reported.
@@ -253,7 +259,8 @@ class ClosedLoopAggregation {
   std::vector<OpenLoopRecord> solveValidation(const std::vector<Eigen::VectorXd>& validation,
                                               const Progress& progress,
                                               const RoundCheckpoint& checkpoint) const;
-  GammaCandidate score(double gamma,
+  // The candidate `spec` (its γ and λ) scored by its law's loops from `starts`.
+  GammaCandidate score(const StageSpecTpl<double>& spec,
                        const PoolLoops& loops,
                        const std::vector<Eigen::VectorXd>& starts,
                        const std::vector<OpenLoopRecord>& optima) const;

@@ -223,13 +223,19 @@ TEST(ClosedLoopAggregation, OneRoundAddsTheOpenLoopsFromThePickedStates) {
 // all the data, its law simulated from each scored start (the validation starts, or else the
 // pool's), the γ of the fewest loops that miss the target, then of the smallest mean log J,
 // kept; the round's picks are those of the kept law's pool loops, and the refit chooses again on
-// the union.
-void expectPoolCostSelection(const std::vector<Eigen::VectorXd>& validation) {
+// the union. With ridges, the candidates are the pairs (γ, λ), γ-major.
+void expectPoolCostSelection(const std::vector<Eigen::VectorXd>& validation,
+                             const std::vector<double>& ridges = {}) {
   const SmallCase& c = smallCase();
   kfb::AggregationOptions options = oneRound();
   options.gamma_selection = kfb::GammaSelection::kPoolCost;
+  options.regularization_grid = ridges;
   kfb::StageSpecTpl<double> stage = c.stage;
   stage.gamma_grid = {0.03, 0.3};
+  std::vector<std::pair<double, double>> grid;  // (γ, λ)
+  for (double gamma : stage.gamma_grid)
+    for (double lambda : ridges.empty() ? std::vector<double>{0.0} : ridges)
+      grid.emplace_back(gamma, lambda);
   const kfb::ClosedLoopAggregation aggregation(c.batch, kfb::ClosedLoopOptions(), options);
   const auto result = aggregation.run(c.linear, stage, c.rest_data, c.pool, {}, {}, validation);
   const std::vector<Eigen::VectorXd>& scored = validation.empty() ? c.pool : validation;
@@ -244,9 +250,10 @@ void expectPoolCostSelection(const std::vector<Eigen::VectorXd>& validation) {
     long missed = 0;
     double mean_log_cost = 0;
   };
-  const auto byHand = [&](const kfb::SampleSet& data, double gamma) {
+  const auto byHand = [&](const kfb::SampleSet& data, double gamma, double lambda) {
     kfb::StageSpecTpl<double> spec = c.stage;
     spec.gamma = gamma;
+    spec.vkoga.regularization = lambda;
     kfb::MultiStageTrainer trainer(c.linear);
     trainer.addStage(spec, data.x, data.y, data.trajectory);
     ByHand out{trainer.surrogate()};
@@ -262,34 +269,40 @@ void expectPoolCostSelection(const std::vector<Eigen::VectorXd>& validation) {
   const std::vector<const kfb::SampleSet*> fit_data = {&c.rest_data, &result.data};
   for (std::size_t fit = 0; fit < 2; ++fit) {
     const auto& candidates = result.gamma_candidates[fit];
-    ASSERT_EQ(candidates.size(), 2u);
+    ASSERT_EQ(candidates.size(), grid.size());
     std::vector<ByHand> by_hand;
-    for (std::size_t k = 0; k < 2; ++k) {
-      by_hand.push_back(byHand(*fit_data[fit], stage.gamma_grid[k]));
-      EXPECT_EQ(candidates[k].gamma, stage.gamma_grid[k]);
+    std::size_t best = 0;
+    for (std::size_t k = 0; k < grid.size(); ++k) {
+      by_hand.push_back(byHand(*fit_data[fit], grid[k].first, grid[k].second));
+      EXPECT_EQ(candidates[k].gamma, grid[k].first);
+      EXPECT_EQ(candidates[k].regularization, grid[k].second);
       EXPECT_EQ(candidates[k].failed_loops, 0);
       EXPECT_EQ(candidates[k].missed_target, by_hand[k].missed);
       EXPECT_NEAR(candidates[k].mean_log_cost, by_hand[k].mean_log_cost,
                   1e-9 * std::abs(by_hand[k].mean_log_cost))
-          << "fit " << fit;
+          << "fit " << fit << ", candidate " << k;
+      if (k > 0) EXPECT_NE(by_hand[k].mean_log_cost, by_hand[k - 1].mean_log_cost);  // a choice
+      if (by_hand[k].missed < by_hand[best].missed ||
+          (by_hand[k].missed == by_hand[best].missed &&
+           by_hand[k].mean_log_cost < by_hand[best].mean_log_cost))
+        best = k;
     }
-    EXPECT_NE(by_hand[0].mean_log_cost, by_hand[1].mean_log_cost);  // a real choice
-    const bool second = by_hand[1].missed < by_hand[0].missed ||
-                        (by_hand[1].missed == by_hand[0].missed &&
-                         by_hand[1].mean_log_cost < by_hand[0].mean_log_cost);
-    EXPECT_EQ(result.selected_gammas[fit], stage.gamma_grid[second ? 1 : 0]) << "fit " << fit;
+    EXPECT_EQ(result.selected_gammas[fit], grid[best].first) << "fit " << fit;
+    EXPECT_EQ(result.selected_regularizations[fit], grid[best].second) << "fit " << fit;
   }
   // The round picked from the first kept law's loops, exactly what select() picks from it.
   kfb::AggregationRound round;
-  const auto picks =
-      aggregation.select(byHand(c.rest_data, result.selected_gammas[0]).surrogate, c.pool, round);
+  const auto picks = aggregation.select(
+      byHand(c.rest_data, result.selected_gammas[0], result.selected_regularizations[0]).surrogate,
+      c.pool, round);
   ASSERT_EQ(picks.size(), result.rounds[0].picks.size());
   for (std::size_t j = 0; j < picks.size(); ++j) {
     EXPECT_EQ(picks[j].loop, result.rounds[0].picks[j].loop);
     EXPECT_EQ(picks[j].time, result.rounds[0].picks[j].time);
   }
   // And the final surrogate is the fit at the kept γ on the union of the data.
-  const auto last = byHand(result.data, result.selected_gammas[1]).surrogate;
+  const auto last =
+      byHand(result.data, result.selected_gammas[1], result.selected_regularizations[1]).surrogate;
   for (const auto& x0 : c.pool)
     EXPECT_LE((result.surrogate.evaluate(x0) - last.evaluate(x0)).norm(),
               1e-12 * last.evaluate(x0).norm());
@@ -303,6 +316,22 @@ TEST(ClosedLoopAggregation, PoolCostWithValidationStartsScoresTheLawsOnThem) {
   const SmallCase& c = smallCase();
   // Two held-out starts: moving down onto the ball from the other side, and at rest.
   expectPoolCostSelection({c.model.startState(6.5, 4.5, 1, -8), c.model.startState(10, 2, 0, 0)});
+}
+
+TEST(ClosedLoopAggregation, PoolCostOverAGridOfRidgesKeepsTheBestPair) {
+  expectPoolCostSelection({}, {0.0, 1.0});
+  // A ridge grid needs a closed-loop selection, and ridges ≥ 0.
+  const SmallCase& c = smallCase();
+  kfb::AggregationOptions bad = oneRound();
+  bad.regularization_grid = {1.0};
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), bad); },
+      {"regularization_grid", "cross_validation"}));
+  bad.gamma_selection = kfb::GammaSelection::kPoolCost;
+  bad.regularization_grid = {1.0, -0.5};
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), bad); },
+      {"regularization_grid", "-0.5"}));
 }
 
 // Validation success against its definition: the validation starts' optima are direct solves,
