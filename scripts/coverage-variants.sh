@@ -13,6 +13,9 @@
 #                                                  "coverage-gamma-selection" (about 30 minutes)
 #   bash scripts/coverage-variants.sh keep-best    four rounds, the best-validated fit kept:
 #                                                  block "coverage-keep-best-fit" (about 15 minutes)
+#   bash scripts/coverage-variants.sh ridge        stage 2's ridge λ, fixed and chosen by the
+#                                                  validation starts: block "coverage-ridge"
+#                                                  (about 35 minutes)
 # KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -51,6 +54,15 @@ declare -A configs=(
   [aggregation-4-velocity-0.5-control-validation-success-keep-best]='{"pipeline": {"aggregation": {"rounds": 4, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
   [aggregation-3-velocity-0.5-control-pool-cost]='{"pipeline": {"aggregation": {"rounds": 3, "gamma_selection": "pool_cost"}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
   [aggregation-2-velocity-0.5-gamma-0.1-1100-centres]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.1], "centers": 1100}}}'
+  [ridge-1]='{"pipeline": {"vkoga": {"regularization": 1}}}'
+  [aggregation-2-velocity-0.5-control-validation-success-ridge-0.1]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "regularization": 0.1}}}'
+  [aggregation-2-velocity-0.5-control-validation-success-ridge-1]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "regularization": 1}}}'
+  [aggregation-2-velocity-0.5-control-validation-success-ridge-10]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "regularization": 10}}}'
+  [aggregation-2-velocity-0.5-control-validation-success-ridge-100]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "regularization": 100}}}'
+  [aggregation-2-velocity-0.5-control-validation-success-ridge-10-1100-centres]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "regularization": 10, "centers": 1100}}}'
+  [aggregation-2-validation-success-ridge-grid]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}, "regularization_grid": [1, 10, 100]}}}'
+  [aggregation-2-velocity-0.5-control-validation-success-ridge-grid]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
+  [aggregation-4-velocity-0.5-control-validation-success-keep-best-ridge-grid]='{"pipeline": {"aggregation": {"rounds": 4, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
 )
 case ${1:-moving} in
   moving) block=coverage-variants order=(default moving-100 moving-300 moving-300-1200-centres)
@@ -77,7 +89,18 @@ case ${1:-moving} in
       aggregation-4-velocity-0.5-control-validation-success
       aggregation-4-velocity-0.5-control-validation-success-keep-best)
     images=() ;;
-  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma or keep-best)" >&2
+  ridge) block=coverage-ridge
+    order=(default ridge-1 aggregation-2-velocity-0.5-control-validation-success
+      aggregation-2-velocity-0.5-control-validation-success-ridge-0.1
+      aggregation-2-velocity-0.5-control-validation-success-ridge-1
+      aggregation-2-velocity-0.5-control-validation-success-ridge-10
+      aggregation-2-velocity-0.5-control-validation-success-ridge-100
+      aggregation-2-velocity-0.5-control-validation-success-ridge-10-1100-centres
+      aggregation-2-validation-success-ridge-grid
+      aggregation-2-velocity-0.5-control-validation-success-ridge-grid
+      aggregation-4-velocity-0.5-control-validation-success-keep-best-ridge-grid)
+    images=(aggregation-4-velocity-0.5-control-validation-success-keep-best-ridge-grid) ;;
+  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma, keep-best or ridge)" >&2
     exit 2 ;;
 esac
 for name in "${order[@]}"; do
@@ -94,23 +117,28 @@ from docs_block import replace_block, stamp
 work, block, images, order = pathlib.Path(sys.argv[1]), sys.argv[2], sys.argv[3].split(), sys.argv[4:]
 SET_ARGUMENT = {"coverage-variants": "", "coverage-aggregation": " aggregation",
                 "coverage-velocity-scale": " metric", "coverage-gamma-selection": " gamma",
-                "coverage-keep-best-fit": " keep-best"}
-# These blocks say which γ each fit kept.
-GAMMAS = block in ("coverage-gamma-selection", "coverage-keep-best-fit")
+                "coverage-keep-best-fit": " keep-best", "coverage-ridge": " ridge"}
+# These blocks say which γ (and λ) each fit kept.
+GAMMAS = block in ("coverage-gamma-selection", "coverage-keep-best-fit", "coverage-ridge")
 
 
 def kept_gammas(train):
     fits = train.get("aggregation", {}).get("gamma_selection")
     if fits:
-        kept = [next(c for c in f["candidates"] if c["gamma"] == f["gamma"]) for f in fits]
+        def ridge(c):
+            return c.get("regularization", 0)
+        kept = [next(c for c in f["candidates"] if c["gamma"] == f["gamma"] and ridge(c) == ridge(f))
+                for f in fits]
+        # With a grid of ridges each fit's pick is a pair γ/λ.
+        pairs = len({ridge(c) for c in fits[0]["candidates"]}) > 1
+        picks = [f"{f['gamma']:g}/{ridge(f):g}" if pairs else f"{f['gamma']:g}" for f in fits]
         if "successes" in kept[-1]:  # judged on the validation starts: each fit's successes
             kept_fit = train["aggregation"].get("kept_fit", "")
-            return (" → ".join(f"{f['gamma']:g}" for f in fits) + " (validation success: " +
+            return (" → ".join(picks) + " (validation success: " +
                     " → ".join(str(k["successes"]) for k in kept) +
                     f" of {kept[-1]['judged']}; kept: {kept_fit})")
         held_out = train["aggregation"].get("validation_starts", 0) > 0
-        return " → ".join(f"{f['gamma']:g}" for f in fits) + \
-            (" (cost on validation starts)" if held_out else " (pool cost)")
+        return " → ".join(picks) + (" (cost on validation starts)" if held_out else " (pool cost)")
     cv = train["aggregation"].get("cross_validation", {})
     how = "cross-validation" if len(cv.get("gammas", [])) > 1 else "fixed"
     return f"{train['aggregation']['gamma']:g} ({how})"

@@ -40,15 +40,15 @@ class PowerFunctionTpl {
   /// 0 where k(x, x) = 0 (the linear kernels at x = 0, whose value is fixed there).
   Scalar relative(const Eigen::Ref<const VectorXs>& x) const;
 
-  Eigen::Index numCenters() const { return centers_.rows(); }
-  Eigen::Index inputDim() const { return input_map_.size() ? input_map_.cols() : centers_.cols(); }
+  Eigen::Index numCenters() const { return expansion_.numCenters(); }
+  Eigen::Index inputDim() const { return expansion_.inputDim(); }
   /// The diagonal shift added to K before the factorisation (0 unless K was singular).
   Scalar shift() const { return shift_; }
 
  private:
-  KernelTpl<Scalar> kernel_;
-  MatrixXs centers_, input_map_;  // input_map_ empty: none
-  VectorXs center_squared_norms_;
+  // The kernel, centres and input map (P needs no coefficients: zero ones when built from the
+  // centres), so that P maps and evaluates its points exactly as the expansion does.
+  KernelExpansionTpl<Scalar> expansion_;
   VectorXs mapped(const Eigen::Ref<const VectorXs>& x) const;
   /// P² at the mapped point z, whose k(z, z) is `diagonal`.
   Scalar squaredAt(const VectorXs& z, Scalar diagonal) const;
