@@ -55,14 +55,15 @@ declare -A configs=(
   [aggregation-3-velocity-0.5-control-pool-cost]='{"pipeline": {"aggregation": {"rounds": 3, "gamma_selection": "pool_cost"}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
   [aggregation-2-velocity-0.5-gamma-0.1-1100-centres]='{"pipeline": {"aggregation": {"rounds": 2}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.1], "centers": 1100}}}'
   [ridge-1]='{"pipeline": {"vkoga": {"regularization": 1}}}'
-  [aggregation-2-velocity-0.5-control-validation-success-ridge-0.1]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "regularization": 0.1}}}'
   [aggregation-2-velocity-0.5-control-validation-success-ridge-1]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "regularization": 1}}}'
   [aggregation-2-velocity-0.5-control-validation-success-ridge-10]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "regularization": 10}}}'
   [aggregation-2-velocity-0.5-control-validation-success-ridge-100]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "regularization": 100}}}'
   [aggregation-2-velocity-0.5-control-validation-success-ridge-10-1100-centres]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "regularization": 10, "centers": 1100}}}'
   [aggregation-2-validation-success-ridge-grid]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}, "regularization_grid": [1, 10, 100]}}}'
   [aggregation-2-velocity-0.5-control-validation-success-ridge-grid]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
-  [aggregation-4-velocity-0.5-control-validation-success-keep-best-ridge-grid]='{"pipeline": {"aggregation": {"rounds": 4, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
+  [moving-300-aggregation-2-velocity-0.5-control-validation-success-ridge-grid]='{"pipeline": {"moving": {"starts": 300}, "aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
+  [pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-10]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 400}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "regularization": 10}}}'
+  [pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 400, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
 )
 case ${1:-moving} in
   moving) block=coverage-variants order=(default moving-100 moving-300 moving-300-1200-centres)
@@ -91,15 +92,16 @@ case ${1:-moving} in
     images=() ;;
   ridge) block=coverage-ridge
     order=(default ridge-1 aggregation-2-velocity-0.5-control-validation-success
-      aggregation-2-velocity-0.5-control-validation-success-ridge-0.1
       aggregation-2-velocity-0.5-control-validation-success-ridge-1
       aggregation-2-velocity-0.5-control-validation-success-ridge-10
       aggregation-2-velocity-0.5-control-validation-success-ridge-100
       aggregation-2-velocity-0.5-control-validation-success-ridge-10-1100-centres
       aggregation-2-validation-success-ridge-grid
       aggregation-2-velocity-0.5-control-validation-success-ridge-grid
-      aggregation-4-velocity-0.5-control-validation-success-keep-best-ridge-grid)
-    images=(aggregation-4-velocity-0.5-control-validation-success-keep-best-ridge-grid) ;;
+      moving-300-aggregation-2-velocity-0.5-control-validation-success-ridge-grid
+      pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-10
+      pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid)
+    images=(pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid) ;;
   *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma, keep-best or ridge)" >&2
     exit 2 ;;
 esac
@@ -139,9 +141,12 @@ def kept_gammas(train):
                     f" of {kept[-1]['judged']}; kept: {kept_fit})")
         held_out = train["aggregation"].get("validation_starts", 0) > 0
         return " → ".join(picks) + (" (cost on validation starts)" if held_out else " (pool cost)")
-    cv = train["aggregation"].get("cross_validation", {})
+    # Without aggregation the pipeline's own cross-validation (or a one-γ grid) chose it.
+    source = train.get("aggregation", train)
+    cv = source.get("cross_validation") or {}
     how = "cross-validation" if len(cv.get("gammas", [])) > 1 else "fixed"
-    return f"{train['aggregation']['gamma']:g} ({how})"
+    gamma = source["gamma"] if "gamma" in source else cv["best_gamma"]
+    return f"{gamma:g} ({how})"
 
 
 stamp = stamp()
