@@ -16,6 +16,10 @@
 #   bash scripts/coverage-variants.sh ridge        stage 2's ridge λ, fixed and chosen by the
 #                                                  validation starts: block "coverage-ridge"
 #                                                  (about 35 minutes)
+#   bash scripts/coverage-variants.sh ridge-keep-best  λ by validation with the best-validated
+#                                                  fit kept, two and three rounds on a pool of
+#                                                  400: block "coverage-ridge-keep-best-fit"
+#                                                  (about 11 minutes)
 # KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -64,6 +68,8 @@ declare -A configs=(
   [moving-300-aggregation-2-velocity-0.5-control-validation-success-ridge-grid]='{"pipeline": {"moving": {"starts": 300}, "aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
   [pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-10]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 400}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "regularization": 10}}}'
   [pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 400, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
+  [pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 400, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
+  [pool-400-aggregation-3-velocity-0.5-control-validation-success-ridge-grid-keep-best]='{"pipeline": {"aggregation": {"rounds": 3, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 400, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
 )
 case ${1:-moving} in
   moving) block=coverage-variants order=(default moving-100 moving-300 moving-300-1200-centres)
@@ -102,7 +108,11 @@ case ${1:-moving} in
       pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-10
       pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid)
     images=(pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid) ;;
-  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma, keep-best or ridge)" >&2
+  ridge-keep-best) block=coverage-ridge-keep-best-fit
+    order=(pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best
+      pool-400-aggregation-3-velocity-0.5-control-validation-success-ridge-grid-keep-best)
+    images=() ;;
+  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma, keep-best, ridge or ridge-keep-best)" >&2
     exit 2 ;;
 esac
 for name in "${order[@]}"; do
@@ -119,9 +129,11 @@ from docs_block import replace_block, stamp
 work, block, images, order = pathlib.Path(sys.argv[1]), sys.argv[2], sys.argv[3].split(), sys.argv[4:]
 SET_ARGUMENT = {"coverage-variants": "", "coverage-aggregation": " aggregation",
                 "coverage-velocity-scale": " metric", "coverage-gamma-selection": " gamma",
-                "coverage-keep-best-fit": " keep-best", "coverage-ridge": " ridge"}
+                "coverage-keep-best-fit": " keep-best", "coverage-ridge": " ridge",
+                "coverage-ridge-keep-best-fit": " ridge-keep-best"}
 # These blocks say which γ (and λ) each fit kept.
-GAMMAS = block in ("coverage-gamma-selection", "coverage-keep-best-fit", "coverage-ridge")
+GAMMAS = block in ("coverage-gamma-selection", "coverage-keep-best-fit", "coverage-ridge",
+                   "coverage-ridge-keep-best-fit")
 
 
 def kept_gammas(train):

@@ -1386,41 +1386,25 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.json()["aggregation"]["cache"], "reused");
   EXPECT_TRUE(slurp(dir_ / "d.kfbs") == slurp(dir_ / "e.kfbs"));
-  expectBadInput(
-      "train --config '" +
-          writeConfig(R"({"pipeline": {"aggregation": {"gamma_selection": "cv"}}})").string() +
-          "' --data '" + data.string() + "' --out y",
-      "pipeline.aggregation.gamma_selection");
-  expectBadInput("train --config '" +
-                     writeConfig(R"({"pipeline": {"aggregation":
-                                       {"gamma_selection": "validation_success"}}})")
-                         .string() +
-                     "' --data '" + data.string() + "' --out y",
+  // A config key's bad value, refused by `train` with its name.
+  const auto trainWith = [&](const char* config) {
+    return "train --config '" + writeConfig(config).string() + "' --data '" + data.string() +
+           "' --out y";
+  };
+  expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"gamma_selection": "cv"}}})"),
+                 "pipeline.aggregation.gamma_selection");
+  expectBadInput(trainWith(R"({"pipeline": {"aggregation":
+                                {"gamma_selection": "validation_success"}}})"),
                  "pipeline.aggregation.validation.starts");
-  expectBadInput(
-      "train --config '" +
-          writeConfig(R"({"pipeline": {"aggregation": {"keep_best_fit": true}}})").string() +
-          "' --data '" + data.string() + "' --out y",
-      "pipeline.aggregation.keep_best_fit");
-  expectBadInput(
-      "train --config '" +
-          writeConfig(R"({"pipeline": {"aggregation": {"regularization_grid": [1]}}})").string() +
-          "' --data '" + data.string() + "' --out y",
-      "pipeline.aggregation.regularization_grid");
-  expectBadInput("train --config '" +
-                     writeConfig(R"({"pipeline": {"aggregation": {"gamma_selection": "pool_cost",
-                                       "regularization_grid": [1, -2]}}})")
-                         .string() +
-                     "' --data '" + data.string() + "' --out y",
+  expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"keep_best_fit": true}}})"),
+                 "pipeline.aggregation.keep_best_fit");
+  expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"regularization_grid": [1]}}})"),
+                 "pipeline.aggregation.regularization_grid");
+  expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"gamma_selection": "pool_cost",
+                                "regularization_grid": [1, -2]}}})"),
                  "pipeline.aggregation.regularization_grid[1]");
-
-  expectBadInput(
-      "train --config '" +
-          writeConfig(R"({"pipeline": {"aggregation": {"relative_power": 1.5}}})").string() +
-          "' --data '" + data.string() + "' --out y",
-      "pipeline.aggregation.relative_power");
-  expectBadInput("train --config '" +
-                     writeConfig(R"({"pipeline": {"vkoga": {"select_on": "power"}}})").string() +
-                     "' --data '" + data.string() + "' --out y",
+  expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"relative_power": 1.5}}})"),
+                 "pipeline.aggregation.relative_power");
+  expectBadInput(trainWith(R"({"pipeline": {"vkoga": {"select_on": "power"}}})"),
                  "pipeline.vkoga.select_on");
 }
