@@ -114,9 +114,12 @@ Setter interval(std::array<double, 2>& target) {
       throw InvalidArgument("config key '" + key + "' = " + v.dump() + " must have min <= max");
   };
 }
-Setter numbers(std::vector<double>& target) {
-  return [&target](const json& v, const std::string& key) {
-    if (!v.is_array() || v.empty()) wrongType(key, v, "a non-empty array of numbers");
+// An array of numbers; `may_be_empty` where an empty array means "none" (a default `kfb config`
+// prints, so it must read back).
+Setter numbers(std::vector<double>& target, bool may_be_empty = false) {
+  return [&target, may_be_empty](const json& v, const std::string& key) {
+    if (!v.is_array() || (v.empty() && !may_be_empty))
+      wrongType(key, v, may_be_empty ? "an array of numbers" : "a non-empty array of numbers");
     target.clear();
     for (std::size_t i = 0; i < v.size(); ++i)
       target.push_back(readNumber(v[i], key + "[" + std::to_string(i) + "]"));
@@ -298,7 +301,7 @@ Config parseConfig(const std::string& text, const std::string& source) {
                    {"max_solves_per_round", count(a.max_solves_per_round, 1L, 1000000L)},
                    {"reselect_gamma", boolean(a.reselect_gamma)},
                    {"gamma_selection", gammaSelection(a.gamma_selection)},
-                   {"regularization_grid", numbers(a.regularization_grid)},
+                   {"regularization_grid", numbers(a.regularization_grid, true)},
                    {"keep_best_fit", boolean(a.keep_best_fit)}})},
              {"sample_step", positive(config.pipeline.sample_step)},
              {"sample_until", positive(config.pipeline.sample_until)},
