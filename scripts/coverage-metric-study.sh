@@ -10,7 +10,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD:-build}
 [[ -x $build/bin/kfb && -x $build/bin/kfb-study-metric ]] ||
-  bash scripts/build.sh -DKFB_BUILD_BENCHMARKS=ON --target kfb_cli kfb-study-metric >&2
+  bash scripts/build.sh --target kfb_cli --target kfb-study-metric -DKFB_BUILD_BENCHMARKS=ON >&2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 

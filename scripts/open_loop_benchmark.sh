@@ -6,7 +6,7 @@
 open_loop_benchmark() {
   local build=${BUILD:-build}
   [[ -x $build/bin/kfb-bench-open-loop ]] ||
-    bash scripts/build.sh -DKFB_BUILD_BENCHMARKS=ON --target kfb-bench-open-loop >&2
+    bash scripts/build.sh --target kfb-bench-open-loop -DKFB_BUILD_BENCHMARKS=ON >&2
   "$build/bin/kfb-bench-open-loop" --benchmark_filter="^$1/" --benchmark_repetitions=3 \
     --benchmark_report_aggregates_only=true --benchmark_format=json >"$2"
 }
