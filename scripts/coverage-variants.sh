@@ -20,6 +20,9 @@
 #                                                  fit kept, two and three rounds on a pool of
 #                                                  400: block "coverage-ridge-keep-best-fit"
 #                                                  (about 11 minutes)
+#   bash scripts/coverage-variants.sh noise        stage 2's noise reference with more picks per
+#                                                  loop: block "coverage-noise-reference"
+#                                                  (about 25 minutes)
 # KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -70,6 +73,9 @@ declare -A configs=(
   [pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 400, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
   [pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 400, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
   [pool-400-aggregation-3-velocity-0.5-control-validation-success-ridge-grid-keep-best]='{"pipeline": {"aggregation": {"rounds": 3, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 400, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
+  [pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-30]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 400, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "noise_reference": 30}}}'
+  [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "regularization_grid": [1, 10, 100], "states_per_loop": 4}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
+  [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-30]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "regularization_grid": [1, 10, 100], "states_per_loop": 4}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "noise_reference": 30}}}'
 )
 case ${1:-moving} in
   moving) block=coverage-variants order=(default moving-100 moving-300 moving-300-1200-centres)
@@ -112,7 +118,13 @@ case ${1:-moving} in
     order=(pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best
       pool-400-aggregation-3-velocity-0.5-control-validation-success-ridge-grid-keep-best)
     images=() ;;
-  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma, keep-best, ridge or ridge-keep-best)" >&2
+  noise) block=coverage-noise-reference
+    order=(pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best
+      pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-30
+      pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best
+      pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-30)
+    images=(pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-30) ;;
+  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma, keep-best, ridge, ridge-keep-best or noise)" >&2
     exit 2 ;;
 esac
 for name in "${order[@]}"; do
@@ -130,10 +142,10 @@ work, block, images, order = pathlib.Path(sys.argv[1]), sys.argv[2], sys.argv[3]
 SET_ARGUMENT = {"coverage-variants": "", "coverage-aggregation": " aggregation",
                 "coverage-velocity-scale": " metric", "coverage-gamma-selection": " gamma",
                 "coverage-keep-best-fit": " keep-best", "coverage-ridge": " ridge",
-                "coverage-ridge-keep-best-fit": " ridge-keep-best"}
+                "coverage-ridge-keep-best-fit": " ridge-keep-best", "coverage-noise-reference": " noise"}
 # These blocks say which γ (and λ) each fit kept.
 GAMMAS = block in ("coverage-gamma-selection", "coverage-keep-best-fit", "coverage-ridge",
-                   "coverage-ridge-keep-best-fit")
+                   "coverage-ridge-keep-best-fit", "coverage-noise-reference")
 
 
 def kept_gammas(train):

@@ -320,7 +320,8 @@ Config parseConfig(const std::string& text, const std::string& source) {
                       {"folds", count(config.pipeline.folds, 2, 1000)},
                       {"select_on", stringValue(config.pipeline.select_on)},
                       {"velocity_scale", positive(config.pipeline.velocity_scale)},
-                      {"regularization", nonNegative(config.pipeline.regularization)}})},
+                      {"regularization", nonNegative(config.pipeline.regularization)},
+                      {"noise_reference", nonNegative(config.pipeline.noise_reference)}})},
              {"threads", count(config.pipeline.threads, 0, 1024)}})},
        {"robustness", object({{"starts", startList(r.starts)},
                               {"grid", object({{"dx", range(r.dx)},
@@ -510,7 +511,8 @@ json pipelineJson(const PipelineConfig& p) {
             {"folds", p.folds},
             {"select_on", p.select_on},
             {"velocity_scale", p.velocity_scale},
-            {"regularization", p.regularization}}},
+            {"regularization", p.regularization},
+            {"noise_reference", p.noise_reference}}},
           {"threads", p.threads}};
 }
 

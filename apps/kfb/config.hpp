@@ -69,6 +69,10 @@ struct PipelineConfig {
   /// Stage 2's ridge λ ≥ 0: it solves (K + λI)α = Y on its centres (VkogaOptions), 0:
   /// interpolation.
   double regularization = 0;
+  /// Stage 2's noise reference y_ref ≥ 0 (VkogaOptions::noise_reference): samples whose
+  /// selection norm exceeds it get the ridge λ(‖W y‖/y_ref)² and are selected on their relative
+  /// residual; 0: off.
+  double noise_reference = 0;
   int threads = 0;  ///< 0: all cores
 };
 

@@ -30,6 +30,7 @@ StageSpecTpl<double> residualStage(const PipelineConfig& p,
   spec.vkoga.max_centers = p.centers;
   spec.vkoga.threads = p.threads;
   spec.vkoga.regularization = p.regularization;
+  spec.vkoga.noise_reference = p.noise_reference;
   if (p.select_on == "control") spec.vkoga.output_weights = control_map;
   if (p.velocity_scale != 1) {
     Eigen::VectorXd diagonal = Eigen::VectorXd::Ones(state_dim);  // on x = [q; q̇]

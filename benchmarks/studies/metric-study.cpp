@@ -8,7 +8,8 @@
 //
 //   kfb-study-metric data=DIR coverage=FILE [extra=FILE] [input=identity|velocity:A|lqr]
 //                    [gamma=G | gammas=G1,G2,...] [centers=N] [stage=refit|new]
-//                    [select=costate|control] [gate=A,B] [threads=T]
+//                    [select=costate|control] [gate=A,B] [ridge=λ] [threads=T]
+//                    [lookahead=T1,T2,... [feature_weight=W] [feature_cap=D]]
 //
 // input: velocity:A scales the velocity half of the state by A; lqr is L = P^{1/2}
 // (the Riccati solution, scaled to mean square 1 per coordinate: distances in cost-to-go).
@@ -18,6 +19,12 @@
 // costate error ‖r‖. gate=A,B (with stage=new) multiplies the third stage by a smoothstep of the
 // grid stage's relative power ρ(x) = P(x)/√k(x, x), 0 for ρ ≤ A and 1 for ρ ≥ B: the third stage
 // acts only where the grid data do not reach, so that the rest starts keep the grid stage's law.
+// ridge=λ fits the stage with (K + λI)α = Y (VkogaOptions::regularization).
+// lookahead=T1,T2,... appends to the stage's input, for each look-ahead time τ, the clipped
+// distance of the obstacle's watched points, moved ballistically by τ·(their velocity), to the
+// ball: w·(min(d_τ(x), D) − min(d_τ(0), D)) with d_τ(x) = minᵢ ‖Xᵢ + qᵢ + τq̇ᵢ − c‖ − r,
+// w = feature_weight=W (1), D = feature_cap=D (3). The stage then tells states that are about to
+// hit the ball from states that pass it; the features vanish at x = 0, so s(0) = 0 still.
 // Prints one JSON object.
 #include <algorithm>
 #include <cmath>
@@ -100,6 +107,62 @@ Eigen::MatrixXd inputMap(const std::string& input,
   return l;
 }
 
+// extra_max_c=V: the extra samples without the trajectories whose samples reach max C > V (the
+// optimum pressing deep into the ball: costates of size e^{βC}).
+kfb::SampleSet withoutDeepTrajectories(const kfb::SampleSet& set,
+                                       const kfb::GstModel& model,
+                                       double limit) {
+  const kfb::BallObstacle ball = kfb::makeGstObstacle(model);
+  std::map<long long, double> deepest;
+  for (Eigen::Index i = 0; i < set.size(); ++i) {
+    double c = -HUGE_VAL;
+    for (int k = 0; k < ball.numConstraints(); ++k)
+      c = std::max(c, ball.evaluate(set.x.row(i).transpose(), k, nullptr, nullptr));
+    auto [it, inserted] = deepest.emplace(set.trajectory[std::size_t(i)], c);
+    if (!inserted) it->second = std::max(it->second, c);
+  }
+  kfb::SampleSet kept = kfb::SampleSet::empty(set.inputDim(), set.outputDim());
+  std::vector<Eigen::Index> rows;
+  for (Eigen::Index i = 0; i < set.size(); ++i)
+    if (deepest.at(set.trajectory[std::size_t(i)]) <= limit) rows.push_back(i);
+  kept.x = set.x(rows, Eigen::all);
+  kept.y = set.y(rows, Eigen::all);
+  kept.time = set.time(rows);
+  for (auto i : rows) kept.trajectory.push_back(set.trajectory[std::size_t(i)]);
+  int dropped = 0;
+  for (const auto& [id, c] : deepest) dropped += c > limit ? 1 : 0;
+  std::cerr << "extra_max_c: dropped " << dropped << " of " << deepest.size() << " trajectories\n";
+  return kept;
+}
+
+// The look-ahead features of lookahead=…: one column per τ, rows as x's.
+struct LookaheadFeatures {
+  kfb::BallObstacle ball;
+  std::vector<double> taus;
+  double weight, cap;
+  Eigen::VectorXd at_origin;
+
+  double distance(const Eigen::Ref<const Eigen::VectorXd>& x, double tau) const {
+    const Eigen::Index half = x.size() / 2;
+    double d = HUGE_VAL;
+    for (int i = 0; i < ball.numConstraints(); ++i) {
+      const int dof = ball.positionDof(i);
+      const Eigen::Vector2d point =
+          ball.referencePositions().col(i) + x.segment<2>(dof) + tau * x.segment<2>(dof + half);
+      d = std::min(d, (point - ball.center()).norm() - ball.radius());
+    }
+    return std::min(d, cap);
+  }
+  Eigen::VectorXd raw(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    Eigen::VectorXd f(taus.size());
+    for (std::size_t k = 0; k < taus.size(); ++k) f[Eigen::Index(k)] = distance(x, taus[k]);
+    return f;
+  }
+  Eigen::VectorXd operator()(const Eigen::Ref<const Eigen::VectorXd>& x) const {
+    return weight * (raw(x) - at_origin);
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) try {
@@ -111,7 +174,12 @@ int main(int argc, char** argv) try {
   const auto lqr_data = kfb::loadSampleSet(args.at("data") + "/lqr-samples.kfbd");
   const auto grid = kfb::loadSampleSet(args.at("data") + "/obstacle-samples.kfbd");
   kfb::SampleSet data = grid;
-  if (args.count("extra")) data.append(kfb::loadSampleSet(args.at("extra")));
+  if (args.count("extra")) {
+    kfb::SampleSet extra = kfb::loadSampleSet(args.at("extra"));
+    if (args.count("extra_max_c"))
+      extra = withoutDeepTrajectories(extra, model, std::stod(args.at("extra_max_c")));
+    data.append(extra);
+  }
 
   // Stage 1 as the pipeline fits it; stage=new adds the pipeline's stage 2 on the grid data.
   kfb::MultiStageTrainer base_trainer(n, n);
@@ -134,6 +202,26 @@ int main(int argc, char** argv) try {
   // M = −½ R⁻¹ Dᵀ E⁻ᵀ: the control of a costate.
   const Eigen::MatrixXd m = kfb::SurrogateFeedbackLaw(base, ocp).controlMap();
   const Eigen::MatrixXd l = inputMap(args.at("input"), ocp, data.x);
+  std::optional<LookaheadFeatures> features;
+  if (args.count("lookahead")) {
+    features.emplace(
+        LookaheadFeatures{kfb::makeGstObstacle(model),
+                          numbers(args.at("lookahead")),
+                          args.count("feature_weight") ? std::stod(args.at("feature_weight")) : 1.0,
+                          args.count("feature_cap") ? std::stod(args.at("feature_cap")) : 3.0,
+                          {}});
+    features->at_origin = features->raw(Eigen::VectorXd::Zero(n));
+  }
+  const Eigen::Index k_features = features ? Eigen::Index(features->taus.size()) : 0;
+  // The stage's input z = [L x; f(x)].
+  const auto stageInput = [&](const Eigen::Ref<const Eigen::VectorXd>& x) {
+    Eigen::VectorXd z(l.rows() + k_features);
+    z.head(l.rows()) = l * x;
+    if (features) z.tail(k_features) = (*features)(x);
+    return z;
+  };
+  Eigen::MatrixXd z(data.size(), l.rows() + k_features);
+  for (Eigen::Index i = 0; i < data.size(); ++i) z.row(i) = stageInput(data.x.row(i).transpose());
   kfb::StageSpecTpl<double> spec;
   spec.kernel = kfb::KernelType::kLinearGaussian;
   if (args.count("gamma"))
@@ -142,14 +230,25 @@ int main(int argc, char** argv) try {
     spec.gamma_grid = numbers(args.at("gammas"));
   spec.vkoga.max_centers = std::stoi(args.at("centers"));
   spec.vkoga.threads = threads;
+  if (args.count("ridge")) spec.vkoga.regularization = std::stod(args.at("ridge"));
+  if (args.count("noise_ref")) spec.vkoga.noise_reference = std::stod(args.at("noise_ref"));
   if (args.at("select") == "control")
     spec.vkoga.output_weights = m;
   else if (args.at("select") != "costate")
     throw std::invalid_argument("select=" + args.at("select") + ": expected costate or control");
-  spec.input_map = l;
-  kfb::MultiStageTrainer stage_trainer(n, n);
+  {  // the size of the stage's targets in the selection's norm, for noise_ref=
+    const Eigen::MatrixXd target = base.residual(data.x, data.y);
+    Eigen::VectorXd norms = args.at("select") == "control"
+                                ? (target * m.transpose()).rowwise().norm().eval()
+                                : target.rowwise().norm().eval();
+    std::sort(norms.begin(), norms.end());
+    std::cerr << "target norms: p50 " << norms[norms.size() / 2] << " p90 "
+              << norms[norms.size() * 9 / 10] << " p99 " << norms[norms.size() * 99 / 100]
+              << " max " << norms[norms.size() - 1] << "\n";
+  }
+  kfb::MultiStageTrainer stage_trainer(z.cols(), n);
   const auto& report =
-      stage_trainer.addStage(spec, data.x, base.residual(data.x, data.y), data.trajectory);
+      stage_trainer.addStage(spec, z, base.residual(data.x, data.y), data.trajectory);
   const double gamma = report.fit.expansion.kernel().gamma();
   const auto centers = report.fit.expansion.numCenters();
 
@@ -172,7 +271,7 @@ int main(int argc, char** argv) try {
       n, m.rows(), [&](const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> u) {
         const double g = grid_power ? gateOf(grid_power->relative(x), gate_a, gate_b) : 1.0;
         u = folded_base.evaluate(x);
-        if (g > 0) u += g * folded_stage.evaluate(x);
+        if (g > 0) u += g * folded_stage.evaluate(stageInput(x));
       });
 
   json table1 = json::array();
@@ -223,6 +322,7 @@ int main(int argc, char** argv) try {
   std::sort(ratios.begin(), ratios.end());
   const json out = {
       {"input", args.at("input")},
+      {"lookahead", args.count("lookahead") ? json(args.at("lookahead")) : json()},
       {"stage", args.at("stage")},
       {"select", args.at("select")},
       {"gate", args.count("gate") ? json(args.at("gate")) : json()},

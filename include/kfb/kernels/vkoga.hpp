@@ -61,6 +61,13 @@ struct VkogaOptionsTpl {
   Scalar reorthogonalization_tol = Scalar(1e-2);
   /// Regularisation λ ≥ 0: the result interpolates (K + λI)α = Y on the centres.
   Scalar regularization = Scalar(0);
+  /// Relative noise above a reference (≥ 0; 0: off). With y_ref > 0 point i is taken to carry
+  /// noise of level σ_i = max(1, ‖W y_i‖₂ / y_ref) (W = output_weights, or I), as samples whose
+  /// size spans orders of magnitude do (costates of size e^{βC} near a penalised obstacle):
+  /// its ridge is λσ_i², so the result solves (K + λΣ²)α = Y on the centres, and the greedy
+  /// selection and the residual_tol stop measure ‖W r(x_i)‖₂ / σ_i. Samples up to y_ref
+  /// keep λ and their residual as they are.
+  Scalar noise_reference = Scalar(0);
   /// Threads for the per-step work (0: OpenMP's default, i.e. all cores). The points are
   /// split into fixed blocks whatever the thread count, so the result is bit-identical for
   /// any number of threads.

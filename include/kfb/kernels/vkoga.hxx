@@ -68,6 +68,7 @@ void VkogaOptionsTpl<Scalar>::validate() const {
   if (!(pivot_tol >= Scalar(0) && pivot_tol < Scalar(1)))
     internal::throwOutOfRange("pivot_tol", pivot_tol, "a number in [0, 1)");
   requireNonNegative("regularization", regularization);
+  requireNonNegative("noise_reference", noise_reference);
   if (threads < 0) internal::throwOutOfRange("threads", threads, "an integer >= 0 (0: all cores)");
   requireAllFinite("output_weights", output_weights);
 }
@@ -94,11 +95,12 @@ struct VkogaWorkspace {
   VectorXs power2;         // P_n(x_i)² by the cumulative update
   VectorXs diagonal;       // k(x_i, x_i)
   VectorXs squared_norms;  // ‖x_i‖²
+  VectorXs noise2;         // σ_i² of VkogaOptions::noise_reference (empty: σ_i = 1 for all)
   std::vector<unsigned char> state;
 
   std::size_t bytes() const {
     const auto scalars = basis.size() + lower.size() + residual.size() + residual2.size() +
-                         power2.size() + diagonal.size() + squared_norms.size();
+                         power2.size() + diagonal.size() + squared_norms.size() + noise2.size();
     return sizeof(Scalar) * static_cast<std::size_t>(scalars) + state.size();
   }
 };
@@ -202,9 +204,20 @@ class VkogaRun {
 #endif
     ws_.squared_norms = x_.rowwise().squaredNorm();
     ws_.diagonal = kernel_.diagonal(x_);
-    ws_.power2 = ws_.diagonal.array() + options_.regularization;
+    if (options_.noise_reference > 0)
+      ws_.noise2 =
+          (selectionNorms2(ws_.residual) / (options_.noise_reference * options_.noise_reference))
+              .cwiseMax(Scalar(1));
+    ws_.power2 = ws_.diagonal;
+    for (Index i = 0; i < n_points_; ++i) ws_.power2(i) += regularizationAt(i);
     ws_.residual2 = selectionNorms2(ws_.residual);
+    if (ws_.noise2.size()) ws_.residual2.array() /= ws_.noise2.array();
     max_diagonal_ = ws_.diagonal.maxCoeff();
+  }
+
+  // λ_i = λ σ_i²: the ridge of point i.
+  Scalar regularizationAt(Index i) const {
+    return ws_.noise2.size() ? options_.regularization * ws_.noise2(i) : options_.regularization;
   }
 
   // ‖W r‖² per column of r (‖r‖² without weights): the norm of the selection and the stop.
@@ -356,12 +369,12 @@ class VkogaRun {
     using std::sqrt;
     auto u = ws_.basis.col(n_);
     const Scalar fresh_p2 = u(best);
-    const Scalar pivot = sqrt(fresh_p2 + options_.regularization);
+    const Scalar pivot = sqrt(fresh_p2 + regularizationAt(best));
     history_.push_back({best, sqrt(all.f_max), sqrt(all.p_max), sqrt(fresh_p2)});
     const VectorXs c = ws_.residual.col(best) / pivot;
     newton_.row(n_) = c.transpose();
     ws_.state[static_cast<std::size_t>(best)] = Workspace::kCenter;
-    u(best) = fresh_p2 + options_.regularization;  // v(x*) = P(x*): V(X_n)'s diagonal, the pivot
+    u(best) = fresh_p2 + regularizationAt(best);  // v(x*) = P(x*): V(X_n)'s diagonal, the pivot
 #ifdef _OPENMP
 #pragma omp parallel for schedule(static) num_threads(threads_)
 #endif
@@ -372,6 +385,8 @@ class VkogaRun {
       auto r = ws_.residual.middleCols(begin, rows);
       r.noalias() -= c * v.transpose();
       ws_.residual2.segment(begin, rows) = selectionNorms2(r);
+      if (ws_.noise2.size())
+        ws_.residual2.segment(begin, rows).array() /= ws_.noise2.segment(begin, rows).array();
       ws_.power2.segment(begin, rows).array() -= v.array().square();
       scanBlock(block);
     }
@@ -392,11 +407,13 @@ class VkogaRun {
     return lower;
   }
 
-  // max over the centres of ‖((K + λI)α − Y)ⱼ‖₂, with Kα evaluated by the expansion.
+  // max over the centres of ‖((K + Λ)α − Y)ⱼ‖₂, Λ = diag(λ_j), with Kα evaluated by the expansion.
   Scalar centerError(const KernelExpansionTpl<Scalar>& s, const std::vector<Index>& rows) const {
     if (rows.empty()) return Scalar(0);
-    const MatrixXs error = s.evaluateRows(s.centers()) +
-                           options_.regularization * s.coefficients() - y_(rows, Eigen::all);
+    VectorXs lambda(Index(rows.size()));
+    for (std::size_t j = 0; j < rows.size(); ++j) lambda(Index(j)) = regularizationAt(rows[j]);
+    const MatrixXs error =
+        s.evaluateRows(s.centers()) + lambda.asDiagonal() * s.coefficients() - y_(rows, Eigen::all);
     return error.rowwise().norm().maxCoeff();
   }
 
@@ -423,7 +440,7 @@ class VkogaRun {
     result.rejected_points = rejected_;
     result.reorthogonalized_steps = reorthogonalized_;
     result.memory_bytes = ws_.bytes();
-    result.max_residual = options_.output_weights.size() == 0
+    result.max_residual = options_.output_weights.size() == 0 && ws_.noise2.size() == 0
                               ? sqrt(ws_.residual2.maxCoeff())
                               : sqrt(ws_.residual.colwise().squaredNorm().maxCoeff());
     result.max_power = sqrt(std::max(Scalar(0), merged().p_max));
