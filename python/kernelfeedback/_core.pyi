@@ -184,7 +184,8 @@ class Trainer:
     def add_stage(self, X: ArrayLike, Y: ArrayLike, *, kernel: str = "lingauss",
                   gamma: Optional[float] = None, gamma_grid: Sequence[float] = (), folds: int = 5,
                   max_centers: int = 100, rule: str = "f", residual_tol: float = 1e-10,
-                  power_tol: float = 1e-12, regularization: float = 0.0, threads: int = 0,
+                  power_tol: float = 1e-12, regularization: float = 0.0,
+                  noise_reference: float = 0.0, threads: int = 0,
                   groups: Optional[Sequence[int]] = None,
                   progress: Optional[Progress] = None,
                   input_map: Optional[ArrayLike] = None) -> StageReport: ...
@@ -196,7 +197,8 @@ class Trainer:
 def fit(X: ArrayLike, Y: ArrayLike, *, kernel: str = "lingauss", gamma: Optional[float] = None,
         gamma_grid: Sequence[float] = (), folds: int = 5, max_centers: int = 100,
         rule: str = "f", residual_tol: float = 1e-10, power_tol: float = 1e-12,
-        regularization: float = 0.0, threads: int = 0, base: Optional[Surrogate] = None,
+        regularization: float = 0.0, noise_reference: float = 0.0, threads: int = 0,
+        base: Optional[Surrogate] = None,
         groups: Optional[Sequence[int]] = None,
         progress: Optional[Progress] = None,
         input_map: Optional[ArrayLike] = None) -> Surrogate: ...

@@ -25,7 +25,7 @@ using SampleSet = SampleSetTpl<double>;
 struct GreedySettings {
   Eigen::Index max_centers;
   std::string rule;
-  double residual_tol, power_tol, regularization;
+  double residual_tol, power_tol, regularization, noise_reference;
   int threads;
 
   VkogaOptionsTpl<double> options() const {
@@ -35,6 +35,7 @@ struct GreedySettings {
     o.residual_tol = residual_tol;
     o.power_tol = power_tol;
     o.regularization = regularization;
+    o.noise_reference = noise_reference;
     o.threads = threads;
     o.validate();
     return o;
@@ -242,21 +243,22 @@ the residual Y - s(X) of the stages before it, on its own data.)doc")
           [](Trainer& t, const Points& x, const Points& y, const std::string& kernel,
              std::optional<double> gamma, const std::vector<double>& gamma_grid, Eigen::Index folds,
              Eigen::Index max_centers, const std::string& rule, double residual_tol,
-             double power_tol, double regularization, int threads,
+             double power_tol, double regularization, double noise_reference, int threads,
              const std::optional<std::vector<long long>>& groups, const py::object& progress,
              const std::optional<Points>& input_map) {
-            const StageSpec spec = stageSpec(
-                kernel, gamma, gamma_grid, folds,
-                {max_centers, rule, residual_tol, power_tol, regularization, threads}, input_map);
+            const StageSpec spec = stageSpec(kernel, gamma, gamma_grid, folds,
+                                             {max_centers, rule, residual_tol, power_tol,
+                                              regularization, noise_reference, threads},
+                                             input_map);
             return addStage(t, pointRows(x, "X"), pointRows(y, "Y"), spec, groups, progress);
           },
           py::arg("X"), py::arg("Y"), py::kw_only(), py::arg("kernel") = "lingauss",
           py::arg("gamma") = py::none(), py::arg("gamma_grid") = std::vector<double>{},
           py::arg("folds") = 5, py::arg("max_centers") = 100, py::arg("rule") = "f",
           py::arg("residual_tol") = 1e-10, py::arg("power_tol") = 1e-12,
-          py::arg("regularization") = 0.0, py::arg("threads") = 0, py::arg("groups") = py::none(),
-          py::arg("progress") = py::none(), py::arg("input_map") = py::none(),
-          py::return_value_policy::copy,
+          py::arg("regularization") = 0.0, py::arg("noise_reference") = 0.0, py::arg("threads") = 0,
+          py::arg("groups") = py::none(), py::arg("progress") = py::none(),
+          py::arg("input_map") = py::none(), py::return_value_policy::copy,
           "Fits one more stage (the arguments of fit()) and returns its StageReport.")
       .def_property_readonly(
           "surrogate",
@@ -270,12 +272,13 @@ the residual Y - s(X) of the stages before it, on its own data.)doc")
       [](const Points& x, const Points& y, const std::string& kernel, std::optional<double> gamma,
          const std::vector<double>& gamma_grid, Eigen::Index folds, Eigen::Index max_centers,
          const std::string& rule, double residual_tol, double power_tol, double regularization,
-         int threads, const std::shared_ptr<Surrogate>& base,
+         double noise_reference, int threads, const std::shared_ptr<Surrogate>& base,
          const std::optional<std::vector<long long>>& groups, const py::object& progress,
          const std::optional<Points>& input_map) {
         const StageSpec spec = stageSpec(
             kernel, gamma, gamma_grid, folds,
-            {max_centers, rule, residual_tol, power_tol, regularization, threads}, input_map);
+            {max_centers, rule, residual_tol, power_tol, regularization, noise_reference, threads},
+            input_map);
         const Eigen::MatrixXd xs = pointRows(x, "X"), ys = pointRows(y, "Y");
         Trainer trainer = base ? Trainer(base->surrogate) : Trainer(xs.cols(), ys.cols());
         addStage(trainer, xs, ys, spec, groups, progress);
@@ -288,8 +291,8 @@ the residual Y - s(X) of the stages before it, on its own data.)doc")
       py::arg("gamma") = py::none(), py::arg("gamma_grid") = std::vector<double>{},
       py::arg("folds") = 5, py::arg("max_centers") = 100, py::arg("rule") = "f",
       py::arg("residual_tol") = 1e-10, py::arg("power_tol") = 1e-12,
-      py::arg("regularization") = 0.0, py::arg("threads") = 0, py::arg("base") = nullptr,
-      py::arg("groups") = py::none(), py::arg("progress") = py::none(),
+      py::arg("regularization") = 0.0, py::arg("noise_reference") = 0.0, py::arg("threads") = 0,
+      py::arg("base") = nullptr, py::arg("groups") = py::none(), py::arg("progress") = py::none(),
       py::arg("input_map") = py::none(), R"doc(
 A kernel surrogate of the data Y ~ s(X) by VKOGA (what `kfb fit` computes; docs/math/vkoga.md).
 
@@ -300,6 +303,8 @@ A kernel surrogate of the data Y ~ s(X) by VKOGA (what `kfb fit` computes; docs/
   max_centers    the centre budget
   rule           greedy selection: 'f' (residual), 'p' (power function) or 'fp'
   residual_tol, power_tol  stop criteria; regularization: lambda >= 0
+  noise_reference  y_ref >= 0 (0: off): rows with |Y_i| > y_ref get the ridge
+                 lambda (|Y_i|/y_ref)^2 and are selected on |r_i| y_ref/|Y_i|
   threads        0: all cores
   base           a Surrogate whose residual Y - base(X) the new stage fits; the result is
                  base plus the new stage (multi-stage surrogates, paper section 4)
@@ -319,7 +324,7 @@ residual history, stop reason). Releases the GIL.)doc");
         const Eigen::MatrixXd xs = pointRows(x, "X"), ys = pointRows(y, "Y");
         const std::vector<long long> ids = groupsOf(groups, xs.rows());
         const GammaCrossValidationTpl<double> cv(
-            GreedySettings{max_centers, rule, 1e-10, 1e-12, 0.0, 0}.options(), folds);
+            GreedySettings{max_centers, rule, 1e-10, 1e-12, 0.0, 0.0, 0}.options(), folds);
         const KernelType type = kernelTypeFromString(kernel);
         py::gil_scoped_release release;
         return cv.run(type, gammas, xs, ys, ids);

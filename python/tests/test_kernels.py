@@ -65,6 +65,32 @@ def test_an_input_map_is_greedy_interpolation_of_the_mapped_points(data, tmp_pat
         kfb.fit(x, y, kernel="gauss", gamma=2.0, input_map=np.eye(3))
 
 
+def test_noise_reference_is_a_ridge_and_a_selection_by_each_rows_size(data):
+    """With noise_reference = y_ref, row i has sigma_i = max(1, |Y_i|/y_ref): the ridge
+    lambda sigma_i^2 in the fit and |r_i|/sigma_i in the greedy step, by definition in numpy."""
+    x, y = data
+    y = y * np.exp(3 * x[:, :1])  # rows of very different size
+    lam, y_ref, gamma = 0.05, 0.5, 2.0
+    sigma2 = np.maximum(1.0, np.linalg.norm(y, axis=1) / y_ref) ** 2
+    assert (sigma2 > 1).sum() > 50
+    chosen, residual = [], y.copy()
+    for _ in range(15):
+        relative = np.linalg.norm(residual, axis=1) / np.sqrt(sigma2)
+        relative[chosen] = -1
+        chosen.append(int(relative.argmax()))
+        k = gaussian(x[chosen], x[chosen], gamma) + lam * np.diag(sigma2[chosen])
+        alpha = np.linalg.solve(k, y[chosen])
+        residual = y - gaussian(x, x[chosen], gamma) @ alpha
+    s = kfb.fit(x, y, kernel="gauss", gamma=gamma, max_centers=15, regularization=lam,
+                noise_reference=y_ref)
+    assert s.reports[-1].centers == chosen
+    np.testing.assert_allclose(s(x), y - residual, rtol=1e-8, atol=1e-10)
+    uniform = kfb.fit(x, y, kernel="gauss", gamma=gamma, max_centers=15, regularization=lam)
+    assert uniform.reports[-1].centers != chosen
+    with pytest.raises(ValueError, match="noise_reference"):
+        kfb.fit(x, y, kernel="gauss", gamma=gamma, noise_reference=-1)
+
+
 def test_surrogate_is_the_kernel_expansion_of_its_stages(data):
     x, y = data
     base = kfb.fit(x, y, kernel="linear", max_centers=2)

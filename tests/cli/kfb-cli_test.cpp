@@ -1097,31 +1097,47 @@ TEST_F(KfbCli, PipelineOnAFewStarts) {
 
   // pipeline.vkoga.regularization = λ: stage 2 solves (K + λI)α = Y on its centres, so at each
   // centre c (an obstacle sample) s₂(c) + λα_c equals the sample's residual y − s₁(c) — the
-  // definition, checked on the file; the interpolating fit above leaves no such gap.
+  // definition, checked on the file; the interpolating fit above leaves no such gap. With
+  // pipeline.vkoga.noise_reference = y_ref too, a centre whose target is larger than y_ref has
+  // the ridge λσ², σ = ‖target‖/y_ref (the selection's norm: the costate's here); y_ref a
+  // tenth of the largest target, so that the largest are above it.
   const double lambda = 0.5;
-  r = run("train --config '" +
-          writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
-                                       "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
-                                       "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40,
-                                                 "regularization": 0.5}}})")
-              .string() +
-          "' --data '" + data.string() + "' --out '" + (dir_ / "ridge.kfbs").string() + "'");
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const kfb::MultiStageSurrogate ridge = kfb::loadSurrogate((dir_ / "ridge.kfbs").string());
-  ASSERT_EQ(ridge.numStages(), 2);
-  const auto& ridge2 = ridge.stages()[1];
-  double largest_gap = 0;
-  for (Eigen::Index j = 0; j < ridge2.numCenters(); ++j) {
-    const Eigen::VectorXd c = ridge2.centers().row(j).transpose();
-    Eigen::Index i = 0;
-    EXPECT_EQ((samples.x.rowwise() - c.transpose()).rowwise().norm().minCoeff(&i), 0.0);
-    const Eigen::VectorXd target = samples.y.row(i).transpose() - ridge.stages()[0].evaluate(c);
-    const Eigen::VectorXd gap = lambda * ridge2.coefficients().row(j).transpose();
-    EXPECT_LT((ridge2.evaluate(c) + gap - target).norm(), 1e-8 * (1 + target.norm()))
-        << "centre " << j;
-    largest_gap = std::max(largest_gap, gap.norm() / (1 + target.norm()));
+  const double largest_target =
+      (samples.y - s.stages()[0].evaluateRows(samples.x)).rowwise().norm().maxCoeff();
+  for (const double y_ref : {0.0, 0.1 * largest_target}) {
+    const std::string y_ref_text =
+        nlohmann::json(y_ref).dump();  // all digits: σ uses y_ref exactly
+    const fs::path file = dir_ / ("ridge-" + y_ref_text + ".kfbs");
+    r = run("train --config '" +
+            writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
+                                         "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
+                                         "vkoga": {"gamma_grid": [0.1], "folds": 3, "centers": 40,
+                                                   "regularization": 0.5, "noise_reference": )" +
+                        y_ref_text + "}}}")
+                .string() +
+            "' --data '" + data.string() + "' --out '" + file.string() + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const kfb::MultiStageSurrogate ridge = kfb::loadSurrogate(file.string());
+    ASSERT_EQ(ridge.numStages(), 2);
+    const auto& ridge2 = ridge.stages()[1];
+    double largest_gap = 0;
+    int scaled = 0;
+    for (Eigen::Index j = 0; j < ridge2.numCenters(); ++j) {
+      const Eigen::VectorXd c = ridge2.centers().row(j).transpose();
+      Eigen::Index i = 0;
+      EXPECT_EQ((samples.x.rowwise() - c.transpose()).rowwise().norm().minCoeff(&i), 0.0);
+      const Eigen::VectorXd target = samples.y.row(i).transpose() - ridge.stages()[0].evaluate(c);
+      const double sigma = y_ref > 0 ? std::max(1.0, target.norm() / y_ref) : 1.0;
+      scaled += sigma > 1 ? 1 : 0;
+      const Eigen::VectorXd gap = lambda * sigma * sigma * ridge2.coefficients().row(j).transpose();
+      EXPECT_LT((ridge2.evaluate(c) + gap - target).norm(), 1e-8 * (1 + target.norm()))
+          << "centre " << j << ", y_ref " << y_ref << ", sigma " << sigma;
+      largest_gap = std::max(largest_gap, gap.norm() / (1 + target.norm()));
+    }
+    EXPECT_GT(largest_gap, 1e-6) << "a ridge of 0.5 that does not smooth";
+    // Without a centre above y_ref the check above would not tell λσ² from λ.
+    if (y_ref > 0) EXPECT_GT(scaled, 0) << "no centre above the noise reference " << y_ref;
   }
-  EXPECT_GT(largest_gap, 1e-6) << "a ridge of 0.5 that does not smooth";
 }
 
 // config `reduction`: the offline steps run on the reduced model, every closed loop on the
@@ -1407,4 +1423,6 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
                  "pipeline.aggregation.relative_power");
   expectBadInput(trainWith(R"({"pipeline": {"vkoga": {"select_on": "power"}}})"),
                  "pipeline.vkoga.select_on");
+  expectBadInput(trainWith(R"({"pipeline": {"vkoga": {"noise_reference": -1}}})"),
+                 "pipeline.vkoga.noise_reference");
 }

@@ -102,9 +102,11 @@ struct VkogaResultTpl {
   std::vector<Eigen::Index> centers;     ///< rows of X chosen, in order
   std::vector<VkogaStepTpl<Scalar>> history;
   VkogaStop stop = VkogaStop::kMaxCenters;
-  std::string message;              ///< the stop reason in words, with the numbers
-  Scalar max_residual = Scalar(0);  ///< final max ‖r(x)‖₂ over all points
-  Scalar max_power = Scalar(0);     ///< final max P(x) over the non-centres
+  std::string message;  ///< the stop reason in words, with the numbers
+  /// Final max ‖r(x)‖₂ over the points that are not centres (all points when interpolating,
+  /// where r vanishes at the centres; with a ridge a centre's own misfit is λᵢαᵢ).
+  Scalar max_residual = Scalar(0);
+  Scalar max_power = Scalar(0);  ///< final max P(x) over the non-centres
   /// max over the centres of ‖((K + λI)α − Y)ⱼ‖₂, with s = Kα evaluated from the coefficients
   /// as its users evaluate it: rounding near 0 for a well-conditioned fit, large where nearly
   /// dependent centres make α huge and the sum Σ αⱼ k(x, cⱼ) cancel (max_residual, from the

@@ -132,6 +132,63 @@ TEST(Vkoga, RegularisedFitSolvesTheShiftedSystem) {
   EXPECT_GT((fit.expansion.evaluateRows(xc) - yc).rowwise().norm().maxCoeff(), 1e-4);
 }
 
+// noise_reference = y_ref, step by step, against brute force: point i has σᵢ = max(1, |yᵢ|/y_ref),
+// the fit on the chosen centres solves (K + λΣ²)α = y directly, and the next centre is the
+// point of largest |rᵢ|/σᵢ. Values spanning e^{±4} make many σᵢ > 1, so a uniform ridge or the
+// plain residual would choose other centres (checked below).
+TEST(Vkoga, NoiseReferenceRidgesAndSelectsEachPointByItsSize) {
+  reseedEigenRandom();
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(120, 2);
+  const Eigen::VectorXd y = ((3 * x.col(0).array()).sin() * (4 * x.col(1).array()).exp()).matrix();
+  const double lambda = 0.05, y_ref = 0.5;
+  VkogaOptions options;
+  options.max_centers = 15;
+  options.regularization = lambda;
+  options.noise_reference = y_ref;
+  const Kernel kernel = Kernel::gaussian(2.0);
+  const auto fit = Vkoga(options).fit(kernel, x, y);
+  const Eigen::VectorXd sigma2 = (y.array().abs() / y_ref).max(1.0).square().matrix();
+  ASSERT_GT((sigma2.array() > 1).count(), 30);
+  std::vector<Eigen::Index> chosen;
+  Eigen::VectorXd alpha;
+  auto solveOnChosen = [&] {
+    const Eigen::MatrixXd xc = rows(x, chosen);
+    Eigen::MatrixXd k = kernel.matrix(xc, xc);
+    for (std::size_t j = 0; j < chosen.size(); ++j)
+      k(Eigen::Index(j), Eigen::Index(j)) += lambda * sigma2(chosen[j]);
+    alpha = k.llt().solve(Eigen::VectorXd(rows(y, chosen)));
+    return Eigen::VectorXd(y - kernel.matrix(x, xc) * alpha);
+  };
+  for (int step = 0; step < 15; ++step) {
+    Eigen::VectorXd relative = y.cwiseAbs().cwiseQuotient(sigma2.cwiseSqrt());
+    if (!chosen.empty()) relative = solveOnChosen().cwiseAbs().cwiseQuotient(sigma2.cwiseSqrt());
+    for (Eigen::Index c : chosen) relative(c) = 0;
+    Eigen::Index best;
+    relative.maxCoeff(&best);
+    ASSERT_EQ(fit.centers[step], best) << "step " << step;
+    chosen.push_back(best);
+  }
+  solveOnChosen();
+  EXPECT_EIGEN_NEAR(fit.expansion.coefficients(), Eigen::MatrixXd(alpha), 1e-9);
+  // max_residual stays the plain |r| (not |r|/σ) over the non-centres; a centre's own misfit is
+  // λσ²α there.
+  Eigen::VectorXd misfit = (y - fit.expansion.evaluateRows(x)).cwiseAbs();
+  for (std::size_t j = 0; j < chosen.size(); ++j)
+    EXPECT_NEAR(misfit(chosen[j]), lambda * sigma2(chosen[j]) * std::abs(alpha(Eigen::Index(j))),
+                1e-9);
+  for (Eigen::Index c : chosen) misfit(c) = 0;
+  EXPECT_NEAR(fit.max_residual, misfit.maxCoeff(), 1e-9);
+  VkogaOptions uniform = options;
+  uniform.noise_reference = 0;
+  EXPECT_NE(Vkoga(uniform).fit(kernel, x, y).centers, fit.centers);
+  // A reference above every |yᵢ| is no noise model at all: the uniform ridge's fit, bit for bit.
+  VkogaOptions above = options;
+  above.noise_reference = 2 * y.cwiseAbs().maxCoeff();
+  const auto same = Vkoga(above).fit(kernel, x, y), plain = Vkoga(uniform).fit(kernel, x, y);
+  EXPECT_EQ(same.centers, plain.centers);
+  EXPECT_EQ(same.expansion.coefficients(), plain.expansion.coefficients());
+}
+
 // f-greedy, step by step, against brute force: at each step the interpolant on the chosen
 // centres is solved directly and the next centre is the point of largest residual.
 TEST(Vkoga, FGreedySequenceMatchesBruteForceInterpolation) {
@@ -416,6 +473,9 @@ TEST(Vkoga, BadInputIsRejectedWithTheParameterNamed) {
   bad = VkogaOptions();
   bad.regularization = -1;
   EXPECT_NE(message([&] { Vkoga{bad}; }).find("regularization"), std::string::npos);
+  bad = VkogaOptions();
+  bad.noise_reference = -1;
+  EXPECT_NE(message([&] { Vkoga{bad}; }).find("noise_reference"), std::string::npos);
   const Vkoga vkoga;
   EXPECT_NE(message([&] { vkoga.fit(Kernel::linear(), x.topRows(0), y.topRows(0)); }).find("empty"),
             std::string::npos);
