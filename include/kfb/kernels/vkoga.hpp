@@ -87,8 +87,10 @@ struct VkogaOptionsTpl {
 /// \brief One greedy step: the point chosen and the state before it was added.
 template <typename Scalar>
 struct VkogaStepTpl {
-  Eigen::Index index;     ///< row of X that became the centre
-  Scalar max_residual;    ///< max over the non-centres of ‖r_n(x)‖₂ before the step
+  Eigen::Index index;  ///< row of X that became the centre
+  /// Max over the non-centres of ‖r_n(x)‖₂ before the step, in the selection's norm: ‖W r‖₂
+  /// with output_weights, divided by σᵢ with noise_reference.
+  Scalar max_residual;
   Scalar max_power;       ///< max over the non-centres of P_n(x) before the step
   Scalar selected_power;  ///< P_n(x*) of the chosen point (fresh, from its new basis column)
 };
