@@ -144,13 +144,11 @@ struct LookaheadFeatures {
 
   double distance(const Eigen::Ref<const Eigen::VectorXd>& x, double tau) const {
     const Eigen::Index half = x.size() / 2;
+    Eigen::VectorXd moved = x;  // positions q + τq̇, x = [q; q̇]
+    moved.head(half) += tau * x.tail(half);
     double d = HUGE_VAL;
-    for (int i = 0; i < ball.numConstraints(); ++i) {
-      const int dof = ball.positionDof(i);
-      const Eigen::Vector2d point =
-          ball.referencePositions().col(i) + x.segment<2>(dof) + tau * x.segment<2>(dof + half);
-      d = std::min(d, (point - ball.center()).norm() - ball.radius());
-    }
+    for (int i = 0; i < ball.numConstraints(); ++i)
+      d = std::min(d, ball.offset(moved, i).norm() - ball.radius());
     return std::min(d, cap);
   }
   Eigen::VectorXd raw(const Eigen::Ref<const Eigen::VectorXd>& x) const {
@@ -236,8 +234,8 @@ int main(int argc, char** argv) try {
     spec.vkoga.output_weights = m;
   else if (args.at("select") != "costate")
     throw std::invalid_argument("select=" + args.at("select") + ": expected costate or control");
+  const Eigen::MatrixXd target = base.residual(data.x, data.y);
   {  // the size of the stage's targets in the selection's norm, for noise_ref=
-    const Eigen::MatrixXd target = base.residual(data.x, data.y);
     Eigen::VectorXd norms = args.at("select") == "control"
                                 ? (target * m.transpose()).rowwise().norm().eval()
                                 : target.rowwise().norm().eval();
@@ -247,8 +245,7 @@ int main(int argc, char** argv) try {
               << " max " << norms[norms.size() - 1] << "\n";
   }
   kfb::MultiStageTrainer stage_trainer(z.cols(), n);
-  const auto& report =
-      stage_trainer.addStage(spec, z, base.residual(data.x, data.y), data.trajectory);
+  const auto& report = stage_trainer.addStage(spec, z, target, data.trajectory);
   const double gamma = report.fit.expansion.kernel().gamma();
   const auto centers = report.fit.expansion.numCenters();
 
