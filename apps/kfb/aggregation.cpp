@@ -78,6 +78,7 @@ json gammaSelectionJson(const AggregationResult& result) {
       json candidate = {
           {"gamma", c.gamma},
           {"regularization", c.regularization},
+          {"noise_reference", c.noise_reference},
           {"failed_loops", c.failed_loops},
           {"missed_target", c.missed_target},
           {"mean_log_cost", c.mean_log_cost},
@@ -92,6 +93,7 @@ json gammaSelectionJson(const AggregationResult& result) {
     fits.push_back({{"fit", fitName(k)},
                     {"gamma", result.selected_gammas[k]},
                     {"regularization", result.selected_regularizations[k]},
+                    {"noise_reference", result.selected_noise_references[k]},
                     {"candidates", candidates}});
   }
   return fits;
@@ -163,6 +165,7 @@ AggregatedStage aggregatedResidualStage(const Config& config,
       stage.gamma = cached.at("gamma").get<double>();
       stage.gamma_grid.clear();
       stage.vkoga.regularization = cached.at("regularization").get<double>();
+      stage.vkoga.noise_reference = cached.at("noise_reference").get<double>();
       MultiStageTrainerTpl<double> trainer(base);
       trainer.addStage(stage, data.x, data.y, data.trajectory, progressOn(progress));
       cached["cache"] = "reused";
@@ -214,10 +217,14 @@ AggregatedStage aggregatedResidualStage(const Config& config,
       {"samples_added", result.data.size() - obstacle.size()},
       {"kept_fit", fitName(static_cast<std::size_t>(result.kept_fit))},
       {"gamma", result.last_fit.fit.expansion.kernel().gamma()},
-      // The kept fit's ridge: a closed-loop selection's pick, else the stage's own.
+      // The kept fit's ridge and noise reference: a closed-loop selection's pick, else the
+      // stage's own.
       {"regularization", result.selected_regularizations.empty()
                              ? stage.vkoga.regularization
-                             : result.selected_regularizations[std::size_t(result.kept_fit)]}};
+                             : result.selected_regularizations[std::size_t(result.kept_fit)]},
+      {"noise_reference", result.selected_noise_references.empty()
+                              ? stage.vkoga.noise_reference
+                              : result.selected_noise_references[std::size_t(result.kept_fit)]}};
   if (result.first_fit.cross_validation)
     summary["cross_validation"] = crossValidationJson(result.first_fit);
   if (!result.gamma_candidates.empty()) summary["gamma_selection"] = gammaSelectionJson(result);

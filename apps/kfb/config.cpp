@@ -302,6 +302,7 @@ Config parseConfig(const std::string& text, const std::string& source) {
                    {"reselect_gamma", boolean(a.reselect_gamma)},
                    {"gamma_selection", gammaSelection(a.gamma_selection)},
                    {"regularization_grid", numbers(a.regularization_grid, true)},
+                   {"noise_reference_grid", numbers(a.noise_reference_grid, true)},
                    {"keep_best_fit", boolean(a.keep_best_fit)}})},
              {"sample_step", positive(config.pipeline.sample_step)},
              {"sample_until", positive(config.pipeline.sample_until)},
@@ -375,19 +376,20 @@ Config parseConfig(const std::string& text, const std::string& source) {
     throw InvalidArgument(
         "config key 'pipeline.aggregation.gamma_selection' = \"validation_success\" needs "
         "validation starts: set 'pipeline.aggregation.validation.starts' > 0");
-  const std::vector<double>& ridges = config.pipeline.aggregation.regularization_grid;
-  for (std::size_t i = 0; i < ridges.size(); ++i)
-    if (!(ridges[i] >= 0))
-      throw InvalidArgument("config key 'pipeline.aggregation.regularization_grid[" +
-                            std::to_string(i) + "]' = " + json(ridges[i]).dump() +
-                            " is out of range: expected a number >= 0");
-  if (!ridges.empty() &&
-      config.pipeline.aggregation.gamma_selection == GammaSelection::kCrossValidation)
-    throw InvalidArgument(
-        "config key 'pipeline.aggregation.regularization_grid' needs a closed-loop selection: "
-        "set 'pipeline.aggregation.gamma_selection' to \"pool_cost\" or \"validation_success\"");
-  if (config.pipeline.aggregation.keep_best_fit &&
-      config.pipeline.aggregation.gamma_selection != GammaSelection::kValidationSuccess)
+  for (const auto& [name, grid] : {std::pair{"regularization_grid", &a.regularization_grid},
+                                   std::pair{"noise_reference_grid", &a.noise_reference_grid}}) {
+    const std::string key = "pipeline.aggregation." + std::string(name);
+    for (std::size_t i = 0; i < grid->size(); ++i)
+      if (!((*grid)[i] >= 0))
+        throw InvalidArgument("config key '" + key + "[" + std::to_string(i) + "]' = " +
+                              json((*grid)[i]).dump() + " is out of range: expected a number >= 0");
+    if (!grid->empty() && a.gamma_selection == GammaSelection::kCrossValidation)
+      throw InvalidArgument("config key '" + key +
+                            "' needs a closed-loop selection: set "
+                            "'pipeline.aggregation.gamma_selection' to \"pool_cost\" or "
+                            "\"validation_success\"");
+  }
+  if (a.keep_best_fit && a.gamma_selection != GammaSelection::kValidationSuccess)
     throw InvalidArgument(
         "config key 'pipeline.aggregation.keep_best_fit' = true needs "
         "'pipeline.aggregation.gamma_selection' = \"validation_success\"");
@@ -465,6 +467,7 @@ json aggregationJson(const PipelineConfig& p) {
           {"reselect_gamma", a.reselect_gamma},
           {"gamma_selection", toString(a.gamma_selection)},
           {"regularization_grid", a.regularization_grid},
+          {"noise_reference_grid", a.noise_reference_grid},
           {"keep_best_fit", a.keep_best_fit}};
 }
 

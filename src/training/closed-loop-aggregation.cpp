@@ -103,12 +103,17 @@ void AggregationOptions::validate() const {
     internal::throwOutOfRange("aggregation max_solves_per_round", max_solves_per_round,
                               "an integer >= 1");
   workerThreads(threads, 1);  // validates the count
-  for (double lambda : regularization_grid)
-    requireNonNegative("aggregation regularization_grid entry", lambda);
-  if (!regularization_grid.empty() && gamma_selection == GammaSelection::kCrossValidation)
-    throw InvalidArgument(
-        "aggregation regularization_grid needs gamma_selection = pool_cost or "
-        "validation_success, got cross_validation");
+  const std::pair<const char*, const std::vector<double>*> grids[] = {
+      {"regularization_grid", &regularization_grid},
+      {"noise_reference_grid", &noise_reference_grid}};
+  for (const auto& [name, grid] : grids) {
+    for (double value : *grid)
+      requireNonNegative("aggregation " + std::string(name) + " entry", value);
+    if (!grid->empty() && gamma_selection == GammaSelection::kCrossValidation)
+      throw InvalidArgument("aggregation " + std::string(name) +
+                            " needs gamma_selection = pool_cost or validation_success, got "
+                            "cross_validation");
+  }
   if (keep_best_fit && gamma_selection != GammaSelection::kValidationSuccess)
     throw InvalidArgument(
         "aggregation keep_best_fit needs gamma_selection = validation_success, got " +
@@ -275,7 +280,7 @@ GammaCandidate ClosedLoopAggregation::score(const StageSpecTpl<double>& spec,
                                             const PoolLoops& loops,
                                             const std::vector<Eigen::VectorXd>& starts,
                                             const std::vector<OpenLoopRecord>& optima) const {
-  GammaCandidate candidate{spec.gamma, spec.vkoga.regularization};
+  GammaCandidate candidate{spec.gamma, spec.vkoga.regularization, spec.vkoga.noise_reference};
   long finished = 0, judged_finished = 0;
   for (std::size_t i = 0; i < starts.size(); ++i) {
     candidate.failed_loops += loops.failed[i];
@@ -324,18 +329,21 @@ ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByClosedLoops(
     const std::vector<OpenLoopRecord>& optima,
     const Progress& progress) const {
   const std::vector<Eigen::VectorXd>& scored = validation.empty() ? pool : validation;
-  std::vector<StageSpecTpl<double>> specs;  // the candidates, γ-major
-  for (double gamma :
-       stage.gamma_grid.empty() ? std::vector<double>{stage.gamma} : stage.gamma_grid)
-    for (double lambda : options_.regularization_grid.empty()
-                             ? std::vector<double>{stage.vkoga.regularization}
-                             : options_.regularization_grid) {
-      StageSpecTpl<double> spec = stage;
-      spec.gamma = gamma;
-      spec.gamma_grid.clear();
-      spec.vkoga.regularization = lambda;
-      specs.push_back(std::move(spec));
-    }
+  // The candidates (γ, λ, y_ref), γ-major; an empty grid stands for the stage's own value.
+  const auto orOwn = [](const std::vector<double>& grid, double own) {
+    return grid.empty() ? std::vector<double>{own} : grid;
+  };
+  std::vector<StageSpecTpl<double>> specs;
+  for (double gamma : orOwn(stage.gamma_grid, stage.gamma))
+    for (double lambda : orOwn(options_.regularization_grid, stage.vkoga.regularization))
+      for (double y_ref : orOwn(options_.noise_reference_grid, stage.vkoga.noise_reference)) {
+        StageSpecTpl<double> spec = stage;
+        spec.gamma = gamma;
+        spec.gamma_grid.clear();
+        spec.vkoga.regularization = lambda;
+        spec.vkoga.noise_reference = y_ref;
+        specs.push_back(std::move(spec));
+      }
   std::optional<SelectedFit> best;
   std::vector<GammaCandidate> candidates;
   std::size_t best_index = 0;
@@ -343,6 +351,7 @@ ClosedLoopAggregation::SelectedFit ClosedLoopAggregation::fitByClosedLoops(
     std::ostringstream label;
     label << "gamma " << spec.gamma;
     if (!options_.regularization_grid.empty()) label << ", lambda " << spec.vkoga.regularization;
+    if (!options_.noise_reference_grid.empty()) label << ", y_ref " << spec.vkoga.noise_reference;
     label << ": ";
     auto t0 = Clock::now();
     Fitted fitted = fitStage(base, spec, data, labelled(progress, label.str()));
@@ -421,6 +430,7 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
     result.gamma_candidates.push_back(std::move(s.candidates));
     result.selected_gammas.push_back(winner.gamma);
     result.selected_regularizations.push_back(winner.regularization);
+    result.selected_noise_references.push_back(winner.noise_reference);
     if (options_.keep_best_fit && (!kept || ranksBefore(winner, kept->score, true)))
       kept = Kept{result.surrogate, result.last_fit, data.size(), fit_index, winner};
   };

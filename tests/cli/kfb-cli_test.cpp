@@ -1357,7 +1357,8 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
 
   // (γ, λ) by the pool's loops: every fit tried both γ with both ridges, kept the pair of fewest
   // failed or missing loops, then least mean log J, and the surrogate's stage 2 has the last
-  // fit's; a second run refits that pair from the cache, bit for bit.
+  // fit's; a second run refits that pair from the cache, bit for bit — with the noise reference
+  // of the one-entry grid, far below the targets so that it changes every fit.
   const std::string pool_cost =
       "--config '" +
       writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
@@ -1366,7 +1367,8 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
                                    "aggregation": {"rounds": 1, "pool": {"starts": 3},
                                                    "max_solves_per_round": 2,
                                                    "gamma_selection": "pool_cost",
-                                                   "regularization_grid": [0, 1]}}})")
+                                                   "regularization_grid": [0, 1],
+                                                   "noise_reference_grid": [1e-3]}}})")
           .string() +
       "' ";
   r = run("train " + pool_cost + "--data '" + data.string() + "' --out '" +
@@ -1384,6 +1386,7 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
     for (std::size_t k = 0; k < 4; ++k) {
       EXPECT_EQ(candidates[k]["gamma"], k < 2 ? 0.03 : 0.3);
       EXPECT_EQ(candidates[k]["regularization"], k % 2 == 0 ? 0.0 : 1.0);
+      EXPECT_EQ(candidates[k]["noise_reference"], 1e-3);
       const auto& c = candidates[k];
       const auto& b = candidates[best];
       if (misses(c) < misses(b) || (misses(c) == misses(b) && c["mean_log_cost"].get<double>() <
@@ -1394,6 +1397,7 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
     EXPECT_EQ(fit["regularization"], candidates[best]["regularization"]) << fit;
   }
   EXPECT_EQ(r.json()["aggregation"]["regularization"], selection[1]["regularization"]);
+  EXPECT_EQ(r.json()["aggregation"]["noise_reference"], 1e-3);
   EXPECT_FALSE(r.json().contains("cross_validation") && !r.json()["cross_validation"].is_null());
   EXPECT_EQ(kfb::loadSurrogate((dir_ / "d.kfbs").string()).stages()[1].kernel().gamma(),
             selection[1]["gamma"].get<double>());
@@ -1419,6 +1423,11 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
   expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"gamma_selection": "pool_cost",
                                 "regularization_grid": [1, -2]}}})"),
                  "pipeline.aggregation.regularization_grid[1]");
+  expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"noise_reference_grid": [30]}}})"),
+                 "pipeline.aggregation.noise_reference_grid");
+  expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"gamma_selection": "pool_cost",
+                                "noise_reference_grid": [30, -1]}}})"),
+                 "pipeline.aggregation.noise_reference_grid[1]");
   expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"relative_power": 1.5}}})"),
                  "pipeline.aggregation.relative_power");
   expectBadInput(trainWith(R"({"pipeline": {"vkoga": {"select_on": "power"}}})"),

@@ -91,6 +91,12 @@ struct AggregationOptions {
   /// aggregated data a ridge smooths what neighbouring open loops disagree on (docs/coverage.md).
   /// Needs kPoolCost or kValidationSuccess.
   std::vector<double> regularization_grid;
+  /// The noise references y_ref (each ≥ 0, VkogaOptions::noise_reference; 0: no noise model) a
+  /// closed-loop selection tries with each (γ, λ): the candidates are the triples (γ, λ, y_ref),
+  /// γ-major, y_ref fastest; empty: the stage's own y_ref alone. Which samples count as deep
+  /// depends on the data a round has added, so y_ref is chosen like γ and λ rather than fixed
+  /// (docs/coverage.md). Needs kPoolCost or kValidationSuccess.
+  std::vector<double> noise_reference_grid;
   /// With kValidationSuccess: return the fit (the first, or the refit after some round) whose
   /// kept law succeeded from the most validation starts (ties: the smaller mean log J/J*, then
   /// the earlier), with the data it was fitted on, rather
@@ -120,8 +126,10 @@ struct AggregationPick {
 struct GammaCandidate {
   double gamma = 0;
   double regularization = 0;  ///< the fit's ridge λ (AggregationOptions::regularization_grid)
-  long failed_loops = 0;      ///< loops CVODE gave up on
-  long missed_target = 0;     ///< loops with ‖x(T)‖ > target_ratio·‖x0‖
+  /// The fit's noise reference y_ref (AggregationOptions::noise_reference_grid).
+  double noise_reference = 0;
+  long failed_loops = 0;   ///< loops CVODE gave up on
+  long missed_target = 0;  ///< loops with ‖x(T)‖ > target_ratio·‖x0‖
   /// Mean of log J over the loops that finished (J: the loop's cost with the penalty).
   double mean_log_cost = 0;
   /// kValidationSuccess: the loops judged (their optimum converged), the successes among them,
@@ -160,10 +168,10 @@ struct AggregationResult {
   std::vector<AggregationRound> rounds;  ///< rounds that ran (fewer if the pool was covered)
   StageReportTpl<double> first_fit, last_fit;
   /// With a closed-loop selection (kPoolCost, kValidationSuccess): the candidates of every fit
-  /// (the first, then the refit after each round) in grid order, and the γ and λ kept of each;
-  /// empty with kCrossValidation.
+  /// (the first, then the refit after each round) in grid order, and the γ, λ and y_ref kept of
+  /// each; empty with kCrossValidation.
   std::vector<std::vector<GammaCandidate>> gamma_candidates;
-  std::vector<double> selected_gammas, selected_regularizations;
+  std::vector<double> selected_gammas, selected_regularizations, selected_noise_references;
   /// The fit the surrogate is (0: the first, r: the refit after round r): the last, unless
   /// AggregationOptions::keep_best_fit kept an earlier one — then `data` and `last_fit` are
   /// that fit's too, and the later rounds are still reported.

@@ -223,19 +223,26 @@ TEST(ClosedLoopAggregation, OneRoundAddsTheOpenLoopsFromThePickedStates) {
 // all the data, its law simulated from each scored start (the validation starts, or else the
 // pool's), the γ of the fewest loops that miss the target, then of the smallest mean log J,
 // kept; the round's picks are those of the kept law's pool loops, and the refit chooses again on
-// the union. With ridges, the candidates are the pairs (γ, λ), γ-major.
+// the union. With ridges and noise references, the candidates are the triples (γ, λ, y_ref),
+// γ-major, y_ref fastest.
 void expectPoolCostSelection(const std::vector<Eigen::VectorXd>& validation,
-                             const std::vector<double>& ridges = {}) {
+                             const std::vector<double>& ridges = {},
+                             const std::vector<double>& noise_references = {}) {
   const SmallCase& c = smallCase();
   kfb::AggregationOptions options = oneRound();
   options.gamma_selection = kfb::GammaSelection::kPoolCost;
   options.regularization_grid = ridges;
+  options.noise_reference_grid = noise_references;
   kfb::StageSpecTpl<double> stage = c.stage;
   stage.gamma_grid = {0.03, 0.3};
-  std::vector<std::pair<double, double>> grid;  // (γ, λ)
+  struct Candidate {
+    double gamma, lambda, y_ref;
+  };
+  std::vector<Candidate> grid;
   for (double gamma : stage.gamma_grid)
     for (double lambda : ridges.empty() ? std::vector<double>{0.0} : ridges)
-      grid.emplace_back(gamma, lambda);
+      for (double y_ref : noise_references.empty() ? std::vector<double>{0.0} : noise_references)
+        grid.push_back({gamma, lambda, y_ref});
   const kfb::ClosedLoopAggregation aggregation(c.batch, kfb::ClosedLoopOptions(), options);
   const auto result = aggregation.run(c.linear, stage, c.rest_data, c.pool, {}, {}, validation);
   const std::vector<Eigen::VectorXd>& scored = validation.empty() ? c.pool : validation;
@@ -250,10 +257,11 @@ void expectPoolCostSelection(const std::vector<Eigen::VectorXd>& validation,
     long missed = 0;
     double mean_log_cost = 0;
   };
-  const auto byHand = [&](const kfb::SampleSet& data, double gamma, double lambda) {
+  const auto byHand = [&](const kfb::SampleSet& data, const Candidate& candidate) {
     kfb::StageSpecTpl<double> spec = c.stage;
-    spec.gamma = gamma;
-    spec.vkoga.regularization = lambda;
+    spec.gamma = candidate.gamma;
+    spec.vkoga.regularization = candidate.lambda;
+    spec.vkoga.noise_reference = candidate.y_ref;
     kfb::MultiStageTrainer trainer(c.linear);
     trainer.addStage(spec, data.x, data.y, data.trajectory);
     ByHand out{trainer.surrogate()};
@@ -273,9 +281,10 @@ void expectPoolCostSelection(const std::vector<Eigen::VectorXd>& validation,
     std::vector<ByHand> by_hand;
     std::size_t best = 0;
     for (std::size_t k = 0; k < grid.size(); ++k) {
-      by_hand.push_back(byHand(*fit_data[fit], grid[k].first, grid[k].second));
-      EXPECT_EQ(candidates[k].gamma, grid[k].first);
-      EXPECT_EQ(candidates[k].regularization, grid[k].second);
+      by_hand.push_back(byHand(*fit_data[fit], grid[k]));
+      EXPECT_EQ(candidates[k].gamma, grid[k].gamma);
+      EXPECT_EQ(candidates[k].regularization, grid[k].lambda);
+      EXPECT_EQ(candidates[k].noise_reference, grid[k].y_ref);
       EXPECT_EQ(candidates[k].failed_loops, 0);
       EXPECT_EQ(candidates[k].missed_target, by_hand[k].missed);
       EXPECT_NEAR(candidates[k].mean_log_cost, by_hand[k].mean_log_cost,
@@ -287,22 +296,24 @@ void expectPoolCostSelection(const std::vector<Eigen::VectorXd>& validation,
            by_hand[k].mean_log_cost < by_hand[best].mean_log_cost))
         best = k;
     }
-    EXPECT_EQ(result.selected_gammas[fit], grid[best].first) << "fit " << fit;
-    EXPECT_EQ(result.selected_regularizations[fit], grid[best].second) << "fit " << fit;
+    EXPECT_EQ(result.selected_gammas[fit], grid[best].gamma) << "fit " << fit;
+    EXPECT_EQ(result.selected_regularizations[fit], grid[best].lambda) << "fit " << fit;
+    EXPECT_EQ(result.selected_noise_references[fit], grid[best].y_ref) << "fit " << fit;
   }
+  const auto selected = [&](std::size_t fit) {
+    return Candidate{result.selected_gammas[fit], result.selected_regularizations[fit],
+                     result.selected_noise_references[fit]};
+  };
   // The round picked from the first kept law's loops, exactly what select() picks from it.
   kfb::AggregationRound round;
-  const auto picks = aggregation.select(
-      byHand(c.rest_data, result.selected_gammas[0], result.selected_regularizations[0]).surrogate,
-      c.pool, round);
+  const auto picks = aggregation.select(byHand(c.rest_data, selected(0)).surrogate, c.pool, round);
   ASSERT_EQ(picks.size(), result.rounds[0].picks.size());
   for (std::size_t j = 0; j < picks.size(); ++j) {
     EXPECT_EQ(picks[j].loop, result.rounds[0].picks[j].loop);
     EXPECT_EQ(picks[j].time, result.rounds[0].picks[j].time);
   }
   // And the final surrogate is the fit at the kept γ on the union of the data.
-  const auto last =
-      byHand(result.data, result.selected_gammas[1], result.selected_regularizations[1]).surrogate;
+  const auto last = byHand(result.data, selected(1)).surrogate;
   for (const auto& x0 : c.pool)
     EXPECT_LE((result.surrogate.evaluate(x0) - last.evaluate(x0)).norm(),
               1e-12 * last.evaluate(x0).norm());
@@ -332,6 +343,30 @@ TEST(ClosedLoopAggregation, PoolCostOverAGridOfRidgesKeepsTheBestPair) {
   EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
       [&] { kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), bad); },
       {"regularization_grid", "-0.5"}));
+}
+
+TEST(ClosedLoopAggregation, PoolCostOverAGridOfNoiseReferencesKeepsTheBestTriple) {
+  // References below the stage's larger targets ‖y − s₁(x)‖ (the rest data's median and a tenth
+  // of it), so that each gives some samples more noise than the others and the fits differ.
+  const SmallCase& c = smallCase();
+  std::vector<double> sizes;
+  for (Eigen::Index i = 0; i < c.rest_data.size(); ++i)
+    sizes.push_back(
+        (c.rest_data.y.row(i).transpose() - c.linear.evaluate(c.rest_data.x.row(i).transpose()))
+            .norm());
+  std::nth_element(sizes.begin(), sizes.begin() + sizes.size() / 2, sizes.end());
+  const double median = sizes[sizes.size() / 2];
+  expectPoolCostSelection({}, {1e-3}, {0.0, 0.1 * median, median});
+  kfb::AggregationOptions bad = oneRound();
+  bad.noise_reference_grid = {1.0};
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), bad); },
+      {"noise_reference_grid", "cross_validation"}));
+  bad.gamma_selection = kfb::GammaSelection::kPoolCost;
+  bad.noise_reference_grid = {30.0, std::nan("")};
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), bad); },
+      {"noise_reference_grid", "nan"}));
 }
 
 // Validation success against its definition: the validation starts' optima are direct solves,
