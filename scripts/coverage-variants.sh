@@ -23,6 +23,9 @@
 #   bash scripts/coverage-variants.sh noise        stage 2's noise reference with more picks per
 #                                                  loop: block "coverage-noise-reference"
 #                                                  (about 25 minutes)
+#   bash scripts/coverage-variants.sh noise-grid   the noise reference chosen by the validation
+#                                                  starts with γ and λ: block
+#                                                  "coverage-noise-reference-grid" (about 30 minutes)
 # KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -76,6 +79,10 @@ declare -A configs=(
   [pool-400-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-30]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 400, "regularization_grid": [1, 10, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "noise_reference": 30}}}'
   [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "regularization_grid": [1, 10, 100], "states_per_loop": 4}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
   [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-30]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "regularization_grid": [1, 10, 100], "states_per_loop": 4}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control", "noise_reference": 30}}}'
+  [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1, 0.3], "select_on": "control"}}}'
+  [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-wide]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [30, 100, 300], "noise_reference_grid": [30, 100, 300]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.01, 0.03, 0.1], "select_on": "control"}}}'
+  [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1], "select_on": "control"}}}'
+  [pool-400-4-per-loop-aggregation-3-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1]='{"pipeline": {"aggregation": {"rounds": 3, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1], "select_on": "control"}}}'
 )
 case ${1:-moving} in
   moving) block=coverage-variants order=(default moving-100 moving-300 moving-300-1200-centres)
@@ -124,7 +131,14 @@ case ${1:-moving} in
       pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best
       pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-30)
     images=(pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-30) ;;
-  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma, keep-best, ridge, ridge-keep-best or noise)" >&2
+  noise-grid) block=coverage-noise-reference-grid
+    order=(pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-30
+      pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid
+      pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-wide
+      pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1
+      pool-400-4-per-loop-aggregation-3-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1)
+    images=(pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1) ;;
+  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma, keep-best, ridge, ridge-keep-best, noise or noise-grid)" >&2
     exit 2 ;;
 esac
 for name in "${order[@]}"; do
@@ -142,10 +156,12 @@ work, block, images, order = pathlib.Path(sys.argv[1]), sys.argv[2], sys.argv[3]
 SET_ARGUMENT = {"coverage-variants": "", "coverage-aggregation": " aggregation",
                 "coverage-velocity-scale": " metric", "coverage-gamma-selection": " gamma",
                 "coverage-keep-best-fit": " keep-best", "coverage-ridge": " ridge",
-                "coverage-ridge-keep-best-fit": " ridge-keep-best", "coverage-noise-reference": " noise"}
+                "coverage-ridge-keep-best-fit": " ridge-keep-best", "coverage-noise-reference": " noise",
+                "coverage-noise-reference-grid": " noise-grid"}
 # These blocks say which γ (and λ) each fit kept.
 GAMMAS = block in ("coverage-gamma-selection", "coverage-keep-best-fit", "coverage-ridge",
-                   "coverage-ridge-keep-best-fit", "coverage-noise-reference")
+                   "coverage-ridge-keep-best-fit", "coverage-noise-reference",
+                   "coverage-noise-reference-grid")
 
 
 def kept_gammas(train):
@@ -153,11 +169,16 @@ def kept_gammas(train):
     if fits:
         def ridge(c):
             return c.get("regularization", 0)
-        kept = [next(c for c in f["candidates"] if c["gamma"] == f["gamma"] and ridge(c) == ridge(f))
-                for f in fits]
-        # With a grid of ridges each fit's pick is a pair γ/λ.
+
+        def noise(c):
+            return c.get("noise_reference", 0)
+        kept = [next(c for c in f["candidates"] if c["gamma"] == f["gamma"] and ridge(c) == ridge(f)
+                     and noise(c) == noise(f)) for f in fits]
+        # With a grid of ridges each fit's pick is a pair γ/λ, with noise references a triple.
         pairs = len({ridge(c) for c in fits[0]["candidates"]}) > 1
-        picks = [f"{f['gamma']:g}/{ridge(f):g}" if pairs else f"{f['gamma']:g}" for f in fits]
+        triples = len({noise(c) for c in fits[0]["candidates"]}) > 1
+        picks = [f"{f['gamma']:g}/{ridge(f):g}/{noise(f):g}" if triples else
+                 f"{f['gamma']:g}/{ridge(f):g}" if pairs else f"{f['gamma']:g}" for f in fits]
         if "successes" in kept[-1]:  # judged on the validation starts: each fit's successes
             kept_fit = train["aggregation"].get("kept_fit", "")
             return (" → ".join(picks) + " (validation success: " +
