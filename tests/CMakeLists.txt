@@ -82,7 +82,7 @@ gtest_discover_tests(kfb-unit-header-only TEST_PREFIX "unit." DISCOVERY_MODE PRE
 
 if(TARGET kfb_cli)
   add_executable(kfb-unit-cli unit/cli/config_test.cpp unit/cli/start-state_test.cpp
-                              unit/cli/aggregation-warning_test.cpp)
+                              unit/cli/aggregation-warning_test.cpp unit/cli/report_test.cpp)
   target_link_libraries(kfb-unit-cli PRIVATE kfb_cli_core kfb_test_support)
   gtest_discover_tests(kfb-unit-cli TEST_PREFIX "unit." DISCOVERY_MODE PRE_TEST
                        PROPERTIES LABELS unit)

@@ -175,10 +175,11 @@ std::string reductionNote(const json& reduction) {
          "then `kfb closed-loop --reference` (docs/math/model-reduction.md).\n\n";
 }
 
-// How stage 2's γ was chosen: the cross-validation's curve, or each fit's pool-cost candidates.
-std::string gammaSection(const json& train) {
+}  // namespace
+
+std::string gammaSelectionMarkdown(const json& train) {
   std::ostringstream md;
-  const json& cv = train["cross_validation"];
+  const json cv = train.contains("cross_validation") ? train["cross_validation"] : json();
   if (!cv.is_null()) {
     md << "\nγ by " << cv["folds"]
        << "-fold cross-validation (folds by trajectory): chosen γ = " << cv["best_gamma"]
@@ -196,24 +197,25 @@ std::string gammaSection(const json& train) {
                   "every fit (most successes, then the smallest mean log J/J*):\n\n"
                 : "\nγ by the aggregation's closed loops at every fit (fewest failed or missing "
                   "loops, then the smallest mean log J):\n\n")
-     << "| fit | γ | λ | failed loops | missed target | mean log J | "
-     << (judged ? "successes | mean log J/J* | " : "") << "kept |\n|---|---|---|---|---|---|"
+     << "| fit | γ | λ | y_ref | failed loops | missed target | mean log J | "
+     << (judged ? "successes | mean log J/J* | " : "") << "kept |\n|---|---|---|---|---|---|---|"
      << (judged ? "---|---|" : "") << "---|\n";
   for (const json& fit : fits)
     for (const json& c : fit["candidates"]) {
       md << "| " << fit["fit"].get<std::string>() << " | " << c["gamma"] << " | "
-         << c["regularization"] << " | " << c["failed_loops"] << " | " << c["missed_target"]
-         << " | " << format(c["mean_log_cost"].get<double>(), "%.4f") << " | ";
+         << c["regularization"] << " | " << c["noise_reference"] << " | " << c["failed_loops"]
+         << " | " << c["missed_target"] << " | " << format(c["mean_log_cost"].get<double>(), "%.4f")
+         << " | ";
       if (judged)
         md << c["successes"] << "/" << c["judged"] << " | "
            << format(c["mean_log_cost_ratio"].get<double>(), "%.4f") << " | ";
-      const bool kept = c["gamma"] == fit["gamma"] && c["regularization"] == fit["regularization"];
+      const bool kept = c["gamma"] == fit["gamma"] &&
+                        c["regularization"] == fit["regularization"] &&
+                        c["noise_reference"] == fit["noise_reference"];
       md << (kept ? "yes" : "") << " |\n";
     }
   return md.str();
 }
-
-}  // namespace
 
 void writeReport(const fs::path& dir, const json& summary) {
   const json& train = summary["train"];
@@ -237,7 +239,7 @@ void writeReport(const fs::path& dir, const json& summary) {
     md << "| " << stage << " | " << train[stage]["kernel"].get<std::string>() << " | "
        << train[stage]["centers"] << " | " << train[stage]["trajectories"] << " | "
        << format(train[stage]["max_residual"].get<double>(), "%.3e") << " |\n";
-  md << gammaSection(train);
+  md << gammaSelectionMarkdown(train);
   md << "\n## Data\n\n"
      << "- LQR stage: " << data["lqr"]["trajectories"] << " superposed trajectories, "
      << data["lqr"]["samples"] << " samples\n"

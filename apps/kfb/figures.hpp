@@ -38,6 +38,10 @@ std::string table1Markdown(const nlohmann::json& rows);
 /// obstacle entered deeper than by the open loop, or both.
 std::string failedRowReason(const nlohmann::json& row);
 
+/// How stage 2's γ was chosen, as Markdown (from the JSON of kfb train): the cross-validation's
+/// curve, and each closed-loop selection's candidates (γ, λ, y_ref) with the kept one marked.
+std::string gammaSelectionMarkdown(const nlohmann::json& train);
+
 /// report.md in `dir`: Table 1, the figures, training and data summaries.
 void writeReport(const std::filesystem::path& dir, const nlohmann::json& summary);
 
