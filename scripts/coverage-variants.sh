@@ -26,6 +26,10 @@
 #   bash scripts/coverage-variants.sh noise-grid   the noise reference chosen by the validation
 #                                                  starts with γ and λ: block
 #                                                  "coverage-noise-reference-grid" (about 30 minutes)
+#   bash scripts/coverage-variants.sh initial-noise  the training data as the more accurate
+#                                                  samples (initial_data_noise), and the centre
+#                                                  budget, on the 184/200 law: block
+#                                                  "coverage-initial-data-noise" (about 35 minutes)
 # KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -83,6 +87,10 @@ declare -A configs=(
   [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-wide]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [30, 100, 300], "noise_reference_grid": [30, 100, 300]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.01, 0.03, 0.1], "select_on": "control"}}}'
   [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1], "select_on": "control"}}}'
   [pool-400-4-per-loop-aggregation-3-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1]='{"pipeline": {"aggregation": {"rounds": 3, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1], "select_on": "control"}}}'
+  [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-initial-noise-0.1]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100], "initial_data_noise": 0.1}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1], "select_on": "control"}}}'
+  [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-initial-noise-0.3]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100], "initial_data_noise": 0.3}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1], "select_on": "control"}}}'
+  [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-400-centres]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1], "select_on": "control", "centers": 400}}}'
+  [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-1100-centres]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1], "select_on": "control", "centers": 1100}}}'
 )
 case ${1:-moving} in
   moving) block=coverage-variants order=(default moving-100 moving-300 moving-300-1200-centres)
@@ -138,7 +146,13 @@ case ${1:-moving} in
       pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1
       pool-400-4-per-loop-aggregation-3-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1)
     images=(pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1) ;;
-  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma, keep-best, ridge, ridge-keep-best, noise or noise-grid)" >&2
+  initial-noise) block=coverage-initial-data-noise
+    order=(pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-initial-noise-0.3
+      pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-initial-noise-0.1
+      pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-400-centres
+      pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-1100-centres)
+    images=() ;;
+  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma, keep-best, ridge, ridge-keep-best, noise, noise-grid or initial-noise)" >&2
     exit 2 ;;
 esac
 for name in "${order[@]}"; do
@@ -157,11 +171,12 @@ SET_ARGUMENT = {"coverage-variants": "", "coverage-aggregation": " aggregation",
                 "coverage-velocity-scale": " metric", "coverage-gamma-selection": " gamma",
                 "coverage-keep-best-fit": " keep-best", "coverage-ridge": " ridge",
                 "coverage-ridge-keep-best-fit": " ridge-keep-best", "coverage-noise-reference": " noise",
-                "coverage-noise-reference-grid": " noise-grid"}
+                "coverage-noise-reference-grid": " noise-grid",
+                "coverage-initial-data-noise": " initial-noise"}
 # These blocks say which γ (and λ) each fit kept.
 GAMMAS = block in ("coverage-gamma-selection", "coverage-keep-best-fit", "coverage-ridge",
                    "coverage-ridge-keep-best-fit", "coverage-noise-reference",
-                   "coverage-noise-reference-grid")
+                   "coverage-noise-reference-grid", "coverage-initial-data-noise")
 
 
 def kept_gammas(train):

@@ -166,6 +166,8 @@ AggregatedStage aggregatedResidualStage(const Config& config,
       stage.gamma_grid.clear();
       stage.vkoga.regularization = cached.at("regularization").get<double>();
       stage.vkoga.noise_reference = cached.at("noise_reference").get<double>();
+      stage.vkoga.noise_levels = aggregationNoiseLevels(
+          data.size(), obstacle.size(), config.pipeline.aggregation.initial_data_noise);
       MultiStageTrainerTpl<double> trainer(base);
       trainer.addStage(stage, data.x, data.y, data.trajectory, progressOn(progress));
       cached["cache"] = "reused";

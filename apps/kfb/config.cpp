@@ -303,6 +303,7 @@ Config parseConfig(const std::string& text, const std::string& source) {
                    {"gamma_selection", gammaSelection(a.gamma_selection)},
                    {"regularization_grid", numbers(a.regularization_grid, true)},
                    {"noise_reference_grid", numbers(a.noise_reference_grid, true)},
+                   {"initial_data_noise", positive(a.initial_data_noise)},
                    {"keep_best_fit", boolean(a.keep_best_fit)}})},
              {"sample_step", positive(config.pipeline.sample_step)},
              {"sample_until", positive(config.pipeline.sample_until)},
@@ -468,6 +469,7 @@ json aggregationJson(const PipelineConfig& p) {
           {"gamma_selection", toString(a.gamma_selection)},
           {"regularization_grid", a.regularization_grid},
           {"noise_reference_grid", a.noise_reference_grid},
+          {"initial_data_noise", a.initial_data_noise},
           {"keep_best_fit", a.keep_best_fit}};
 }
 

@@ -87,6 +87,15 @@ GammaSelection gammaSelectionFromString(const std::string& name) {
       "\" is unknown: expected cross_validation, pool_cost or validation_success");
 }
 
+Eigen::VectorXd aggregationNoiseLevels(Eigen::Index samples,
+                                       Eigen::Index input_samples,
+                                       double initial_data_noise) {
+  if (initial_data_noise == 1) return {};
+  Eigen::VectorXd levels = Eigen::VectorXd::Ones(samples);
+  levels.head(std::min(samples, input_samples)).setConstant(initial_data_noise);
+  return levels;
+}
+
 void AggregationOptions::validate() const {
   if (rounds < 0) internal::throwOutOfRange("aggregation rounds", rounds, "an integer >= 0");
   requireNonNegative("aggregation candidate_until", candidate_until);
@@ -103,6 +112,7 @@ void AggregationOptions::validate() const {
     internal::throwOutOfRange("aggregation max_solves_per_round", max_solves_per_round,
                               "an integer >= 1");
   workerThreads(threads, 1);  // validates the count
+  requirePositive("aggregation initial_data_noise", initial_data_noise);
   const std::pair<const char*, const std::vector<double>*> grids[] = {
       {"regularization_grid", &regularization_grid},
       {"noise_reference_grid", &noise_reference_grid}};
@@ -398,7 +408,11 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
   std::vector<OpenLoopRecord> optima;
   if (options_.gamma_selection == GammaSelection::kValidationSuccess)
     optima = solveValidation(validation, progress, checkpoint);
-  const auto fit = [&](const StageSpecTpl<double>& spec, const std::string& label) {
+  // The rounds append their solves to the input data, so its rows come first in every fit.
+  const Eigen::Index input_samples = data.size();
+  const auto fit = [&](StageSpecTpl<double> spec, const std::string& label) {
+    spec.vkoga.noise_levels =
+        aggregationNoiseLevels(data.size(), input_samples, options_.initial_data_noise);
     if (by_closed_loops)
       return fitByClosedLoops(base, spec, data, pool, validation, optima,
                               labelled(progress, label));

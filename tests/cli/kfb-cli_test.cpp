@@ -1428,6 +1428,8 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
   expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"gamma_selection": "pool_cost",
                                 "noise_reference_grid": [30, -1]}}})"),
                  "pipeline.aggregation.noise_reference_grid[1]");
+  expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"initial_data_noise": 0}}})"),
+                 "pipeline.aggregation.initial_data_noise");
   expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"relative_power": 1.5}}})"),
                  "pipeline.aggregation.relative_power");
   expectBadInput(trainWith(R"({"pipeline": {"vkoga": {"select_on": "power"}}})"),

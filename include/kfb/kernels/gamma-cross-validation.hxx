@@ -65,10 +65,15 @@ typename GammaCrossValidationTpl<Scalar>::Result GammaCrossValidationTpl<Scalar>
   if (y.rows() != x.rows())
     throw InvalidArgument("cross-validation: " + std::to_string(x.rows()) + " points but " +
                           std::to_string(y.rows()) + " values");
+  const auto& levels = options_.noise_levels;
+  if (levels.size() != 0 && levels.size() != x.rows())
+    throw InvalidArgument("cross-validation: noise_levels has " + std::to_string(levels.size()) +
+                          " entries, expected one per point (" + std::to_string(x.rows()) + ")");
   const std::vector<Eigen::Index> fold = foldsOf(x.rows(), groups);
 
-  // The data of each fold split, gathered once for all γ.
+  // The data of each fold split, gathered once for all γ; a fold's fit keeps its points' noise.
   std::vector<MatrixXs> train_x(folds_), train_y(folds_), test_x(folds_), test_y(folds_);
+  std::vector<VkogaTpl<Scalar>> vkoga;
   for (Eigen::Index k = 0; k < folds_; ++k) {
     std::vector<Eigen::Index> train, test;
     for (Eigen::Index i = 0; i < x.rows(); ++i) (fold[i] == k ? test : train).push_back(i);
@@ -78,18 +83,20 @@ typename GammaCrossValidationTpl<Scalar>::Result GammaCrossValidationTpl<Scalar>
     train_y[k] = y(train, Eigen::all);
     test_x[k] = x(test, Eigen::all);
     test_y[k] = y(test, Eigen::all);
+    VkogaOptionsTpl<Scalar> options = options_;
+    if (levels.size()) options.noise_levels = levels(train);
+    vkoga.emplace_back(std::move(options));
   }
 
   Result result;
   result.gammas = gammas;
-  const VkogaTpl<Scalar> vkoga(options_);
   const Eigen::Index fits = static_cast<Eigen::Index>(gammas.size()) * folds_;
   Eigen::Index done = 0;
   for (Scalar gamma : gammas) {
     const KernelTpl<Scalar> kernel = KernelTpl<Scalar>::make(type, gamma);
     Scalar sum2 = 0, max_error = 0, centers = 0;
     for (Eigen::Index k = 0; k < folds_; ++k) {
-      const auto fitted = vkoga.fit(kernel, train_x[k], train_y[k]);
+      const auto fitted = vkoga[k].fit(kernel, train_x[k], train_y[k]);
       const MatrixXs error = test_y[k] - fitted.expansion.evaluateRows(test_x[k]);
       const auto norms2 = error.rowwise().squaredNorm();
       sum2 += norms2.sum();

@@ -68,6 +68,11 @@ struct VkogaOptionsTpl {
   /// selection and the residual_tol stop measure ‖W r(x_i)‖₂ / σ_i. Samples up to y_ref
   /// keep λ and their residual as they are.
   Scalar noise_reference = Scalar(0);
+  /// Empty, or one base noise level σ⁰_i > 0 (finite) per point, for data of known unequal
+  /// accuracy: point i's level becomes σ_i = σ⁰_i · max(1, ‖W y_i‖₂ / y_ref) (σ⁰_i with
+  /// noise_reference 0), with the ridge λσ_i² and the selection's ‖W r(x_i)‖₂ / σ_i as above — a
+  /// point of σ⁰ < 1 is fitted more closely and chosen sooner. fit() checks the size.
+  Eigen::Matrix<Scalar, Eigen::Dynamic, 1> noise_levels;
   /// Threads for the per-step work (0: OpenMP's default, i.e. all cores). The points are
   /// split into fixed blocks whatever the thread count, so the result is bit-identical for
   /// any number of threads.
@@ -89,7 +94,7 @@ template <typename Scalar>
 struct VkogaStepTpl {
   Eigen::Index index;  ///< row of X that became the centre
   /// Max over the non-centres of ‖r_n(x)‖₂ before the step, in the selection's norm: ‖W r‖₂
-  /// with output_weights, divided by σᵢ with noise_reference.
+  /// with output_weights, divided by σᵢ with noise_reference or noise_levels.
   Scalar max_residual;
   Scalar max_power;       ///< max over the non-centres of P_n(x) before the step
   Scalar selected_power;  ///< P_n(x*) of the chosen point (fresh, from its new basis column)
@@ -165,7 +170,8 @@ class VkogaTpl {
 
   /// \brief Fits s ≈ Y on X. \param[in] kernel the kernel k
   /// \param[in] x N × d (N ≥ 1, finite) \param[in] y N × q (finite)
-  /// \throws InvalidArgument for empty, mismatched or non-finite data; MemoryLimitError if
+  /// \throws InvalidArgument for empty, mismatched or non-finite data, or noise_levels of
+  /// another size than N; MemoryLimitError if
   /// memoryEstimate() exceeds the memory limit (kfb/memory-limit.hpp).
   Result fit(const Kernel& kernel,
              const Eigen::Ref<const MatrixXs>& x,

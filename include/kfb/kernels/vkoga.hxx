@@ -69,6 +69,9 @@ void VkogaOptionsTpl<Scalar>::validate() const {
     internal::throwOutOfRange("pivot_tol", pivot_tol, "a number in [0, 1)");
   requireNonNegative("regularization", regularization);
   requireNonNegative("noise_reference", noise_reference);
+  for (Eigen::Index i = 0; i < noise_levels.size(); ++i)
+    if (!(std::isfinite(noise_levels(i)) && noise_levels(i) > Scalar(0)))
+      requirePositive("noise_levels[" + std::to_string(i) + "]", noise_levels(i));
   if (threads < 0) internal::throwOutOfRange("threads", threads, "an integer >= 0 (0: all cores)");
   requireAllFinite("output_weights", output_weights);
 }
@@ -95,7 +98,7 @@ struct VkogaWorkspace {
   VectorXs power2;         // P_n(x_i)² by the cumulative update
   VectorXs diagonal;       // k(x_i, x_i)
   VectorXs squared_norms;  // ‖x_i‖²
-  VectorXs noise2;         // σ_i² of VkogaOptions::noise_reference (empty: σ_i = 1 for all)
+  VectorXs noise2;         // σ_i² of noise_reference and noise_levels (empty: σ_i = 1)
   std::vector<unsigned char> state;
 
   std::size_t bytes() const {
@@ -190,6 +193,10 @@ class VkogaRun {
     if (y.rows() != n_points_)
       throw InvalidArgument("VKOGA: " + std::to_string(n_points_) + " points but " +
                             std::to_string(y.rows()) + " values");
+    if (options_.noise_levels.size() != 0 && options_.noise_levels.size() != n_points_)
+      throw InvalidArgument("VKOGA: noise_levels has " +
+                            std::to_string(options_.noise_levels.size()) +
+                            " entries, expected one per point (" + std::to_string(n_points_) + ")");
     requireAllFinite("VKOGA: X", x_);
     requireAllFinite("VKOGA: Y", y);
   }
@@ -208,6 +215,10 @@ class VkogaRun {
       ws_.noise2 =
           (selectionNorms2(ws_.residual) / (options_.noise_reference * options_.noise_reference))
               .cwiseMax(Scalar(1));
+    if (options_.noise_levels.size()) {
+      if (!ws_.noise2.size()) ws_.noise2.setOnes(n_points_);
+      ws_.noise2.array() *= options_.noise_levels.array().square();
+    }
     ws_.power2 = ws_.diagonal;
     for (Index i = 0; i < n_points_; ++i) ws_.power2(i) += regularizationAt(i);
     ws_.residual2 = selectionNorms2(ws_.residual);

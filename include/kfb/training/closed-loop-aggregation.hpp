@@ -97,6 +97,12 @@ struct AggregationOptions {
   /// depends on the data a round has added, so y_ref is chosen like γ and λ rather than fixed
   /// (docs/coverage.md). Needs kPoolCost or kValidationSuccess.
   std::vector<double> noise_reference_grid;
+  /// The base noise level σ⁰ (> 0, VkogaOptions::noise_levels) of run()'s input data, the
+  /// rounds' solves having 1: below 1 the input data — the paper's grid of rest starts — keep
+  /// a smaller ridge λσ⁰² and weigh more in the greedy selection than the aggregated samples,
+  /// so that these do not take over the fit where the input data reach (docs/coverage.md). 1:
+  /// all samples alike.
+  double initial_data_noise = 1;
   /// With kValidationSuccess: return the fit (the first, or the refit after some round) whose
   /// kept law succeeded from the most validation starts (ties: the smaller mean log J/J*, then
   /// the earlier), with the data it was fitted on, rather
@@ -111,6 +117,13 @@ struct AggregationOptions {
   /// \throws InvalidArgument naming the option out of range.
   void validate() const;
 };
+
+/// \brief VkogaOptions::noise_levels of a fit on `samples` rows under AggregationOptions::
+/// initial_data_noise σ⁰: σ⁰ for the first `input_samples` (run()'s input data, which the
+/// rounds' solves are appended to), 1 for the others; empty (all alike) for σ⁰ = 1.
+Eigen::VectorXd aggregationNoiseLevels(Eigen::Index samples,
+                                       Eigen::Index input_samples,
+                                       double initial_data_noise);
 
 /// \brief A state chosen to be solved: the pool start whose loop visited it, the time, and why.
 struct AggregationPick {

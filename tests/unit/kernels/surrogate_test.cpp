@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: BSD-3-Clause
 // Kernel expansions, the multi-stage surrogate and γ cross-validation.
 #include <cmath>
+#include <cstdlib>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -137,6 +139,48 @@ TEST(GammaCrossValidation, PicksTheWidthOfASyntheticGaussianExpansion) {
   EXPECT_EQ(result.bestGamma(), 1.5);
   for (std::size_t k = 0; k < grid.size(); ++k)
     if (k != 2) EXPECT_GT(result.rms_error[k], 10 * result.rms_error[2]) << "gamma " << grid[k];
+}
+
+// With per-point noise levels each fold's fit keeps its own points' levels: the curve against
+// fits by hand on the fold splits, and a level mismatch in size is refused.
+TEST(GammaCrossValidation, EachFoldFitKeepsItsPointsNoiseLevels) {
+  std::srand(1);
+  const Eigen::Index n = 90;
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(n, 2);
+  const Eigen::MatrixXd y = (3 * x.col(0).array()).sin().matrix() + x.col(1);
+  std::vector<long long> groups(n);
+  Eigen::VectorXd levels(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    groups[std::size_t(i)] = i / 5;
+    levels(i) = (i / 5) % 2 ? 0.1 : 1.0;
+  }
+  kfb::VkogaOptions options;
+  options.max_centers = 12;
+  options.regularization = 0.1;
+  options.noise_levels = levels;
+  const kfb::GammaCrossValidation cv(options, 3);
+  const auto result = cv.run(kfb::KernelType::kGaussian, {2.0}, x, y, groups);
+  const auto fold = cv.foldsOf(n, groups);
+  double sum2 = 0;
+  for (Eigen::Index k = 0; k < 3; ++k) {
+    std::vector<Eigen::Index> train, test;
+    for (Eigen::Index i = 0; i < n; ++i) (fold[std::size_t(i)] == k ? test : train).push_back(i);
+    kfb::VkogaOptions own = options;
+    own.noise_levels = levels(train);
+    const auto fit =
+        kfb::Vkoga(own).fit(kfb::Kernel::gaussian(2.0), x(train, Eigen::all), y(train, Eigen::all));
+    sum2 += (y(test, Eigen::all) - fit.expansion.evaluateRows(x(test, Eigen::all))).squaredNorm();
+  }
+  EXPECT_NEAR(result.rms_error[0], std::sqrt(sum2 / double(n)), 1e-12);
+  kfb::VkogaOptions alike = options;
+  alike.noise_levels.resize(0);
+  const auto plain =
+      kfb::GammaCrossValidation(alike, 3).run(kfb::KernelType::kGaussian, {2.0}, x, y, groups);
+  EXPECT_NE(plain.rms_error[0], result.rms_error[0]);
+  options.noise_levels = levels.head(n - 1);
+  EXPECT_THROW(
+      kfb::GammaCrossValidation(options, 3).run(kfb::KernelType::kGaussian, {2.0}, x, y, groups),
+      kfb::InvalidArgument);
 }
 
 TEST(GammaCrossValidation, FoldsFollowTheGroupsSoATrajectoryIsNeverSplit) {

@@ -132,10 +132,44 @@ TEST(Vkoga, RegularisedFitSolvesTheShiftedSystem) {
   EXPECT_GT((fit.expansion.evaluateRows(xc) - yc).rowwise().norm().maxCoeff(), 1e-4);
 }
 
-// noise_reference = y_ref, step by step, against brute force: point i has σᵢ = max(1, |yᵢ|/y_ref),
-// the fit on the chosen centres solves (K + λΣ²)α = y directly, and the next centre is the
-// point of largest |rᵢ|/σᵢ. Values spanning e^{±4} make many σᵢ > 1, so a uniform ridge or the
-// plain residual would choose other centres (checked below).
+// Noisy greedy by brute force for points of noise levels σᵢ (σᵢ² = sigma2(i)): at each step the
+// fit on the chosen centres solves (K + λΣ²)α = y directly, and the next centre is the point of
+// largest |rᵢ|/σᵢ. Returns the chosen centres and the final α.
+struct NoisyGreedy {
+  std::vector<Eigen::Index> chosen;
+  Eigen::VectorXd alpha;
+};
+NoisyGreedy noisyGreedyByBruteForce(const Kernel& kernel,
+                                    const Eigen::MatrixXd& x,
+                                    const Eigen::VectorXd& y,
+                                    double lambda,
+                                    const Eigen::VectorXd& sigma2,
+                                    int steps) {
+  NoisyGreedy out;
+  auto& chosen = out.chosen;
+  auto solveOnChosen = [&] {
+    const Eigen::MatrixXd xc = rows(x, chosen);
+    Eigen::MatrixXd k = kernel.matrix(xc, xc);
+    for (std::size_t j = 0; j < chosen.size(); ++j)
+      k(Eigen::Index(j), Eigen::Index(j)) += lambda * sigma2(chosen[j]);
+    out.alpha = k.llt().solve(Eigen::VectorXd(rows(y, chosen)));
+    return Eigen::VectorXd(y - kernel.matrix(x, xc) * out.alpha);
+  };
+  for (int step = 0; step < steps; ++step) {
+    const Eigen::VectorXd residual = chosen.empty() ? y : solveOnChosen();
+    Eigen::VectorXd relative = residual.cwiseAbs().cwiseQuotient(sigma2.cwiseSqrt());
+    for (Eigen::Index c : chosen) relative(c) = 0;
+    Eigen::Index best;
+    relative.maxCoeff(&best);
+    chosen.push_back(best);
+  }
+  solveOnChosen();
+  return out;
+}
+
+// noise_reference = y_ref against brute force: point i has σᵢ = max(1, |yᵢ|/y_ref). Values
+// spanning e^{±4} make many σᵢ > 1, so a uniform ridge or the plain residual would choose
+// other centres (checked below).
 TEST(Vkoga, NoiseReferenceRidgesAndSelectsEachPointByItsSize) {
   reseedEigenRandom();
   const Eigen::MatrixXd x = Eigen::MatrixXd::Random(120, 2);
@@ -149,34 +183,17 @@ TEST(Vkoga, NoiseReferenceRidgesAndSelectsEachPointByItsSize) {
   const auto fit = Vkoga(options).fit(kernel, x, y);
   const Eigen::VectorXd sigma2 = (y.array().abs() / y_ref).max(1.0).square().matrix();
   ASSERT_GT((sigma2.array() > 1).count(), 30);
-  std::vector<Eigen::Index> chosen;
-  Eigen::VectorXd alpha;
-  auto solveOnChosen = [&] {
-    const Eigen::MatrixXd xc = rows(x, chosen);
-    Eigen::MatrixXd k = kernel.matrix(xc, xc);
-    for (std::size_t j = 0; j < chosen.size(); ++j)
-      k(Eigen::Index(j), Eigen::Index(j)) += lambda * sigma2(chosen[j]);
-    alpha = k.llt().solve(Eigen::VectorXd(rows(y, chosen)));
-    return Eigen::VectorXd(y - kernel.matrix(x, xc) * alpha);
-  };
-  for (int step = 0; step < 15; ++step) {
-    Eigen::VectorXd relative = y.cwiseAbs().cwiseQuotient(sigma2.cwiseSqrt());
-    if (!chosen.empty()) relative = solveOnChosen().cwiseAbs().cwiseQuotient(sigma2.cwiseSqrt());
-    for (Eigen::Index c : chosen) relative(c) = 0;
-    Eigen::Index best;
-    relative.maxCoeff(&best);
-    ASSERT_EQ(fit.centers[step], best) << "step " << step;
-    chosen.push_back(best);
-  }
-  solveOnChosen();
-  EXPECT_EIGEN_NEAR(fit.expansion.coefficients(), Eigen::MatrixXd(alpha), 1e-9);
+  const NoisyGreedy expected = noisyGreedyByBruteForce(kernel, x, y, lambda, sigma2, 15);
+  EXPECT_EQ(fit.centers, expected.chosen);
+  EXPECT_EIGEN_NEAR(fit.expansion.coefficients(), Eigen::MatrixXd(expected.alpha), 1e-9);
   // max_residual stays the plain |r| (not |r|/σ) over the non-centres; a centre's own misfit is
   // λσ²α there.
   Eigen::VectorXd misfit = (y - fit.expansion.evaluateRows(x)).cwiseAbs();
-  for (std::size_t j = 0; j < chosen.size(); ++j)
-    EXPECT_NEAR(misfit(chosen[j]), lambda * sigma2(chosen[j]) * std::abs(alpha(Eigen::Index(j))),
+  for (std::size_t j = 0; j < expected.chosen.size(); ++j)
+    EXPECT_NEAR(misfit(expected.chosen[j]),
+                lambda * sigma2(expected.chosen[j]) * std::abs(expected.alpha(Eigen::Index(j))),
                 1e-9);
-  for (Eigen::Index c : chosen) misfit(c) = 0;
+  for (Eigen::Index c : expected.chosen) misfit(c) = 0;
   EXPECT_NEAR(fit.max_residual, misfit.maxCoeff(), 1e-9);
   VkogaOptions uniform = options;
   uniform.noise_reference = 0;
@@ -187,6 +204,44 @@ TEST(Vkoga, NoiseReferenceRidgesAndSelectsEachPointByItsSize) {
   const auto same = Vkoga(above).fit(kernel, x, y), plain = Vkoga(uniform).fit(kernel, x, y);
   EXPECT_EQ(same.centers, plain.centers);
   EXPECT_EQ(same.expansion.coefficients(), plain.expansion.coefficients());
+}
+
+// noise_levels σ⁰ᵢ multiply the noise model's levels point by point, against brute force with
+// σᵢ = σ⁰ᵢ · max(1, |yᵢ|/y_ref); without a reference σᵢ = σ⁰ᵢ; and one level 2 for all is the
+// uniform ridge 4λ, bit for bit (the selection is scale-free, and 2² is exact).
+TEST(Vkoga, NoiseLevelsScaleEachPointsNoise) {
+  reseedEigenRandom();
+  const Eigen::MatrixXd x = Eigen::MatrixXd::Random(120, 2);
+  const Eigen::VectorXd y = ((3 * x.col(0).array()).sin() * (4 * x.col(1).array()).exp()).matrix();
+  const double lambda = 0.05, y_ref = 0.5;
+  const Kernel kernel = Kernel::gaussian(2.0);
+  Eigen::VectorXd levels(120);
+  // Distinct levels in [0.2, 3]: points above y_ref have |yᵢ|/σᵢ = y_ref/σ⁰ᵢ, which must not tie.
+  for (Eigen::Index i = 0; i < 120; ++i) levels(i) = 0.2 + 2.8 * double((37 * i) % 120) / 119;
+  VkogaOptions options;
+  options.max_centers = 15;
+  options.regularization = lambda;
+  options.noise_levels = levels;
+  for (double reference : {y_ref, 0.0}) {
+    options.noise_reference = reference;
+    const auto fit = Vkoga(options).fit(kernel, x, y);
+    Eigen::VectorXd sigma2 = levels.array().square();
+    if (reference > 0) sigma2.array() *= (y.array().abs() / reference).max(1.0).square();
+    const NoisyGreedy expected = noisyGreedyByBruteForce(kernel, x, y, lambda, sigma2, 15);
+    EXPECT_EQ(fit.centers, expected.chosen) << "y_ref " << reference;
+    EXPECT_EIGEN_NEAR(fit.expansion.coefficients(), Eigen::MatrixXd(expected.alpha), 1e-9);
+    VkogaOptions alike = options;
+    alike.noise_levels.resize(0);
+    EXPECT_NE(Vkoga(alike).fit(kernel, x, y).centers, fit.centers) << "y_ref " << reference;
+  }
+  VkogaOptions two = options, ridge = options;
+  two.noise_reference = ridge.noise_reference = 0;
+  two.noise_levels = Eigen::VectorXd::Constant(120, 2.0);
+  ridge.noise_levels.resize(0);
+  ridge.regularization = 4 * lambda;
+  const auto a = Vkoga(two).fit(kernel, x, y), b = Vkoga(ridge).fit(kernel, x, y);
+  EXPECT_EQ(a.centers, b.centers);
+  EXPECT_EQ(a.expansion.coefficients(), b.expansion.coefficients());
 }
 
 // f-greedy, step by step, against brute force: at each step the interpolant on the chosen
@@ -476,6 +531,15 @@ TEST(Vkoga, BadInputIsRejectedWithTheParameterNamed) {
   bad = VkogaOptions();
   bad.noise_reference = -1;
   EXPECT_NE(message([&] { Vkoga{bad}; }).find("noise_reference"), std::string::npos);
+  bad = VkogaOptions();
+  bad.noise_levels = Eigen::VectorXd::Ones(10);
+  bad.noise_levels(3) = 0;
+  EXPECT_NE(message([&] { Vkoga{bad}; }).find("noise_levels[3]"), std::string::npos);
+  bad.noise_levels(3) = 1;
+  EXPECT_NE(message([&] {
+              Vkoga(bad).fit(Kernel::linear(), x.topRows(9), y.topRows(9));
+            }).find("noise_levels has 10 entries, expected one per point (9)"),
+            std::string::npos);
   const Vkoga vkoga;
   EXPECT_NE(message([&] { vkoga.fit(Kernel::linear(), x.topRows(0), y.topRows(0)); }).find("empty"),
             std::string::npos);

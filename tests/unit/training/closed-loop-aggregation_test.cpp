@@ -19,6 +19,7 @@
 #include "kfb/ocp/reduced-gst-ocp.hpp"
 #include "kfb/training/closed-loop-aggregation.hpp"
 #include "kfb/training/relative-power-along-loop.hpp"
+#include "kfb_test/eigen-matchers.hpp"
 #include "kfb_test/expect-error.hpp"
 
 namespace {
@@ -488,6 +489,35 @@ TEST(ClosedLoopAggregation, KeepBestFitReturnsTheBestValidatedFitWithItsData) {
       {"keep_best_fit", "validation_success"}));
 }
 
+// initial_data_noise σ⁰: every fit gives the input data the noise level σ⁰ and the rounds'
+// solves 1 — refitted here by hand with those levels on the result's data, the same surrogate;
+// and another surrogate than with σ⁰ = 1 (the levels matter).
+TEST(ClosedLoopAggregation, InitialDataNoiseGivesTheInputDataTheirOwnLevel) {
+  const SmallCase& c = smallCase();
+  kfb::AggregationOptions options = oneRound();
+  kfb::StageSpecTpl<double> stage = c.stage;
+  stage.vkoga.regularization = 1;
+  const auto run = [&](double initial_data_noise) {
+    options.initial_data_noise = initial_data_noise;
+    return kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), options)
+        .run(c.linear, stage, c.rest_data, c.pool);
+  };
+  const auto result = run(0.1), alike = run(1);
+  ASSERT_EQ(result.rounds.size(), 1u);
+  ASSERT_GT(result.rounds[0].samples_added, 0);
+  kfb::StageSpecTpl<double> spec = stage;
+  spec.vkoga.noise_levels = Eigen::VectorXd::Ones(result.data.size());
+  spec.vkoga.noise_levels.head(c.rest_data.size()).setConstant(0.1);
+  kfb::MultiStageTrainer trainer(c.linear);
+  trainer.addStage(spec, result.data.x, result.data.y, result.data.trajectory);
+  const Eigen::MatrixXd& expected = trainer.surrogate().stages().back().coefficients();
+  EXPECT_EIGEN_NEAR(result.surrogate.stages().back().coefficients(), expected,
+                    1e-9 * expected.cwiseAbs().maxCoeff());
+  const auto& other = alike.surrogate.stages().back().coefficients();
+  EXPECT_TRUE(other.rows() != expected.rows() ||
+              (other - expected).cwiseAbs().maxCoeff() > 0.1 * expected.cwiseAbs().maxCoeff());
+}
+
 TEST(GammaSelection, NamesRoundTripAndUnknownOnesAreRefused) {
   for (auto s : {kfb::GammaSelection::kCrossValidation, kfb::GammaSelection::kPoolCost,
                  kfb::GammaSelection::kValidationSuccess})
@@ -512,7 +542,8 @@ TEST(ClosedLoopAggregation, RefusesBadOptionsNamingThem) {
       {with([](auto& o) { o.target_ratio = std::nan(""); }), "target_ratio"},
       {with([](auto& o) { o.pick_spacing = -1; }), "pick_spacing"},
       {with([](auto& o) { o.approach_time = -1; }), "approach_time"},
-      {with([](auto& o) { o.max_constraint = HUGE_VAL; }), "max_constraint"}};
+      {with([](auto& o) { o.max_constraint = HUGE_VAL; }), "max_constraint"},
+      {with([](auto& o) { o.initial_data_noise = 0; }), "initial_data_noise"}};
   for (const auto& option : bad)  // C++17 lambdas cannot capture structured bindings
     EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
         [&] { kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), option.first); },
