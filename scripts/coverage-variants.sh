@@ -30,6 +30,9 @@
 #                                                  samples (initial_data_noise), and the centre
 #                                                  budget, on the 184/200 law: block
 #                                                  "coverage-initial-data-noise" (about 35 minutes)
+#   bash scripts/coverage-variants.sh refit        the 184/200 law's kept fit refitted with the
+#                                                  validation optima: block
+#                                                  "coverage-refit-with-validation" (about 5 minutes)
 # KFB=path/to/kfb uses a built binary.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -91,6 +94,7 @@ declare -A configs=(
   [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-initial-noise-0.3]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100], "initial_data_noise": 0.3}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1], "select_on": "control"}}}'
   [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-400-centres]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1], "select_on": "control", "centers": 400}}}'
   [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-1100-centres]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1], "select_on": "control", "centers": 1100}}}'
+  [pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-refit-with-validation]='{"pipeline": {"aggregation": {"rounds": 2, "gamma_selection": "validation_success", "keep_best_fit": true, "refit_with_validation": true, "validation": {"starts": 200}, "pool": {"starts": 400}, "max_solves_per_round": 800, "states_per_loop": 4, "regularization_grid": [1, 10, 100], "noise_reference_grid": [10, 30, 100]}, "vkoga": {"velocity_scale": 0.5, "gamma_grid": [0.03, 0.1], "select_on": "control"}}}'
 )
 case ${1:-moving} in
   moving) block=coverage-variants order=(default moving-100 moving-300 moving-300-1200-centres)
@@ -152,7 +156,9 @@ case ${1:-moving} in
       pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-400-centres
       pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-1100-centres)
     images=() ;;
-  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma, keep-best, ridge, ridge-keep-best, noise, noise-grid or initial-noise)" >&2
+  refit) block=coverage-refit-with-validation order=(pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-refit-with-validation)
+    images=(pool-400-4-per-loop-aggregation-2-velocity-0.5-control-validation-success-ridge-grid-keep-best-noise-grid-gamma-0.03-0.1-refit-with-validation) ;;
+  *) echo "coverage-variants: unknown set '$1' (moving, aggregation, metric, gamma, keep-best, ridge, ridge-keep-best, noise, noise-grid, initial-noise or refit)" >&2
     exit 2 ;;
 esac
 for name in "${order[@]}"; do
@@ -172,11 +178,13 @@ SET_ARGUMENT = {"coverage-variants": "", "coverage-aggregation": " aggregation",
                 "coverage-keep-best-fit": " keep-best", "coverage-ridge": " ridge",
                 "coverage-ridge-keep-best-fit": " ridge-keep-best", "coverage-noise-reference": " noise",
                 "coverage-noise-reference-grid": " noise-grid",
-                "coverage-initial-data-noise": " initial-noise"}
+                "coverage-initial-data-noise": " initial-noise",
+                "coverage-refit-with-validation": " refit"}
 # These blocks say which γ (and λ) each fit kept.
 GAMMAS = block in ("coverage-gamma-selection", "coverage-keep-best-fit", "coverage-ridge",
                    "coverage-ridge-keep-best-fit", "coverage-noise-reference",
-                   "coverage-noise-reference-grid", "coverage-initial-data-noise")
+                   "coverage-noise-reference-grid", "coverage-initial-data-noise",
+                   "coverage-refit-with-validation")
 
 
 def kept_gammas(train):

@@ -234,7 +234,9 @@ AggregatedStage aggregatedResidualStage(const Config& config,
     long converged = 0;
     for (const auto& r : result.validation_optima) converged += r.converged ? 1 : 0;
     summary["validation_optima"] = {{"starts", result.validation_optima.size()},
-                                    {"converged", converged}};
+                                    {"converged", converged},
+                                    // In the surrogate's data (refit_with_validation) or not.
+                                    {"samples_in_fit", result.validation_samples_added}};
   }
   if (const std::string warning = aggregationWarning(result.rounds); !warning.empty())
     summary["warning"] = warning;

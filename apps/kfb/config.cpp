@@ -304,6 +304,7 @@ Config parseConfig(const std::string& text, const std::string& source) {
                    {"regularization_grid", numbers(a.regularization_grid, true)},
                    {"noise_reference_grid", numbers(a.noise_reference_grid, true)},
                    {"initial_data_noise", positive(a.initial_data_noise)},
+                   {"refit_with_validation", boolean(a.refit_with_validation)},
                    {"keep_best_fit", boolean(a.keep_best_fit)}})},
              {"sample_step", positive(config.pipeline.sample_step)},
              {"sample_until", positive(config.pipeline.sample_until)},
@@ -390,10 +391,12 @@ Config parseConfig(const std::string& text, const std::string& source) {
                             "'pipeline.aggregation.gamma_selection' to \"pool_cost\" or "
                             "\"validation_success\"");
   }
-  if (a.keep_best_fit && a.gamma_selection != GammaSelection::kValidationSuccess)
-    throw InvalidArgument(
-        "config key 'pipeline.aggregation.keep_best_fit' = true needs "
-        "'pipeline.aggregation.gamma_selection' = \"validation_success\"");
+  for (const auto& [name, set] : {std::pair{"keep_best_fit", a.keep_best_fit},
+                                  std::pair{"refit_with_validation", a.refit_with_validation}})
+    if (set && a.gamma_selection != GammaSelection::kValidationSuccess)
+      throw InvalidArgument("config key 'pipeline.aggregation." + std::string(name) +
+                            "' = true needs 'pipeline.aggregation.gamma_selection' = "
+                            "\"validation_success\"");
   if (config.reduction.method != "craig-bampton")
     throw InvalidArgument("config key 'reduction.method' = \"" + config.reduction.method +
                           "\" is unknown: expected craig-bampton");
@@ -470,6 +473,7 @@ json aggregationJson(const PipelineConfig& p) {
           {"regularization_grid", a.regularization_grid},
           {"noise_reference_grid", a.noise_reference_grid},
           {"initial_data_noise", a.initial_data_noise},
+          {"refit_with_validation", a.refit_with_validation},
           {"keep_best_fit", a.keep_best_fit}};
 }
 

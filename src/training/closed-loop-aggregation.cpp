@@ -124,6 +124,10 @@ void AggregationOptions::validate() const {
                             " needs gamma_selection = pool_cost or validation_success, got "
                             "cross_validation");
   }
+  if (refit_with_validation && gamma_selection != GammaSelection::kValidationSuccess)
+    throw InvalidArgument(
+        "aggregation refit_with_validation needs gamma_selection = validation_success, got " +
+        toString(gamma_selection));
   if (keep_best_fit && gamma_selection != GammaSelection::kValidationSuccess)
     throw InvalidArgument(
         "aggregation keep_best_fit needs gamma_selection = validation_success, got " +
@@ -267,7 +271,7 @@ std::vector<AggregationPick> ClosedLoopAggregation::select(
   return picksOf(simulate(surrogate, pool, progress), round);
 }
 
-std::vector<OpenLoopRecord> ClosedLoopAggregation::solveValidation(
+OpenLoopBatchResult ClosedLoopAggregation::solveValidation(
     const std::vector<Eigen::VectorXd>& validation,
     const Progress& progress,
     const RoundCheckpoint& checkpoint) const {
@@ -283,7 +287,7 @@ std::vector<OpenLoopRecord> ClosedLoopAggregation::solveValidation(
         if (progress) progress("validation: open-loop solves", done, total);
       },
       saved.get());
-  return std::move(solved.records);
+  return solved;
 }
 
 GammaCandidate ClosedLoopAggregation::score(const StageSpecTpl<double>& spec,
@@ -405,9 +409,10 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
   data.validate();
 
   const bool by_closed_loops = options_.gamma_selection != GammaSelection::kCrossValidation;
-  std::vector<OpenLoopRecord> optima;
+  OpenLoopBatchResult validation_solves;
   if (options_.gamma_selection == GammaSelection::kValidationSuccess)
-    optima = solveValidation(validation, progress, checkpoint);
+    validation_solves = solveValidation(validation, progress, checkpoint);
+  const std::vector<OpenLoopRecord>& optima = validation_solves.records;
   // The rounds append their solves to the input data, so its rows come first in every fit.
   const Eigen::Index input_samples = data.size();
   const auto fit = [&](StageSpecTpl<double> spec, const std::string& label) {
@@ -501,6 +506,24 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
     result.last_fit = std::move(kept->report);
     result.kept_fit = kept->fit;
     data = data.rows(0, kept->samples);
+  }
+  if (options_.refit_with_validation) {
+    // The kept (γ, λ, y_ref), fitted once more with the validation optima's samples added.
+    const std::size_t k = static_cast<std::size_t>(result.kept_fit);
+    StageSpecTpl<double> spec = stage;
+    spec.gamma = result.selected_gammas[k];
+    spec.gamma_grid.clear();
+    spec.vkoga.regularization = result.selected_regularizations[k];
+    spec.vkoga.noise_reference = result.selected_noise_references[k];
+    SampleSetTpl<double> added = std::move(validation_solves.samples);
+    for (auto& id : added.trajectory) id += next_id;
+    data.append(added);
+    result.validation_samples_added = added.size();
+    spec.vkoga.noise_levels =
+        aggregationNoiseLevels(data.size(), input_samples, options_.initial_data_noise);
+    Fitted fitted = fitStage(base, spec, data, labelled(progress, "refit with validation: "));
+    result.surrogate = std::move(fitted.surrogate);
+    result.last_fit = std::move(fitted.report);
   }
   result.data = std::move(data);
   return result;

@@ -1406,6 +1406,35 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.json()["aggregation"]["cache"], "reused");
   EXPECT_TRUE(slurp(dir_ / "d.kfbs") == slurp(dir_ / "e.kfbs"));
+
+  // Judged on two validation starts, the grid data as the more accurate samples, and the kept
+  // fit refitted with the validation optima: their samples are in the fit, and the cache
+  // refits the same surrogate bit for bit (with the same levels and the same data: σ⁰ = 0.01
+  // makes the grid's samples centres, so that their ridge λσ⁰² matters).
+  const std::string refit = "--config '" +
+                            writeConfig(R"({"pipeline": {"grid": {"dx": [2, 4, 1], "dy": [5, 5, 1]},
+                                   "lqr": {"trajectories": 5}, "open_loop_tol": 1e-3,
+                                   "vkoga": {"gamma_grid": [0.03, 0.3], "folds": 3, "centers": 40},
+                                   "aggregation": {"rounds": 1, "pool": {"starts": 3},
+                                                   "validation": {"starts": 2},
+                                                   "max_solves_per_round": 2,
+                                                   "gamma_selection": "validation_success",
+                                                   "regularization_grid": [1],
+                                                   "initial_data_noise": 0.01,
+                                                   "refit_with_validation": true}}})")
+                                .string() +
+                            "' ";
+  r = run("train " + refit + "--data '" + data.string() + "' --out '" + (dir_ / "f.kfbs").string() +
+          "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto optima = r.json()["aggregation"]["validation_optima"];
+  ASSERT_EQ(optima["converged"], 2) << optima;
+  EXPECT_GT(optima["samples_in_fit"].get<long>(), 0) << optima;
+  r = run("train " + refit + "--data '" + data.string() + "' --out '" + (dir_ / "g.kfbs").string() +
+          "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.json()["aggregation"]["cache"], "reused");
+  EXPECT_TRUE(slurp(dir_ / "f.kfbs") == slurp(dir_ / "g.kfbs"));
   // A config key's bad value, refused by `train` with its name.
   const auto trainWith = [&](const char* config) {
     return "train --config '" + writeConfig(config).string() + "' --data '" + data.string() +
@@ -1430,6 +1459,8 @@ TEST_F(KfbCli, AggregationRoundIsRecordedCachedAndReused) {
                  "pipeline.aggregation.noise_reference_grid[1]");
   expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"initial_data_noise": 0}}})"),
                  "pipeline.aggregation.initial_data_noise");
+  expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"refit_with_validation": true}}})"),
+                 "pipeline.aggregation.refit_with_validation");
   expectBadInput(trainWith(R"({"pipeline": {"aggregation": {"relative_power": 1.5}}})"),
                  "pipeline.aggregation.relative_power");
   expectBadInput(trainWith(R"({"pipeline": {"vkoga": {"select_on": "power"}}})"),

@@ -108,6 +108,12 @@ struct AggregationOptions {
   /// the earlier), with the data it was fitted on, rather
   /// than the last — the rounds do not improve the law monotonically (docs/coverage.md).
   bool keep_best_fit = false;
+  /// With kValidationSuccess: once the rounds are done and the fit is kept, fit its (γ, λ,
+  /// y_ref) once more on its data and the validation starts' optima — as a cross-validated
+  /// model is refitted on all the data: the optima are solved for the selection anyway and are
+  /// open loops from the moving starts the law is meant for. The refit itself is then judged on
+  /// no held-out start (docs/coverage.md).
+  bool refit_with_validation = false;
   /// kValidationSuccess's verdict on a validation loop (validated when that selection is used).
   ClosedLoopVerdictRuleTpl<double> verdict{1e-2, 0, 1.05};
   /// Threads of the closed-loop simulations (0: all hardware threads); the solves use the
@@ -191,6 +197,9 @@ struct AggregationResult {
   int kept_fit = 0;
   /// With GammaSelection::kValidationSuccess: the validation starts' optimal open loops.
   std::vector<OpenLoopRecord> validation_optima;
+  /// With AggregationOptions::refit_with_validation: the samples of those optima appended to
+  /// `data` (its last rows, trajectory ids after the rounds') and in the surrogate's fit.
+  Eigen::Index validation_samples_added = 0;
   /// The trajectory ids of the solves start at the largest input id + 1, in round order.
   long long first_new_id = 0;
 };
@@ -277,9 +286,9 @@ class ClosedLoopAggregation {
                                const std::vector<Eigen::VectorXd>& validation,
                                const std::vector<OpenLoopRecord>& optima,
                                const Progress& progress) const;
-  std::vector<OpenLoopRecord> solveValidation(const std::vector<Eigen::VectorXd>& validation,
-                                              const Progress& progress,
-                                              const RoundCheckpoint& checkpoint) const;
+  OpenLoopBatchResult solveValidation(const std::vector<Eigen::VectorXd>& validation,
+                                      const Progress& progress,
+                                      const RoundCheckpoint& checkpoint) const;
   // The candidate `spec` (its γ and λ) scored by its law's loops from `starts`.
   GammaCandidate score(const StageSpecTpl<double>& spec,
                        const PoolLoops& loops,

@@ -518,6 +518,47 @@ TEST(ClosedLoopAggregation, InitialDataNoiseGivesTheInputDataTheirOwnLevel) {
               (other - expected).cwiseAbs().maxCoeff() > 0.1 * expected.cwiseAbs().maxCoeff());
 }
 
+// refit_with_validation: the kept fit's (γ, λ, y_ref) fitted once more with the validation
+// optima's samples appended — the same samples as the batch gives from those starts, and the
+// same surrogate as the trainer gives on the result's data.
+TEST(ClosedLoopAggregation, RefitWithValidationAddsTheValidationOptimaToTheKeptFit) {
+  const SmallCase& c = smallCase();
+  kfb::AggregationOptions options = oneRound();
+  options.gamma_selection = kfb::GammaSelection::kValidationSuccess;
+  options.refit_with_validation = true;
+  options.regularization_grid = {0.1, 1};
+  kfb::StageSpecTpl<double> stage = c.stage;
+  stage.gamma_grid = {0.03, 0.3};
+  const std::vector<Eigen::VectorXd> validation = {c.model.startState(8.5, 3, -1, -6),
+                                                   c.model.startState(9, 1, 1, 2)};
+  const auto result = kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), options)
+                          .run(c.linear, stage, c.rest_data, c.pool, {}, {}, validation);
+  const kfb::SampleSet expected = c.batch.runStates(validation).samples;
+  ASSERT_GT(expected.size(), 0);
+  ASSERT_EQ(result.validation_samples_added, expected.size());
+  const Eigen::Index first = result.data.size() - expected.size();
+  EXPECT_TRUE(result.data.x.bottomRows(expected.size()) == expected.x);
+  EXPECT_TRUE(result.data.y.bottomRows(expected.size()) == expected.y);
+  const long long last_round_id =
+      *std::max_element(result.data.trajectory.begin(), result.data.trajectory.begin() + first);
+  EXPECT_GT(result.data.trajectory[std::size_t(first)], last_round_id);
+  kfb::StageSpecTpl<double> spec = c.stage;
+  const std::size_t kept = std::size_t(result.kept_fit);
+  spec.gamma = result.selected_gammas[kept];
+  spec.vkoga.regularization = result.selected_regularizations[kept];
+  kfb::MultiStageTrainer trainer(c.linear);
+  trainer.addStage(spec, result.data.x, result.data.y, result.data.trajectory);
+  const Eigen::MatrixXd& coefficients = trainer.surrogate().stages().back().coefficients();
+  EXPECT_EIGEN_NEAR(result.surrogate.stages().back().coefficients(), coefficients,
+                    1e-9 * coefficients.cwiseAbs().maxCoeff());
+  EXPECT_EQ(result.surrogate.stages().back().numCenters(),
+            trainer.surrogate().stages().back().numCenters());
+  options.gamma_selection = kfb::GammaSelection::kPoolCost;
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { kfb::ClosedLoopAggregation(c.batch, kfb::ClosedLoopOptions(), options); },
+      {"refit_with_validation", "validation_success"}));
+}
+
 TEST(GammaSelection, NamesRoundTripAndUnknownOnesAreRefused) {
   for (auto s : {kfb::GammaSelection::kCrossValidation, kfb::GammaSelection::kPoolCost,
                  kfb::GammaSelection::kValidationSuccess})
