@@ -8,6 +8,7 @@
 #include <mutex>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 #include "kfb/errors.hpp"
 #include "kfb/feedback/projected-feedback-law.hpp"
@@ -124,14 +125,12 @@ void AggregationOptions::validate() const {
                             " needs gamma_selection = pool_cost or validation_success, got "
                             "cross_validation");
   }
-  if (refit_with_validation && gamma_selection != GammaSelection::kValidationSuccess)
-    throw InvalidArgument(
-        "aggregation refit_with_validation needs gamma_selection = validation_success, got " +
-        toString(gamma_selection));
-  if (keep_best_fit && gamma_selection != GammaSelection::kValidationSuccess)
-    throw InvalidArgument(
-        "aggregation keep_best_fit needs gamma_selection = validation_success, got " +
-        toString(gamma_selection));
+  for (const auto& [name, set] : {std::pair{"keep_best_fit", keep_best_fit},
+                                  std::pair{"refit_with_validation", refit_with_validation}})
+    if (set && gamma_selection != GammaSelection::kValidationSuccess)
+      throw InvalidArgument("aggregation " + std::string(name) +
+                            " needs gamma_selection = validation_success, got " +
+                            toString(gamma_selection));
   if (gamma_selection == GammaSelection::kValidationSuccess) {
     requirePositive("aggregation verdict success_factor", verdict.success_factor);
     requireNonNegative("aggregation verdict penetration_allowance", verdict.penetration_allowance);
@@ -415,9 +414,13 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
   const std::vector<OpenLoopRecord>& optima = validation_solves.records;
   // The rounds append their solves to the input data, so its rows come first in every fit.
   const Eigen::Index input_samples = data.size();
-  const auto fit = [&](StageSpecTpl<double> spec, const std::string& label) {
+  const auto withNoiseLevels = [&](StageSpecTpl<double> spec) {
     spec.vkoga.noise_levels =
         aggregationNoiseLevels(data.size(), input_samples, options_.initial_data_noise);
+    return spec;
+  };
+  const auto fit = [&](StageSpecTpl<double> unlevelled, const std::string& label) {
+    const StageSpecTpl<double> spec = withNoiseLevels(std::move(unlevelled));
     if (by_closed_loops)
       return fitByClosedLoops(base, spec, data, pool, validation, optima,
                               labelled(progress, label));
@@ -519,9 +522,8 @@ AggregationResult ClosedLoopAggregation::run(const MultiStageSurrogateTpl<double
     for (auto& id : added.trajectory) id += next_id;
     data.append(added);
     result.validation_samples_added = added.size();
-    spec.vkoga.noise_levels =
-        aggregationNoiseLevels(data.size(), input_samples, options_.initial_data_noise);
-    Fitted fitted = fitStage(base, spec, data, labelled(progress, "refit with validation: "));
+    Fitted fitted =
+        fitStage(base, withNoiseLevels(spec), data, labelled(progress, "refit with validation: "));
     result.surrogate = std::move(fitted.surrogate);
     result.last_fit = std::move(fitted.report);
   }

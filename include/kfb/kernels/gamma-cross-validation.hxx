@@ -65,10 +65,8 @@ typename GammaCrossValidationTpl<Scalar>::Result GammaCrossValidationTpl<Scalar>
   if (y.rows() != x.rows())
     throw InvalidArgument("cross-validation: " + std::to_string(x.rows()) + " points but " +
                           std::to_string(y.rows()) + " values");
+  options_.requireNoiseLevelsFor(x.rows(), "cross-validation");
   const auto& levels = options_.noise_levels;
-  if (levels.size() != 0 && levels.size() != x.rows())
-    throw InvalidArgument("cross-validation: noise_levels has " + std::to_string(levels.size()) +
-                          " entries, expected one per point (" + std::to_string(x.rows()) + ")");
   const std::vector<Eigen::Index> fold = foldsOf(x.rows(), groups);
 
   // The data of each fold split, gathered once for all γ; a fold's fit keeps its points' noise.

@@ -87,6 +87,9 @@ struct VkogaOptionsTpl {
 
   /// \throws InvalidArgument naming the option out of range.
   void validate() const;
+  /// \throws InvalidArgument, prefixed by `who`, unless noise_levels is empty or has one
+  /// entry per point of a fit on `points` points.
+  void requireNoiseLevelsFor(Eigen::Index points, const std::string& who) const;
 };
 
 /// \brief One greedy step: the point chosen and the state before it was added.

@@ -77,6 +77,14 @@ void VkogaOptionsTpl<Scalar>::validate() const {
 }
 
 template <typename Scalar>
+void VkogaOptionsTpl<Scalar>::requireNoiseLevelsFor(Eigen::Index points,
+                                                    const std::string& who) const {
+  if (noise_levels.size() != 0 && noise_levels.size() != points)
+    throw InvalidArgument(who + ": noise_levels has " + std::to_string(noise_levels.size()) +
+                          " entries, expected one per point (" + std::to_string(points) + ")");
+}
+
+template <typename Scalar>
 VkogaTpl<Scalar>::VkogaTpl(Options options) : options_(std::move(options)) {
   options_.validate();
 }
@@ -193,10 +201,7 @@ class VkogaRun {
     if (y.rows() != n_points_)
       throw InvalidArgument("VKOGA: " + std::to_string(n_points_) + " points but " +
                             std::to_string(y.rows()) + " values");
-    if (options_.noise_levels.size() != 0 && options_.noise_levels.size() != n_points_)
-      throw InvalidArgument("VKOGA: noise_levels has " +
-                            std::to_string(options_.noise_levels.size()) +
-                            " entries, expected one per point (" + std::to_string(n_points_) + ")");
+    options_.requireNoiseLevelsFor(n_points_, "VKOGA");
     requireAllFinite("VKOGA: X", x_);
     requireAllFinite("VKOGA: Y", y);
   }
