@@ -72,7 +72,9 @@ target_include_directories(kfb_headers INTERFACE
   $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(kfb_headers INTERFACE cxx_std_17)
-target_link_libraries(kfb_headers INTERFACE Eigen3::Eigen)
+# Threads: the collocation's two elimination sweeps run on a std::thread (CollocationOptions::threads).
+find_package(Threads REQUIRED)
+target_link_libraries(kfb_headers INTERFACE Eigen3::Eigen Threads::Threads)
 if(KFB_CHECK_RUNTIME_MALLOC)
   target_compile_definitions(kfb_headers INTERFACE EIGEN_RUNTIME_NO_MALLOC)
 endif()

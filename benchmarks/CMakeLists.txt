@@ -24,3 +24,6 @@ set_target_properties(kfb-study-vkoga-rank PROPERTIES RUNTIME_OUTPUT_DIRECTORY "
 add_executable(kfb-bench-sample-set-io sample-set-io_benchmark.cpp)
 target_link_libraries(kfb-bench-sample-set-io PRIVATE KernelFeedback::kfb benchmark::benchmark)
 set_target_properties(kfb-bench-sample-set-io PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
+add_executable(kfb-bench-abd almost-block-diagonal_benchmark.cpp)
+target_link_libraries(kfb-bench-abd PRIVATE KernelFeedback::kfb benchmark::benchmark)
+set_target_properties(kfb-bench-abd PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")

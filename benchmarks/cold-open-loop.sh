@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Cold against warm open-loop solves (issue 20): `kfb open-loop` as a new process per solve
 # (its JSON "seconds" and "time" breakdown, median of 5) beside the warm in-process benchmark
-# (kfb-bench-open-loop, median of 3 repetitions), measured one after the other; prints the
+# (kfb-bench-open-loop on two threads, as kfb open-loop runs by default; median of 3
+# repetitions), measured one after the other; prints the
 # ratio cold/warm per test start. A benchmark, not a test.
 # Usage: benchmarks/cold-open-loop.sh [build dir, default build] — built with
 #   scripts/build.sh -DKFB_BUILD_BENCHMARKS=ON
@@ -14,7 +15,7 @@ cold=$(for x0 in "${starts[@]}"; do
     "$bin/kfb" open-loop --x0 "$x0" --tol 1e-6 | python3 -c 'import json, sys; print(json.dumps(json.load(sys.stdin)))'
   done
 done)
-warm=$("$bin/kfb-bench-open-loop" --benchmark_filter='obstacle:1/elimination:0/order:4' \
+warm=$("$bin/kfb-bench-open-loop" --benchmark_filter='obstacle:1/elimination:0/order:4/threads:2' \
   --benchmark_repetitions=3 --benchmark_report_aggregates_only=true --benchmark_format=json)
 python3 - "$cold" "$warm" <<'PY'
 import json, statistics, sys

@@ -2,8 +2,9 @@
 // Wall time of one open-loop (PMP BVP) solve at tol 1e-6 from the paper's test starts, with and
 // without the obstacle, on the default GST model (N = 36), with the Newton matrix eliminated by
 // row-pivoted block LU (elimination 0, the default) or block QR (1), by the 3-stage order-4
-// formula (order 4, the default) or the 4-stage one (order 6). Counters: mesh nodes,
-// factorisations.
+// formula (order 4, the default) or the 4-stage one (order 6), on one thread (threads 1, the
+// library's default) or with the Newton matrix's two sweeps on two (threads 2, `kfb open-loop`'s
+// default). Counters: mesh nodes, factorisations.
 //
 // replan: the solve a receding plan makes (docs/math/bvp-collocation.md §4.5). The plan from x0,3
 // is solved once; at t1 = 0.2, 0.6 or 1.5 the state is moved off it by `deviation` per mille of
@@ -42,6 +43,7 @@ void openLoop(benchmark::State& state) {
       state.range(2) == 0 ? kfb::AbdElimination::kPivotedLu : kfb::AbdElimination::kHouseholderQr;
   options.formula =
       state.range(3) == 6 ? kfb::CollocationFormula::kOrder6 : kfb::CollocationFormula::kOrder4;
+  options.threads = static_cast<int>(state.range(4));
   const kfb::OpenLoopSolver solver(model, options);
   const auto& s = kStarts[static_cast<std::size_t>(state.range(0))];
   const Eigen::VectorXd x0 = model.startState(s[0], s[1], s[2], s[3]);
@@ -57,8 +59,8 @@ void openLoop(benchmark::State& state) {
 }
 
 BENCHMARK(openLoop)
-    ->ArgNames({"start", "obstacle", "elimination", "order"})
-    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}, {4, 6}})
+    ->ArgNames({"start", "obstacle", "elimination", "order", "threads"})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}, {4, 6}, {1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
 

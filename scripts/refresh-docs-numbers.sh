@@ -83,17 +83,18 @@ for b in bench["benchmarks"]:
     if b.get("aggregate_name") != "median":
         continue
     args = dict(re.findall(r"(\w+):(\d+)", b["run_name"]))
-    if not {"start", "obstacle", "elimination", "order"} <= args.keys():
+    if not {"start", "obstacle", "elimination", "order", "threads"} <= args.keys():
         continue  # another family (the replan benchmark)
-    key = (int(args["start"]), int(args["obstacle"]), int(args["elimination"]), int(args["order"]))
+    key = tuple(int(args[k]) for k in ("start", "obstacle", "elimination", "order", "threads"))
     median[key] = (b["real_time"], int(b.get("nodes", 0)), int(b.get("factorizations", 0)))
 names = ["x0,1 = [8 4 0 0]", "x0,2 = [9 0 0 0]", "x0,3 = [8 4 0 −10]"]
-rows = ["| start | order 4, block LU | order 4, block QR | order 6, block LU | nodes (order 4 / 6) | factorisations (4 / 6) |",
-        "|---|---|---|---|---|---|"]
+rows = ["| start | order 4, block LU | the same on 2 threads | order 4, block QR | order 6, block LU | nodes (order 4 / 6) | factorisations (4 / 6) |",
+        "|---|---|---|---|---|---|---|"]
 def row(label, s, obstacle):
-    lu4, qr4, lu6 = (median[(s, obstacle, e, o)] for e, o in ((0, 4), (1, 4), (0, 6)))
-    return (f"| {label} | **{lu4[0]:.0f} ms** | {qr4[0]:.0f} ms | {lu6[0]:.0f} ms | "
-            f"{lu4[1]} / {lu6[1]} | {lu4[2]} / {lu6[2]} |")
+    lu4, lu4_two, qr4, lu6 = (median[(s, obstacle, e, o, t)]
+                              for e, o, t in ((0, 4, 1), (0, 4, 2), (1, 4, 1), (0, 6, 1)))
+    return (f"| {label} | **{lu4[0]:.0f} ms** | {lu4_two[0]:.0f} ms | {qr4[0]:.0f} ms | "
+            f"{lu6[0]:.0f} ms | {lu4[1]} / {lu6[1]} | {lu4[2]} / {lu6[2]} |")
 rows += [row(names[s], s, 1) for s in range(3)] + [row("x0,1 without obstacle", 0, 0)]
 replace_block("docs/math/bvp-collocation.md", "open-loop-benchmark", "\n".join(rows))
 

@@ -177,9 +177,10 @@ json runOpenLoop(const Options& options) {
   checkResources(config, work);
   const Plant plant = loadPlant(config);
   const Eigen::VectorXd x0 = parseStartState(options.x0, plant);
-  const OpenLoopSolverTpl<double> solver(
-      plant.ocp, openLoopSettings(options.tol, options.order, !options.no_obstacle,
-                                  options.max_nodes, options.all_strategies));
+  OpenLoopOptionsTpl<double> settings = openLoopSettings(
+      options.tol, options.order, !options.no_obstacle, options.max_nodes, options.all_strategies);
+  settings.threads = options.threads;
+  const OpenLoopSolverTpl<double> solver(plant.ocp, settings);
   const Stage stage("the open-loop solve");
   std::vector<Eigen::VectorXd> extra;
   for (const std::string& text : options.anchors)

@@ -26,6 +26,7 @@ struct Options {
   int max_nodes = 0;            ///< open-loop: collocation mesh cap (0: the solver's default)
   bool write_failed = false;    ///< open-loop: write the CSV of a solve that did not converge too
   bool all_strategies = false;  ///< open-loop: try every strategy, keep the cheapest
+  int threads = 0;              ///< open-loop: threads of the solve (0: all cores; it uses two)
   std::vector<std::string> anchors;  ///< open-loop: further anchors of the start homotopy
 };
 

@@ -84,6 +84,10 @@ void addOpenLoopOptions(CLI::App& sub, Options& o) {
                "Try every strategy (beta continuation, start homotopy from the start at rest and "
                "from each --anchor) and keep the cheapest; the JSON lists each as a local "
                "optimum, and with --out each converged one is written to <out>.optimum-<k>.csv");
+  sub.add_option("--threads", o.threads,
+                 "Threads of the solve (0: all cores): the Newton matrix is eliminated from both "
+                 "ends at once on two; the result is the same for any count")
+      ->check(CLI::Range(0, 1024));
   sub.add_option("--anchor", o.anchors,
                  "A further anchor of the start homotopy (as --x0; repeatable): a start whose "
                  "optimum is in the homotopy class wanted, e.g. below the ball");

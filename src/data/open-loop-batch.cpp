@@ -46,6 +46,8 @@ OpenLoopBatch::OpenLoopBatch(DescriptorOcpTpl<double> ocp,
   requireNonNegative("sample_until", sample_until);
   stride_ = requireMultipleOf("sample_step", sample_step, "the output step", options_.output_step);
   workerThreads(threads, 1);  // validates the count
+  // Solves side by side use the cores already; a solve's own two sweeps would only contend.
+  if (threads != 1) options_.threads = 1;
 }
 
 void OpenLoopBatch::sample(const OpenLoopResultTpl<double>& result,

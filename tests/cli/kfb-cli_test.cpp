@@ -250,6 +250,12 @@ TEST_F(KfbCli, OpenLoopPrintsSummaryAndWritesTheTrajectoryCsv) {
   expectBadInput("open-loop --x0 8,4,0,0 --tol 0", "--tol");
   expectBadInput("open-loop --x0 8,4", "--x0 has 2 entries");
   expectBadInput("open-loop --x0 8,4,0,0 --order 5", "--order");
+  expectBadInput("open-loop --x0 8,4,0,0 --threads -1", "--threads");
+  // One thread (the default uses all cores): the same solve bit for bit.
+  const CliResult one = run("open-loop --x0 8,4,0,0 --no-obstacle --threads 1");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(one.json()["cost"].get<double>(), j["cost"].get<double>());
+  EXPECT_EQ(one.json()["mesh_nodes"], j["mesh_nodes"]);
   // The order-6 formula: the same LQR value on fewer mesh nodes.
   const CliResult six = run("open-loop --x0 8,4,0,0 --no-obstacle --order 6");
   ASSERT_EQ(six.exit_code, 0) << six.err;

@@ -30,12 +30,21 @@ enum class AbdElimination {
 ///     [                   B_b  ] [y_M]   [r_b]
 ///
 /// with B_a n_a × n, S_i, R_i n × n, B_b n_b × n, n_a + n_b = n. Block elimination confined to a
-/// sliding window: at step i the n_a rows carried over from step i−1 and the n rows of block row i
-/// are reduced on the y_i columns; n rows become final, n_a rows (now only in the y_{i+1} columns)
-/// move on, and the last carried rows with B_b form an n × n system. No fill outside the blocks,
-/// O(M n³) flops and O(M n²) memory (docs/math/bvp-collocation.md §2). Two reductions:
+/// sliding window, in two sweeps that meet in the middle block column k = ⌈M/2⌉:
+/// - from the left over block rows 0 … k−1: at step i the n_a rows carried over from step i−1
+///   (first B_a) and the n rows of block row i are reduced on the y_i columns; n rows become
+///   final, n_a rows (now only in the y_{i+1} columns) move on;
+/// - from the right over block rows M−1 … k, the same on the reversed system: the n_b rows
+///   carried (first B_b) and block row i are reduced on the y_{i+1} columns, n_b rows move on
+///   into the y_i columns;
+/// - the two sweeps' last carried rows, n_a + n_b = n of them in the y_k columns, form an n × n
+///   system.
+/// No fill outside the blocks, O(M n³) flops and O(M n²) memory (docs/math/bvp-collocation.md
+/// §2). The two sweeps share nothing until the end, so a caller may assemble and feed the two
+/// halves from two threads (the formulas of CollocationSolver do, with `threads`); the result is
+/// the same bit for bit however they are fed. Two reductions of a window:
 /// - AbdElimination::kPivotedLu (default): Gaussian elimination with row pivoting over the window's
-///   n_a + n rows (as SOLVEBLOK/COLROW and bvp4c's sparse LU), about half the flops of QR;
+///   carried + n rows (as SOLVEBLOK/COLROW and bvp4c's sparse LU), about half the flops of QR;
 /// - AbdElimination::kHouseholderQr: Householder QR of the window, backward stable whatever the
 ///   row scaling.
 template <typename Scalar_>
@@ -59,12 +68,16 @@ class AlmostBlockDiagonalSolverTpl {
 
   /// \name Streaming factorisation
   /// The same factorisation, block row by block row, so that a caller assembling S_i, R_i need
-  /// not keep them: begin(), then addBlockRow() for i = 0 … M−1, then finish(). Throws as
-  /// factorize(); after a throw the solver holds no usable factorisation until the next begin().
+  /// not keep them: begin(), then addBlockRow(i, …) for i = 0 … middle()−1 in increasing order and
+  /// for i = M−1 … middle() in decreasing order — the two halves in any interleaving, also from
+  /// two threads at once (one per half) — then finish(). Throws as factorize(); after a throw the
+  /// solver holds no usable factorisation until the next begin().
   /// \{
-  void begin(const MatrixXs& left, int blocks);
-  void addBlockRow(const Eigen::Ref<const MatrixXs>& s, const Eigen::Ref<const MatrixXs>& r);
-  void finish(const MatrixXs& right);
+  void begin(const MatrixXs& left, const MatrixXs& right, int blocks);
+  /// The first block row of the right sweep, ⌈M/2⌉.
+  int middle() const { return middle_; }
+  void addBlockRow(int i, const Eigen::Ref<const MatrixXs>& s, const Eigen::Ref<const MatrixXs>& r);
+  void finish();
   /// \}
   /// \brief Solves in place; rows ordered [r_a; r_0; …; r_{M−1}; r_b], unknowns [y_0; …; y_M].
   void solveInPlace(Eigen::Ref<VectorXs> b) const;
@@ -72,27 +85,71 @@ class AlmostBlockDiagonalSolverTpl {
   AbdElimination method() const { return method_; }
 
  private:
-  void reduceWindowLu(int i, MatrixXs& rows);
-  void checkPivots(int i, const Eigen::Ref<const VectorXs>& pivots) const;
-  /// Makes `store` hold `windows` blocks of rows × n_, keeping it when it is large enough.
-  void reserveWindows(MatrixXs& store, int rows, int windows);
-  auto luBlock(int i) { return lu_store_.middleCols(Eigen::Index(i) * n_, n_); }
-  auto luBlock(int i) const { return lu_store_.middleCols(Eigen::Index(i) * n_, n_); }
-  auto couplingBlock(int i) { return coupling_store_.middleCols(Eigen::Index(i) * n_, n_); }
-  auto couplingBlock(int i) const { return coupling_store_.middleCols(Eigen::Index(i) * n_, n_); }
+  /// One sweep: the rows it carries (first its boundary block) and the windows it has reduced,
+  /// window j being block row j (left sweep) or M−1−j (right sweep).
+  struct Sweep {
+    int n = 0, carried_rows = 0, windows = 0, added = 0;
+    bool reversed = false;                 // the right sweep
+    int last_block = 0;                    // M − 1, for the right sweep's block numbering
+    MatrixXs carried, window, right_part;  // streaming state and scratch
+    std::vector<Eigen::HouseholderQR<MatrixXs>> qr;
+    std::vector<std::vector<int>> pivots;  // per window: row transpositions, as LAPACK's getrf
+    // The windows' factors, in the solver's storage (see there).
+    Scalar* lu = nullptr;        // (carried + n) × n per window: L (unit lower) and U
+    Scalar* coupling = nullptr;  // n × n per window: the top n rows of the reduced other block
+
+    int block(int j) const { return reversed ? last_block - j : j; }
+    /// The offset of the unknown window j eliminates, y_j or y_{M−j}.
+    Eigen::Index unknown(int j) const {
+      return Eigen::Index(reversed ? last_block + 1 - j : j) * n;
+    }
+    Eigen::Index luSize() const { return Eigen::Index(carried_rows + n) * n; }
+    Eigen::Map<MatrixXs> luBlock(int j) { return {lu + j * luSize(), carried_rows + n, n}; }
+    Eigen::Map<const MatrixXs> luBlock(int j) const {
+      return {lu + j * luSize(), carried_rows + n, n};
+    }
+    Eigen::Map<MatrixXs> couplingBlock(int j) { return {coupling + Eigen::Index(j) * n * n, n, n}; }
+    Eigen::Map<const MatrixXs> couplingBlock(int j) const {
+      return {coupling + Eigen::Index(j) * n * n, n, n};
+    }
+
+    /// Takes `lu` (LU only) and `coupling` as its windows' storage.
+    void begin(const MatrixXs& boundary,
+               int windows,
+               AbdElimination method,
+               Scalar* lu_storage,
+               Scalar* coupling_storage);
+    /// Reduces the next window: `here` multiplies the unknown it eliminates, `next` the other.
+    void add(const Eigen::Ref<const MatrixXs>& here,
+             const Eigen::Ref<const MatrixXs>& next,
+             AbdElimination method);
+    void reduceWindowLu(int j);
+    void checkPivots(int j, const Eigen::Ref<const VectorXs>& pivots) const;
+    /// Replays the reductions on b's block rows; returns the carried part, keeps the final rows.
+    VectorXs forward(const Eigen::Ref<const VectorXs>& b,
+                     Eigen::Index first_row,
+                     std::vector<VectorXs>& top,
+                     AbdElimination method) const;
+    /// Back substitution from the meeting unknown y_k outwards.
+    void backward(Eigen::Ref<VectorXs> b,
+                  const std::vector<VectorXs>& top,
+                  AbdElimination method) const;
+  };
+
+  /// Makes `storage` hold at least `size` numbers, keeping it when it is large enough.
+  static void reserve(VectorXs& storage, Eigen::Index size);
 
   AbdElimination method_;
-  int n_ = 0, na_ = 0, m_ = 0, added_ = 0;
+  int n_ = 0, na_ = 0, m_ = 0, middle_ = 0;
   bool factorized_ = false;
-  MatrixXs carried_, window_, right_part_;  // streaming state and scratch
-  std::vector<Eigen::HouseholderQR<MatrixXs>> qr_;
-  std::vector<std::vector<int>> pivots_;  // per window: row transpositions, as LAPACK's getrf
-  // The windows' factors side by side, in storage kept across factorisations (the continuation
-  // and the Newton iterations refactorise on meshes of similar size) and backed by huge pages:
-  // fresh 4 KB pages cost a fault each on first touch, which was most of a first solve's extra
-  // time (docs/math/bvp-collocation.md, cold solves).
-  MatrixXs lu_store_;        // (n_a + n) × n per window: L (unit lower) and U of the y_i columns
-  MatrixXs coupling_store_;  // n × n per window: the top n rows of the reduced [0; R_i]
+  Sweep left_, right_;
+  // The two sweeps' factors side by side in two blocks of storage, the coupling blocks and the LU
+  // factors, kept across factorisations (the Newton iterations refactorise on one mesh) and
+  // backed by huge pages: fresh 4 KB pages cost a fault each on first touch, which was most of a
+  // first solve's extra time (docs/math/bvp-collocation.md, cold solves). Two blocks, not one:
+  // one block of both is faulted in less often under `kfb`'s heap settings, but passes the 32 MB
+  // beyond which glibc's defaults map every allocation afresh sooner (x0,2's 488 nodes: 50 MB).
+  VectorXs coupling_storage_, lu_storage_;
   Eigen::PartialPivLU<MatrixXs> last_;
 };
 

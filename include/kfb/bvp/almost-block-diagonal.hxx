@@ -15,39 +15,41 @@
 namespace kfb {
 
 template <typename Scalar>
-void AlmostBlockDiagonalSolverTpl<Scalar>::checkPivots(
-    int i, const Eigen::Ref<const VectorXs>& pivots) const {
+void AlmostBlockDiagonalSolverTpl<Scalar>::Sweep::checkPivots(
+    int j, const Eigen::Ref<const VectorXs>& pivots) const {
   const Scalar eps = std::numeric_limits<Scalar>::epsilon();
   const auto magnitude = pivots.cwiseAbs();
   const Scalar largest = magnitude.maxCoeff();
   // Singular to working precision: a pivot below the elimination's backward-error scale
   // n·eps·max. (100·n·eps, the bound before, is 8.6e-4 in float for n = 72: it flagged the
   // well-conditioned blocks of the GST problem, pivot ratios ~1e-3, as singular.)
-  if (!(magnitude.minCoeff() > eps * Scalar(n_) * largest))
-    throw NumericalError("ABD: singular at block " + std::to_string(i) + " (pivot ratio " +
+  if (!(magnitude.minCoeff() > eps * Scalar(n) * largest))
+    throw NumericalError("ABD: singular at block " + std::to_string(block(j)) + " (pivot ratio " +
                          internal::formatValue(magnitude.minCoeff() / largest) + ")");
 }
 
 template <typename Scalar>
-void AlmostBlockDiagonalSolverTpl<Scalar>::reduceWindowLu(int i, MatrixXs& rows) {
-  // Right-looking blocked elimination of the first n columns of the (n_a + n) × 2n block row,
-  // with row pivoting; the swaps act on whole rows, so rows = P·[L U | coupling; L₂₁ carried].
-  const int height = na_ + n_, width = 2 * n_, panel = 16;
-  std::vector<int>& piv = pivots_[static_cast<std::size_t>(i)];
-  piv.resize(static_cast<std::size_t>(n_));
-  for (int k = 0; k < n_; k += panel) {
-    const int b = std::min(panel, n_ - k);
-    for (int j = k; j < k + b; ++j) {
+void AlmostBlockDiagonalSolverTpl<Scalar>::Sweep::reduceWindowLu(int j) {
+  // Right-looking blocked elimination of the first n columns of the (carried + n) × 2n block
+  // row, with row pivoting; the swaps act on whole rows, so window = P·[L U | coupling; L₂₁
+  // carried].
+  MatrixXs& rows = window;
+  const int height = carried_rows + n, width = 2 * n, panel = 16;
+  std::vector<int>& piv = pivots[static_cast<std::size_t>(j)];
+  piv.resize(static_cast<std::size_t>(n));
+  for (int k = 0; k < n; k += panel) {
+    const int b = std::min(panel, n - k);
+    for (int c = k; c < k + b; ++c) {
       Eigen::Index p = 0;
-      rows.col(j).tail(height - j).cwiseAbs().maxCoeff(&p);
-      p += j;
-      piv[static_cast<std::size_t>(j)] = static_cast<int>(p);
-      if (p != j) rows.row(j).swap(rows.row(p));
-      const Scalar pivot = rows(j, j);
+      rows.col(c).tail(height - c).cwiseAbs().maxCoeff(&p);
+      p += c;
+      piv[static_cast<std::size_t>(c)] = static_cast<int>(p);
+      if (p != c) rows.row(c).swap(rows.row(p));
+      const Scalar pivot = rows(c, c);
       if (pivot == Scalar(0)) continue;  // reported by checkPivots
-      rows.col(j).tail(height - j - 1) /= pivot;
-      rows.block(j + 1, j + 1, height - j - 1, k + b - j - 1).noalias() -=
-          rows.col(j).tail(height - j - 1) * rows.row(j).segment(j + 1, k + b - j - 1);
+      rows.col(c).tail(height - c - 1) /= pivot;
+      rows.block(c + 1, c + 1, height - c - 1, k + b - c - 1).noalias() -=
+          rows.col(c).tail(height - c - 1) * rows.row(c).segment(c + 1, k + b - c - 1);
     }
     const int trailing = width - (k + b);
     auto upper = rows.block(k, k + b, b, trailing);
@@ -55,17 +57,118 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::reduceWindowLu(int i, MatrixXs& rows)
     rows.block(k + b, k + b, height - k - b, trailing).noalias() -=
         rows.block(k + b, k, height - k - b, b) * upper;
   }
-  checkPivots(i, rows.topLeftCorner(n_, n_).diagonal());
+  checkPivots(j, rows.topLeftCorner(n, n).diagonal());
 }
 
 template <typename Scalar>
-void AlmostBlockDiagonalSolverTpl<Scalar>::reserveWindows(MatrixXs& store, int rows, int windows) {
-  const Eigen::Index cols = Eigen::Index(windows) * n_;
-  if (store.rows() == rows && store.cols() >= cols) return;  // the columns beyond are unused
-  store.resize(rows, cols);  // not zeroed: every block is written before it is read
+void AlmostBlockDiagonalSolverTpl<Scalar>::reserve(VectorXs& storage, Eigen::Index size) {
+  if (storage.size() >= size) return;  // the numbers beyond are unused
+  storage.resize(size);                // not zeroed: every block is written before it is read
 #ifdef KFB_EXPLICIT_INSTANTIATION
-  internal::adviseHugePages(store.data(), sizeof(Scalar) * std::size_t(store.size()));
+  internal::adviseHugePages(storage.data(), sizeof(Scalar) * std::size_t(storage.size()));
 #endif
+}
+
+template <typename Scalar>
+void AlmostBlockDiagonalSolverTpl<Scalar>::Sweep::begin(const MatrixXs& boundary,
+                                                        int count,
+                                                        AbdElimination method,
+                                                        Scalar* lu_storage,
+                                                        Scalar* coupling_storage) {
+  carried_rows = static_cast<int>(boundary.rows());
+  windows = count;
+  added = 0;
+  lu = lu_storage;
+  coupling = coupling_storage;
+  const bool pivoted_lu = method == AbdElimination::kPivotedLu;
+  if (pivoted_lu) {
+    pivots.resize(static_cast<std::size_t>(windows));
+    qr.clear();
+  } else {
+    qr.resize(static_cast<std::size_t>(windows));
+    pivots.clear();
+  }
+  carried = boundary;                                       // in the columns of the first unknown
+  window.resize(carried_rows + n, pivoted_lu ? 2 * n : n);  // LU: the block row [carried 0; S R]
+  right_part.resize(carried_rows + n, pivoted_lu ? 0 : n);  // QR only: [0; R] beside the window
+}
+
+template <typename Scalar>
+void AlmostBlockDiagonalSolverTpl<Scalar>::Sweep::add(const Eigen::Ref<const MatrixXs>& here,
+                                                      const Eigen::Ref<const MatrixXs>& next,
+                                                      AbdElimination method) {
+  const int j = added, c = carried_rows;
+  if (method == AbdElimination::kPivotedLu) {
+    window.topLeftCorner(c, n) = carried;
+    window.topRightCorner(c, n).setZero();
+    window.bottomLeftCorner(n, n) = here;
+    window.bottomRightCorner(n, n) = next;
+    reduceWindowLu(j);
+    luBlock(j) = window.leftCols(n);
+    couplingBlock(j) = window.topRightCorner(n, n);
+    carried = window.bottomRightCorner(c, n);
+  } else {
+    window.topRows(c) = carried;
+    window.bottomRows(n) = here;
+    right_part.topRows(c).setZero();
+    right_part.bottomRows(n) = next;
+    auto& qr_j = qr[static_cast<std::size_t>(j)];
+    qr_j.compute(window);
+    right_part.applyOnTheLeft(qr_j.householderQ().transpose());
+    couplingBlock(j) = right_part.topRows(n);
+    carried = right_part.bottomRows(c);
+    checkPivots(j, qr_j.matrixQR().diagonal());
+  }
+  ++added;
+}
+
+template <typename Scalar>
+typename AlmostBlockDiagonalSolverTpl<Scalar>::VectorXs
+AlmostBlockDiagonalSolverTpl<Scalar>::Sweep::forward(const Eigen::Ref<const VectorXs>& b,
+                                                     Eigen::Index first_row,
+                                                     std::vector<VectorXs>& top,
+                                                     AbdElimination method) const {
+  // Block row i's right-hand side sits at first_row + i·n; the carried part starts as the
+  // boundary rows' own.
+  const int c = carried_rows;
+  VectorXs carried_b = reversed ? VectorXs(b.tail(c)) : VectorXs(b.head(c));
+  VectorXs rows(c + n);
+  top.resize(static_cast<std::size_t>(windows));
+  for (int j = 0; j < windows; ++j) {
+    rows.head(c) = carried_b;
+    rows.tail(n) = b.segment(first_row + Eigen::Index(block(j)) * n, n);
+    if (method == AbdElimination::kPivotedLu) {
+      const auto& piv = pivots[static_cast<std::size_t>(j)];
+      for (int k = 0; k < n; ++k) std::swap(rows(k), rows(piv[static_cast<std::size_t>(k)]));
+      const auto f = luBlock(j);
+      f.topRows(n).template triangularView<Eigen::UnitLower>().solveInPlace(rows.head(n));
+      rows.tail(c).noalias() -= f.bottomRows(c) * rows.head(n);
+    } else {
+      rows.applyOnTheLeft(qr[static_cast<std::size_t>(j)].householderQ().transpose());
+    }
+    top[static_cast<std::size_t>(j)] = rows.head(n);
+    carried_b = rows.tail(c);
+  }
+  return carried_b;
+}
+
+template <typename Scalar>
+void AlmostBlockDiagonalSolverTpl<Scalar>::Sweep::backward(Eigen::Ref<VectorXs> b,
+                                                           const std::vector<VectorXs>& top,
+                                                           AbdElimination method) const {
+  for (int j = windows - 1; j >= 0; --j) {
+    const VectorXs rhs =
+        top[static_cast<std::size_t>(j)] - couplingBlock(j) * b.segment(unknown(j + 1), n);
+    auto x = b.segment(unknown(j), n);
+    if (method == AbdElimination::kPivotedLu)
+      x = luBlock(j).topRows(n).template triangularView<Eigen::Upper>().solve(rhs);
+    else
+      x = qr[static_cast<std::size_t>(j)]
+              .matrixQR()
+              .topRows(n)
+              .template triangularView<Eigen::Upper>()
+              .solve(rhs);
+  }
 }
 
 template <typename Scalar>
@@ -74,119 +177,97 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::factorize(const MatrixXs& left,
                                                      const std::vector<MatrixXs>& r,
                                                      const MatrixXs& right) {
   if (r.size() != s.size()) throw InvalidArgument("ABD: inconsistent block sizes");
-  begin(left, static_cast<int>(s.size()));
-  for (std::size_t i = 0; i < s.size(); ++i) addBlockRow(s[i], r[i]);
-  finish(right);
+  begin(left, right, static_cast<int>(s.size()));
+  for (int i = 0; i < middle_; ++i) addBlockRow(i, s[std::size_t(i)], r[std::size_t(i)]);
+  for (int i = m_ - 1; i >= middle_; --i) addBlockRow(i, s[std::size_t(i)], r[std::size_t(i)]);
+  finish();
 }
 
 template <typename Scalar>
-void AlmostBlockDiagonalSolverTpl<Scalar>::begin(const MatrixXs& left, int blocks) {
-  if (blocks < 0 || left.rows() > left.cols())
-    throw InvalidArgument("ABD: inconsistent block sizes");
+void AlmostBlockDiagonalSolverTpl<Scalar>::begin(const MatrixXs& left,
+                                                 const MatrixXs& right,
+                                                 int blocks) {
+  if (blocks < 0 || left.rows() > left.cols() || right.cols() != left.cols() ||
+      left.rows() + right.rows() != left.cols())
+    throw InvalidArgument(
+        "ABD: inconsistent block sizes (boundary blocks " + std::to_string(left.rows()) + " × " +
+        std::to_string(left.cols()) + " and " + std::to_string(right.rows()) + " × " +
+        std::to_string(right.cols()) + ", " + std::to_string(blocks) + " block rows)");
   n_ = static_cast<int>(left.cols());
   na_ = static_cast<int>(left.rows());
   m_ = blocks;
-  added_ = 0;
+  middle_ = (blocks + 1) / 2;
   factorized_ = false;
-  reserveWindows(coupling_store_, n_, m_);
-  const bool lu = method_ == AbdElimination::kPivotedLu;
-  if (lu) {
-    reserveWindows(lu_store_, na_ + n_, m_);
-    pivots_.resize(m_);
-    qr_.clear();
-  } else {
-    qr_.resize(m_);
-    lu_store_.resize(0, 0);
-    pivots_.clear();
+  for (Sweep* sweep : {&left_, &right_}) {
+    sweep->n = n_;
+    sweep->last_block = m_ - 1;
   }
-  carried_ = left;                             // n_a rows, in the current y_i columns
-  window_.resize(na_ + n_, lu ? 2 * n_ : n_);  // LU: the whole block row [carried 0; S R]
-  right_part_.resize(na_ + n_, lu ? 0 : n_);   // QR only: [0; R] reduced beside the window
+  left_.reversed = false;
+  right_.reversed = true;
+  const bool pivoted_lu = method_ == AbdElimination::kPivotedLu;
+  const Eigen::Index left_lu = pivoted_lu ? Eigen::Index(middle_) * (na_ + n_) * n_ : 0;
+  const Eigen::Index right_lu = pivoted_lu ? Eigen::Index(m_ - middle_) * (2 * n_ - na_) * n_ : 0;
+  reserve(coupling_storage_, Eigen::Index(m_) * n_ * n_);
+  reserve(lu_storage_, left_lu + right_lu);
+  Scalar* const lu = lu_storage_.data();
+  Scalar* const coupling = coupling_storage_.data();
+  left_.begin(left, middle_, method_, lu, coupling);
+  right_.begin(right, m_ - middle_, method_, lu + left_lu,
+               coupling + Eigen::Index(middle_) * n_ * n_);
 }
 
 template <typename Scalar>
-void AlmostBlockDiagonalSolverTpl<Scalar>::addBlockRow(const Eigen::Ref<const MatrixXs>& s,
+void AlmostBlockDiagonalSolverTpl<Scalar>::addBlockRow(int i,
+                                                       const Eigen::Ref<const MatrixXs>& s,
                                                        const Eigen::Ref<const MatrixXs>& r) {
-  const int i = added_;
-  if (i >= m_) throw InvalidArgument("ABD: more block rows than announced by begin()");
+  if (i < 0 || i >= m_)
+    throw InvalidArgument("ABD: block row " + std::to_string(i) + " outside [0, " +
+                          std::to_string(m_) + ") announced by begin()");
+  Sweep& sweep = i < middle_ ? left_ : right_;
+  if (sweep.added == sweep.windows || sweep.block(sweep.added) != i)
+    throw InvalidArgument("ABD: block row " + std::to_string(i) + " out of order: " +
+                          (sweep.added == sweep.windows
+                               ? std::string("its half is complete")
+                               : "expected block row " + std::to_string(sweep.block(sweep.added))));
   if (s.rows() != n_ || s.cols() != n_ || r.rows() != n_ || r.cols() != n_)
     throw InvalidArgument("ABD: block " + std::to_string(i) + " is not n × n");
-  if (method_ == AbdElimination::kPivotedLu) {
-    window_.topLeftCorner(na_, n_) = carried_;
-    window_.topRightCorner(na_, n_).setZero();
-    window_.bottomLeftCorner(n_, n_) = s;
-    window_.bottomRightCorner(n_, n_) = r;
-    reduceWindowLu(i, window_);
-    luBlock(i) = window_.leftCols(n_);
-    couplingBlock(i) = window_.topRightCorner(n_, n_);
-    carried_ = window_.bottomRightCorner(na_, n_);
-  } else {
-    window_ << carried_, s;
-    right_part_.topRows(na_).setZero();
-    right_part_.bottomRows(n_) = r;
-    qr_[i].compute(window_);
-    right_part_.applyOnTheLeft(qr_[i].householderQ().transpose());
-    couplingBlock(i) = right_part_.topRows(n_);
-    carried_ = right_part_.bottomRows(na_);
-    checkPivots(i, qr_[i].matrixQR().diagonal());
-  }
-  ++added_;
+  // The right sweep eliminates y_{i+1}, the unknown R_i multiplies.
+  if (sweep.reversed)
+    sweep.add(r, s, method_);
+  else
+    sweep.add(s, r, method_);
 }
 
 template <typename Scalar>
-void AlmostBlockDiagonalSolverTpl<Scalar>::finish(const MatrixXs& right) {
-  if (added_ != m_)
-    throw InvalidArgument("ABD: " + std::to_string(added_) + " block rows added, " +
+void AlmostBlockDiagonalSolverTpl<Scalar>::finish() {
+  const int added = left_.added + right_.added;
+  if (added != m_)
+    throw InvalidArgument("ABD: " + std::to_string(added) + " block rows added, " +
                           std::to_string(m_) + " announced");
-  if (right.cols() != n_ || na_ + right.rows() != n_)
-    throw InvalidArgument("ABD: inconsistent block sizes");
   MatrixXs last(n_, n_);
-  last << carried_, right;
+  last.topRows(na_) = left_.carried;
+  last.bottomRows(n_ - na_) = right_.carried;
   last_.compute(last);
   const Scalar rcond = last_.rcond();
   if (!(rcond > Scalar(100) * std::numeric_limits<Scalar>::epsilon()))
-    throw NumericalError("ABD: singular at the right boundary block (rcond " +
-                         internal::formatValue(rcond) + ")");
+    throw NumericalError("ABD: singular where the sweeps meet, at block column " +
+                         std::to_string(middle_) + " (rcond " + internal::formatValue(rcond) + ")");
   factorized_ = true;
 }
 
 template <typename Scalar>
 void AlmostBlockDiagonalSolverTpl<Scalar>::solveInPlace(Eigen::Ref<VectorXs> b) const {
-  const int n = n_, na = na_;
   if (!factorized_) throw InvalidArgument("ABD: solve without a complete factorisation");
-  if (b.size() != static_cast<Eigen::Index>(n) * (m_ + 1))
+  if (b.size() != static_cast<Eigen::Index>(n_) * (m_ + 1))
     throw InvalidArgument("ABD: right-hand side has the wrong length");
-  const bool lu = method_ == AbdElimination::kPivotedLu;
-  // Forward: replay the reductions. Row block i sits at offset na + i·n.
-  VectorXs window(na + n);
-  VectorXs carried = b.head(na);
-  std::vector<VectorXs> top(m_);
-  for (int i = 0; i < m_; ++i) {
-    window << carried, b.segment(na + static_cast<Eigen::Index>(i) * n, n);
-    if (lu) {
-      const auto& piv = pivots_[static_cast<std::size_t>(i)];
-      for (int j = 0; j < n; ++j) std::swap(window(j), window(piv[static_cast<std::size_t>(j)]));
-      const auto f = luBlock(i);
-      f.topRows(n).template triangularView<Eigen::UnitLower>().solveInPlace(window.head(n));
-      window.tail(na).noalias() -= f.bottomRows(na) * window.head(n);
-    } else {
-      window.applyOnTheLeft(qr_[i].householderQ().transpose());
-    }
-    top[i] = window.head(n);
-    carried = window.tail(na);
-  }
-  VectorXs last(n);
-  last << carried, b.tail(n - na);
-  b.segment(static_cast<Eigen::Index>(m_) * n, n) = last_.solve(last);
-  for (int i = m_ - 1; i >= 0; --i) {
-    const VectorXs rhs =
-        top[i] - couplingBlock(i) * b.segment(static_cast<Eigen::Index>(i + 1) * n, n);
-    auto x = b.segment(static_cast<Eigen::Index>(i) * n, n);
-    if (lu)
-      x = luBlock(i).topRows(n).template triangularView<Eigen::Upper>().solve(rhs);
-    else
-      x = qr_[i].matrixQR().topRows(n).template triangularView<Eigen::Upper>().solve(rhs);
-  }
+  // Both sweeps replay their reductions on the rows before any unknown overwrites them.
+  std::vector<VectorXs> top_left, top_right;
+  VectorXs last(n_);
+  last.head(na_) = left_.forward(b, na_, top_left, method_);
+  last.tail(n_ - na_) = right_.forward(b, na_, top_right, method_);
+  b.segment(Eigen::Index(middle_) * n_, n_) = last_.solve(last);
+  left_.backward(b, top_left, method_);
+  right_.backward(b, top_right, method_);
 }
 
 }  // namespace kfb

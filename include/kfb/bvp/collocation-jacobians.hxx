@@ -40,13 +40,15 @@ class CollocationJacobians {
 
   /// 𝓜⁻¹g for the columns of g.
   MatrixXs solveMass(const MatrixXs& g) const { return mass_lu_.solve(g); }
-  /// J = 𝓜⁻¹∂G/∂z at (t, y) from the problem's full Jacobian.
-  MatrixXs dense(Scalar t, const Eigen::Ref<const VectorXs>& y) {
-    problem_.jacobian(t, y, jac_);
-    return mass_lu_.solve(MatrixXs(jac_));
+  /// J = 𝓜⁻¹∂G/∂z at (t, y) from the problem's full Jacobian. Like at() and varying(), safe to
+  /// call from several threads at once if the problem's methods are.
+  MatrixXs dense(Scalar t, const Eigen::Ref<const VectorXs>& y) const {
+    SparseMatrixXs jac;
+    problem_.jacobian(t, y, jac);
+    return mass_lu_.solve(MatrixXs(jac));
   }
   /// J at (t, y): J₀ + W H Cᵀ with the split Jacobian, else dense().
-  MatrixXs at(Scalar t, const Eigen::Ref<const VectorXs>& y) {
+  MatrixXs at(Scalar t, const Eigen::Ref<const VectorXs>& y) const {
     if constexpr (HasSplitJacobian<Problem>::value) {
       if (split_) {
         MatrixXs j = j0;
@@ -117,7 +119,6 @@ class CollocationJacobians {
 
   const Problem& problem_;
   Eigen::SparseLU<SparseMatrixXs, Eigen::COLAMDOrdering<int>> mass_lu_;
-  SparseMatrixXs jac_;  // scratch: ∂G/∂z at one point
   bool split_ = false;
 };
 

@@ -68,6 +68,12 @@ struct CollocationOptionsTpl {
   CollocationFormula formula = CollocationFormula::kOrder4;
   /// How the almost-block-diagonal Newton matrix is eliminated (row-pivoted block LU or block QR).
   AbdElimination elimination = AbdElimination::kPivotedLu;
+  /// Threads for assembling and eliminating the Newton matrix: its two sweeps (from the left and
+  /// from the right) run at once with any value but 1 (0: as many as the hardware has, of which
+  /// two are used). The result is the same bit for bit for any value. With threads ≠ 1 the
+  /// problem's Jacobian methods (jacobian, varyingJacobian) are called from two threads at once
+  /// and must be safe to (const and without shared scratch, as those of PenalizedPmpProblemTpl).
+  int threads = 1;
   /// Called after each mesh iteration with (nodes, max error estimate); for progress lines.
   std::function<void(int, Scalar)> progress;
 

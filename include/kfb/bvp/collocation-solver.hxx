@@ -32,6 +32,7 @@ void CollocationOptionsTpl<Scalar>::validate() const {
     internal::throwOutOfRange("max_newton_iterations", max_newton_iterations, "an integer >= 1");
   requirePositive("newton_tol_factor", newton_tol_factor);
   requirePositive("min_damping", min_damping);
+  if (threads < 0) internal::throwOutOfRange("threads", threads, "an integer >= 0 (0: all cores)");
 }
 
 template <typename Scalar>
@@ -347,7 +348,7 @@ typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solveW
   w.na = static_cast<int>(conditions_.left.rows());
   w.abd = AlmostBlockDiagonalSolverTpl<Scalar>(options_.elimination);
   internal::CollocationJacobians<Problem> jacobians(problem_);
-  Formula formula(problem_, conditions_, jacobians);
+  Formula formula(problem_, conditions_, jacobians, options_.threads);
   VectorXs z = Eigen::Map<const VectorXs>(guess.data(), guess.size());
   if constexpr (Formula::kInteriorStages > 0) {
     if (shape) {

@@ -72,8 +72,9 @@ class LobattoFourStage {
 
   LobattoFourStage(const Problem& problem,
                    const Conditions& conditions,
-                   CollocationJacobians<Problem>& jacobians)
-      : problem_(problem), conditions_(conditions), jacobians_(jacobians) {}
+                   CollocationJacobians<Problem>& jacobians,
+                   int threads)
+      : problem_(problem), conditions_(conditions), jacobians_(jacobians), threads_(threads) {}
 
   /// The residuals; sets w.f, the stages' f and w.mid (the continuous extension at ½) for z.
   void residual(State& w, const VectorXs& z, VectorXs& r) {
@@ -116,36 +117,18 @@ class LobattoFourStage {
   /// values S_i = ∂Φ/∂y_i − ∂Φ/∂Y K⁻¹∂ψ/∂y_i and R_i = ∂Φ/∂y_{i+1} − ∂Φ/∂Y K⁻¹∂ψ/∂y_{i+1}.
   /// \throws NumericalError for a singular stage system
   void factorize(State& w, const VectorXs& z) {
-    const int n = w.n;
-    const Eigen::Index nodes = w.nodeUnknowns();
-    w.abd.begin(MatrixXs(conditions_.left), w.m);
+    w.abd.begin(MatrixXs(conditions_.left), MatrixXs(conditions_.right), w.m);
     stage_lu_.resize(w.m);
     stage_left_.resize(w.m);
     stage_right_.resize(w.m);
     phi_stage_.resize(w.m);
-    MatrixXs jac[4];
-    jac[0] = jacobians_.at(w.t(0), z.head(n));
-    for (int i = 0; i < w.m; ++i) {
-      const Scalar h = w.step(i);
-      for (int j = 1; j <= 2; ++j)
-        jac[j] =
-            jacobians_.at(w.t(i) + tableau_.c[j] * h, z.segment(nodes + (2 * i + j - 1) * n, n));
-      jac[3] = jacobians_.at(w.t(i + 1), z.segment((i + 1) * n, n));
-      eliminateStages(i, h, jac);
-      auto& phi = phi_stage_[i];
-      phi.resize(n, 2 * n);
-      phi.leftCols(n) = (-h * tableau_.b[1]) * jac[1];
-      phi.rightCols(n) = (-h * tableau_.b[2]) * jac[2];
-      w.block_left = (-h * tableau_.b[0]) * jac[0];
-      w.block_left.diagonal().array() -= Scalar(1);
-      w.block_left.noalias() -= phi * stage_left_[i];
-      w.block_right = (-h * tableau_.b[3]) * jac[3];
-      w.block_right.diagonal().array() += Scalar(1);
-      w.block_right.noalias() -= phi * stage_right_[i];
-      w.abd.addBlockRow(w.block_left, w.block_right);
-      jac[0].swap(jac[3]);
-    }
-    w.abd.finish(MatrixXs(conditions_.right));
+    for (Scratch& s : scratch_) s.j.clear();  // z has changed
+    addBlockRowsBySweep(w, threads_, [&](int i, int half) {
+      Scratch& s = scratch_[half];
+      blockRow(w, z, i, s);
+      w.abd.addBlockRow(i, s.block_left, s.block_right);
+    });
+    w.abd.finish();
   }
 
   /// b ← (∂r/∂z)⁻¹ b: condense the stage rows, solve on the mesh values, recover the stages.
@@ -193,13 +176,49 @@ class LobattoFourStage {
   }
 
  private:
+  struct Scratch {                     // one sweep's
+    NodeSlots<MatrixXs> j;             // J at the nodes
+    MatrixXs jac[4];                   // J at the interval's four stages
+    MatrixXs k, k_left, k_right;       // K, ∂ψ/∂y_i, ∂ψ/∂y_{i+1}
+    MatrixXs block_left, block_right;  // S_i, R_i
+  };
+
+  // S_i, R_i into s, and interval i's stage elimination into stage_lu_, stage_left_,
+  // stage_right_, phi_stage_.
+  void blockRow(const State& w, const VectorXs& z, int i, Scratch& s) {
+    const int n = w.n;
+    const Eigen::Index nodes = w.nodeUnknowns();
+    const Scalar h = w.step(i);
+    const auto atNode = [&](int node) -> const MatrixXs& {
+      return s.j.at(node,
+                    [&](MatrixXs& j) { j = jacobians_.at(w.t(node), z.segment(node * n, n)); });
+    };
+    s.jac[0] = atNode(i);
+    s.jac[3] = atNode(i + 1);
+    for (int j = 1; j <= 2; ++j)
+      s.jac[j] =
+          jacobians_.at(w.t(i) + tableau_.c[j] * h, z.segment(nodes + (2 * i + j - 1) * n, n));
+    eliminateStages(i, h, s);
+    auto& phi = phi_stage_[i];
+    phi.resize(n, 2 * n);
+    phi.leftCols(n) = (-h * tableau_.b[1]) * s.jac[1];
+    phi.rightCols(n) = (-h * tableau_.b[2]) * s.jac[2];
+    s.block_left = (-h * tableau_.b[0]) * s.jac[0];
+    s.block_left.diagonal().array() -= Scalar(1);
+    s.block_left.noalias() -= phi * stage_left_[i];
+    s.block_right = (-h * tableau_.b[3]) * s.jac[3];
+    s.block_right.diagonal().array() += Scalar(1);
+    s.block_right.noalias() -= phi * stage_right_[i];
+  }
+
   // The LU of K = ∂ψ/∂Y of interval i and K⁻¹∂ψ/∂y_i, K⁻¹∂ψ/∂y_{i+1}, from the Jacobians at its
-  // four stages.
-  void eliminateStages(int i, Scalar h, const MatrixXs (&jac)[4]) {
+  // four stages (s.jac).
+  void eliminateStages(int i, Scalar h, Scratch& s) {
+    const MatrixXs(&jac)[4] = s.jac;
     const Eigen::Index n = jac[0].rows();
-    MatrixXs& k = k_;
-    MatrixXs& k_left = k_left_;
-    MatrixXs& k_right = k_right_;
+    MatrixXs& k = s.k;
+    MatrixXs& k_left = s.k_left;
+    MatrixXs& k_right = s.k_right;
     k.resize(2 * n, 2 * n);
     k_left.resize(2 * n, n);
     k_right.resize(2 * n, n);
@@ -231,7 +250,8 @@ class LobattoFourStage {
   // Per interval: the LU of K, K⁻¹∂ψ/∂y_i, K⁻¹∂ψ/∂y_{i+1} and ∂Φ/∂Y.
   std::vector<Eigen::PartialPivLU<MatrixXs>> stage_lu_;
   std::vector<MatrixXs> stage_left_, stage_right_, phi_stage_;
-  MatrixXs k_, k_left_, k_right_;  // scratch: K, ∂ψ/∂y_i, ∂ψ/∂y_{i+1} of one interval
+  int threads_;
+  Scratch scratch_[2];  // one per sweep
 };
 
 }  // namespace internal

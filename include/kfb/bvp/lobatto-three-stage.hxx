@@ -32,8 +32,9 @@ class LobattoThreeStage {
 
   LobattoThreeStage(const Problem& problem,
                     const Conditions& conditions,
-                    CollocationJacobians<Problem>& jacobians)
-      : problem_(problem), conditions_(conditions), jacobians_(jacobians) {}
+                    CollocationJacobians<Problem>& jacobians,
+                    int threads)
+      : problem_(problem), conditions_(conditions), jacobians_(jacobians), threads_(threads) {}
 
   /// Residuals [B_a y_0 − g_a; Φ_0 … Φ_{M−1}; B_b y_M − g_b]; sets w.f and w.mid for z.
   void residual(State& w, const VectorXs& z, VectorXs& r) {
@@ -61,14 +62,23 @@ class LobattoThreeStage {
     r.tail(n - w.na) = conditions_.right * z.tail(n) - conditions_.right_value;
   }
 
-  /// The Newton matrix ∂r/∂z into w.abd; needs w.f and w.mid of z (the last residual()).
+  /// The Newton matrix ∂r/∂z into w.abd; needs w.f and w.mid of z (the last residual()). The
+  /// block rows are assembled and eliminated in the ABD's two sweeps, on `threads` threads.
   void factorize(State& w, const VectorXs& z) {
-    w.abd.begin(MatrixXs(conditions_.left), w.m);
-    if (jacobians_.split())
-      addSplitBlocks(w, z);
-    else
-      addDenseBlocks(w, z);
-    w.abd.finish(MatrixXs(conditions_.right));
+    w.abd.begin(MatrixXs(conditions_.left), MatrixXs(conditions_.right), w.m);
+    for (Scratch& s : scratch_) {  // z has changed
+      s.j.clear();
+      s.varying.clear();
+    }
+    addBlockRowsBySweep(w, threads_, [&](int i, int half) {
+      Scratch& s = scratch_[half];
+      if (jacobians_.split())
+        splitBlockRow(w, z, i, s);
+      else
+        denseBlockRow(w, z, i, s);
+      w.abd.addBlockRow(i, s.block_left, s.block_right);
+    });
+    w.abd.finish();
   }
 
   /// b ← (∂r/∂z)⁻¹ b.
@@ -82,73 +92,84 @@ class LobattoThreeStage {
   }
 
  private:
+  struct Varying {  // split: H and W H at a node
+    MatrixXs h, wh;
+  };
+  struct Scratch {                     // one sweep's
+    NodeSlots<MatrixXs> j;             // dense: J at the nodes
+    NodeSlots<Varying> varying;        // split
+    MatrixXs block_left, block_right;  // ∂Φ_i/∂y_i, ∂Φ_i/∂y_{i+1}
+    MatrixXs h_mid, wh_mid, h_mid_l, pq, low_rank, col_s, col_r;  // kept: no allocation per row
+  };
+
   // ∂Φ_i/∂y_i and ∂Φ_i/∂y_{i+1}, with ∂y_{i+½}/∂y_i = I/2 + (h/8)J_i, ∂y_{i+½}/∂y_{i+1} = I/2 −
   // (h/8)J_{i+1}.
-  void addDenseBlocks(State& w, const VectorXs& z) {
+  void denseBlockRow(const State& w, const VectorXs& z, int i, Scratch& s) const {
     const int n = w.n;
-    const MatrixXs eye = MatrixXs::Identity(n, n);
-    MatrixXs j_left = jacobians_.dense(w.t(0), z.head(n));
-    for (int i = 0; i < w.m; ++i) {
-      const Scalar h = w.step(i);
-      const MatrixXs j_right = jacobians_.dense(w.t(i + 1), z.segment((i + 1) * n, n));
-      const MatrixXs j_mid = jacobians_.dense(w.t(i) + h / Scalar(2), w.mid.col(i));
-      w.block_left = -eye - (h / Scalar(6)) * (j_left + Scalar(2) * j_mid);
-      w.block_left.noalias() -= (h * h / Scalar(12)) * (j_mid * j_left);
-      w.block_right = eye - (h / Scalar(6)) * (j_right + Scalar(2) * j_mid);
-      w.block_right.noalias() += (h * h / Scalar(12)) * (j_mid * j_right);
-      w.abd.addBlockRow(w.block_left, w.block_right);
-      j_left = j_right;
-    }
+    const auto jacobian = [&](int node) -> const MatrixXs& {
+      return s.j.at(node,
+                    [&](MatrixXs& j) { j = jacobians_.dense(w.t(node), z.segment(node * n, n)); });
+    };
+    const MatrixXs& j_left = jacobian(i);
+    const MatrixXs& j_right = jacobian(i + 1);
+    const Scalar h = w.step(i);
+    const MatrixXs j_mid = jacobians_.dense(w.t(i) + h / Scalar(2), w.mid.col(i));
+    s.block_left = -(h / Scalar(6)) * (j_left + Scalar(2) * j_mid);
+    s.block_left.diagonal().array() -= Scalar(1);
+    s.block_left.noalias() -= (h * h / Scalar(12)) * (j_mid * j_left);
+    s.block_right = -(h / Scalar(6)) * (j_right + Scalar(2) * j_mid);
+    s.block_right.diagonal().array() += Scalar(1);
+    s.block_right.noalias() += (h * h / Scalar(12)) * (j_mid * j_right);
   }
 
   // With J_k = J₀ + W H_k Cᵀ the products of the Newton blocks expand to
   //   J_½ J_k = J₀² + W (H_½ L) + (P + W H_½ CᵀW) H_k Cᵀ,
   // a rank-r update of the constant J₀² plus updates of the c varying columns only.
-  void addSplitBlocks(State& w, const VectorXs& z) {
-    const CollocationJacobians<Problem>& s = jacobians_;
+  void splitBlockRow(const State& w, const VectorXs& z, int i, Scratch& s) const {
+    const CollocationJacobians<Problem>& jac = jacobians_;
     const int n = w.n;
-    const Eigen::Index rank = s.varyingRows(), c = s.varyingCols();
-    MatrixXs h_left, h_right, h_mid, wh_left, wh_right, wh_mid, pq, low_rank, col_s, col_r;
-    s.varying(w.t(0), z.head(n), h_left);
-    wh_left.noalias() = s.w_rows * h_left;
-    for (int i = 0; i < w.m; ++i) {
-      const Scalar h = w.step(i), h6 = h / Scalar(6), h12 = h * h / Scalar(12);
-      s.varying(w.t(i + 1), z.segment((i + 1) * n, n), h_right);
-      s.varying(w.t(i) + h / Scalar(2), w.mid.col(i), h_mid);
-      wh_right.noalias() = s.w_rows * h_right;
-      wh_mid.noalias() = s.w_rows * h_mid;
-      // Constant parts: ∂Φ_i/∂y_i     = −I − (h/2)J₀ − (h²/12)J₀²,
-      //                 ∂Φ_i/∂y_{i+1} =  I − (h/2)J₀ + (h²/12)J₀².
-      w.block_left = -(h / Scalar(2)) * s.j0 - h12 * s.j0_sq;
-      w.block_left.diagonal().array() -= Scalar(1);
-      w.block_right = -(h / Scalar(2)) * s.j0 + h12 * s.j0_sq;
-      w.block_right.diagonal().array() += Scalar(1);
-      if (rank > 0 && c > 0) {
-        low_rank.noalias() = s.w_rows * (h_mid * s.j0_cols);  // W H_½ L, shared by both blocks
-        w.block_left.noalias() -= h12 * low_rank;
-        w.block_right.noalias() += h12 * low_rank;
-        pq = s.j0_w;
-        pq.noalias() += wh_mid * s.w_cols;  // P + W H_½ CᵀW
-        col_s.noalias() = -h6 * (wh_left + Scalar(2) * wh_mid);
-        col_s.noalias() -= h12 * (pq * h_left);
-        col_r.noalias() = -h6 * (wh_right + Scalar(2) * wh_mid);
-        col_r.noalias() += h12 * (pq * h_right);
-        for (Eigen::Index b = 0; b < c; ++b) {
-          const int col = s.cols[static_cast<std::size_t>(b)];
-          w.block_left.col(col) += col_s.col(b);
-          w.block_right.col(col) += col_r.col(b);
-        }
-      }
-      w.abd.addBlockRow(w.block_left, w.block_right);
-      h_left.swap(h_right);
-      wh_left.swap(wh_right);
+    const Eigen::Index rank = jac.varyingRows(), c = jac.varyingCols();
+    const auto varying = [&](int node) -> const Varying& {
+      return s.varying.at(node, [&](Varying& v) {
+        jac.varying(w.t(node), z.segment(node * n, n), v.h);
+        v.wh.noalias() = jac.w_rows * v.h;
+      });
+    };
+    const Varying& left = varying(i);
+    const Varying& right = varying(i + 1);
+    const Scalar h = w.step(i), h6 = h / Scalar(6), h12 = h * h / Scalar(12);
+    jac.varying(w.t(i) + h / Scalar(2), w.mid.col(i), s.h_mid);
+    s.wh_mid.noalias() = jac.w_rows * s.h_mid;
+    // Constant parts: ∂Φ_i/∂y_i     = −I − (h/2)J₀ − (h²/12)J₀²,
+    //                 ∂Φ_i/∂y_{i+1} =  I − (h/2)J₀ + (h²/12)J₀².
+    s.block_left = -(h / Scalar(2)) * jac.j0 - h12 * jac.j0_sq;
+    s.block_left.diagonal().array() -= Scalar(1);
+    s.block_right = -(h / Scalar(2)) * jac.j0 + h12 * jac.j0_sq;
+    s.block_right.diagonal().array() += Scalar(1);
+    if (rank == 0 || c == 0) return;
+    s.h_mid_l.noalias() = s.h_mid * jac.j0_cols;
+    s.low_rank.noalias() = jac.w_rows * s.h_mid_l;  // W H_½ L, shared by both blocks
+    s.block_left.noalias() -= h12 * s.low_rank;
+    s.block_right.noalias() += h12 * s.low_rank;
+    s.pq = jac.j0_w;
+    s.pq.noalias() += s.wh_mid * jac.w_cols;  // P + W H_½ CᵀW
+    s.col_s.noalias() = -h6 * (left.wh + Scalar(2) * s.wh_mid);
+    s.col_s.noalias() -= h12 * (s.pq * left.h);
+    s.col_r.noalias() = -h6 * (right.wh + Scalar(2) * s.wh_mid);
+    s.col_r.noalias() += h12 * (s.pq * right.h);
+    for (Eigen::Index b = 0; b < c; ++b) {
+      const int col = jac.cols[static_cast<std::size_t>(b)];
+      s.block_left.col(col) += s.col_s.col(b);
+      s.block_right.col(col) += s.col_r.col(b);
     }
   }
 
   const Problem& problem_;
   const Conditions& conditions_;
   CollocationJacobians<Problem>& jacobians_;
-  MatrixXs f_mid_;  // f at the midpoints (n × M)
+  int threads_;
+  MatrixXs f_mid_;      // f at the midpoints (n × M)
+  Scratch scratch_[2];  // one per sweep
 };
 
 }  // namespace internal

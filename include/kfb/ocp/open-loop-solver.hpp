@@ -41,6 +41,10 @@ struct OpenLoopOptionsTpl {
   AbdElimination elimination = AbdElimination::kPivotedLu;
   /// Collocation formula: 3-stage order 4 (default) or 4-stage order 6.
   CollocationFormula formula = CollocationFormula::kOrder4;
+  /// Threads of one solve (CollocationOptionsTpl::threads: the Newton matrix's two sweeps at once
+  /// with any value but 1; 0: all cores). The result is the same for any value. OpenLoopBatchTpl
+  /// runs its solves on one thread each when it runs several at once.
+  int threads = 1;
   Scalar output_step = Scalar(0.01);  ///< equidistant output grid (docs/benchmark.md §6)
   /// Start homotopy (solve(x0, anchors)): steps allowed from an anchor to x0.
   int max_homotopy_steps = 40;

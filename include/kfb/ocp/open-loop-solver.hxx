@@ -21,6 +21,7 @@ void OpenLoopOptionsTpl<Scalar>::validate() const {
   CollocationOptionsTpl<Scalar> c;
   c.rel_tol = rel_tol;
   c.max_nodes = max_nodes;
+  c.threads = threads;
   c.validate();
   c.rel_tol = continuation_tol;
   c.validate();
@@ -64,6 +65,7 @@ BvpSolutionTpl<Scalar> OpenLoopSolverTpl<Scalar>::collocate(const Problem& probl
   c.rel_tol = tol;
   c.elimination = options_.elimination;
   c.formula = options_.formula;
+  c.threads = options_.threads;
   if (max_newton > 0) c.max_newton_iterations = max_newton;
   c.max_nodes = options_.max_nodes;
   const CollocationSolver<Problem> solver(problem, problem.boundaryConditions(x0), c);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 #include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -199,6 +200,10 @@ TEST(Collocation, BadInputIsRejected) {
   kfb::CollocationOptions o;
   o.rel_tol = 0;
   EXPECT_THROW(kfb::CollocationSolver<SecondOrder>(p, dirichlet(0, 1), o), kfb::InvalidArgument);
+  o = kfb::CollocationOptions();
+  o.threads = -1;
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { kfb::CollocationSolver<SecondOrder>(p, dirichlet(0, 1), o); }, {"threads", ">= 0"}));
   EXPECT_THROW(kfb::CollocationSolver<SecondOrder>(
                    p, Conditions::fixComponents(2, {0, 1}, Vector::Zero(2), {0}, Vector::Zero(1))),
                kfb::InvalidArgument);
@@ -242,10 +247,14 @@ class AbdElimination : public ::testing::TestWithParam<kfb::AbdElimination> {};
 
 TEST_P(AbdElimination, MatchesADenseSolve) {
   std::srand(11);
-  // n above the LU panel width (16) so that the blocked trailing updates run too.
+  // n above the LU panel width (16) so that the blocked trailing updates run too; every split of
+  // the boundary rows between the two sweeps, including all at one end (the other sweep then
+  // carries none), and no or one block row.
   for (const auto& [n, na, m, permuted] :
        {std::tuple{5, 2, 6, false}, std::tuple{5, 2, 6, true}, std::tuple{37, 20, 4, false},
-        std::tuple{37, 17, 4, true}}) {
+        std::tuple{37, 17, 4, true}, std::tuple{4, 0, 5, false}, std::tuple{4, 4, 5, false},
+        std::tuple{4, 1, 6, true}, std::tuple{4, 3, 1, false}, std::tuple{4, 2, 0, false},
+        std::tuple{20, 7, 9, false}}) {
     const AbdSystem a = randomAbd(n, na, m, permuted);
     const Matrix dense = a.dense();
     const Vector b = Vector::Random(n * (m + 1));
@@ -253,7 +262,8 @@ TEST_P(AbdElimination, MatchesADenseSolve) {
     abd.factorize(a.left, a.s, a.r, a.right);
     Vector x = b;
     abd.solveInPlace(x);
-    EXPECT_EIGEN_NEAR(x, Vector(dense.fullPivLu().solve(b)), 1e-9) << "n " << n << " na " << na;
+    EXPECT_EIGEN_NEAR(x, Vector(dense.fullPivLu().solve(b)), 1e-9)
+        << "n " << n << " na " << na << " m " << m;
     EXPECT_LT((dense * x - b).norm(), 1e-11 * b.norm() * dense.norm()) << "n " << n;
   }
 }
@@ -266,19 +276,25 @@ TEST_P(AbdElimination, StreamingIsTheBatchFactorisationAndMisuseIsRejected) {
   Vector x = b;
   EXPECT_THROW(streamed.solveInPlace(x), kfb::InvalidArgument);  // nothing factorised yet
   batch.factorize(a.left, a.s, a.r, a.right);
-  streamed.begin(a.left, a.m);
-  for (int i = 0; i < a.m; ++i) streamed.addBlockRow(a.s[i], a.r[i]);
-  EXPECT_THROW(streamed.addBlockRow(a.s[0], a.r[0]), kfb::InvalidArgument);  // one too many
-  streamed.finish(a.right);
+  streamed.begin(a.left, a.right, a.m);
+  ASSERT_EQ(streamed.middle(), 3);
+  // The two halves interleaved: 0, 4, 1, 3, 2.
+  for (int i : {0, 4, 1, 3, 2}) streamed.addBlockRow(i, a.s[i], a.r[i]);
+  EXPECT_THROW(streamed.addBlockRow(3, a.s[3], a.r[3]), kfb::InvalidArgument);  // half complete
+  streamed.finish();
   Vector y = b;
   batch.solveInPlace(x);
   streamed.solveInPlace(y);
   EXPECT_EQ(x, y);
-  streamed.begin(a.left, a.m);
-  streamed.addBlockRow(a.s[0], a.r[0]);
-  EXPECT_THROW(streamed.finish(a.right), kfb::InvalidArgument);  // block rows missing
+  streamed.begin(a.left, a.right, a.m);
+  EXPECT_TRUE(kfb_test::throwsWith<kfb::InvalidArgument>(
+      [&] { streamed.addBlockRow(3, a.s[3], a.r[3]); }, {"out of order", "expected block row 4"}));
+  EXPECT_THROW(streamed.addBlockRow(5, a.s[0], a.r[0]), kfb::InvalidArgument);  // beyond M
+  streamed.addBlockRow(0, a.s[0], a.r[0]);
+  EXPECT_THROW(streamed.finish(), kfb::InvalidArgument);         // block rows missing
   EXPECT_THROW(streamed.solveInPlace(y), kfb::InvalidArgument);  // incomplete factorisation
-  EXPECT_THROW(streamed.addBlockRow(Matrix::Zero(5, 6), a.r[1]), kfb::InvalidArgument);
+  EXPECT_THROW(streamed.addBlockRow(1, Matrix::Zero(5, 6), a.r[1]), kfb::InvalidArgument);
+  EXPECT_THROW(streamed.begin(a.left, Matrix::Random(2, 6), a.m), kfb::InvalidArgument);
 }
 
 TEST_P(AbdElimination, SingularBlockIsReported) {
@@ -339,13 +355,22 @@ static_assert(kfb::internal::HasSplitJacobian<SplitOscillators>::value);
 static_assert(
     !kfb::internal::HasSplitJacobian<kfb_test::FullJacobianOnly<SplitOscillators>>::value);
 
-TEST_P(CollocationFormula, SplitJacobianPathMatchesTheGenericPath) {
-  const SplitOscillators split;
-  const kfb_test::FullJacobianOnly<SplitOscillators> full{split};
-  const Conditions bc =
+// The oscillators both ways (split and full Jacobian), their boundary conditions and a zero guess
+// on an equidistant mesh over [0, 2].
+struct OscillatorsCase {
+  SplitOscillators split;
+  kfb_test::FullJacobianOnly<SplitOscillators> full{split};
+  Conditions bc =
       Conditions::fixComponents(4, {0, 1}, Eigen::Vector2d(1, 1.5), {0, 1}, Eigen::Vector2d(0, 0));
-  const Vector mesh = Vector::LinSpaced(11, 0, 2);
-  const Matrix guess = Matrix::Zero(4, mesh.size());
+  Vector mesh;
+  Matrix guess;
+  explicit OscillatorsCase(int nodes)
+      : mesh(Vector::LinSpaced(nodes, 0, 2)), guess(Matrix::Zero(4, nodes)) {}
+};
+
+TEST_P(CollocationFormula, SplitJacobianPathMatchesTheGenericPath) {
+  const OscillatorsCase c(11);
+  const auto& [split, full, bc, mesh, guess] = c;
   kfb::CollocationOptions o = options();
   o.rel_tol = 1e-8;
   const auto a = kfb::CollocationSolver<SplitOscillators>(split, bc, o).solve(mesh, guess);
@@ -360,6 +385,31 @@ TEST_P(CollocationFormula, SplitJacobianPathMatchesTheGenericPath) {
   ASSERT_EQ(a.t.size(), b.t.size());
   EXPECT_EIGEN_NEAR(a.y, b.y, 1e-10 * b.y.cwiseAbs().maxCoeff());
   EXPECT_GT(a.factorizations, 1);  // nonlinear: Newton really iterated
+}
+
+TEST_P(CollocationFormula, TheSweepsOnTwoThreadsGiveTheSameSolveBitForBit) {
+  // Both paths of the Newton blocks (split and full Jacobian), each on one and on two threads, on
+  // a fixed mesh long enough that the two halves overlap in time (a scratch shared between them
+  // would then show).
+  const OscillatorsCase c(4001);
+  kfb::CollocationOptions one = options(), two = options();
+  one.rel_tol = two.rel_tol = 1e-8;
+  one.adapt_mesh = two.adapt_mesh = false;
+  two.threads = 2;
+  const auto solve = [&](const auto& problem, const kfb::CollocationOptions& o) {
+    using Problem = std::decay_t<decltype(problem)>;
+    auto sol = kfb::CollocationSolver<Problem>(problem, c.bc, o).solve(c.mesh, c.guess);
+    EXPECT_TRUE(sol.converged()) << sol.message;
+    return sol;
+  };
+  const auto a1 = solve(c.split, one), a2 = solve(c.split, two);
+  const auto b1 = solve(c.full, one), b2 = solve(c.full, two);
+  EXPECT_GT(a1.factorizations, 1);
+  EXPECT_EQ(a1.factorizations, a2.factorizations);
+  EXPECT_EQ(a1.t, a2.t);
+  EXPECT_EQ(a1.y, a2.y);
+  EXPECT_EQ(b1.t, b2.t);
+  EXPECT_EQ(b1.y, b2.y);
 }
 
 }  // namespace

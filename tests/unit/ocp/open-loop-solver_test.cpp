@@ -129,6 +129,24 @@ TEST(OpenLoop, FourStageFormulaAgreesWithTheThreeStageAndTheLqr) {
   EXPECT_NEAR(free.cost, v, 1e-7 * v);
 }
 
+TEST(OpenLoop, TwoThreadsGiveTheSameSolveBitForBit) {
+  // x0,2 with the obstacle: the β continuation's many factorisations, with both formulas.
+  const kfb::GstModel model;
+  const Eigen::VectorXd x02 = model.startState(9, 0, 0, 0);
+  for (const auto formula : {kfb::CollocationFormula::kOrder4, kfb::CollocationFormula::kOrder6}) {
+    OpenLoopOptions one, two;
+    one.formula = two.formula = formula;
+    two.threads = 2;
+    const auto a = OpenLoopSolver(model, one).solve(x02);
+    const auto b = OpenLoopSolver(model, two).solve(x02);
+    ASSERT_TRUE(a.converged()) << a.message;
+    EXPECT_EQ(a.cost, b.cost);
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.p, b.p);
+    EXPECT_EQ(a.bvp.factorizations, b.bvp.factorizations);
+  }
+}
+
 TEST(OpenLoop, WarmStartFromANeighbourConverges) {
   const kfb::GstModel model;
   const OpenLoopSolver solver(model);
