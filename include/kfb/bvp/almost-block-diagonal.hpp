@@ -150,6 +150,7 @@ class AlmostBlockDiagonalSolverTpl {
   // one block of both is faulted in less often under `kfb`'s heap settings, but passes the 32 MB
   // beyond which glibc's defaults map every allocation afresh sooner (x0,2's 488 nodes: 50 MB).
   VectorXs coupling_storage_, lu_storage_;
+  VectorXs middle_scale_;  // the middle system's row equilibration
   Eigen::PartialPivLU<MatrixXs> last_;
 };
 

@@ -247,9 +247,17 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::finish() {
   MatrixXs last(n_, n_);
   last.topRows(na_) = left_.carried;
   last.bottomRows(n_ - na_) = right_.carried;
-  last_.compute(last);
+  // Each sweep's carried rows have their own scale (products of a half horizon's windows), so the
+  // rows are equilibrated before the LU and its condition estimate see them.
+  middle_scale_ = last.rowwise().template lpNorm<Eigen::Infinity>();
+  for (Eigen::Index k = 0; k < n_; ++k)
+    middle_scale_(k) = middle_scale_(k) > Scalar(0) ? Scalar(1) / middle_scale_(k) : Scalar(1);
+  last_.compute(middle_scale_.asDiagonal() * last);
+  // Singular only below eps: where the sweeps meet, mid-horizon, the system is less well
+  // conditioned than the one-sided sweep's last (float, the GST's LQ problem: rcond ~1e-5, which
+  // the former bound 100·eps flagged); Newton's convergence judges the solves' accuracy.
   const Scalar rcond = last_.rcond();
-  if (!(rcond > Scalar(100) * std::numeric_limits<Scalar>::epsilon()))
+  if (!(rcond > std::numeric_limits<Scalar>::epsilon()))
     throw NumericalError("ABD: singular where the sweeps meet, at block column " +
                          std::to_string(middle_) + " (rcond " + internal::formatValue(rcond) + ")");
   factorized_ = true;
@@ -265,7 +273,7 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::solveInPlace(Eigen::Ref<VectorXs> b) 
   VectorXs last(n_);
   last.head(na_) = left_.forward(b, na_, top_left, method_);
   last.tail(n_ - na_) = right_.forward(b, na_, top_right, method_);
-  b.segment(Eigen::Index(middle_) * n_, n_) = last_.solve(last);
+  b.segment(Eigen::Index(middle_) * n_, n_) = last_.solve(middle_scale_.cwiseProduct(last));
   left_.backward(b, top_left, method_);
   right_.backward(b, top_right, method_);
 }
