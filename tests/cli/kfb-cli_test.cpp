@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <random>
 #include <sstream>
@@ -1108,6 +1109,14 @@ TEST_F(KfbCli, PipelineOnAFewStarts) {
   // the ridge λσ², σ = ‖target‖/y_ref (the selection's norm: the costate's here); y_ref a
   // tenth of the largest target, so that the largest are above it.
   const double lambda = 0.5;
+  // What evaluating an expansion at x rounds away, eps·Σ_j |k(x, c_j)|·‖α_j‖: for the linear
+  // stage that sum is ~1e8 against outputs ~50 (its centres are nearly dependent), so stage 2's
+  // target y − s₁(c) is known only to ~1e-8, whichever summation order made it.
+  const auto roundingAt = [](const kfb::KernelExpansion& e, const Eigen::VectorXd& x) {
+    const Eigen::RowVectorXd k = e.kernel().matrix(x.transpose(), e.centers()).row(0);
+    return std::numeric_limits<double>::epsilon() *
+           (k.cwiseAbs() * e.coefficients().rowwise().norm())(0);
+  };
   const double largest_target =
       (samples.y - s.stages()[0].evaluateRows(samples.x)).rowwise().norm().maxCoeff();
   for (const double y_ref : {0.0, 0.1 * largest_target}) {
@@ -1136,7 +1145,9 @@ TEST_F(KfbCli, PipelineOnAFewStarts) {
       const double sigma = y_ref > 0 ? std::max(1.0, target.norm() / y_ref) : 1.0;
       scaled += sigma > 1 ? 1 : 0;
       const Eigen::VectorXd gap = lambda * sigma * sigma * ridge2.coefficients().row(j).transpose();
-      EXPECT_LT((ridge2.evaluate(c) + gap - target).norm(), 1e-8 * (1 + target.norm()))
+      const double rounding = roundingAt(ridge.stages()[0], c) + roundingAt(ridge2, c);
+      EXPECT_LT((ridge2.evaluate(c) + gap - target).norm(),
+                4 * rounding + 1e-12 * (1 + target.norm()))
           << "centre " << j << ", y_ref " << y_ref << ", sigma " << sigma;
       largest_gap = std::max(largest_gap, gap.norm() / (1 + target.norm()));
     }
