@@ -2,6 +2,7 @@
 #ifndef KFB_BVP_ALMOST_BLOCK_DIAGONAL_HPP_
 #define KFB_BVP_ALMOST_BLOCK_DIAGONAL_HPP_
 
+#include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
@@ -83,6 +84,16 @@ class AlmostBlockDiagonalSolverTpl {
   void solveInPlace(Eigen::Ref<VectorXs> b) const;
 
   AbdElimination method() const { return method_; }
+  /// \brief The bytes of factor storage held (kept across factorisations; it only grows).
+  std::size_t storageBytes() const {
+    return sizeof(Scalar) * std::size_t(coupling_storage_.size() + lu_storage_.size());
+  }
+  /// \brief The elimination of the factorisations from the next begin() or factorize() on; the
+  /// storage is kept (a solver reused for another method, as a collocation workspace is).
+  void setMethod(AbdElimination method) {
+    method_ = method;
+    factorized_ = false;
+  }
 
  private:
   /// One sweep: the rows it carries (first its boundary block) and the windows it has reduced,

@@ -2,6 +2,7 @@
 #ifndef KFB_BVP_COLLOCATION_SOLVER_HPP_
 #define KFB_BVP_COLLOCATION_SOLVER_HPP_
 
+#include <cstddef>
 #include <functional>
 #include <string>
 #include <type_traits>
@@ -95,6 +96,25 @@ struct CollocationOptionsTpl {
   }
 };
 
+/// \brief Storage that consecutive collocation solves reuse: the factors of the Newton matrix's
+/// elimination, the largest buffers of a solve (about 3 n² numbers per interval). A sequence of
+/// neighbouring solves — a continuation's steps — that passes one workspace to every solve
+/// allocates that storage, and faults its pages in, once instead of once per solve (the storage
+/// only grows; a solve on a smaller mesh uses part of it). Holds no results: any solve may use
+/// any workspace, but one at a time (one workspace per thread).
+template <typename Scalar>
+class CollocationWorkspaceTpl {
+ public:
+  CollocationWorkspaceTpl() = default;
+  /// \brief The bytes of factor storage held: the largest a solve with it has needed.
+  std::size_t bytes() const { return elimination_.storageBytes(); }
+
+ private:
+  template <typename Problem>
+  friend class CollocationSolver;
+  AlmostBlockDiagonalSolverTpl<Scalar> elimination_;
+};
+
 /// \brief Global collocation solver for two-point BVPs with a constant mass matrix,
 /// \f[ \mathcal M z'(t) = G(t, z), \quad t \in [0, T], \qquad B_a z(0) = g_a,\; B_b z(T) = g_b, \f]
 /// by Lobatto IIIA collocation: the 3-stage formula (Hermite–Simpson, order 4 at the mesh points,
@@ -143,6 +163,7 @@ class CollocationSolver {
   using Options = CollocationOptionsTpl<Scalar>;
   using Solution = BvpSolutionTpl<Scalar>;
   using Conditions = SeparatedBoundaryConditionsTpl<Scalar>;
+  using Workspace = CollocationWorkspaceTpl<Scalar>;
 
   /// \param[in] problem the ODE (kept by reference: it must outlive the solver)
   /// \param[in] conditions separated boundary conditions
@@ -157,6 +178,11 @@ class CollocationSolver {
   /// gives the 4-stage formula's interior stages), e.g. of a neighbouring problem in a
   /// continuation.
   Solution solve(const Solution& previous) const;
+  /// \brief solve(mesh, guess) with the factor storage of `workspace` (see
+  /// CollocationWorkspaceTpl), which it leaves large enough for this mesh's solve.
+  Solution solve(const VectorXs& mesh, const MatrixXs& guess, Workspace& workspace) const;
+  /// \brief solve(previous) with the factor storage of `workspace`.
+  Solution solve(const Solution& previous, Workspace& workspace) const;
 
   const Options& options() const { return options_; }
 
@@ -168,11 +194,17 @@ class CollocationSolver {
   bool fourStage() const { return options_.formula == CollocationFormula::kOrder6; }
   Scalar newtonTolerance() const { return options_.newton_tol_factor * options_.rel_tol; }
   void requireValidStart(const VectorXs& mesh, const MatrixXs& guess) const;
-  Solution solveFrom(const VectorXs& mesh, const MatrixXs& guess, const Solution* shape) const;
+  Solution solveFrom(const VectorXs& mesh,
+                     const MatrixXs& guess,
+                     const Solution* shape,
+                     Workspace& workspace) const;
   // The driver, for one formula (internal::LobattoThreeStage or internal::LobattoFourStage):
   // Newton on each mesh, the error estimate, the next mesh.
   template <typename Formula>
-  Solution solveWith(const VectorXs& mesh, const MatrixXs& guess, const Solution* shape) const;
+  Solution solveWith(const VectorXs& mesh,
+                     const MatrixXs& guess,
+                     const Solution* shape,
+                     Workspace& workspace) const;
   template <typename Formula>
   Solution adaptMeshAndSolve(Formula& formula,
                              State& w,

@@ -296,15 +296,29 @@ typename CollocationSolver<Problem>::VectorXs CollocationSolver<Problem>::unknow
 template <typename Problem>
 typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solve(
     const VectorXs& mesh, const MatrixXs& guess) const {
-  return solveFrom(mesh, guess, nullptr);
+  Workspace workspace;
+  return solve(mesh, guess, workspace);
 }
 
 template <typename Problem>
 typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solve(
     const Solution& previous) const {
+  Workspace workspace;
+  return solve(previous, workspace);
+}
+
+template <typename Problem>
+typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solve(
+    const VectorXs& mesh, const MatrixXs& guess, Workspace& workspace) const {
+  return solveFrom(mesh, guess, nullptr, workspace);
+}
+
+template <typename Problem>
+typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solve(
+    const Solution& previous, Workspace& workspace) const {
   const bool usable = previous.t.size() >= 2 && previous.dy.rows() == previous.y.rows() &&
                       previous.dy.cols() == previous.y.cols();
-  return solveFrom(previous.t, previous.y, usable ? &previous : nullptr);
+  return solveFrom(previous.t, previous.y, usable ? &previous : nullptr, workspace);
 }
 
 template <typename Problem>
@@ -333,20 +347,34 @@ void CollocationSolver<Problem>::requireValidStart(const VectorXs& mesh,
 
 template <typename Problem>
 typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solveFrom(
-    const VectorXs& mesh, const MatrixXs& guess, const Solution* shape) const {
+    const VectorXs& mesh,
+    const MatrixXs& guess,
+    const Solution* shape,
+    Workspace& workspace) const {
   requireValidStart(mesh, guess);
-  if (fourStage()) return solveWith<internal::LobattoFourStage<Problem>>(mesh, guess, shape);
-  return solveWith<internal::LobattoThreeStage<Problem>>(mesh, guess, shape);
+  if (fourStage())
+    return solveWith<internal::LobattoFourStage<Problem>>(mesh, guess, shape, workspace);
+  return solveWith<internal::LobattoThreeStage<Problem>>(mesh, guess, shape, workspace);
 }
 
 template <typename Problem>
 template <typename Formula>
 typename CollocationSolver<Problem>::Solution CollocationSolver<Problem>::solveWith(
-    const VectorXs& mesh, const MatrixXs& guess, const Solution* shape) const {
+    const VectorXs& mesh,
+    const MatrixXs& guess,
+    const Solution* shape,
+    Workspace& workspace) const {
   State w;
   w.n = problem_.dim();
   w.na = static_cast<int>(conditions_.left.rows());
-  w.abd = AlmostBlockDiagonalSolverTpl<Scalar>(options_.elimination);
+  // The workspace's factor storage for this solve, handed back however the solve ends.
+  w.abd = std::move(workspace.elimination_);
+  w.abd.setMethod(options_.elimination);
+  struct HandBack {
+    Workspace& to;
+    State& from;
+    ~HandBack() { to.elimination_ = std::move(from.abd); }
+  } hand_back{workspace, w};
   internal::CollocationJacobians<Problem> jacobians(problem_);
   Formula formula(problem_, conditions_, jacobians, options_.threads);
   VectorXs z = Eigen::Map<const VectorXs>(guess.data(), guess.size());

@@ -16,11 +16,14 @@ template <typename Scalar>
 struct CollocationOptionsTpl;
 template <typename Scalar>
 class AlmostBlockDiagonalSolverTpl;
+template <typename Scalar>
+class CollocationWorkspaceTpl;
 
 using SeparatedBoundaryConditions = SeparatedBoundaryConditionsTpl<double>;
 using BvpSolution = BvpSolutionTpl<double>;
 using CollocationOptions = CollocationOptionsTpl<double>;
 using AlmostBlockDiagonalSolver = AlmostBlockDiagonalSolverTpl<double>;
+using CollocationWorkspace = CollocationWorkspaceTpl<double>;
 
 }  // namespace kfb
 

@@ -180,11 +180,16 @@ class OpenLoopSolverTpl {
                                         const BvpSolutionTpl<Scalar>& previous,
                                         Scalar step,
                                         Scalar last_step);
+  // One per public solve, passed to all its collocation solves (β steps, strategies): the factor
+  // storage is allocated and faulted in once per solve (and it is per call, so that a solver
+  // shared by a batch's threads stays safe to call concurrently).
+  using Workspace = CollocationWorkspaceTpl<Scalar>;
   /// One collocation solve from `start` (mesh, values and interpolant); max_newton 0: default.
   BvpSolutionTpl<Scalar> collocate(const Problem& problem,
                                    const VectorXs& x0,
                                    Scalar tol,
                                    const BvpSolutionTpl<Scalar>& start,
+                                   Workspace& workspace,
                                    int max_newton = 0) const;
   /// Rejected β steps after which solve(x0, anchors) gives up the β continuation for the next
   /// strategy: on the hard-start box every β continuation that converged needed at most 2, and a
@@ -195,22 +200,32 @@ class OpenLoopSolverTpl {
   bool usableNeighbour(const Result& neighbour) const;
   /// The continuation from the neighbour's solution and β, with at most `max_rejections` rejected
   /// β steps; no fallback.
-  Result warmStart(const VectorXs& x0, const Result& neighbour, int max_rejections) const;
+  Result warmStart(const VectorXs& x0,
+                   const Result& neighbour,
+                   int max_rejections,
+                   Workspace& workspace) const;
   /// The strategies of solve(x0, anchors), after the warm start from `neighbour` if not null.
   Result solveByStrategies(const VectorXs& x0,
                            const Result* neighbour,
                            const std::vector<VectorXs>& anchors) const;
   /// The homotopy from `anchor` to x0 at the target β (see solve(x0, anchors)).
-  Result startHomotopy(const VectorXs& x0, const VectorXs& anchor, int budget) const;
+  Result startHomotopy(const VectorXs& x0,
+                       const VectorXs& anchor,
+                       int budget,
+                       Workspace& workspace) const;
   /// solve(x0) with at most `max_rejections` rejected β steps, to `final_tol` at the target β.
-  Result solveByBeta(const VectorXs& x0, int max_rejections, Scalar final_tol) const;
+  Result solveByBeta(const VectorXs& x0,
+                     int max_rejections,
+                     Scalar final_tol,
+                     Workspace& workspace) const;
   Result continuation(Problem& penalised,
                       const VectorXs& x0,
                       BvpSolutionTpl<Scalar> start,
                       Scalar beta_start,
                       Result result,
                       int max_rejections,
-                      Scalar final_tol) const;
+                      Scalar final_tol,
+                      Workspace& workspace) const;
 
   DescriptorOcpTpl<Scalar> ocp_;
   Options options_;

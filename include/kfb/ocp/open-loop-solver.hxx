@@ -60,6 +60,7 @@ BvpSolutionTpl<Scalar> OpenLoopSolverTpl<Scalar>::collocate(const Problem& probl
                                                             const VectorXs& x0,
                                                             Scalar tol,
                                                             const BvpSolutionTpl<Scalar>& start,
+                                                            Workspace& workspace,
                                                             int max_newton) const {
   CollocationOptionsTpl<Scalar> c;
   c.rel_tol = tol;
@@ -69,7 +70,7 @@ BvpSolutionTpl<Scalar> OpenLoopSolverTpl<Scalar>::collocate(const Problem& probl
   if (max_newton > 0) c.max_newton_iterations = max_newton;
   c.max_nodes = options_.max_nodes;
   const CollocationSolver<Problem> solver(problem, problem.boundaryConditions(x0), c);
-  return solver.solve(start);
+  return solver.solve(start, workspace);
 }
 
 template <typename Scalar>
@@ -154,7 +155,8 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
     Scalar beta_start,
     Result result,
     int max_rejections,
-    Scalar final_tol) const {
+    Scalar final_tol,
+    Workspace& workspace) const {
   const Scalar target = ocp_.penalty().beta();
   Scalar beta_ok = 0, beta_prev = 0;
   BvpSolutionTpl<Scalar> previous;  // the accepted solution before `accepted`, for the predictor
@@ -167,7 +169,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::continuati
         collocate(penalised, x0, final_step ? final_tol : options_.continuation_tol,
                   predict(accepted, previous, std::log(beta_try / beta_ok),
                           beta_prev > 0 ? std::log(beta_ok / beta_prev) : Scalar(0)),
-                  final_step ? 0 : options_.continuation_max_newton);
+                  workspace, final_step ? 0 : options_.continuation_max_newton);
     result.newton_iterations += trial.newton_iterations;
     result.factorizations += trial.factorizations;
     result.times += trial.times;
@@ -223,12 +225,13 @@ void OpenLoopSolverTpl<Scalar>::requireStart(const VectorXs& x0) const {
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     const VectorXs& x0) const {
-  return solveByBeta(x0, std::numeric_limits<int>::max(), options_.rel_tol);
+  Workspace workspace;
+  return solveByBeta(x0, std::numeric_limits<int>::max(), options_.rel_tol, workspace);
 }
 
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByBeta(
-    const VectorXs& x0, int max_rejections, Scalar final_tol) const {
+    const VectorXs& x0, int max_rejections, Scalar final_tol, Workspace& workspace) const {
   const auto start = std::chrono::steady_clock::now();
   requireStart(x0);
   const VectorXs mesh = gradedMesh(ocp_.horizon(), options_.initial_nodes);
@@ -239,8 +242,9 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByBet
   BvpSolutionTpl<Scalar> initial;
   initial.t = mesh;
   initial.y = guess;  // values only: the 4-stage formula interpolates its stages linearly
-  BvpSolutionTpl<Scalar> lq = collocate(
-      free_problem_, x0, options_.with_obstacle ? options_.continuation_tol : final_tol, initial);
+  BvpSolutionTpl<Scalar> lq =
+      collocate(free_problem_, x0, options_.with_obstacle ? options_.continuation_tol : final_tol,
+                initial, workspace);
   result.newton_iterations += lq.newton_iterations;
   result.factorizations += lq.factorizations;
   result.times += lq.times;
@@ -249,7 +253,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByBet
   } else {
     Problem penalised(ocp_, true);
     result = continuation(penalised, x0, std::move(lq), options_.beta_start, std::move(result),
-                          max_rejections, final_tol);
+                          max_rejections, final_tol, workspace);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -270,11 +274,12 @@ bool OpenLoopSolverTpl<Scalar>::usableNeighbour(const Result& neighbour) const {
 
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::warmStart(
-    const VectorXs& x0, const Result& neighbour, int max_rejections) const {
+    const VectorXs& x0, const Result& neighbour, int max_rejections, Workspace& workspace) const {
   const auto start = std::chrono::steady_clock::now();
   Result result;
   if (!options_.with_obstacle) {
-    BvpSolutionTpl<Scalar> bvp = collocate(free_problem_, x0, options_.rel_tol, neighbour.bvp);
+    BvpSolutionTpl<Scalar> bvp =
+        collocate(free_problem_, x0, options_.rel_tol, neighbour.bvp, workspace);
     result.newton_iterations += bvp.newton_iterations;
     result.factorizations += bvp.factorizations;
     result.times += bvp.times;
@@ -283,7 +288,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::warmStart(
     const Scalar beta = neighbour.betas.empty() ? options_.beta_start : neighbour.betas.back();
     Problem penalised(ocp_, true);
     result = continuation(penalised, x0, neighbour.bvp, beta, std::move(result), max_rejections,
-                          options_.rel_tol);
+                          options_.rel_tol, workspace);
   }
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
@@ -295,9 +300,11 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
   const auto start = std::chrono::steady_clock::now();
   requireStart(x0);
   if (!usableNeighbour(neighbour)) return solve(x0);
-  Result result = warmStart(x0, neighbour, std::numeric_limits<int>::max());
+  Workspace workspace;
+  constexpr int kUnbounded = std::numeric_limits<int>::max();
+  Result result = warmStart(x0, neighbour, kUnbounded, workspace);
   if (!result.converged()) {
-    Result cold = solve(x0);
+    Result cold = solveByBeta(x0, kUnbounded, options_.rel_tol, workspace);
     cold.rejected_steps += result.rejected_steps;
     result = std::move(cold);
   }
@@ -307,10 +314,11 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
 
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::startHomotopy(
-    const VectorXs& x0, const VectorXs& anchor, int budget) const {
+    const VectorXs& x0, const VectorXs& anchor, int budget, Workspace& workspace) const {
   // The anchor to the continuation's tolerance only: the homotopy steps need no more, and its
   // mesh stays as coarse as theirs.
-  Result result = solveByBeta(anchor, std::numeric_limits<int>::max(), options_.continuation_tol);
+  Result result =
+      solveByBeta(anchor, std::numeric_limits<int>::max(), options_.continuation_tol, workspace);
   if (!result.converged()) {
     result.message = "the anchor's own solve failed: " + result.message;
     return result;
@@ -330,7 +338,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::startHomot
     }
     BvpSolutionTpl<Scalar> trial =
         collocate(penalised, x_s, final_step ? options_.rel_tol : options_.continuation_tol,
-                  accepted, final_step ? 0 : options_.continuation_max_newton);
+                  accepted, workspace, final_step ? 0 : options_.continuation_max_newton);
     result.newton_iterations += trial.newton_iterations;
     result.factorizations += trial.factorizations;
     result.times += trial.times;
@@ -416,13 +424,15 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByStr
   };
   // With another strategy to come, a stalling β continuation is given up early.
   const bool alternatives = std::any_of(anchors.begin(), anchors.end(), usable);
+  Workspace workspace;
   if (neighbour && usableNeighbour(*neighbour))
-    attempt(kWarmStartStrategy, warmStart(x0, *neighbour, kRejectionsBeforeAnotherStrategy));
+    attempt(kWarmStartStrategy,
+            warmStart(x0, *neighbour, kRejectionsBeforeAnotherStrategy, workspace));
   if (!best || !best->converged() || options_.try_all_strategies)
     attempt("beta continuation", solveByBeta(x0,
                                              alternatives ? kRejectionsBeforeAnotherStrategy
                                                           : std::numeric_limits<int>::max(),
-                                             options_.rel_tol));
+                                             options_.rel_tol, workspace));
   for (std::size_t k = 0; k < anchors.size(); ++k) {
     if (best->converged() && !options_.try_all_strategies) break;
     if (spent >= options_.max_factorizations) break;
@@ -435,7 +445,7 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByStr
       continue;
     }
     const auto t0 = std::chrono::steady_clock::now();
-    Result homotopy = startHomotopy(x0, anchors[k], options_.max_factorizations - spent);
+    Result homotopy = startHomotopy(x0, anchors[k], options_.max_factorizations - spent, workspace);
     homotopy.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     attempt(name, std::move(homotopy));
   }

@@ -412,4 +412,45 @@ TEST_P(CollocationFormula, TheSweepsOnTwoThreadsGiveTheSameSolveBitForBit) {
   EXPECT_EQ(b1.y, b2.y);
 }
 
+TEST_P(CollocationFormula, AWorkspaceSharedBySolvesOfOtherSizesAndMethodsChangesNoResult) {
+  // One workspace through solves of another dimension, mesh, elimination and thread count, in an
+  // order where each later solve finds storage larger than it needs and written by another:
+  // every result must be the one a fresh workspace gives, bit for bit.
+  const OscillatorsCase big(801), small(41);
+  kfb::CollocationOptions lu = options(), qr = options(), two = options();
+  for (auto* o : {&lu, &qr, &two}) {
+    o->rel_tol = 1e-8;
+    o->adapt_mesh = false;  // each solve on its mesh: its storage need is known
+  }
+  qr.elimination = kfb::AbdElimination::kHouseholderQr;
+  two.threads = 2;
+  const SecondOrder pendulum{[](double, double y) { return -std::sin(y); },
+                             [](double, double y) { return -std::cos(y); }};
+  const Vector line = Vector::LinSpaced(101, 0, 1);
+  const Matrix line_guess = guessOf(line, [](double t) { return 0.5 * t; });
+  kfb::CollocationWorkspace shared;
+  const auto check = [&](const auto& problem, const Conditions& bc,
+                         const kfb::CollocationOptions& o, const Vector& mesh,
+                         const Matrix& guess) {
+    using Problem = std::decay_t<decltype(problem)>;
+    const kfb::CollocationSolver<Problem> solver(problem, bc, o);
+    const auto fresh = solver.solve(mesh, guess);
+    const auto reused = solver.solve(mesh, guess, shared);
+    ASSERT_TRUE(fresh.converged()) << fresh.message;
+    EXPECT_EQ(reused.factorizations, fresh.factorizations);
+    EXPECT_EQ(reused.y, fresh.y);
+    EXPECT_EQ(reused.dy, fresh.dy);
+  };
+  check(big.split, big.bc, lu, big.mesh, big.guess);
+  // The storage of the largest solve: at least its M coupling blocks of n² numbers, at most the
+  // solver's peak estimate.
+  const std::size_t after_big = shared.bytes();
+  EXPECT_GE(after_big, sizeof(double) * 800 * 16);
+  EXPECT_LE(double(after_big), lu.memoryEstimate(4, 801));
+  check(pendulum, dirichlet(0, 1), qr, line, line_guess);
+  check(small.full, small.bc, two, small.mesh, small.guess);
+  check(big.full, big.bc, qr, big.mesh, big.guess);
+  EXPECT_EQ(shared.bytes(), after_big) << "the storage only grows, and 801 nodes had the most";
+}
+
 }  // namespace
