@@ -215,7 +215,8 @@ bool ReplanningClosedLoop::replan(const Eigen::VectorXd& x,
                                   const Anchors& anchors,
                                   const OpenLoopResultTpl<double>* previous,
                                   ReplannedLoop& result,
-                                  OpenLoopResultTpl<double>& plan) const {
+                                  OpenLoopResultTpl<double>& plan,
+                                  CollocationWorkspace& workspace) const {
   result.replanned_at = t;
   ++result.replans;
   result.plan_converged = false;
@@ -224,7 +225,8 @@ bool ReplanningClosedLoop::replan(const Eigen::VectorXd& x,
   try {
     const std::vector<Eigen::VectorXd> starts =
         anchors ? anchors(x) : std::vector<Eigen::VectorXd>{};
-    plan = previous ? solver.solve(x, *previous, starts) : solver.solve(x, starts);
+    plan = previous ? solver.solve(x, *previous, starts, workspace)
+                    : solver.solve(x, starts, workspace);
     result.plan_status = toString(plan.status);
     result.plan_converged = plan.converged();
     if (plan.converged() && plan.strategy == OpenLoopSolverTpl<double>::kWarmStartStrategy)
@@ -264,7 +266,8 @@ ReplannedLoop ReplanningClosedLoop::simulate(const FeedbackLawTpl<double>& law,
   if (k > 0) prefix = run(law, ocp_, x0, 0, t_plan, {}, {}, false);
   const Eigen::VectorXd x_plan = prefix ? Eigen::VectorXd(prefix->x.rightCols(1)) : x0;
   OpenLoopResultTpl<double> plan;
-  if (!replan(x_plan, t_plan, horizon, anchors, nullptr, result, plan))
+  CollocationWorkspace workspace;
+  if (!replan(x_plan, t_plan, horizon, anchors, nullptr, result, plan, workspace))
     return result;  // the law goes on
   const PlanTrackingLawTpl<double> tracking(plan.t, plan.x, plan.u, gain);
   const ClosedLoopResult tracked = run(tracking, ocp_.withHorizon(horizon - t_plan), x_plan, t_plan,
@@ -290,6 +293,7 @@ ReplannedLoop ReplanningClosedLoop::simulatePerturbed(const FeedbackLawTpl<doubl
   std::optional<OpenLoopResultTpl<double>> last_plan;  // the plan `tracking` follows
   double plan_start = 0, plan_scale = 0;  // when the plan began, and the norm of its start
   Eigen::VectorXd x = x0, seen(x0.size());
+  CollocationWorkspace workspace;  // the replans' factor storage, allocated once for the loop
   for (Eigen::Index k = 0; k < checks; ++k) {
     const double t = double(k) * options_.check_step;
     seen = x;
@@ -315,8 +319,8 @@ ReplannedLoop ReplanningClosedLoop::simulatePerturbed(const FeedbackLawTpl<doubl
       const double first = result.replanned_at;
       std::optional<OpenLoopResultTpl<double>> remainder;
       if (last_plan && options_.warm_start) remainder = remainderOf(*last_plan, t - plan_start);
-      const bool converged =
-          replan(z, t, horizon, anchors, remainder ? &*remainder : nullptr, result, plan);
+      const bool converged = replan(z, t, horizon, anchors, remainder ? &*remainder : nullptr,
+                                    result, plan, workspace);
       if (!std::isnan(first)) result.replanned_at = first;
       tracking.reset();
       last_plan.reset();

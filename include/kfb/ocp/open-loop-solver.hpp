@@ -131,6 +131,8 @@ class OpenLoopSolverTpl {
   using Options = OpenLoopOptionsTpl<Scalar>;
   using Result = OpenLoopResultTpl<Scalar>;
   using Problem = PenalizedPmpProblemTpl<Scalar>;
+  /// Storage its collocation solves share (see solve(x0, anchors, workspace)).
+  using Workspace = CollocationWorkspaceTpl<Scalar>;
 
   /// \param[in] ocp the problem (copied: the solver does not refer to it afterwards)
   /// \param[in] options with_obstacle applies to problems with state constraints
@@ -164,6 +166,20 @@ class OpenLoopSolverTpl {
                const Result& neighbour,
                const std::vector<VectorXs>& anchors) const;
 
+  /// \brief solve(x0, anchors) with the collocation's factor storage in `workspace`, for a
+  /// sequence of solves (a receding-horizon loop's replans): the storage, the largest buffer of
+  /// a solve, is then allocated and faulted in once for the sequence (CollocationWorkspaceTpl).
+  /// Without one, each solve uses one of its own for all its β steps and strategies. One solve
+  /// at a time per workspace; the result does not depend on it.
+  Result solve(const VectorXs& x0,
+               const std::vector<VectorXs>& anchors,
+               Workspace& workspace) const;
+  /// \brief solve(x0, neighbour, anchors) with the collocation's factor storage in `workspace`.
+  Result solve(const VectorXs& x0,
+               const Result& neighbour,
+               const std::vector<VectorXs>& anchors,
+               Workspace& workspace) const;
+
   /// Result::strategy of a solve that converged from its warm start (solve(x0, neighbour,
   /// anchors)).
   static constexpr const char* kWarmStartStrategy = "warm start from the neighbour";
@@ -180,10 +196,6 @@ class OpenLoopSolverTpl {
                                         const BvpSolutionTpl<Scalar>& previous,
                                         Scalar step,
                                         Scalar last_step);
-  // One per public solve, passed to all its collocation solves (β steps, strategies): the factor
-  // storage is allocated and faulted in once per solve (and it is per call, so that a solver
-  // shared by a batch's threads stays safe to call concurrently).
-  using Workspace = CollocationWorkspaceTpl<Scalar>;
   /// One collocation solve from `start` (mesh, values and interpolant); max_newton 0: default.
   BvpSolutionTpl<Scalar> collocate(const Problem& problem,
                                    const VectorXs& x0,
@@ -207,7 +219,8 @@ class OpenLoopSolverTpl {
   /// The strategies of solve(x0, anchors), after the warm start from `neighbour` if not null.
   Result solveByStrategies(const VectorXs& x0,
                            const Result* neighbour,
-                           const std::vector<VectorXs>& anchors) const;
+                           const std::vector<VectorXs>& anchors,
+                           Workspace& workspace) const;
   /// The homotopy from `anchor` to x0 at the target β (see solve(x0, anchors)).
   Result startHomotopy(const VectorXs& x0,
                        const VectorXs& anchor,

@@ -374,18 +374,38 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::startHomot
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     const VectorXs& x0, const std::vector<VectorXs>& anchors) const {
-  return solveByStrategies(x0, nullptr, anchors);
+  Workspace workspace;
+  return solveByStrategies(x0, nullptr, anchors, workspace);
 }
 
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
     const VectorXs& x0, const Result& neighbour, const std::vector<VectorXs>& anchors) const {
-  return solveByStrategies(x0, &neighbour, anchors);
+  Workspace workspace;
+  return solveByStrategies(x0, &neighbour, anchors, workspace);
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
+    const VectorXs& x0, const std::vector<VectorXs>& anchors, Workspace& workspace) const {
+  return solveByStrategies(x0, nullptr, anchors, workspace);
+}
+
+template <typename Scalar>
+typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solve(
+    const VectorXs& x0,
+    const Result& neighbour,
+    const std::vector<VectorXs>& anchors,
+    Workspace& workspace) const {
+  return solveByStrategies(x0, &neighbour, anchors, workspace);
 }
 
 template <typename Scalar>
 typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByStrategies(
-    const VectorXs& x0, const Result* neighbour, const std::vector<VectorXs>& anchors) const {
+    const VectorXs& x0,
+    const Result* neighbour,
+    const std::vector<VectorXs>& anchors,
+    Workspace& workspace) const {
   const auto start = std::chrono::steady_clock::now();
   requireStart(x0);
   for (const VectorXs& anchor : anchors) {
@@ -424,7 +444,6 @@ typename OpenLoopSolverTpl<Scalar>::Result OpenLoopSolverTpl<Scalar>::solveByStr
   };
   // With another strategy to come, a stalling β continuation is given up early.
   const bool alternatives = std::any_of(anchors.begin(), anchors.end(), usable);
-  Workspace workspace;
   if (neighbour && usableNeighbour(*neighbour))
     attempt(kWarmStartStrategy,
             warmStart(x0, *neighbour, kRejectionsBeforeAnotherStrategy, workspace));

@@ -153,14 +153,15 @@ class ReplanningClosedLoop {
                        bool from_anywhere) const;
   /// Solves the open loop from x at time t over the rest of the horizon into `plan` — first
   /// from `previous`, if given (the last plan's remainder over that time); records the time,
-  /// status and wall time in `result`; whether it converged.
+  /// status and wall time in `result`; whether it converged. A loop's replans share `workspace`.
   bool replan(const Eigen::VectorXd& x,
               double t,
               double horizon,
               const Anchors& anchors,
               const OpenLoopResultTpl<double>* previous,
               ReplannedLoop& result,
-              OpenLoopResultTpl<double>& plan) const;
+              OpenLoopResultTpl<double>& plan,
+              CollocationWorkspace& workspace) const;
   /// The first check (a column of the loop's grid) whose look-ahead window reaches the
   /// threshold, or −1; `worst` gets that window's (or the whole loop's) largest power.
   Eigen::Index firstTrigger(const PowerFunctionTpl<double>& power,

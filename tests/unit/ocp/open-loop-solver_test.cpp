@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <thread>
+#include <vector>
 
 #include "kfb/feedback/closed-loop.hpp"
 #include "kfb/feedback/lqr-feedback-law.hpp"
@@ -145,6 +146,30 @@ TEST(OpenLoop, TwoThreadsGiveTheSameSolveBitForBit) {
     EXPECT_EQ(a.p, b.p);
     EXPECT_EQ(a.bvp.factorizations, b.bvp.factorizations);
   }
+}
+
+TEST(OpenLoop, AWorkspaceSharedBySolvesChangesNoResult) {
+  // A receding loop's replans share one workspace: x0,3 (the larger mesh) first, then x0,2 from
+  // its storage, then x0,2 warm-started from x0,3 — each as with a fresh workspace, bit for bit.
+  const kfb::GstModel model;
+  const OpenLoopSolver solver(model);
+  const Eigen::VectorXd x03 = model.startState(8, 4, 0, -10), x02 = model.startState(9, 0, 0, 0);
+  const std::vector<Eigen::VectorXd> anchors{model.startState(8, 4, 0, 0)};
+  OpenLoopSolver::Workspace shared;
+  const auto first = solver.solve(x03, anchors, shared);
+  ASSERT_TRUE(first.converged()) << first.message;
+  EXPECT_GT(shared.bytes(), 0u);
+  const auto expectSame = [](const kfb::OpenLoopResult& a, const kfb::OpenLoopResult& b) {
+    ASSERT_TRUE(b.converged()) << b.message;
+    EXPECT_EQ(a.cost, b.cost);
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.p, b.p);
+    EXPECT_EQ(a.factorizations, b.factorizations);
+    EXPECT_EQ(a.strategy, b.strategy);
+  };
+  expectSame(solver.solve(x02, anchors, shared), solver.solve(x02, anchors));
+  expectSame(solver.solve(x02, first, anchors, shared), solver.solve(x02, first, anchors));
+  expectSame(first, solver.solve(x03, anchors));
 }
 
 TEST(OpenLoop, WarmStartFromANeighbourConverges) {
