@@ -85,9 +85,7 @@ class AlmostBlockDiagonalSolverTpl {
 
   AbdElimination method() const { return method_; }
   /// \brief The bytes of factor storage held (kept across factorisations; it only grows).
-  std::size_t storageBytes() const {
-    return sizeof(Scalar) * std::size_t(coupling_storage_.size() + lu_storage_.size());
-  }
+  std::size_t storageBytes() const { return sizeof(Scalar) * std::size_t(storage_.size()); }
   /// \brief The elimination of the factorisations from the next begin() or factorize() on; the
   /// storage is kept (a solver reused for another method, as a collocation workspace is).
   void setMethod(AbdElimination method) {
@@ -154,13 +152,14 @@ class AlmostBlockDiagonalSolverTpl {
   int n_ = 0, na_ = 0, m_ = 0, middle_ = 0;
   bool factorized_ = false;
   Sweep left_, right_;
-  // The two sweeps' factors side by side in two blocks of storage, the coupling blocks and the LU
-  // factors, kept across factorisations (the Newton iterations refactorise on one mesh) and
-  // backed by huge pages: fresh 4 KB pages cost a fault each on first touch, which was most of a
-  // first solve's extra time (docs/math/bvp-collocation.md, cold solves). Two blocks, not one:
-  // one block of both is faulted in less often under `kfb`'s heap settings, but passes the 32 MB
-  // beyond which glibc's defaults map every allocation afresh sooner (x0,2's 488 nodes: 50 MB).
-  VectorXs coupling_storage_, lu_storage_;
+  // Both sweeps' factors in one block of storage (the coupling blocks, then the LU factors), kept
+  // across factorisations (the Newton iterations refactorise on one mesh; a CollocationWorkspace
+  // carries it across solves) and backed by huge pages: fresh 4 KB pages cost a fault each on
+  // first touch, most of a first solve's extra time (docs/math/bvp-collocation.md, cold solves).
+  // One block faults less than two (x0,2: 5 400 → 3 400–3 900 faults), and with the workspace
+  // it is allocated once per open-loop solve, so passing the 32 MB beyond which glibc's default
+  // settings map each allocation afresh (x0,2's 488 nodes: 50 MB) no longer costs every β step.
+  VectorXs storage_;
   VectorXs middle_scale_;  // the middle system's row equilibration
   Eigen::PartialPivLU<MatrixXs> last_;
 };

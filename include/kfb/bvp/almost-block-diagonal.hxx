@@ -207,10 +207,10 @@ void AlmostBlockDiagonalSolverTpl<Scalar>::begin(const MatrixXs& left,
   const bool pivoted_lu = method_ == AbdElimination::kPivotedLu;
   const Eigen::Index left_lu = pivoted_lu ? Eigen::Index(middle_) * (na_ + n_) * n_ : 0;
   const Eigen::Index right_lu = pivoted_lu ? Eigen::Index(m_ - middle_) * (2 * n_ - na_) * n_ : 0;
-  reserve(coupling_storage_, Eigen::Index(m_) * n_ * n_);
-  reserve(lu_storage_, left_lu + right_lu);
-  Scalar* const lu = lu_storage_.data();
-  Scalar* const coupling = coupling_storage_.data();
+  const Eigen::Index coupling_size = Eigen::Index(m_) * n_ * n_;
+  reserve(storage_, coupling_size + left_lu + right_lu);
+  Scalar* const coupling = storage_.data();
+  Scalar* const lu = coupling + coupling_size;
   left_.begin(left, middle_, method_, lu, coupling);
   right_.begin(right, m_ - middle_, method_, lu + left_lu,
                coupling + Eigen::Index(middle_) * n_ * n_);
